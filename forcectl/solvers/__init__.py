@@ -1,0 +1,14 @@
+"""Public solver API: ``get_solver(name).solve(HierarchicalProblem([...]))``."""
+
+from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus
+from forcectl.solvers.registry import Backend, available_solvers, get_solver
+
+__all__ = [
+    "Backend",
+    "HierarchicalProblem",
+    "Level",
+    "Solution",
+    "SolveStatus",
+    "available_solvers",
+    "get_solver",
+]

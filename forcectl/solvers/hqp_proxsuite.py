@@ -1,0 +1,205 @@
+"""``hqp-proxsuite``: a strict hierarchical QP solved level by level in shrinking null spaces.
+
+Semantics (the product's reference):
+
+* **Strict priority.** Level ``i`` minimises the squared norm of its rows' violations
+  ``w`` of ``lower <= A x <= upper``, measured in row units (rows are not normalised, so a
+  row scaled by ``sqrt(Q)`` is weighted, as 7.14 needs), over the set of solutions that are
+  optimal for every level above it.
+* **Least norm.** Among the solutions optimal for every level, the one of least ``||x||``.
+* Equality rows have ``lower == upper``; ``±inf`` makes a row one-sided; inequalities are
+  allowed at every level (the dedicated HQP of §3.3, Escande–Mansard–Wieber).
+
+How (cost does not grow like a full re-solve per level, unlike the cascade 3.11–3.15):
+
+1. The solution so far is ``x + Z dz`` with ``Z`` an orthonormal basis of the null space of
+   every row frozen as an equality, so each level works in ``dim Z`` variables only.
+2. A level whose rows are all equalities is solved by one SVD (least-norm least squares in
+   ``range Z``); no QP, unless that point breaks an inequality kept from above.
+3. A level whose rows already hold at the current point needs nothing: its equality rows
+   are frozen, its inequalities kept.
+4. Otherwise one ProxSuite QP over ``[dz; w]``:
+   ``min ½||w||² + ½·eps·||dz||²`` s.t. ``lower - A x <= A Z dz - w <= upper - A x`` and the
+   kept inequalities. ``eps = 1e-10`` (documented damping, far below row units) only makes
+   the QP strictly convex in ``dz``. Rows with non-zero slack and equality rows are then
+   frozen at their optimal values (3.14); inequality rows with zero slack are kept as
+   inequalities for the levels below (3.15). The slack is unique, so this describes exactly
+   the level's optimal set.
+5. A final step projects to the least-norm point of that set (a QP only if a kept
+   inequality would break).
+
+Rank decisions use ``forcectl.solvers.linalg.RANK_RTOL``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import proxsuite
+
+from forcectl.solvers.linalg import min_norm_lstsq, null_space
+from forcectl.solvers.problem import (
+    HierarchicalProblem,
+    Level,
+    Matrix,
+    Solution,
+    SolveStatus,
+    Vector,
+)
+
+_DAMPING = 1e-10
+_SLACK_TOL = 1e-7
+_FEAS_TOL = 1e-9
+
+
+class _Kept:
+    """Inequality rows carried down from higher levels (full-space rows)."""
+
+    def __init__(self, n: int) -> None:
+        self.C = np.zeros((0, n))
+        self.lower = np.zeros(0)
+        self.upper = np.zeros(0)
+
+    def add(self, C: Matrix, lower: Vector, upper: Vector) -> None:
+        if C.shape[0]:
+            self.C = np.vstack([self.C, C])
+            self.lower = np.concatenate([self.lower, lower])
+            self.upper = np.concatenate([self.upper, upper])
+
+    def holds(self, x: Vector) -> bool:
+        if not self.C.shape[0]:
+            return True
+        y = self.C @ x
+        scale = 1.0 + np.abs(y)
+        return bool(np.all(y >= self.lower - _FEAS_TOL * scale)) and bool(
+            np.all(y <= self.upper + _FEAS_TOL * scale)
+        )
+
+
+class _QPFailure(Exception):
+    pass
+
+
+class ProxsuiteHQP:
+    """Strict hierarchical QP on ProxSuite (see the module docstring for the semantics)."""
+
+    name = "hqp-proxsuite"
+
+    def __init__(self, eps_abs: float = 1e-10, max_iter: int = 2000) -> None:
+        self.eps_abs = eps_abs
+        self.max_iter = int(max_iter)
+
+    def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
+        start = time.perf_counter()
+        n = problem.n_variables
+        x = np.zeros(n)
+        Z = np.eye(n)
+        kept = _Kept(n)
+        n_qp = 0
+        try:
+            for level in problem.levels:
+                if Z.shape[1] == 0:
+                    break
+                x, Z, used_qp = self._level(level, x, Z, kept)
+                n_qp += used_qp
+            x, used_qp = self._least_norm(x, Z, kept)
+            n_qp += used_qp
+        except _QPFailure:
+            return self._failed(problem, start, n_qp)
+        if not np.all(np.isfinite(x)):
+            return self._failed(problem, start, n_qp)
+        return Solution(
+            x=x,
+            status=SolveStatus.OPTIMAL,
+            residuals=problem.residuals(x),
+            solve_time=time.perf_counter() - start,
+            extras={"qp_solves": float(n_qp)},
+        )
+
+    def _failed(self, problem: HierarchicalProblem, start: float, n_qp: int) -> Solution:
+        x = np.zeros(problem.n_variables)
+        return Solution(
+            x=x,
+            status=SolveStatus.FAILED,
+            residuals=problem.residuals(x),
+            solve_time=time.perf_counter() - start,
+            extras={"qp_solves": float(n_qp)},
+        )
+
+    def _level(
+        self, level: Level, x: Vector, Z: Matrix, kept: _Kept
+    ) -> tuple[Vector, Matrix, int]:
+        A, lower, upper = level.A, level.lower, level.upper
+        if level.n_rows == 0:
+            return x, Z, 0
+        eq = level.is_equality
+        AZ = A @ Z
+        if np.all(eq):
+            dz, null_AZ = min_norm_lstsq(AZ, lower - A @ x)
+            x_try = x + Z @ dz
+            if kept.holds(x_try):
+                return x_try, Z @ null_AZ, 0
+        elif np.all(level.violation(x) <= _FEAS_TOL * (1.0 + np.abs(A @ x))):
+            Z_new = Z @ null_space(AZ[eq]) if np.any(eq) else Z
+            kept.add(A[~eq], lower[~eq], upper[~eq])
+            return x, Z_new, 0
+        dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
+        x_new = x + Z @ dz
+        frozen = eq | (np.abs(w) > _SLACK_TOL)
+        Z_new = Z @ null_space(AZ[frozen]) if np.any(frozen) else Z
+        kept.add(A[~frozen], lower[~frozen], upper[~frozen])
+        return x_new, Z_new, 1
+
+    def _slack_qp(
+        self, AZ: Matrix, lo: Vector, hi: Vector, x: Vector, Z: Matrix, kept: _Kept
+    ) -> tuple[Vector, Vector]:
+        m, r = AZ.shape
+        H = np.zeros((r + m, r + m))
+        H[:r, :r] = _DAMPING * np.eye(r)
+        H[r:, r:] = np.eye(m)
+        C = np.hstack([AZ, -np.eye(m)])
+        lo_all, hi_all = lo, hi
+        if kept.C.shape[0]:
+            Cx = kept.C @ x
+            C = np.vstack([C, np.hstack([kept.C @ Z, np.zeros((kept.C.shape[0], m))])])
+            lo_all = np.concatenate([lo, kept.lower - Cx])
+            hi_all = np.concatenate([hi, kept.upper - Cx])
+        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all)
+        return y[:r], y[r:]
+
+    def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, int]:
+        if Z.shape[1] == 0:
+            return x, 0
+        dz = -Z.T @ x
+        x_ln = x + Z @ dz
+        if kept.holds(x_ln):
+            return x_ln, 0
+        r = Z.shape[1]
+        C = kept.C @ Z
+        Cx = kept.C @ x
+        y = self._qp(np.eye(r), Z.T @ x, C, kept.lower - Cx, kept.upper - Cx)
+        return x + Z @ y, 1
+
+    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector) -> Vector:
+        # ProxSuite wants finite-looking bounds; it treats ±1e20 as free.
+        lo = np.where(np.isfinite(lo), lo, -1e20)
+        hi = np.where(np.isfinite(hi), hi, 1e20)
+        result = proxsuite.proxqp.dense.solve(
+            H,
+            g,
+            None,
+            None,
+            C,
+            lo,
+            hi,
+            eps_abs=self.eps_abs,
+            eps_rel=0.0,
+            max_iter=self.max_iter,
+        )
+        status = result.info.status
+        if status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED or not np.all(
+            np.isfinite(result.x)
+        ):
+            raise _QPFailure(str(status))
+        return np.asarray(result.x, dtype=float)

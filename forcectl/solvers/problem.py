@@ -1,0 +1,112 @@
+"""The neutral data structures every backend speaks: levels, problems, solutions.
+
+Solvers know nothing of robots or constraints; a constraint knows nothing of solvers.
+They meet here.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+Vector = NDArray[np.float64]
+Matrix = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Level:
+    """One priority level: rows ``lower <= A x <= upper``.
+
+    ``lower == upper`` marks an equality row, ``±inf`` a one-sided row. Rows are not
+    normalised: scaling a row by ``sqrt(Q)`` weights it inside its level (7.14).
+    """
+
+    A: Matrix
+    lower: Vector
+    upper: Vector
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        A = np.atleast_2d(np.asarray(self.A, dtype=float))
+        lower = np.asarray(self.lower, dtype=float).reshape(-1)
+        upper = np.asarray(self.upper, dtype=float).reshape(-1)
+        if A.shape[0] != lower.shape[0] or A.shape[0] != upper.shape[0]:
+            raise ValueError(
+                f"Level {self.name!r}: A has {A.shape[0]} rows but lower/upper have "
+                f"{lower.shape[0]}/{upper.shape[0]}"
+            )
+        object.__setattr__(self, "A", A)
+        object.__setattr__(self, "lower", lower)
+        object.__setattr__(self, "upper", upper)
+
+    @property
+    def n_rows(self) -> int:
+        return int(self.A.shape[0])
+
+    @property
+    def is_equality(self) -> NDArray[np.bool_]:
+        """Rows with ``lower == upper``."""
+        return np.asarray(self.lower == self.upper)
+
+    def violation(self, x: Vector) -> Vector:
+        """Per-row violation of ``lower <= A x <= upper`` in row units (0 inside the band)."""
+        y = self.A @ x
+        return np.maximum(self.lower - y, 0.0) + np.maximum(y - self.upper, 0.0)
+
+
+@dataclass(frozen=True)
+class HierarchicalProblem:
+    """An ordered stack of levels over one decision vector; level 0 has the highest priority."""
+
+    levels: Sequence[Level]
+
+    def __post_init__(self) -> None:
+        levels = tuple(self.levels)
+        if not levels:
+            raise ValueError("HierarchicalProblem needs at least one level")
+        n = levels[0].A.shape[1]
+        for level in levels:
+            if level.A.shape[1] != n:
+                raise ValueError(
+                    f"Level {level.name!r} has {level.A.shape[1]} columns, expected {n}"
+                )
+        object.__setattr__(self, "levels", levels)
+
+    @property
+    def n_variables(self) -> int:
+        return int(self.levels[0].A.shape[1])
+
+    def residuals(self, x: Vector) -> Vector:
+        """Norm of each level's violation at ``x``, in row units."""
+        return np.array([float(np.linalg.norm(level.violation(x))) for level in self.levels])
+
+
+class SolveStatus(enum.Enum):
+    """How a solve ended."""
+
+    OPTIMAL = "optimal"
+    """Every level solved to optimality in strict priority."""
+    HIERARCHY_NOT_HONOURED = "hierarchy_not_honoured"
+    """A solution came back, but the backend cannot guarantee strict priority for it."""
+    FAILED = "failed"
+    """Numerical failure; ``x`` is not to be used."""
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A backend's answer. ``x`` is always finite: on failure it is zeros and status says so."""
+
+    x: Vector
+    status: SolveStatus
+    residuals: Vector
+    solve_time: float
+    """Wall time of the solve [s]."""
+    extras: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status is not SolveStatus.FAILED
