@@ -1,0 +1,33 @@
+"""Tool linear velocity and acceleration limits per task-frame axis (4.57–4.58, 4.65–4.66)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.constraints.base import Constraint, CycleContext, Rows, joint_rows, require_path
+
+
+class CartesianLimits(Constraint):
+    """``max(lb1, lb2) <= J qdd <= min(ub1, ub2)`` on the tool's linear motion (4.69)."""
+
+    name = "cartesian_limits"
+
+    def __init__(self, v_max: float, a_max: float) -> None:
+        if not (v_max > 0 and a_max > 0):
+            raise ValueError(f"CartesianLimits: v_max and a_max must be positive, got {v_max}, {a_max}")
+        self.v_max = v_max
+        self.a_max = a_max
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        require_path(ctx, self.name)
+        tool = ctx.tool
+        assert tool is not None
+        J = tool.J[:3]
+        xd = tool.xd[:3]
+        bias = tool.bias[:3]
+        Ts = ctx.Ts
+        lb1 = (-self.v_max - xd - Ts * bias) / Ts  # (4.65)
+        ub1 = (self.v_max - xd - Ts * bias) / Ts
+        lb2 = -self.a_max - bias  # (4.66)
+        ub2 = self.a_max - bias
+        return Rows(joint_rows(ctx, J), np.maximum(lb1, lb2), np.minimum(ub1, ub2))

@@ -1,0 +1,29 @@
+"""Path-abscissa limits ``0 <= ṡ[k+1] <= ṡ_max``, ``|s̈| <= s̈_max`` (4.59–4.60, 4.67–4.70)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.constraints.base import Constraint, CycleContext, Rows, require_path
+
+
+class PathLimits(Constraint):
+    name = "path_limits"
+
+    def __init__(self, sd_max: float, sdd_max: float) -> None:
+        if not (sd_max > 0 and sdd_max > 0):
+            raise ValueError(f"PathLimits: sd_max and sdd_max must be positive, got {sd_max}, {sdd_max}")
+        self.sd_max = sd_max
+        self.sdd_max = sdd_max
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        path = require_path(ctx, self.name)
+        lb3 = -path.sd / ctx.Ts  # (4.67)
+        ub3 = (self.sd_max - path.sd) / ctx.Ts
+        lo = max(lb3, -self.sdd_max)  # (4.70)
+        hi = min(ub3, self.sdd_max)
+        if lo > hi:  # ṡ already above ṡ_max by more than one cycle of braking: brake fully
+            lo = hi = -self.sdd_max
+        A = np.zeros((1, ctx.n_u))
+        A[0, ctx.n_joints] = 1.0
+        return Rows(A, np.array([lo]), np.array([hi]))

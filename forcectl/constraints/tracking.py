@@ -1,0 +1,61 @@
+"""Reference tracking in one level with √Q row weights (7.13–7.14), for paths and joint moves."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.constraints.base import (
+    Constraint,
+    ContextError,
+    CycleContext,
+    Rows,
+    joint_rows,
+    require_path,
+)
+
+
+class _Tracking(Constraint):
+    """``√Qv ẋ[k+1] = √Qv ẋ_ref`` and ``√Qp x[k+1] = √Qp x_ref`` with x[k+1] from (4.34–4.35)."""
+
+    def __init__(self, qp: float, qv: float) -> None:
+        if not (qp > 0 and qv > 0):
+            raise ValueError(f"{type(self).__name__}: qp and qv must be positive, got {qp}, {qv}")
+        self.wp = float(np.sqrt(qp))
+        self.wv = float(np.sqrt(qv))
+
+    def _stack(self, Ts: float, A: np.ndarray, x: np.ndarray, xd: np.ndarray,
+               x_ref: np.ndarray, xd_ref: np.ndarray) -> Rows:
+        # ẋ[k+1] = ẋ + Ts ẍ ;  x[k+1] = x + Ts ẋ + Ts²/2 ẍ
+        Av = self.wv * Ts * A
+        bv = self.wv * (xd_ref - xd)
+        Ap = self.wp * 0.5 * Ts**2 * A
+        bp = self.wp * (x_ref - x - Ts * xd)
+        return Rows.equality(np.vstack([Av, Ap]), np.concatenate([bv, bp]))
+
+
+class PathTracking(_Tracking):
+    """Track the planner's s[k+1], ṡ[k+1] (7.14); ``qp = Qp``, ``qv = Qv``."""
+
+    name = "path_tracking"
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        path = require_path(ctx, self.name)
+        A = np.zeros((1, ctx.n_u))
+        A[0, ctx.n_joints] = 1.0
+        return self._stack(
+            ctx.Ts, A, np.array([path.s]), np.array([path.sd]),
+            np.array([path.s_ref]), np.array([path.sd_ref]),
+        )
+
+
+class JointReference(_Tracking):
+    """Track the joint-space planner's q[k+1], q̇[k+1] for every active joint (joint moves)."""
+
+    name = "joint_reference"
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        target = ctx.joint_target
+        if target is None:
+            raise ContextError("joint_reference needs a joint move")
+        A = joint_rows(ctx, np.eye(ctx.n_joints))
+        return self._stack(ctx.Ts, A, ctx.q, ctx.qd, target.q_ref, target.qd_ref)

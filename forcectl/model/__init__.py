@@ -1,0 +1,1 @@
+"""Robot model (Pinocchio), Euler XZX map, task-frame kinematics, surface frame."""

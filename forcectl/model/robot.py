@@ -1,0 +1,149 @@
+"""Pinocchio model of the robot: joints in the robot file's order, tool frames, kinematics."""
+
+from __future__ import annotations
+
+import importlib.metadata
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from forcectl.errors import SpecError
+from forcectl.solvers.problem import Matrix, Vector
+from forcectl.spec.robot import RobotSpec
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def resolve_urdf(spec: RobotSpec, robot_path: Path) -> Path:
+    """The URDF file: inside an installed package's data, or relative to the robot file."""
+    if spec.urdf.package is None:
+        path = (robot_path.parent / spec.urdf.path).resolve()
+    else:
+        try:
+            dist = importlib.metadata.distribution(spec.urdf.package)
+        except importlib.metadata.PackageNotFoundError:
+            raise SpecError(
+                f"package {spec.urdf.package!r} is not installed (pip install "
+                f"{spec.urdf.package})"
+            ) from None
+        base = Path(str(dist.locate_file("")))
+        candidates = [base / spec.urdf.path, base / "cmeel.prefix/share" / spec.urdf.package]
+        candidates[1] = candidates[1] / spec.urdf.path
+        path = next((c for c in candidates if c.is_file()), candidates[0])
+    if not path.is_file():
+        raise SpecError(f"URDF {path} not found")
+    return path
+
+
+@dataclass(frozen=True)
+class Arm:
+    name: str
+    joint_indices: tuple[int, ...]
+    """Indices into the robot's joint vector (robot file order)."""
+    tool_frame: int
+    """Pinocchio frame id of the tool (flange + tool offset)."""
+
+
+class RobotModel:
+    """The reduced Pinocchio model with joints reordered to the robot file's order.
+
+    ``q`` and ``qd`` here are always in robot-file order: the arms' joints, arm after arm.
+    """
+
+    def __init__(self, spec: RobotSpec, robot_path: Path) -> None:
+        urdf = resolve_urdf(spec, robot_path)
+        try:
+            full = pin.buildModelFromUrdf(str(urdf))
+        except (RuntimeError, ValueError) as exc:
+            raise SpecError(f"URDF {urdf} could not be parsed: {exc}") from None
+        lock_ids = []
+        for name in spec.locked_joints:
+            if not full.existJointName(name):
+                raise SpecError(f"locked joint {name!r} is not in {urdf.name}")
+            lock_ids.append(full.getJointId(name))
+        model = pin.buildReducedModel(full, lock_ids, pin.neutral(full))
+        self.name = spec.name
+        self.spec = spec
+        self.urdf = urdf
+        self.names: list[str] = []
+        perm: list[int] = []
+        acc: list[float] = []
+        vel: list[float] = []
+        arms: dict[str, Arm] = {}
+        for arm_name, arm in spec.arms.items():
+            indices = []
+            for k, joint in enumerate(arm.joints):
+                if not model.existJointName(joint):
+                    raise SpecError(f"arm {arm_name!r}: joint {joint!r} is not in {urdf.name}")
+                jmodel = model.joints[model.getJointId(joint)]
+                if jmodel.nv != 1 or jmodel.nq != 1:
+                    raise SpecError(f"joint {joint!r} is not a 1-DoF joint")
+                indices.append(len(self.names))
+                self.names.append(joint)
+                perm.append(jmodel.idx_v)
+                acc.append(arm.acceleration_limits[k])
+                vel.append(
+                    arm.velocity_limits[k]
+                    if arm.velocity_limits is not None
+                    else float(model.velocityLimit[jmodel.idx_v])
+                )
+            if not model.existFrame(arm.flange):
+                raise SpecError(f"arm {arm_name!r}: flange frame {arm.flange!r} is not in the URDF")
+            flange = model.getFrameId(arm.flange)
+            parent = model.frames[flange].parentJoint
+            placement = model.frames[flange].placement * pin.SE3(
+                np.eye(3), np.array(arm.tool.position)
+            )
+            tool = model.addFrame(
+                pin.Frame(f"{arm_name}_tool", parent, flange, placement, pin.FrameType.OP_FRAME)
+            )
+            arms[arm_name] = Arm(arm_name, tuple(indices), tool)
+        if sorted(perm) != list(range(model.nv)):
+            missing = [
+                model.names[j] for j in range(1, model.njoints) if model.joints[j].idx_v not in perm
+            ]
+            raise SpecError(f"joints {missing} are neither in an arm nor locked")
+        self.model = model
+        self.data = model.createData()
+        self.arms = arms
+        self._perm = np.array(perm)
+        self.n = model.nv
+        self.lower = np.asarray(model.lowerPositionLimit)[self._perm].copy()
+        self.upper = np.asarray(model.upperPositionLimit)[self._perm].copy()
+        self.vel_max = np.array(vel)
+        self.acc_max = np.array(acc)
+        self._zero = np.zeros(self.n)
+
+    def to_pin(self, x: Vector) -> Vector:
+        out = np.empty(self.n)
+        out[self._perm] = x
+        return out
+
+    def from_pin(self, x: Vector) -> Vector:
+        return np.asarray(x)[self._perm]
+
+    def update(self, q: Vector, qd: Vector) -> None:
+        """Kinematics at (q, qd): placements, Jacobians and the bias (qdd = 0) accelerations."""
+        qp, vp = self.to_pin(q), self.to_pin(qd)
+        pin.forwardKinematics(self.model, self.data, qp, vp, self._zero)
+        pin.computeJointJacobians(self.model, self.data, qp)
+        pin.updateFramePlacements(self.model, self.data)
+
+    def tool_pose(self, arm: str) -> tuple[Vector, Matrix]:
+        """World position [m] and rotation of the arm's tool frame (after ``update``)."""
+        oMf = self.data.oMf[self.arms[arm].tool_frame]
+        return np.array(oMf.translation), np.array(oMf.rotation)
+
+    def tool_jacobian(self, arm: str) -> Matrix:
+        """Geometric Jacobian (6 × n, robot-file column order), world-aligned at the tool (5.2)."""
+        J = pin.getFrameJacobian(self.model, self.data, self.arms[arm].tool_frame, _LWA)
+        return J[:, self._perm]
+
+    def tool_bias_acceleration(self, arm: str) -> Vector:
+        """J̇ q̇ (6): the tool's classical acceleration with qdd = 0, world-aligned."""
+        a = pin.getFrameClassicalAcceleration(
+            self.model, self.data, self.arms[arm].tool_frame, _LWA
+        )
+        return np.concatenate([a.linear, a.angular])

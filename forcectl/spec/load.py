@@ -1,0 +1,184 @@
+"""Load task and robot files into validated specs, with ``file:line: field: what`` errors."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from forcectl.errors import SpecError
+from forcectl.spec.robot import RobotSpec
+from forcectl.spec.task import CONSTRAINT_TYPES, TaskSpec
+from forcectl.spec.yamlload import LocatedDocument, Location, load_yaml
+
+M = TypeVar("M", bound=BaseModel)
+
+
+@dataclass(frozen=True)
+class LoadedTask:
+    """A validated task with its robot and where every field came from."""
+
+    path: Path
+    spec: TaskSpec
+    doc: LocatedDocument
+    robot: RobotSpec
+    robot_path: Path
+    robot_doc: LocatedDocument
+    overrides: tuple[str, ...] = ()
+
+    def error(self, loc: Location, message: str) -> SpecError:
+        """A ``SpecError`` pointing at ``loc`` of the task file."""
+        return located_error(self.doc, loc, message)
+
+    def robot_error(self, loc: Location, message: str) -> SpecError:
+        return located_error(self.robot_doc, loc, message)
+
+
+def format_loc(loc: Sequence[str | int]) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
+
+
+def located_error(doc: LocatedDocument, loc: Location, message: str) -> SpecError:
+    return SpecError(f"{doc.path}:{doc.line_of(loc)}: {format_loc(loc)}: {message}")
+
+
+def _yaml_loc(loc: tuple[str | int, ...], data: Any) -> Location:
+    """Drop pydantic's union tags (``literal[...]``, class names) that are not YAML keys."""
+    out: list[str | int] = []
+    node = data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            out.append(part)
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and part < len(node):
+            out.append(part)
+            node = node[part]
+        elif isinstance(node, dict) and len(node) == 1 and part in CONSTRAINT_TYPES:
+            # a stack item {force: {...}}: pydantic's discriminator tag is the YAML key
+            key = next(iter(node))
+            out.append(key)
+            node = node[key]
+        # else: a tag pydantic added (union member name); skip it
+    return tuple(out)
+
+
+def _describe(error: Any) -> str:
+    kind = error["type"]
+    msg = str(error["msg"])
+    if kind == "extra_forbidden":
+        return "unknown key"
+    if kind == "union_tag_invalid":
+        return f"unknown constraint type {error['input'].get('type')!r}; expected one of " + (
+            ", ".join(CONSTRAINT_TYPES)
+        )
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    if "input" in error and kind not in ("missing",) and not isinstance(
+        error["input"], dict | list
+    ):
+        msg += f" (got {error['input']!r})"
+    return msg
+
+
+def validate(model: type[M], doc: LocatedDocument, data: Any = None) -> M:
+    data = doc.data if data is None else data
+    if not isinstance(data, dict):
+        raise SpecError(f"{doc.path}:1: expected a mapping of fields at the top level")
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors()
+        first = errors[0]
+        raw_loc = tuple(first["loc"])
+        items = raw_loc
+        # stack items are normalised to {"type": name, ...}: map back to the YAML key
+        loc = _yaml_loc(items, data)
+        more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
+        raise located_error(doc, loc, _describe(first) + more) from None
+
+
+def apply_override(data: dict[str, Any], assignment: str) -> None:
+    """Apply ``dotted.key=value`` (value parsed as YAML) to raw task data in place.
+
+    List items are addressed by index, or by ``name`` for phases, or by constraint type
+    inside a stack level: ``phases.wipe.stack.3.force.reference=2``.
+    """
+    if "=" not in assignment:
+        raise SpecError(f"--set {assignment!r}: expected dotted.key=value")
+    key, raw = assignment.split("=", 1)
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else raw
+    except yaml.YAMLError:
+        value = raw
+    parts = [p for p in key.strip().split(".") if p]
+    if not parts:
+        raise SpecError(f"--set {assignment!r}: empty key")
+    node: Any = data
+    for i, part in enumerate(parts):
+        last = i == len(parts) - 1
+        where = ".".join(parts[: i + 1])
+        if isinstance(node, list):
+            index = _list_index(node, part)
+            if index is None:
+                raise SpecError(f"--set {assignment!r}: no item {part!r} at {where}")
+            if last:
+                node[index] = value
+                return
+            item = node[index]
+            if isinstance(item, str):  # bare constraint name: give it a params mapping
+                node[index] = item = {item: {}}
+            if isinstance(item, dict) and len(item) == 1 and part in CONSTRAINT_TYPES:
+                if item[part] is None:
+                    item[part] = {}
+                item = item[part]
+            node = item
+        elif isinstance(node, dict):
+            if last:
+                node[part] = value
+                return
+            if part not in node or node[part] is None:
+                node[part] = {}
+            node = node[part]
+        else:
+            raise SpecError(f"--set {assignment!r}: {'.'.join(parts[:i])} is not a mapping")
+
+
+def _list_index(items: list[Any], part: str) -> int | None:
+    if part.lstrip("-").isdigit():
+        index = int(part)
+        return index if -len(items) <= index < len(items) else None
+    for i, item in enumerate(items):
+        if isinstance(item, dict) and item.get("name") == part:
+            return i
+        if item == part or (isinstance(item, dict) and len(item) == 1 and part in item):
+            return i
+    return None
+
+
+def load_robot(path: Path) -> tuple[RobotSpec, LocatedDocument]:
+    doc = load_yaml(path)
+    return validate(RobotSpec, doc), doc
+
+
+def load_task(path: str | Path, overrides: Sequence[str] = ()) -> LoadedTask:
+    """Read, override and validate a task file and the robot file it names."""
+    path = Path(path)
+    doc = load_yaml(path)
+    data = doc.data
+    for assignment in overrides:
+        if not isinstance(data, dict):
+            break
+        apply_override(data, assignment)
+    spec = validate(TaskSpec, doc, data)
+    robot_path = (path.parent / spec.robot).resolve()
+    if not robot_path.is_file():
+        raise located_error(doc, ("robot",), f"robot file {robot_path} not found")
+    robot, robot_doc = load_robot(robot_path)
+    return LoadedTask(path, spec, doc, robot, robot_path, robot_doc, tuple(overrides))

@@ -1,0 +1,24 @@
+"""Shared fixtures for the solver tests; makes ``reference`` and ``problems`` importable."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from forcectl.solvers.registry import available_solvers, get_solver  # noqa: E402
+
+STRICT_HQP_BACKENDS = ("hqp-proxsuite",)
+"""Backends that promise the exact strict-priority, least-norm semantics.
+
+A new exact backend is tested against the reference by adding its name here.
+"""
+
+
+@pytest.fixture(params=[name for name in STRICT_HQP_BACKENDS if name in available_solvers()])
+def backend(request: pytest.FixtureRequest):
+    """A fresh instance of every installed strict-HQP backend."""
+    return get_solver(request.param)
