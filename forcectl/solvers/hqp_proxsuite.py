@@ -49,8 +49,8 @@ from forcectl.solvers.problem import (
 )
 
 _DAMPING = 1e-10
-_SLACK_TOL = 1e-7
-_FEAS_TOL = 1e-9
+_SLACK_TOL = 1e-6
+_FEAS_TOL = 1e-8
 
 
 class _Kept:
@@ -66,6 +66,20 @@ class _Kept:
             self.C = np.vstack([self.C, C])
             self.lower = np.concatenate([self.lower, lower])
             self.upper = np.concatenate([self.upper, upper])
+
+    def in_null_space(self, x: Vector, Z: Matrix) -> tuple[Matrix, Vector, Vector]:
+        """Kept rows as constraints on ``dz`` in ``x + Z dz``: ``(C Z, lower, upper)``.
+
+        Rows that no longer vary in ``range Z`` are dropped (their value is fixed and met).
+        Bounds are widened to contain ``dz = 0``: ``x`` meets the kept rows up to the
+        solver's tolerance, and widening by that residue keeps the QP feasible.
+        """
+        CZ = self.C @ Z
+        live = np.linalg.norm(CZ, axis=1) > 1e-12 * (1.0 + np.linalg.norm(self.C, axis=1))
+        Cx = self.C[live] @ x
+        lo = np.minimum(self.lower[live] - Cx, 0.0)
+        hi = np.maximum(self.upper[live] - Cx, 0.0)
+        return CZ[live], lo, hi
 
     def holds(self, x: Vector) -> bool:
         if not self.C.shape[0]:
@@ -86,7 +100,7 @@ class ProxsuiteHQP:
 
     name = "hqp-proxsuite"
 
-    def __init__(self, eps_abs: float = 1e-10, max_iter: int = 2000) -> None:
+    def __init__(self, eps_abs: float = 1e-8, max_iter: int = 2000) -> None:
         self.eps_abs = eps_abs
         self.max_iter = int(max_iter)
 
@@ -140,16 +154,49 @@ class ProxsuiteHQP:
             x_try = x + Z @ dz
             if kept.holds(x_try):
                 return x_try, Z @ null_AZ, 0
-        elif np.all(level.violation(x) <= _FEAS_TOL * (1.0 + np.abs(A @ x))):
-            Z_new = Z @ null_space(AZ[eq]) if np.any(eq) else Z
-            kept.add(A[~eq], lower[~eq], upper[~eq])
-            return x, Z_new, 0
+        else:
+            x_try = self._satisfying_point(level, x, Z, AZ, kept)
+            if x_try is not None:
+                # every row holds: zero slack is optimal; equalities freeze, inequalities stay
+                Z_new = Z @ null_space(AZ[eq]) if np.any(eq) else Z
+                kept.add(A[~eq], lower[~eq], upper[~eq])
+                return x_try, Z_new, 0
         dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
         x_new = x + Z @ dz
         frozen = eq | (np.abs(w) > _SLACK_TOL)
         Z_new = Z @ null_space(AZ[frozen]) if np.any(frozen) else Z
         kept.add(A[~frozen], lower[~frozen], upper[~frozen])
         return x_new, Z_new, 1
+
+    def _satisfying_point(
+        self, level: Level, x: Vector, Z: Matrix, AZ: Matrix, kept: _Kept
+    ) -> Vector | None:
+        """A point in ``x + range Z`` where every row of the level and every kept row holds.
+
+        Guess the active set: the equality rows plus the inequality rows violated so far,
+        pinned to their nearest bound; solve that least-norm system (three guesses at most).
+        ``None`` when no guess works: the QP decides.
+        """
+        A, lower, upper = level.A, level.lower, level.upper
+        eq = level.is_equality
+        pinned = eq.copy()
+        target = np.where(eq, lower, 0.0)
+        x_try = x
+        for _ in range(3):
+            y = A @ x_try
+            tol = _FEAS_TOL * (1.0 + np.abs(y))
+            low = y < lower - tol
+            high = y > upper + tol
+            if not np.any(low | high):
+                return x_try if kept.holds(x_try) else None
+            new = (low | high) & ~pinned
+            if not np.any(new) and np.any(pinned & ~eq & (low | high)):
+                return None  # the pinned system itself cannot be met
+            pinned |= low | high
+            target = np.where(low & ~eq, lower, np.where(high & ~eq, upper, target))
+            dz, _ = min_norm_lstsq(AZ[pinned], target[pinned] - A[pinned] @ x)
+            x_try = x + Z @ dz
+        return None
 
     def _slack_qp(
         self, AZ: Matrix, lo: Vector, hi: Vector, x: Vector, Z: Matrix, kept: _Kept
@@ -161,10 +208,10 @@ class ProxsuiteHQP:
         C = np.hstack([AZ, -np.eye(m)])
         lo_all, hi_all = lo, hi
         if kept.C.shape[0]:
-            Cx = kept.C @ x
-            C = np.vstack([C, np.hstack([kept.C @ Z, np.zeros((kept.C.shape[0], m))])])
-            lo_all = np.concatenate([lo, kept.lower - Cx])
-            hi_all = np.concatenate([hi, kept.upper - Cx])
+            CZ, k_lo, k_hi = kept.in_null_space(x, Z)
+            C = np.vstack([C, np.hstack([CZ, np.zeros((CZ.shape[0], m))])])
+            lo_all = np.concatenate([lo, k_lo])
+            hi_all = np.concatenate([hi, k_hi])
         y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all)
         return y[:r], y[r:]
 
@@ -176,9 +223,8 @@ class ProxsuiteHQP:
         if kept.holds(x_ln):
             return x_ln, 0
         r = Z.shape[1]
-        C = kept.C @ Z
-        Cx = kept.C @ x
-        y = self._qp(np.eye(r), Z.T @ x, C, kept.lower - Cx, kept.upper - Cx)
+        CZ, k_lo, k_hi = kept.in_null_space(x, Z)
+        y = self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi)
         return x + Z @ y, 1
 
     def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector) -> Vector:

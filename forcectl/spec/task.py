@@ -284,6 +284,10 @@ class SurfaceSpec(Strict):
     pose: Pose | None = None
     stiffness: Positive = 1000.0
     """True contact stiffness K_amb [N/m] (5.6)."""
+    extent: Positive = 0.2
+    """Half-size of the square plate in its y–z plane [m]: no contact outside it."""
+    thickness: Positive = 0.05
+    """Penetrations deeper than this are behind the plate [m]: no contact."""
 
     @model_validator(mode="after")
     def _one_anchor(self) -> SurfaceSpec:

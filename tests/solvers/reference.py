@@ -32,7 +32,9 @@ Numerics (documented, not hidden):
 * ``w_j*`` is taken as the signed violation ``A_j x_j - clip(A_j x_j, l_j, u_j)`` at the
   level-``j`` optimum ``x_j``, so ``x_j`` satisfies the fixed band exactly.
 * The fixed band of level ``j`` is widened by ``band_tol * (1 + |A_j x_j|)`` on each side
-  (``1e-10`` first, see ``LADDER``). Without it, two frozen rows that are linearly dependent but whose
+  (``1e-10`` first, see ``LADDER``), and further, if needed, to contain every later level's
+  optimum (an interior-point answer meets the constraints only to solver tolerance), so
+  each QP of the cascade is feasible by construction. Without it, two frozen rows that are linearly dependent but whose
   computed targets differ in the last digits would make the next QP infeasible. This
   perturbs residuals of lower levels by ``O(band_tol)``, far below the test tolerances.
 """
@@ -64,6 +66,8 @@ class ReferenceSolution:
     """Norm of each level's optimal slack, measured when that level was solved."""
     settings: tuple[float, float]
     """The ``(tol, band_tol)`` of ``LADDER`` that solved it."""
+    max_widen: float
+    """Largest widening of any frozen band, row units (``band_tol`` scale unless covering)."""
 
 
 def _settings(tol: float) -> clarabel.DefaultSettings:
@@ -132,25 +136,46 @@ def _signed_violation(level: Level, x: Vector) -> Vector:
     return y - np.clip(y, level.lower, level.upper)
 
 
-def _add_fixed(
-    cons: _Constraints, frozen: list[tuple[Level, Vector, Vector]], band_tol: float
-) -> None:
-    n_pad = cons.dim
-    for level, w_star, y_at in frozen:
-        widen = band_tol * (1.0 + np.abs(y_at))
-        for k in range(level.n_rows):
-            row = np.zeros(n_pad)
-            row[: level.A.shape[1]] = level.A[k]
-            lo, hi = level.lower[k], level.upper[k]
+class _Frozen:
+    """Level ``j``'s optimal set as bands ``l_j + w_j* - widen <= A_j x <= u_j + w_j* + widen``."""
+
+    def __init__(self, level: Level, x_j: Vector, band_tol: float) -> None:
+        self.level = level
+        y = level.A @ x_j
+        self.w_star = _signed_violation(level, x_j)
+        self.widen = band_tol * (1.0 + np.abs(y))
+        self._lo = level.lower + self.w_star  # ±inf sides stay infinite
+        self._hi = level.upper + self.w_star
+
+    @property
+    def lo(self) -> Vector:
+        return self._lo - self.widen
+
+    @property
+    def hi(self) -> Vector:
+        return self._hi + self.widen
+
+    def cover(self, x: Vector) -> None:
+        """Widen rows that ``x`` (a later level's optimum) misses, so it stays feasible."""
+        y = self.level.A @ x
+        excess = np.maximum(self.lo - y, 0.0) + np.maximum(y - self.hi, 0.0)
+        self.widen = self.widen + 2.0 * excess
+
+    def add_to(self, cons: _Constraints) -> None:
+        lo, hi = self.lo, self.hi
+        for k in range(self.level.n_rows):
+            row = np.zeros(cons.dim)
+            row[: self.level.A.shape[1]] = self.level.A[k]
             # Equality rows become thin bands too, so dependent frozen rows stay consistent.
-            cons.band(
-                row,
-                lo + w_star[k] - widen[k] if np.isfinite(lo) else -np.inf,
-                hi + w_star[k] + widen[k] if np.isfinite(hi) else np.inf,
-            )
+            cons.band(row, lo[k], hi[k])
 
 
-LADDER: tuple[tuple[float, float], ...] = ((1e-11, 1e-10), (1e-10, 1e-10), (1e-10, 1e-9), (1e-9, 1e-8))
+LADDER: tuple[tuple[float, float], ...] = (
+    (1e-11, 1e-10),
+    (1e-10, 1e-10),
+    (1e-10, 1e-9),
+    (1e-9, 1e-8),
+)
 """``(Clarabel tolerance, band_tol)`` pairs tried in turn until the whole cascade solves."""
 
 
@@ -171,7 +196,7 @@ def reference_solve(problem: HierarchicalProblem) -> ReferenceSolution:
 
 def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> ReferenceSolution:
     n = problem.n_variables
-    frozen: list[tuple[Level, Vector, Vector]] = []
+    frozen: list[_Frozen] = []
     optima = []
     for i, level in enumerate(problem.levels):
         m = level.n_rows
@@ -184,20 +209,28 @@ def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> Refer
             row[:n] = level.A[k]
             row[n + k] = -1.0
             cons.band(row, level.lower[k], level.upper[k])
-        _add_fixed(cons, frozen, band_tol)
+        for f in frozen:
+            f.add_to(cons)
         z = _solve_qp(np.concatenate([np.zeros(n), np.ones(m)]), cons, tol, f"level {i}")
         x_i = z[:n]
-        w_star = _signed_violation(level, x_i)
-        optima.append(float(np.linalg.norm(w_star)))
-        frozen.append((level, w_star, level.A @ x_i))
+        # Interior-point answers meet the higher bands only to solver tolerance: widen those
+        # bands to take x_i in, so the next QP is feasible by construction.
+        for f in frozen:
+            f.cover(x_i)
+        new = _Frozen(level, x_i, band_tol)
+        optima.append(float(np.linalg.norm(new.w_star)))
+        frozen.append(new)
     cons = _Constraints(n)
-    _add_fixed(cons, frozen, band_tol)
+    for f in frozen:
+        f.add_to(cons)
     x = _solve_qp(np.ones(n), cons, tol, "the least-norm step")
+    max_widen = max((float(np.max(f.widen)) for f in frozen if f.widen.size), default=0.0)
     return ReferenceSolution(
         x=x,
         residuals=problem.residuals(x),
         level_optima=np.array(optima),
         settings=(tol, band_tol),
+        max_widen=max_widen,
     )
 
 

@@ -1,0 +1,1 @@
+"""MCAP recording of runs and reading them back."""

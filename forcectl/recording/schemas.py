@@ -1,0 +1,86 @@
+"""JSON Schemas of the log's channels (documented in docs/log-format.md)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+_NUM = {"type": "number"}
+_NUM_OR_NULL = {"type": ["number", "null"]}
+_ARR = {"type": "array", "items": {"type": "number"}}
+_STR = {"type": "string"}
+
+
+def _obj(title: str, props: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": title,
+        "type": "object",
+        "properties": {"t": {**_NUM, "description": "simulated time [s]"}, "phase": _STR, **props},
+        "required": ["t", "phase", *props],
+    }
+
+
+TOPICS: dict[str, dict[str, Any]] = {
+    "/joint_state": _obj(
+        "forcectl.JointState",
+        {
+            "name": {"type": "array", "items": _STR},
+            "position": {**_ARR, "description": "[rad]"},
+            "velocity": {**_ARR, "description": "[rad/s]"},
+            "acceleration": {**_ARR, "description": "applied qdd over the cycle [rad/s²]"},
+        },
+    ),
+    "/path": _obj(
+        "forcectl.PathState",
+        {
+            "s": _NUM,
+            "sd": _NUM,
+            "sdd": _NUM,
+            "s_ref": {**_NUM, "description": "planner's s[k+1]"},
+            "sd_ref": {**_NUM, "description": "planner's ṡ[k+1]"},
+            "sd_max": _NUM,
+            "s_end": _NUM,
+        },
+    ),
+    "/tool": _obj(
+        "forcectl.ToolPose",
+        {
+            "position": {**_ARR, "description": "tool position in the surface frame [m]"},
+            "orientation_xzx": {**_ARR, "description": "XZX Euler angles in the surface frame [rad]"},
+            "position_ref": {
+                "type": ["array", "null"],
+                "items": _NUM,
+                "description": "path reference g(s) in the surface frame [m]",
+            },
+            "path_error": {**_NUM_OR_NULL, "description": "‖g(s) − p‖ over the CLIK rows [m]"},
+        },
+    ),
+    "/force": _obj(
+        "forcectl.NormalForce",
+        {
+            "measured": {**_NUM, "description": "f_mis used by the controller [N]"},
+            "true": {**_NUM, "description": "contact model force (5.6) [N]"},
+            "reference": _NUM_OR_NULL,
+            "lower": _NUM_OR_NULL,
+            "upper": _NUM_OR_NULL,
+            "depth": {**_NUM, "description": "tool position along the normal, > 0 inside [m]"},
+        },
+    ),
+    "/solver": _obj(
+        "forcectl.SolverStats",
+        {
+            "status": _STR,
+            "levels": {"type": "array", "items": _STR},
+            "residuals": _ARR,
+            "model_time": {**_NUM, "description": "[s]"},
+            "constraints_time": {**_NUM, "description": "[s]"},
+            "solve_time": {**_NUM, "description": "[s]"},
+            "cycle_time": {**_NUM, "description": "model + planner + constraints + solve [s]"},
+            "qp_solves": _NUM,
+        },
+    ),
+    "/events": _obj(
+        "forcectl.Event",
+        {"kind": _STR, "message": _STR},
+    ),
+}

@@ -1,0 +1,58 @@
+"""MCAP log writer: JSON-encoded channels with JSON Schemas, written incrementally."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from mcap.writer import CompressionType, Writer
+
+from forcectl.recording.schemas import TOPICS
+
+PROFILE = "forcectl"
+
+
+class LogWriter:
+    """Writes messages as they come; ``close()`` (idempotent) finalises the file's index."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._file: BinaryIO = path.open("wb")
+        self._writer = Writer(
+            self._file, chunk_size=256 * 1024, compression=CompressionType.ZSTD
+        )
+        self._writer.start(profile=PROFILE, library="forcectl")
+        self._channels: dict[str, int] = {}
+        for topic, schema in TOPICS.items():
+            sid = self._writer.register_schema(
+                name=str(schema["title"]), encoding="jsonschema", data=json.dumps(schema).encode()
+            )
+            self._channels[topic] = self._writer.register_channel(
+                topic=topic, message_encoding="json", schema_id=sid
+            )
+        self._seq = 0
+        self._closed = False
+
+    def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
+        stamp = int(round(t * 1e9))
+        self._seq += 1
+        self._writer.add_message(
+            self._channels[topic],
+            log_time=stamp,
+            publish_time=stamp,
+            data=json.dumps(message, allow_nan=False).encode(),
+            sequence=self._seq,
+        )
+
+    def metadata(self, name: str, data: dict[str, str]) -> None:
+        self._writer.add_metadata(name, data)
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._writer.finish()
+        finally:
+            self._file.close()

@@ -1,0 +1,351 @@
+"""The phase state machine and the cycle loop (ch. 2, §5.1): one ``Runner.run()`` per run.
+
+Every cycle: kinematics -> sensing -> phase events -> planner -> constraint rows ->
+hierarchical QP -> plant integration, recorded as it goes. The log is always finalised:
+also on a solver failure (the robot is braked to rest first), Ctrl-C, or a crash.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from forcectl.constraints import ClosedLoopIK, CycleContext, JointTarget, NormalPosition, PathState
+from forcectl.model.euler import xzx_from_matrix
+from forcectl.model.frames import FramePose, normal_kinematics, tool_state
+from forcectl.paths import Circle, Path, Segment
+from forcectl.recording.writer import LogWriter
+from forcectl.sim.contact import ElasticContact
+from forcectl.sim.plant import Plant
+from forcectl.solvers import Backend, Solution, get_solver
+from forcectl.stack import CompiledTask, Phase
+from forcectl.spec import task as ts
+from forcectl.trajectory import Planner
+
+EXIT_OK = 0
+EXIT_CRASH = 1
+EXIT_FAULT = 3
+EXIT_INTERRUPTED = 130
+
+Progress = Callable[[float, int, str], None]
+"""Called now and then with (simulated time [s], phase index, phase name)."""
+
+
+@dataclass
+class Outcome:
+    status: str
+    """``completed``, ``failed`` (solver failure, non-finite solution, timeout), ``interrupted``, ``crashed``."""
+    exit_code: int
+    message: str = ""
+    warnings: list[str] = field(default_factory=list)
+    detail: str = ""
+    """Traceback of a crash, for error.txt."""
+
+
+class _Abort(Exception):
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(message)
+        self.kind = kind
+
+
+@dataclass
+class _PhaseRun:
+    phase: Phase
+    start_t: float
+    planner: Planner
+    path: Path | None = None
+    frame: FramePose | None = None
+    orientation_ref: np.ndarray | None = None
+    clik_rows: np.ndarray | None = None
+    on_surface: bool = False
+    """Waviness (5.24) applies: a circle in the surface frame."""
+    warned: bool = False
+
+
+class Runner:
+    def __init__(
+        self,
+        task: CompiledTask,
+        log: LogWriter,
+        solver: Backend | None = None,
+        progress: Progress | None = None,
+        should_stop: Callable[[], bool] | None = None,
+    ) -> None:
+        self.task = task
+        self.spec = task.task.spec
+        self.model = task.model
+        self.Ts = task.Ts
+        self.log = log
+        self.solver = solver if solver is not None else get_solver(self.spec.solver)
+        self.progress = progress
+        self.should_stop = should_stop
+        scene = self.spec.scene
+        self.contact = ElasticContact(
+            scene.surface.stiffness, scene.waviness, scene.surface.extent, scene.surface.thickness
+        )
+        self.plant = Plant(task.q0, self.Ts)
+        self.t = 0.0
+        self.arm = self.spec.task_arm
+        self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
+        self.warnings: list[str] = []
+
+    # --- events ------------------------------------------------------------------------
+
+    def _event(self, kind: str, message: str, phase: str) -> None:
+        self.log.write("/events", self.t, {"t": self.t, "phase": phase, "kind": kind, "message": message})
+
+    def _enter(self, phase: Phase) -> _PhaseRun:
+        self.plant.reset_path()
+        model = self.model
+        if phase.joint_target is not None:
+            planner = Planner(
+                self.Ts, phase.joint_target, model.vel_max[phase.active], model.acc_max[phase.active]
+            )
+            run = _PhaseRun(phase, self.t, planner)
+        else:
+            assert phase.spec.path is not None and phase.path_limits is not None
+            model.update(self.plant.q, self.plant.qd)
+            surface = self.task.surface.pose(model)
+            frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
+            p, R = model.tool_pose(self.arm)
+            start = frame.to_local(p)
+            path = build_path(phase.spec.path, start, frame.to_local(surface.position))
+            lim = phase.path_limits
+            planner = Planner(self.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max]))
+            rows = sorted(
+                {
+                    int(i)
+                    for level in phase.stack.levels
+                    for c in level.constraints
+                    if isinstance(c, ClosedLoopIK) and not isinstance(c, NormalPosition)
+                    for i in c.index
+                    if i < 3
+                }
+            )
+            run = _PhaseRun(
+                phase, self.t, planner, path, frame, xzx_from_matrix(frame.rotation.T @ R),
+                np.array(rows, dtype=int),
+                on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
+            )
+        self._event("phase_start", f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'", phase.name)
+        return run
+
+    def _ended(self, run: _PhaseRun, finished: bool, force: float) -> bool:
+        until = run.phase.until
+        if isinstance(until, ts.UntilTime):
+            return self.t - run.start_t >= until.time - 1e-12
+        if until == "contact":
+            return force > self.spec.sensing.contact_threshold
+        if until == "path_done":
+            return finished and abs(self.plant.sd) < 1e-3
+        return finished and float(np.max(np.abs(self.plant.qd))) < 1e-3  # motion_done
+
+    # --- the loop ----------------------------------------------------------------------
+
+    def run(self) -> Outcome:
+        phases = self.task.phases
+        try:
+            index = 0
+            run = self._enter(phases[0])
+            cycle = 0
+            while True:
+                if self.should_stop is not None and self.should_stop():
+                    raise KeyboardInterrupt
+                done, run, index = self._cycle(run, index, cycle)
+                if done:
+                    break
+                cycle += 1
+            self._event("run_end", "all phases done", phases[-1].name)
+            return Outcome("completed", EXIT_OK, "all phases done", self.warnings)
+        except _Abort as abort:
+            self._event(abort.kind, str(abort), phases[index].name)
+            self._brake(phases[index].name)
+            return Outcome("failed", EXIT_FAULT, str(abort), self.warnings)
+        except KeyboardInterrupt:
+            self._event("interrupted", "stopped by the user (Ctrl-C)", phases[index].name)
+            self._brake(phases[index].name)
+            return Outcome("interrupted", EXIT_INTERRUPTED, "interrupted", self.warnings)
+        except Exception as exc:  # a bug: record it, finalise, report
+            detail = traceback.format_exc()
+            message = f"internal error: {type(exc).__name__}: {exc}"
+            try:
+                self._event("crash", message, phases[index].name)
+            except Exception:
+                pass
+            return Outcome("crashed", EXIT_CRASH, message, self.warnings, detail)
+
+    def _cycle(self, run: _PhaseRun, index: int, cycle: int) -> tuple[bool, _PhaseRun, int]:
+        c0 = time.perf_counter()
+        model, plant, phase = self.model, self.plant, run.phase
+        model.update(plant.q, plant.qd)
+        surface = self.task.surface.pose(model)
+        active = phase.active
+        normal = normal_kinematics(model, self.arm, self.task_joints, surface)
+        p_tool, _ = model.tool_pose(self.arm)
+        f_true = self.contact.force(surface.to_local(p_tool), plant.s, run.on_surface)
+        f_meas = f_true  # sensing: ideal
+        t_model = time.perf_counter() - c0
+
+        # planner
+        c1 = time.perf_counter()
+        if phase.is_path:
+            step = run.planner.step(np.array([plant.s]), np.array([plant.sd]))
+        else:
+            step = run.planner.step(plant.q[active], plant.qd[active])
+        if self._ended(run, step.finished, f_meas):
+            self._event("phase_end", f"'{phase.name}' ended: {_until_text(phase.until)}", phase.name)
+            if index + 1 >= len(self.task.phases):
+                return True, run, index
+            index += 1
+            run = self._enter(self.task.phases[index])
+            return False, run, index
+        if self.t - run.start_t > phase.spec.timeout:
+            raise _Abort(
+                "timeout",
+                f"phase '{phase.name}' did not reach '{_until_text(phase.until)}' within "
+                f"{phase.spec.timeout:g} s",
+            )
+        ctx, tool = self._context(run, step, f_meas, normal)
+        problem = phase.stack.problem(ctx)
+        t_constraints = time.perf_counter() - c1
+
+        solution = self.solver.solve(problem)
+        t_total = time.perf_counter() - c0
+        if not solution.ok or not np.all(np.isfinite(solution.x)):
+            self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth,
+                         (t_model, t_constraints, solution.solve_time, t_total))
+            raise _Abort("solver_failure", f"solver {self.solver.name} failed at t = {self.t:.3f} s "
+                         f"in phase '{phase.name}' ({solution.status.value})")
+        self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth,
+                     (t_model, t_constraints, solution.solve_time, t_total))
+        n = len(active)
+        plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
+        self.t = (cycle + 1) * self.Ts
+        if self.progress is not None and cycle % 50 == 0:
+            self.progress(self.t, index, phase.name)
+        return False, run, index
+
+    def _context(self, run: _PhaseRun, step, f_meas: float, normal):  # type: ignore[no-untyped-def]
+        model, plant, phase = self.model, self.plant, run.phase
+        active = phase.active
+        common = dict(
+            Ts=self.Ts,
+            q=plant.q[active],
+            qd=plant.qd[active],
+            q_lower=model.lower[active],
+            q_upper=model.upper[active],
+            qd_max=model.vel_max[active],
+            qdd_max=model.acc_max[active],
+            force=f_meas,
+        )
+        if not phase.is_path:
+            return CycleContext(**common, joint_target=JointTarget(step.position, step.velocity)), None
+        assert run.path is not None and run.frame is not None and run.orientation_ref is not None
+        tool = tool_state(model, self.arm, active, run.frame, plant.qd[active])
+        path_state = PathState(
+            run.path, plant.s, plant.sd, float(step.position[0]), float(step.velocity[0]),
+            run.orientation_ref,
+        )
+        return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
+
+    # --- recording ---------------------------------------------------------------------
+
+    def _record(self, run, ctx, tool, solution: Solution, f_meas, f_true, depth, times) -> None:  # type: ignore[no-untyped-def]
+        t, name, plant, phase = self.t, run.phase.name, self.plant, run.phase
+        n = len(phase.active)
+        qdd = np.zeros(self.model.n)
+        qdd[phase.active] = solution.x[:n]
+        log = self.log
+        log.write("/joint_state", t, {
+            "t": t, "phase": name, "name": self.model.names,
+            "position": plant.q.tolist(), "velocity": plant.qd.tolist(), "acceleration": qdd.tolist(),
+        })
+        surface = self.task.surface.pose(self.model)
+        p_tool, R_tool = self.model.tool_pose(self.arm)
+        pos_s = surface.to_local(p_tool)
+        ref_s = None
+        path_error = None
+        if phase.is_path and ctx.path is not None:
+            assert run.frame is not None and run.path is not None and run.clik_rows is not None
+            ref_frame = run.path.g(plant.s)
+            ref_world = run.frame.rotation @ ref_frame + run.frame.position
+            ref_s = surface.to_local(ref_world).tolist()
+            if run.clik_rows.size:
+                err = (ref_frame - tool.x[:3])[run.clik_rows]
+                path_error = float(np.linalg.norm(err))
+                if path_error > self.spec.path_error_warning and not run.warned:
+                    run.warned = True
+                    msg = (f"path error {path_error * 1000:.1f} mm exceeds "
+                           f"{self.spec.path_error_warning * 1000:.1f} mm in phase '{name}' at "
+                           f"t = {t:.2f} s (out of reach or near a singularity?)")
+                    self.warnings.append(msg)
+                    self._event("warning", msg, name)
+            lim = phase.path_limits
+            assert lim is not None
+            log.write("/path", t, {
+                "t": t, "phase": name, "s": plant.s, "sd": plant.sd, "sdd": float(solution.x[n]),
+                "s_ref": ctx.path.s_ref, "sd_ref": ctx.path.sd_ref, "sd_max": lim.sd_max,
+                "s_end": run.path.s_end,
+            })
+        log.write("/tool", t, {
+            "t": t, "phase": name, "position": pos_s.tolist(),
+            "orientation_xzx": xzx_from_matrix(surface.rotation.T @ R_tool).tolist(),
+            "position_ref": ref_s, "path_error": path_error,
+        })
+        log.write("/force", t, {
+            "t": t, "phase": name, "measured": f_meas, "true": f_true,
+            "reference": phase.force_reference, "lower": phase.force_lower,
+            "upper": phase.force_upper, "depth": depth,
+        })
+        t_model, t_constraints, t_solve, t_total = times
+        res = solution.residuals
+        log.write("/solver", t, {
+            "t": t, "phase": name, "status": solution.status.value, "levels": phase.stack.names,
+            "residuals": [float(r) if np.isfinite(r) else -1.0 for r in res],
+            "model_time": t_model, "constraints_time": t_constraints, "solve_time": t_solve,
+            "cycle_time": t_total, "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
+        })
+
+    def _brake(self, phase_name: str) -> None:
+        """Bring every joint to rest as fast as its acceleration limit allows."""
+        plant, model = self.plant, self.model
+        all_joints = np.arange(model.n)
+        for _ in range(100000):
+            if float(np.max(np.abs(plant.qd))) <= 0.0 and abs(plant.sd) <= 0.0:
+                break
+            qdd = np.clip(-plant.qd / self.Ts, -model.acc_max, model.acc_max)
+            plant.step(all_joints, qdd, -plant.sd / self.Ts)
+            self.t += self.Ts
+            model.update(plant.q, plant.qd)
+            self.log.write("/joint_state", self.t, {
+                "t": self.t, "phase": phase_name, "name": model.names, "position": plant.q.tolist(),
+                "velocity": plant.qd.tolist(), "acceleration": qdd.tolist(),
+            })
+        self._event("stopped", "robot braked to rest", phase_name)
+
+
+def build_path(spec: ts.PathSpec, start: np.ndarray, surface_origin: np.ndarray) -> Path:
+    """The phase's path in its frame, starting at the tool's current position."""
+    if spec.segment is not None:
+        seg = spec.segment
+        if seg.by is not None:
+            end = start + np.array(seg.by)
+        elif seg.to == "surface":
+            end = surface_origin.copy()
+        else:
+            end = np.array(seg.to, dtype=float)
+        path = Segment.between(start, end)
+        if seg.overshoot > 0:
+            path = Segment(path.start, path.direction, path.length + seg.overshoot)
+        return path
+    assert spec.circle is not None
+    c = spec.circle
+    return Circle(start, c.radius, c.k, c.turns)
+
+
+def _until_text(until: ts.Until) -> str:
+    return f"time {until.time:g} s" if isinstance(until, ts.UntilTime) else str(until)

@@ -1,0 +1,54 @@
+"""Online trajectory generation with Ruckig, re-planned every cycle from the current state (§1).
+
+Jerk is unlimited, so profiles have piecewise-constant acceleration: the planner's next
+state is reachable exactly by the integrator (4.34–4.35) with one constant qdd.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import ruckig
+
+from forcectl.solvers.problem import Vector
+
+
+@dataclass(frozen=True)
+class PlannedStep:
+    position: Vector
+    velocity: Vector
+    finished: bool
+    """The plan from this state reaches the target within this cycle."""
+
+
+class Planner:
+    """Time-synchronised multi-DoF planner to a fixed target at rest."""
+
+    def __init__(self, Ts: float, target: Vector, v_max: Vector, a_max: Vector) -> None:
+        target = np.atleast_1d(np.asarray(target, dtype=float))
+        self.dofs = target.shape[0]
+        self._otg = ruckig.Ruckig(self.dofs, Ts)
+        self._inp = ruckig.InputParameter(self.dofs)
+        self._out = ruckig.OutputParameter(self.dofs)
+        self._inp.target_position = target.tolist()
+        self._inp.target_velocity = [0.0] * self.dofs
+        self._inp.target_acceleration = [0.0] * self.dofs
+        self._inp.max_velocity = np.atleast_1d(v_max).astype(float).tolist()
+        self._inp.max_acceleration = np.atleast_1d(a_max).astype(float).tolist()
+        self._inp.max_jerk = [float("inf")] * self.dofs
+        self._inp.current_acceleration = [0.0] * self.dofs
+        self.target = target
+
+    def step(self, position: Vector, velocity: Vector) -> PlannedStep:
+        """The next reference from the current state (position, velocity)."""
+        self._inp.current_position = np.atleast_1d(position).tolist()
+        self._inp.current_velocity = np.atleast_1d(velocity).tolist()
+        result = self._otg.update(self._inp, self._out)
+        if result not in (ruckig.Result.Working, ruckig.Result.Finished):
+            raise RuntimeError(f"Ruckig could not plan ({result})")
+        return PlannedStep(
+            np.array(self._out.new_position),
+            np.array(self._out.new_velocity),
+            result == ruckig.Result.Finished,
+        )
