@@ -1,0 +1,102 @@
+"""The Python API the CLI is a thin layer over: load, override, run, read back.
+
+    from forcectl.api import load, run
+    task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.stack.3.force.reference=2"])
+    result = run(task)                      # writes results/<task>-<UTC time>/
+    result.metrics["phases"]["wipe"]["force"]["error_rms"]
+    result.log.column("/force", "measured")
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from forcectl.recording.reader import RunLog, read_log
+from forcectl.recording.writer import LogWriter
+from forcectl.report.document import write_report
+from forcectl.runner import Outcome, Progress, Runner
+from forcectl.solvers import get_solver
+from forcectl.spec import load_task
+from forcectl.stack import CompiledTask, compile_task
+
+
+def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
+    """Load, override, validate and compile a task file (raises ``SpecError``)."""
+    return compile_task(load_task(path, overrides))
+
+
+@dataclass
+class RunResult:
+    out_dir: Path
+    outcome: Outcome
+    metrics: dict[str, Any]
+    log: RunLog
+
+
+def new_run_dir(results: Path, name: str) -> Path:
+    """``results/<name>-<UTC time>``; never an existing folder."""
+    stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    results.mkdir(parents=True, exist_ok=True)
+    for k in range(1, 1000):
+        candidate = results / (f"{name}-{stamp}" + (f"-{k}" if k > 1 else ""))
+        try:
+            candidate.mkdir()
+        except FileExistsError:
+            continue
+        return candidate
+    raise FileExistsError(f"too many runs named {name}-{stamp} in {results}")
+
+
+def run(
+    task: CompiledTask,
+    results: str | Path = "results",
+    solver: str | None = None,
+    progress: Progress | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> RunResult:
+    """Run every phase, write log.mcap, summary.json, report.md and figures."""
+    spec = task.task.spec
+    backend = get_solver(solver or spec.solver)
+    name = task.task.path.stem
+    out_dir = new_run_dir(Path(results), name)
+    log = LogWriter(out_dir / "log.mcap")
+    model = task.model
+    resolved = spec.model_dump(mode="json")
+    resolved["solver"] = backend.name
+    outcome: Outcome | None = None
+    try:
+        log.metadata("task", {
+            "name": name, "path": str(task.task.path), "yaml": task.task.path.read_text(),
+            "overrides": json.dumps(list(task.task.overrides)),
+        })
+        log.metadata("config", {"resolved": json.dumps(resolved)})
+        log.metadata("robot", {
+            "name": model.name, "urdf": str(model.urdf),
+            "limits": json.dumps({
+                "names": model.names, "lower": model.lower.tolist(), "upper": model.upper.tolist(),
+                "velocity": model.vel_max.tolist(), "acceleration": model.acc_max.tolist(),
+            }),
+        })
+        outcome = Runner(task, log, backend, progress, should_stop).run()
+    finally:
+        status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
+        try:
+            log.metadata("outcome", {"status": status.status, "exit_code": str(status.exit_code),
+                                     "message": status.message})
+        finally:
+            log.close()
+    if outcome.detail:
+        (out_dir / "error.txt").write_text(outcome.detail)
+    run_log = read_log(out_dir / "log.mcap")
+    metrics = write_report(out_dir, run_log)
+    return RunResult(out_dir, outcome, metrics, run_log)
+
+
+def rebuild_report(run_dir: str | Path) -> dict[str, Any]:
+    """Recompute summary.json, report.md and figures from ``run_dir/log.mcap``."""
+    return write_report(Path(run_dir))

@@ -1,0 +1,111 @@
+"""``summary.json`` and ``report.md`` for a run directory, rebuilt from ``log.mcap`` alone."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from forcectl.recording.reader import RunLog, read_log
+from forcectl.report.figures import all_figures
+from forcectl.report.metrics import run_metrics
+
+
+def _fmt(value: Any, scale: float = 1.0, digits: int = 3) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    return f"{value * scale:.{digits}g}"
+
+
+def _clean(obj: Any) -> Any:
+    """NaN -> None, so summary.json is strict JSON."""
+    if isinstance(obj, float):
+        return None if math.isnan(obj) or math.isinf(obj) else obj
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
+    """The short per-phase table (also printed at the end of a run)."""
+    rows = []
+    for name, p in metrics["phases"].items():
+        force = p.get("force", {})
+        rows.append([
+            name,
+            _fmt(p["duration"]),
+            _fmt(force.get("reference", force.get("lower"))) + (
+                f"–{_fmt(force['upper'])}" if "upper" in force else ""
+            ),
+            _fmt(force.get("steady_mean")) if "steady_mean" in force else _fmt(
+                force.get("steady_mean_abs_error")
+            ),
+            _fmt(force.get("error_rms")),
+            _fmt(force.get("peak", p.get("force_peak"))),
+            _fmt(p.get("path_error_max"), 1000),
+        ])
+    return rows
+
+
+PHASE_HEADER = ["phase", "duration [s]", "f ref/bounds [N]", "steady f mean | |e| [N]",
+                "f error RMS [N]", "f peak [N]", "path error max [mm]"]
+
+
+def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
+    """Compute metrics, draw figures, write summary.json and report.md; return the metrics."""
+    log = log if log is not None else read_log(run_dir / "log.mcap")
+    metrics = run_metrics(log)
+    task = log.metadata.get("task", {})
+    config = json.loads(log.metadata.get("config", {}).get("resolved", "{}"))
+    budget = float(config.get("cycle_time", 0.004))
+    figures = all_figures(log, run_dir, budget)
+    metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
+    (run_dir / "summary.json").write_text(json.dumps(_clean(metrics), indent=2) + "\n")
+    outcome = metrics["outcome"]
+    lines = [
+        f"# forcectl run: {task.get('name', run_dir.name)}",
+        "",
+        f"- task file: `{task.get('path', '?')}`",
+        f"- outcome: **{outcome.get('status') or 'unknown'}** (exit {outcome.get('exit_code')})"
+        + (f": {outcome['message']}" if outcome.get("message") else ""),
+        f"- solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
+        f"- contact peak: {_fmt(metrics['contact_peak'])} N",
+        "",
+    ]
+    if outcome.get("status") not in ("completed", ""):
+        lines += [f"> **The run did not complete: {outcome.get('message')}**", ""]
+    if metrics["warnings"]:
+        lines += ["## Warnings", ""] + [f"- {w}" for w in metrics["warnings"]] + [""]
+    lines += ["## Phases", "", "| " + " | ".join(PHASE_HEADER) + " |",
+              "|" + "---|" * len(PHASE_HEADER)]
+    lines += ["| " + " | ".join(r) + " |" for r in phase_rows(metrics)]
+    lines += ["", f"Steady values are taken {metrics['transient']:g} s after a phase starts.", ""]
+    lim = metrics["limits"]
+    if lim:
+        lines += [
+            "## Limits", "",
+            f"- smallest joint position margin: {_fmt(lim['position_min_margin'])} rad",
+            f"- largest |q̇|/q̇_max: {_fmt(lim['velocity_max_ratio'])}, "
+            f"largest |q̈|/q̈_max: {_fmt(lim['acceleration_max_ratio'])}",
+        ]
+        if "sd_min" in lim:
+            lines.append(f"- ṡ: min {_fmt(lim['sd_min'])}, largest excess over ṡ_max "
+                         f"{_fmt(lim['sd_max_excess'])}")
+        lines.append("")
+    ct = metrics["compute_time"]
+    lines += ["## Compute time per cycle", "", "| part | median [µs] | p99 [µs] | max [µs] |",
+              "|---|---|---|---|"]
+    for part, st in ct.items():
+        lines.append(f"| {part} | {_fmt(st['median'], 1e6)} | {_fmt(st['p99'], 1e6)} | "
+                     f"{_fmt(st['max'], 1e6)} |")
+    lines += ["", "## Figures", ""]
+    for name, caption in figures:
+        lines += [f"![{caption}]({name})", "", f"*{caption}*", ""]
+    lines += ["## Events", ""] + [
+        f"- t = {e['t']:.3f} s [{e['phase']}] {e['kind']}: {e['message']}" for e in metrics["events"]
+    ] + [""]
+    (run_dir / "report.md").write_text("\n".join(lines))
+    return metrics

@@ -1,0 +1,150 @@
+"""Run metrics computed from the log alone (so ``forcectl report`` can rebuild them)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from forcectl.recording.reader import RunLog
+
+TRANSIENT = 1.0
+"""Time after a phase starts [s] that counts as its transient (contact peak, settling)."""
+SETTLING_BAND = 0.02
+"""Force settling band, relative to the reference (2 %), at least 0.02 N."""
+
+
+def _phase_masks(phases: list[str]) -> dict[str, np.ndarray]:
+    arr = np.array(phases)
+    return {name: arr == name for name in dict.fromkeys(phases)}
+
+
+def _finite(x: np.ndarray) -> np.ndarray:
+    return x[np.isfinite(x)]
+
+
+def _stats(x: np.ndarray) -> dict[str, float]:
+    x = _finite(x)
+    if not x.size:
+        return {"median": float("nan"), "p99": float("nan"), "max": float("nan")}
+    return {
+        "median": float(np.median(x)),
+        "p99": float(np.percentile(x, 99)),
+        "max": float(np.max(x)),
+    }
+
+
+def force_metrics(t: np.ndarray, f: np.ndarray, ref: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> dict[str, Any]:
+    """Metrics of one phase's normal force (time from the phase start)."""
+    out: dict[str, Any] = {
+        "peak": float(np.max(f)) if f.size else 0.0,
+        "mean": float(np.mean(f)) if f.size else 0.0,
+    }
+    t0 = t[0] if t.size else 0.0
+    steady = t - t0 >= TRANSIENT
+    if np.all(np.isfinite(ref)) and ref.size:
+        e = f - ref
+        band = max(SETTLING_BAND * float(np.max(np.abs(ref))), 0.02)
+        outside = np.nonzero(np.abs(e) > band)[0]
+        settle = 0.0 if not outside.size else (
+            float(t[outside[-1] + 1] - t0) if outside[-1] + 1 < t.size else float("nan")
+        )
+        out.update(
+            reference=float(ref[0]),
+            error_rms=float(np.sqrt(np.mean(e**2))),
+            error_max=float(np.max(np.abs(e))),
+            settling_time=settle,
+            steady_mean_abs_error=float(np.mean(np.abs(e[steady]))) if np.any(steady) else float("nan"),
+        )
+    if np.all(np.isfinite(lo)) and lo.size:
+        inside = (f >= lo - 1e-6) & (f <= hi + 1e-6)
+        out.update(
+            lower=float(lo[0]),
+            upper=float(hi[0]),
+            steady_within_bounds=float(np.mean(inside[steady])) if np.any(steady) else float("nan"),
+            steady_mean=float(np.mean(f[steady])) if np.any(steady) else float("nan"),
+            steady_min=float(np.min(f[steady])) if np.any(steady) else float("nan"),
+            steady_max=float(np.max(f[steady])) if np.any(steady) else float("nan"),
+        )
+    return out
+
+
+def limit_margins(log: RunLog) -> dict[str, Any]:
+    robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
+    if not robot:
+        return {}
+    q = log.matrix("/joint_state", "position")
+    qd = log.matrix("/joint_state", "velocity")
+    qdd = log.matrix("/joint_state", "acceleration")
+    lower, upper = np.array(robot["lower"]), np.array(robot["upper"])
+    vmax, amax = np.array(robot["velocity"]), np.array(robot["acceleration"])
+    out = {
+        "position_min_margin": float(np.min(np.minimum(q - lower, upper - q))),
+        "velocity_min_margin": float(np.min(vmax - np.abs(qd))),
+        "acceleration_min_margin": float(np.min(amax - np.abs(qdd))),
+        "velocity_max_ratio": float(np.max(np.abs(qd) / vmax)),
+        "acceleration_max_ratio": float(np.max(np.abs(qdd) / amax)),
+    }
+    sd = log.column("/path", "sd")
+    sd_max = log.column("/path", "sd_max")
+    if sd.size:
+        out["sd_min"] = float(np.min(sd))
+        out["sd_max_excess"] = float(np.max(sd - sd_max))
+    return out
+
+
+def compute_metrics(log: RunLog) -> dict[str, Any]:
+    return {
+        key: _stats(log.column("/solver", f"{key}_time"))
+        for key in ("cycle", "model", "constraints", "solve")
+    }
+
+
+def run_metrics(log: RunLog) -> dict[str, Any]:
+    """Everything ``summary.json`` holds, per phase and for the whole run."""
+    t = log.column("/force", "t")
+    f = log.column("/force", "measured")
+    f_true = log.column("/force", "true")
+    ref = log.column("/force", "reference")
+    lo = log.column("/force", "lower")
+    hi = log.column("/force", "upper")
+    phases = log.strings("/force", "phase")
+    tool_t = log.column("/tool", "t")
+    path_error = log.column("/tool", "path_error")
+    tool_phases = log.strings("/tool", "phase")
+    out_phases: dict[str, Any] = {}
+    tool_masks = _phase_masks(tool_phases)
+    for name, m in _phase_masks(phases).items():
+        entry: dict[str, Any] = {
+            "start": float(t[m][0]),
+            "duration": float(t[m][-1] - t[m][0]),
+            "cycles": int(np.count_nonzero(m)),
+            "force_end": float(f_true[m][-1]),
+        }
+        if np.any(np.isfinite(ref[m])) or np.any(np.isfinite(lo[m])):
+            entry["force"] = force_metrics(t[m], f[m], ref[m], lo[m], hi[m])
+        else:
+            entry["force_peak"] = float(np.max(f[m]))
+        pe = path_error[tool_masks.get(name, np.zeros_like(tool_t, dtype=bool))]
+        if _finite(pe).size:
+            entry["path_error_max"] = float(np.max(_finite(pe)))
+            entry["path_error_rms"] = float(np.sqrt(np.mean(_finite(pe) ** 2)))
+        out_phases[name] = entry
+    contact_peak = max(
+        (p["force"]["peak"] for p in out_phases.values() if "force" in p), default=0.0
+    )
+    outcome = log.metadata.get("outcome", {})
+    return {
+        "outcome": {k: outcome.get(k, "") for k in ("status", "exit_code", "message")},
+        "phases": out_phases,
+        "contact_peak": contact_peak,
+        "limits": limit_margins(log),
+        "compute_time": compute_metrics(log),
+        "warnings": [e["message"] for e in log.events if e["kind"] == "warning"],
+        "events": [
+            {"t": e["t"], "phase": e["phase"], "kind": e["kind"], "message": e["message"]}
+            for e in log.events
+        ],
+        "transient": TRANSIENT,
+    }
