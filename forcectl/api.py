@@ -1,10 +1,10 @@
 """The Python API the CLI is a thin layer over: load, override, run, read back.
 
-    from forcectl.api import load, run
-    task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.stack.3.force.reference=2"])
-    result = run(task)                      # writes results/<task>-<UTC time>/
-    result.metrics["phases"]["wipe"]["force"]["error_rms"]
-    result.log.column("/force", "measured")
+from forcectl.api import load, run
+task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.stack.3.force.reference=2"])
+result = run(task)                      # writes results/<task>-<UTC time>/
+result.metrics["phases"]["wipe"]["force"]["error_rms"]
+result.log.column("/force", "measured")
 """
 
 from __future__ import annotations
@@ -70,24 +70,44 @@ def run(
     resolved["solver"] = backend.name
     outcome: Outcome | None = None
     try:
-        log.metadata("task", {
-            "name": name, "path": str(task.task.path), "yaml": task.task.path.read_text(),
-            "overrides": json.dumps(list(task.task.overrides)),
-        })
+        log.metadata(
+            "task",
+            {
+                "name": name,
+                "path": str(task.task.path),
+                "yaml": task.task.path.read_text(),
+                "overrides": json.dumps(list(task.task.overrides)),
+            },
+        )
         log.metadata("config", {"resolved": json.dumps(resolved)})
-        log.metadata("robot", {
-            "name": model.name, "urdf": str(model.urdf),
-            "limits": json.dumps({
-                "names": model.names, "lower": model.lower.tolist(), "upper": model.upper.tolist(),
-                "velocity": model.vel_max.tolist(), "acceleration": model.acc_max.tolist(),
-            }),
-        })
+        log.metadata(
+            "robot",
+            {
+                "name": model.name,
+                "urdf": str(model.urdf),
+                "limits": json.dumps(
+                    {
+                        "names": model.names,
+                        "lower": model.lower.tolist(),
+                        "upper": model.upper.tolist(),
+                        "velocity": model.vel_max.tolist(),
+                        "acceleration": model.acc_max.tolist(),
+                    }
+                ),
+            },
+        )
         outcome = Runner(task, log, backend, progress, should_stop).run()
     finally:
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:
-            log.metadata("outcome", {"status": status.status, "exit_code": str(status.exit_code),
-                                     "message": status.message})
+            log.metadata(
+                "outcome",
+                {
+                    "status": status.status,
+                    "exit_code": str(status.exit_code),
+                    "message": status.message,
+                },
+            )
         finally:
             log.close()
     if outcome.detail:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -18,7 +18,9 @@ app = typer.Typer(
 TaskArg = Annotated[Path, typer.Argument(help="Task file (YAML).", show_default=False)]
 SetOpt = Annotated[
     list[str] | None,
-    typer.Option("--set", help="Override a field: dotted.key=value (repeatable).", show_default=False),
+    typer.Option(
+        "--set", help="Override a field: dotted.key=value (repeatable).", show_default=False
+    ),
 ]
 
 EXIT_USAGE = 2
@@ -34,7 +36,9 @@ def run(
     task: TaskArg = Path("tasks/wipe_circle.yaml"),
     set_: SetOpt = None,
     results: Annotated[Path, typer.Option(help="Where run folders go.")] = Path("results"),
-    solver: Annotated[str | None, typer.Option(help="Solver backend (default: the task's).")] = None,
+    solver: Annotated[
+        str | None, typer.Option(help="Solver backend (default: the task's).")
+    ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
@@ -74,7 +78,7 @@ def run(
     raise typer.Exit(result.outcome.exit_code)
 
 
-def _print_summary(metrics: dict, out_dir: Path, message: str, status: str) -> None:  # type: ignore[type-arg]
+def _print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
     from rich.console import Console
     from rich.table import Table
 

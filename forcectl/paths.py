@@ -36,10 +36,10 @@ class Segment:
     def g(self, s: float) -> Vector:
         return self.start + s * self.direction
 
-    def G(self, s: float) -> Vector:  # noqa: N802 — the thesis' symbol
+    def G(self, s: float) -> Vector:
         return self.direction
 
-    def dG(self, s: float) -> Vector:  # noqa: N802
+    def dG(self, s: float) -> Vector:
         return np.zeros(3)
 
 
@@ -65,11 +65,11 @@ class Circle:
         a = self.k * s
         return self.center + self.radius * np.array([0.0, np.cos(a), np.sin(a)])
 
-    def G(self, s: float) -> Vector:  # noqa: N802
+    def G(self, s: float) -> Vector:
         a = self.k * s
         return self.radius * self.k * np.array([0.0, -np.sin(a), np.cos(a)])
 
-    def dG(self, s: float) -> Vector:  # noqa: N802
+    def dG(self, s: float) -> Vector:
         a = self.k * s
         return -self.radius * self.k**2 * np.array([0.0, np.cos(a), np.sin(a)])
 

@@ -7,6 +7,7 @@ also on a solver failure (the robot is braked to rest first), Ctrl-C, or a crash
 
 from __future__ import annotations
 
+import contextlib
 import time
 import traceback
 from collections.abc import Callable
@@ -16,15 +17,21 @@ import numpy as np
 
 from forcectl.constraints import ClosedLoopIK, CycleContext, JointTarget, NormalPosition, PathState
 from forcectl.model.euler import xzx_from_matrix
-from forcectl.model.frames import FramePose, normal_kinematics, tool_state
+from forcectl.model.frames import (
+    FramePose,
+    NormalKinematics,
+    ToolState,
+    normal_kinematics,
+    tool_state,
+)
 from forcectl.paths import Circle, Path, Segment
 from forcectl.recording.writer import LogWriter
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Backend, Solution, get_solver
-from forcectl.stack import CompiledTask, Phase
 from forcectl.spec import task as ts
-from forcectl.trajectory import Planner
+from forcectl.stack import CompiledTask, Phase
+from forcectl.trajectory import PlannedStep, Planner
 
 EXIT_OK = 0
 EXIT_CRASH = 1
@@ -38,7 +45,8 @@ Progress = Callable[[float, int, str], None]
 @dataclass
 class Outcome:
     status: str
-    """``completed``, ``failed`` (solver failure, non-finite solution, timeout), ``interrupted``, ``crashed``."""
+    """``completed``; ``failed`` (solver failure, non-finite solution, timeout);
+    ``interrupted``; ``crashed``."""
     exit_code: int
     message: str = ""
     warnings: list[str] = field(default_factory=list)
@@ -96,26 +104,35 @@ class Runner:
     # --- events ------------------------------------------------------------------------
 
     def _event(self, kind: str, message: str, phase: str) -> None:
-        self.log.write("/events", self.t, {"t": self.t, "phase": phase, "kind": kind, "message": message})
+        self.log.write(
+            "/events", self.t, {"t": self.t, "phase": phase, "kind": kind, "message": message}
+        )
 
     def _enter(self, phase: Phase) -> _PhaseRun:
         self.plant.reset_path()
         model = self.model
         if phase.joint_target is not None:
             planner = Planner(
-                self.Ts, phase.joint_target, model.vel_max[phase.active], model.acc_max[phase.active]
+                self.Ts,
+                phase.joint_target,
+                model.vel_max[phase.active],
+                model.acc_max[phase.active],
             )
             run = _PhaseRun(phase, self.t, planner)
         else:
             assert phase.spec.path is not None and phase.path_limits is not None
             model.update(self.plant.q, self.plant.qd)
             surface = self.task.surface.pose(model)
-            frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
+            frame = (
+                surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
+            )
             p, R = model.tool_pose(self.arm)
             start = frame.to_local(p)
             path = build_path(phase.spec.path, start, frame.to_local(surface.position))
             lim = phase.path_limits
-            planner = Planner(self.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max]))
+            planner = Planner(
+                self.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max])
+            )
             rows = sorted(
                 {
                     int(i)
@@ -127,11 +144,20 @@ class Runner:
                 }
             )
             run = _PhaseRun(
-                phase, self.t, planner, path, frame, xzx_from_matrix(frame.rotation.T @ R),
+                phase,
+                self.t,
+                planner,
+                path,
+                frame,
+                xzx_from_matrix(frame.rotation.T @ R),
                 np.array(rows, dtype=int),
                 on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
             )
-        self._event("phase_start", f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'", phase.name)
+        self._event(
+            "phase_start",
+            f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'",
+            phase.name,
+        )
         return run
 
     def _ended(self, run: _PhaseRun, finished: bool, force: float) -> bool:
@@ -172,10 +198,8 @@ class Runner:
         except Exception as exc:  # a bug: record it, finalise, report
             detail = traceback.format_exc()
             message = f"internal error: {type(exc).__name__}: {exc}"
-            try:
+            with contextlib.suppress(Exception):
                 self._event("crash", message, phases[index].name)
-            except Exception:
-                pass
             return Outcome("crashed", EXIT_CRASH, message, self.warnings, detail)
 
     def _cycle(self, run: _PhaseRun, index: int, cycle: int) -> tuple[bool, _PhaseRun, int]:
@@ -197,7 +221,9 @@ class Runner:
         else:
             step = run.planner.step(plant.q[active], plant.qd[active])
         if self._ended(run, step.finished, f_meas):
-            self._event("phase_end", f"'{phase.name}' ended: {_until_text(phase.until)}", phase.name)
+            self._event(
+                "phase_end", f"'{phase.name}' ended: {_until_text(phase.until)}", phase.name
+            )
             if index + 1 >= len(self.task.phases):
                 return True, run, index
             index += 1
@@ -216,12 +242,31 @@ class Runner:
         solution = self.solver.solve(problem)
         t_total = time.perf_counter() - c0
         if not solution.ok or not np.all(np.isfinite(solution.x)):
-            self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth,
-                         (t_model, t_constraints, solution.solve_time, t_total))
-            raise _Abort("solver_failure", f"solver {self.solver.name} failed at t = {self.t:.3f} s "
-                         f"in phase '{phase.name}' ({solution.status.value})")
-        self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth,
-                     (t_model, t_constraints, solution.solve_time, t_total))
+            self._record(
+                run,
+                ctx,
+                tool,
+                solution,
+                f_meas,
+                f_true,
+                normal.depth,
+                (t_model, t_constraints, solution.solve_time, t_total),
+            )
+            raise _Abort(
+                "solver_failure",
+                f"solver {self.solver.name} failed at t = {self.t:.3f} s "
+                f"in phase '{phase.name}' ({solution.status.value})",
+            )
+        self._record(
+            run,
+            ctx,
+            tool,
+            solution,
+            f_meas,
+            f_true,
+            normal.depth,
+            (t_model, t_constraints, solution.solve_time, t_total),
+        )
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
         self.t = (cycle + 1) * self.Ts
@@ -229,7 +274,9 @@ class Runner:
             self.progress(self.t, index, phase.name)
         return False, run, index
 
-    def _context(self, run: _PhaseRun, step, f_meas: float, normal):  # type: ignore[no-untyped-def]
+    def _context(
+        self, run: _PhaseRun, step: PlannedStep, f_meas: float, normal: NormalKinematics
+    ) -> tuple[CycleContext, ToolState | None]:
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
         common = dict(
@@ -243,27 +290,51 @@ class Runner:
             force=f_meas,
         )
         if not phase.is_path:
-            return CycleContext(**common, joint_target=JointTarget(step.position, step.velocity)), None
+            return CycleContext(
+                **common, joint_target=JointTarget(step.position, step.velocity)
+            ), None
         assert run.path is not None and run.frame is not None and run.orientation_ref is not None
         tool = tool_state(model, self.arm, active, run.frame, plant.qd[active])
         path_state = PathState(
-            run.path, plant.s, plant.sd, float(step.position[0]), float(step.velocity[0]),
+            run.path,
+            plant.s,
+            plant.sd,
+            float(step.position[0]),
+            float(step.velocity[0]),
             run.orientation_ref,
         )
         return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
 
     # --- recording ---------------------------------------------------------------------
 
-    def _record(self, run, ctx, tool, solution: Solution, f_meas, f_true, depth, times) -> None:  # type: ignore[no-untyped-def]
+    def _record(
+        self,
+        run: _PhaseRun,
+        ctx: CycleContext,
+        tool: ToolState | None,
+        solution: Solution,
+        f_meas: float,
+        f_true: float,
+        depth: float,
+        times: tuple[float, float, float, float],
+    ) -> None:
         t, name, plant, phase = self.t, run.phase.name, self.plant, run.phase
         n = len(phase.active)
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
         log = self.log
-        log.write("/joint_state", t, {
-            "t": t, "phase": name, "name": self.model.names,
-            "position": plant.q.tolist(), "velocity": plant.qd.tolist(), "acceleration": qdd.tolist(),
-        })
+        log.write(
+            "/joint_state",
+            t,
+            {
+                "t": t,
+                "phase": name,
+                "name": self.model.names,
+                "position": plant.q.tolist(),
+                "velocity": plant.qd.tolist(),
+                "acceleration": qdd.tolist(),
+            },
+        )
         surface = self.task.surface.pose(self.model)
         p_tool, R_tool = self.model.tool_pose(self.arm)
         pos_s = surface.to_local(p_tool)
@@ -271,6 +342,7 @@ class Runner:
         path_error = None
         if phase.is_path and ctx.path is not None:
             assert run.frame is not None and run.path is not None and run.clik_rows is not None
+            assert tool is not None
             ref_frame = run.path.g(plant.s)
             ref_world = run.frame.rotation @ ref_frame + run.frame.position
             ref_s = surface.to_local(ref_world).tolist()
@@ -279,36 +351,74 @@ class Runner:
                 path_error = float(np.linalg.norm(err))
                 if path_error > self.spec.path_error_warning and not run.warned:
                     run.warned = True
-                    msg = (f"path error {path_error * 1000:.1f} mm exceeds "
-                           f"{self.spec.path_error_warning * 1000:.1f} mm in phase '{name}' at "
-                           f"t = {t:.2f} s (out of reach or near a singularity?)")
+                    msg = (
+                        f"path error {path_error * 1000:.1f} mm exceeds "
+                        f"{self.spec.path_error_warning * 1000:.1f} mm in phase '{name}' at "
+                        f"t = {t:.2f} s (out of reach or near a singularity?)"
+                    )
                     self.warnings.append(msg)
                     self._event("warning", msg, name)
             lim = phase.path_limits
             assert lim is not None
-            log.write("/path", t, {
-                "t": t, "phase": name, "s": plant.s, "sd": plant.sd, "sdd": float(solution.x[n]),
-                "s_ref": ctx.path.s_ref, "sd_ref": ctx.path.sd_ref, "sd_max": lim.sd_max,
-                "s_end": run.path.s_end,
-            })
-        log.write("/tool", t, {
-            "t": t, "phase": name, "position": pos_s.tolist(),
-            "orientation_xzx": xzx_from_matrix(surface.rotation.T @ R_tool).tolist(),
-            "position_ref": ref_s, "path_error": path_error,
-        })
-        log.write("/force", t, {
-            "t": t, "phase": name, "measured": f_meas, "true": f_true,
-            "reference": phase.force_reference, "lower": phase.force_lower,
-            "upper": phase.force_upper, "depth": depth,
-        })
+            log.write(
+                "/path",
+                t,
+                {
+                    "t": t,
+                    "phase": name,
+                    "s": plant.s,
+                    "sd": plant.sd,
+                    "sdd": float(solution.x[n]),
+                    "s_ref": ctx.path.s_ref,
+                    "sd_ref": ctx.path.sd_ref,
+                    "sd_max": lim.sd_max,
+                    "s_end": run.path.s_end,
+                },
+            )
+        log.write(
+            "/tool",
+            t,
+            {
+                "t": t,
+                "phase": name,
+                "position": pos_s.tolist(),
+                "orientation_xzx": xzx_from_matrix(surface.rotation.T @ R_tool).tolist(),
+                "position_ref": ref_s,
+                "path_error": path_error,
+            },
+        )
+        log.write(
+            "/force",
+            t,
+            {
+                "t": t,
+                "phase": name,
+                "measured": f_meas,
+                "true": f_true,
+                "reference": phase.force_reference,
+                "lower": phase.force_lower,
+                "upper": phase.force_upper,
+                "depth": depth,
+            },
+        )
         t_model, t_constraints, t_solve, t_total = times
         res = solution.residuals
-        log.write("/solver", t, {
-            "t": t, "phase": name, "status": solution.status.value, "levels": phase.stack.names,
-            "residuals": [float(r) if np.isfinite(r) else -1.0 for r in res],
-            "model_time": t_model, "constraints_time": t_constraints, "solve_time": t_solve,
-            "cycle_time": t_total, "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
-        })
+        log.write(
+            "/solver",
+            t,
+            {
+                "t": t,
+                "phase": name,
+                "status": solution.status.value,
+                "levels": phase.stack.names,
+                "residuals": [float(r) if np.isfinite(r) else -1.0 for r in res],
+                "model_time": t_model,
+                "constraints_time": t_constraints,
+                "solve_time": t_solve,
+                "cycle_time": t_total,
+                "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
+            },
+        )
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""
@@ -321,10 +431,18 @@ class Runner:
             plant.step(all_joints, qdd, -plant.sd / self.Ts)
             self.t += self.Ts
             model.update(plant.q, plant.qd)
-            self.log.write("/joint_state", self.t, {
-                "t": self.t, "phase": phase_name, "name": model.names, "position": plant.q.tolist(),
-                "velocity": plant.qd.tolist(), "acceleration": qdd.tolist(),
-            })
+            self.log.write(
+                "/joint_state",
+                self.t,
+                {
+                    "t": self.t,
+                    "phase": phase_name,
+                    "name": model.names,
+                    "position": plant.q.tolist(),
+                    "velocity": plant.qd.tolist(),
+                    "acceleration": qdd.tolist(),
+                },
+            )
         self._event("stopped", "robot braked to rest", phase_name)
 
 

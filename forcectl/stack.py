@@ -113,9 +113,7 @@ class CompiledTask:
         return self.task.spec.cycle_time
 
 
-def _constraint(
-    spec: Any, loc: tuple[Any, ...], task: LoadedTask, K_amb: float
-) -> Constraint:
+def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, K_amb: float) -> Constraint:
     Ts = task.spec.cycle_time
     if isinstance(spec, ts.ForceSpec | ts.ForceBoundsSpec):
         delta2 = spec.delta2 if spec.delta2 is not None else Ts
@@ -168,7 +166,9 @@ def _check_force_loop(
         )
 
 
-def _joint_target(phase: ts.PhaseSpec, loc: Any, task: LoadedTask, model: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+def _joint_target(
+    phase: ts.PhaseSpec, loc: Any, task: LoadedTask, model: RobotModel
+) -> tuple[np.ndarray, np.ndarray]:
     assert phase.joint_move is not None
     active: list[int] = []
     target: list[float] = []
@@ -201,10 +201,12 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     try:
         model = RobotModel(task.robot, task.robot_path)
     except SpecError as exc:
-        loc = ("urdf", "path") if "URDF" in str(exc) or "package" in str(exc) else ("arms",)
-        raise task.robot_error(loc, str(exc)) from None
+        where = ("urdf", "path") if "URDF" in str(exc) or "package" in str(exc) else ("arms",)
+        raise task.robot_error(where, str(exc)) from None
     if spec.task_arm not in model.arms:
-        raise task.error(("task_arm",), f"unknown arm {spec.task_arm!r}; the robot has {list(model.arms)}")
+        raise task.error(
+            ("task_arm",), f"unknown arm {spec.task_arm!r}; the robot has {list(model.arms)}"
+        )
     surface_spec = spec.scene.surface
     if surface_spec.held_by is not None:
         if surface_spec.held_by not in model.arms:
@@ -236,7 +238,9 @@ def compile_task(task: LoadedTask) -> CompiledTask:
             for k, c in enumerate(level):
                 cloc = (*loc, "stack", j, k, c.type)
                 if ph.joint_move is not None and c.type not in (
-                    "joint_limits", "joint_reference", "min_joint_velocity"
+                    "joint_limits",
+                    "joint_reference",
+                    "min_joint_velocity",
                 ):
                     raise task.error(cloc, f"{c.type!r} needs a path; this phase is a joint move")
                 if ph.joint_move is None and c.type == "joint_reference":

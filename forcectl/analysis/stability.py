@@ -4,17 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.solvers.problem import Vector
-
 
 def characteristic_coefficients(G: float, R: float) -> tuple[float, float, float]:
     """Φ(z) = z² + a1 z + a0 (4.27)."""
     return 1.0, (2 * R - 2 * G * R + 1) / (2 * G * R), (1 - 2 * R) / (2 * G * R)
 
 
-def force_loop_poles(G: float, R: float) -> Vector:
+def force_loop_poles(G: float, R: float) -> np.ndarray:
     """Closed-loop poles: roots of (4.27); R = 1 gives (4.28)."""
-    return np.roots(characteristic_coefficients(G, R))
+    return np.asarray(np.roots(characteristic_coefficients(G, R)), dtype=complex)
 
 
 def spectral_radius(G: float, R: float) -> float:

@@ -14,7 +14,9 @@ class CartesianLimits(Constraint):
 
     def __init__(self, v_max: float, a_max: float) -> None:
         if not (v_max > 0 and a_max > 0):
-            raise ValueError(f"CartesianLimits: v_max and a_max must be positive, got {v_max}, {a_max}")
+            raise ValueError(
+                f"CartesianLimits: v_max and a_max must be positive, got {v_max}, {a_max}"
+            )
         self.v_max = v_max
         self.a_max = a_max
 

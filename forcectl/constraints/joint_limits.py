@@ -48,7 +48,9 @@ def braking_bounds(
     hi = np.minimum(hi_pv, a_max)
     empty = lo > hi
     if np.any(empty):
-        target = np.where(hi_pv < lo_pv, 0.5 * (lo_pv + hi_pv), np.where(lo_pv > a_max, lo_pv, hi_pv))
+        target = np.where(
+            hi_pv < lo_pv, 0.5 * (lo_pv + hi_pv), np.where(lo_pv > a_max, lo_pv, hi_pv)
+        )
         pinned = np.clip(target, -a_max, a_max)
         lo = np.where(empty, pinned, lo)
         hi = np.where(empty, pinned, hi)

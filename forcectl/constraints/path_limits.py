@@ -12,7 +12,9 @@ class PathLimits(Constraint):
 
     def __init__(self, sd_max: float, sdd_max: float) -> None:
         if not (sd_max > 0 and sdd_max > 0):
-            raise ValueError(f"PathLimits: sd_max and sdd_max must be positive, got {sd_max}, {sdd_max}")
+            raise ValueError(
+                f"PathLimits: sd_max and sdd_max must be positive, got {sd_max}, {sdd_max}"
+            )
         self.sd_max = sd_max
         self.sdd_max = sdd_max
 

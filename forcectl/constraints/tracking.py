@@ -23,8 +23,15 @@ class _Tracking(Constraint):
         self.wp = float(np.sqrt(qp))
         self.wv = float(np.sqrt(qv))
 
-    def _stack(self, Ts: float, A: np.ndarray, x: np.ndarray, xd: np.ndarray,
-               x_ref: np.ndarray, xd_ref: np.ndarray) -> Rows:
+    def _stack(
+        self,
+        Ts: float,
+        A: np.ndarray,
+        x: np.ndarray,
+        xd: np.ndarray,
+        x_ref: np.ndarray,
+        xd_ref: np.ndarray,
+    ) -> Rows:
         # ẋ[k+1] = ẋ + Ts ẍ ;  x[k+1] = x + Ts ẋ + Ts²/2 ẍ
         Av = self.wv * Ts * A
         bv = self.wv * (xd_ref - xd)
@@ -43,8 +50,12 @@ class PathTracking(_Tracking):
         A = np.zeros((1, ctx.n_u))
         A[0, ctx.n_joints] = 1.0
         return self._stack(
-            ctx.Ts, A, np.array([path.s]), np.array([path.sd]),
-            np.array([path.s_ref]), np.array([path.sd_ref]),
+            ctx.Ts,
+            A,
+            np.array([path.s]),
+            np.array([path.sd]),
+            np.array([path.s_ref]),
+            np.array([path.sd_ref]),
         )
 
 

@@ -45,9 +45,7 @@ def analytic_map(phi: Vector) -> Matrix:
     """T(Φ) of (5.3): Φ̇ = T ω."""
     cf, sf = np.cos(phi[0]), np.sin(phi[0])
     ct, st = np.cos(phi[1]), np.sin(phi[1])
-    return np.array(
-        [[1.0, -cf * ct / st, -sf * ct / st], [0.0, -sf, cf], [0.0, cf / st, sf / st]]
-    )
+    return np.array([[1.0, -cf * ct / st, -sf * ct / st], [0.0, -sf, cf], [0.0, cf / st, sf / st]])
 
 
 def analytic_map_rate(phi: Vector, phi_dot: Vector) -> Matrix:

@@ -55,9 +55,7 @@ def tool_state(
     omega = Jw @ qd_active
     phi_dot = T @ omega
     J_A = np.vstack([Jv, T @ Jw])  # (5.4), (5.15)
-    bias = np.concatenate(
-        [Rf @ a[:3], T @ (Rf @ a[3:]) + analytic_map_rate(phi, phi_dot) @ omega]
-    )
+    bias = np.concatenate([Rf @ a[:3], T @ (Rf @ a[3:]) + analytic_map_rate(phi, phi_dot) @ omega])
     x = np.concatenate([frame.to_local(p), phi])
     return ToolState(x=x, xd=J_A @ qd_active, J=J_A, bias=bias, rotation=R_rel)
 
@@ -80,6 +78,4 @@ def normal_kinematics(
     n = surface.rotation[:, 0]
     J = model.tool_jacobian(arm)[:3, active]
     a = model.tool_bias_acceleration(arm)[:3]
-    return NormalKinematics(
-        depth=float(n @ (p - surface.position)), J=n @ J, bias=float(n @ a)
-    )
+    return NormalKinematics(depth=float(n @ (p - surface.position)), J=n @ J, bias=float(n @ a))

@@ -25,8 +25,7 @@ def resolve_urdf(spec: RobotSpec, robot_path: Path) -> Path:
             dist = importlib.metadata.distribution(spec.urdf.package)
         except importlib.metadata.PackageNotFoundError:
             raise SpecError(
-                f"package {spec.urdf.package!r} is not installed (pip install "
-                f"{spec.urdf.package})"
+                f"package {spec.urdf.package!r} is not installed (pip install {spec.urdf.package})"
             ) from None
         base = Path(str(dist.locate_file("")))
         candidates = [base / spec.urdf.path, base / "cmeel.prefix/share" / spec.urdf.package]

@@ -46,7 +46,10 @@ TOPICS: dict[str, dict[str, Any]] = {
         "forcectl.ToolPose",
         {
             "position": {**_ARR, "description": "tool position in the surface frame [m]"},
-            "orientation_xzx": {**_ARR, "description": "XZX Euler angles in the surface frame [rad]"},
+            "orientation_xzx": {
+                **_ARR,
+                "description": "XZX Euler angles in the surface frame [rad]",
+            },
             "position_ref": {
                 "type": ["array", "null"],
                 "items": _NUM,

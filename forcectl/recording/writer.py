@@ -19,9 +19,7 @@ class LogWriter:
     def __init__(self, path: Path) -> None:
         self.path = path
         self._file: BinaryIO = path.open("wb")
-        self._writer = Writer(
-            self._file, chunk_size=256 * 1024, compression=CompressionType.ZSTD
-        )
+        self._writer = Writer(self._file, chunk_size=256 * 1024, compression=CompressionType.ZSTD)
         self._writer.start(profile=PROFILE, library="forcectl")
         self._channels: dict[str, int] = {}
         for topic, schema in TOPICS.items():
@@ -35,7 +33,7 @@ class LogWriter:
         self._closed = False
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
-        stamp = int(round(t * 1e9))
+        stamp = round(t * 1e9)
         self._seq += 1
         self._writer.add_message(
             self._channels[topic],

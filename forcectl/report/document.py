@@ -34,24 +34,32 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
     rows = []
     for name, p in metrics["phases"].items():
         force = p.get("force", {})
-        rows.append([
-            name,
-            _fmt(p["duration"]),
-            _fmt(force.get("reference", force.get("lower"))) + (
-                f"–{_fmt(force['upper'])}" if "upper" in force else ""
-            ),
-            _fmt(force.get("steady_mean")) if "steady_mean" in force else _fmt(
-                force.get("steady_mean_abs_error")
-            ),
-            _fmt(force.get("error_rms")),
-            _fmt(force.get("peak", p.get("force_peak"))),
-            _fmt(p.get("path_error_max"), 1000),
-        ])
+        rows.append(
+            [
+                name,
+                _fmt(p["duration"]),
+                _fmt(force.get("reference", force.get("lower")))
+                + (f"–{_fmt(force['upper'])}" if "upper" in force else ""),
+                _fmt(force.get("steady_mean"))
+                if "steady_mean" in force
+                else _fmt(force.get("steady_mean_abs_error")),
+                _fmt(force.get("error_rms")),
+                _fmt(force.get("peak", p.get("force_peak"))),
+                _fmt(p.get("path_error_max"), 1000),
+            ]
+        )
     return rows
 
 
-PHASE_HEADER = ["phase", "duration [s]", "f ref/bounds [N]", "steady f mean | |e| [N]",
-                "f error RMS [N]", "f peak [N]", "path error max [mm]"]
+PHASE_HEADER = [
+    "phase",
+    "duration [s]",
+    "f ref/bounds [N]",
+    "steady f mean | |e| [N]",
+    "f error RMS [N]",
+    "f peak [N]",
+    "path error max [mm]",
+]
 
 
 def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
@@ -79,33 +87,51 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
         lines += [f"> **The run did not complete: {outcome.get('message')}**", ""]
     if metrics["warnings"]:
         lines += ["## Warnings", ""] + [f"- {w}" for w in metrics["warnings"]] + [""]
-    lines += ["## Phases", "", "| " + " | ".join(PHASE_HEADER) + " |",
-              "|" + "---|" * len(PHASE_HEADER)]
+    lines += [
+        "## Phases",
+        "",
+        "| " + " | ".join(PHASE_HEADER) + " |",
+        "|" + "---|" * len(PHASE_HEADER),
+    ]
     lines += ["| " + " | ".join(r) + " |" for r in phase_rows(metrics)]
     lines += ["", f"Steady values are taken {metrics['transient']:g} s after a phase starts.", ""]
     lim = metrics["limits"]
     if lim:
         lines += [
-            "## Limits", "",
+            "## Limits",
+            "",
             f"- smallest joint position margin: {_fmt(lim['position_min_margin'])} rad",
             f"- largest |q̇|/q̇_max: {_fmt(lim['velocity_max_ratio'])}, "
             f"largest |q̈|/q̈_max: {_fmt(lim['acceleration_max_ratio'])}",
         ]
         if "sd_min" in lim:
-            lines.append(f"- ṡ: min {_fmt(lim['sd_min'])}, largest excess over ṡ_max "
-                         f"{_fmt(lim['sd_max_excess'])}")
+            lines.append(
+                f"- ṡ: min {_fmt(lim['sd_min'])}, largest excess over ṡ_max "
+                f"{_fmt(lim['sd_max_excess'])}"
+            )
         lines.append("")
     ct = metrics["compute_time"]
-    lines += ["## Compute time per cycle", "", "| part | median [µs] | p99 [µs] | max [µs] |",
-              "|---|---|---|---|"]
+    lines += [
+        "## Compute time per cycle",
+        "",
+        "| part | median [µs] | p99 [µs] | max [µs] |",
+        "|---|---|---|---|",
+    ]
     for part, st in ct.items():
-        lines.append(f"| {part} | {_fmt(st['median'], 1e6)} | {_fmt(st['p99'], 1e6)} | "
-                     f"{_fmt(st['max'], 1e6)} |")
+        lines.append(
+            f"| {part} | {_fmt(st['median'], 1e6)} | {_fmt(st['p99'], 1e6)} | "
+            f"{_fmt(st['max'], 1e6)} |"
+        )
     lines += ["", "## Figures", ""]
     for name, caption in figures:
         lines += [f"![{caption}]({name})", "", f"*{caption}*", ""]
-    lines += ["## Events", ""] + [
-        f"- t = {e['t']:.3f} s [{e['phase']}] {e['kind']}: {e['message']}" for e in metrics["events"]
-    ] + [""]
+    lines += (
+        ["## Events", ""]
+        + [
+            f"- t = {e['t']:.3f} s [{e['phase']}] {e['kind']}: {e['message']}"
+            for e in metrics["events"]
+        ]
+        + [""]
+    )
     (run_dir / "report.md").write_text("\n".join(lines))
     return metrics

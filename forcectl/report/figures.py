@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from forcectl.recording.reader import RunLog
 
 
-def _plt():  # type: ignore[no-untyped-def]
+def _plt() -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -18,7 +19,7 @@ def _plt():  # type: ignore[no-untyped-def]
     return plt
 
 
-def _phase_spans(ax, t: np.ndarray, phases: list[str]) -> None:  # type: ignore[no-untyped-def]
+def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
     if not t.size:
         return
     start = 0
@@ -26,8 +27,15 @@ def _phase_spans(ax, t: np.ndarray, phases: list[str]) -> None:  # type: ignore[
     for i in range(1, len(phases) + 1):
         if i == len(phases) or phases[i] != phases[start]:
             ax.axvspan(t[start], t[i - 1], color=colors[len(ax.patches) % 2], zorder=0)
-            ax.text(t[start], 1.0, f" {phases[start]}", transform=ax.get_xaxis_transform(),
-                    va="top", fontsize=7, color="0.4")
+            ax.text(
+                t[start],
+                1.0,
+                f" {phases[start]}",
+                transform=ax.get_xaxis_transform(),
+                va="top",
+                fontsize=7,
+                color="0.4",
+            )
             start = i
 
 
@@ -101,7 +109,9 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     fig, (ax, hx) = plt.subplots(1, 2, figsize=(10, 3.4), gridspec_kw={"width_ratios": [3, 1]})
     if t.size:
         ax.stackplot(t, *parts.values(), labels=list(parts), alpha=0.8)
-        ax.axhline(budget * 1e6, color="tab:red", ls="--", lw=1.0, label=f"cycle {budget * 1e3:g} ms")
+        ax.axhline(
+            budget * 1e6, color="tab:red", ls="--", lw=1.0, label=f"cycle {budget * 1e3:g} ms"
+        )
         ax.set_ylim(0, max(float(np.percentile(cycle, 99.9)) * 1.3, 1.0))
         hx.hist(cycle, bins=60, color="tab:blue", alpha=0.8)
         hx.axvline(float(np.median(cycle)), color="k", lw=1, label="median")
@@ -121,7 +131,11 @@ def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, st
     """Write every figure; returns (file name, caption) pairs."""
     figures = [
         ("force.png", "Normal force with reference and bounds (cf. Fig. 5.4, 5.8).", force_figure),
-        ("normal_position.png", "Tool position along the surface normal and its reference (cf. Fig. 5.3, 5.7).", normal_position_figure),
+        (
+            "normal_position.png",
+            "Tool position along the surface normal and its reference (cf. Fig. 5.3, 5.7).",
+            normal_position_figure,
+        ),
         ("path_speed.png", "Path speed ṡ against ṡ_max.", path_speed_figure),
     ]
     out = []
@@ -129,5 +143,7 @@ def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, st
         fn(log, out_dir / name)
         out.append((name, caption))
     compute_time_figure(log, out_dir / "compute_time.png", budget)
-    out.append(("compute_time.png", "Compute time per cycle: model, constraints (incl. planner), solve."))
+    out.append(
+        ("compute_time.png", "Compute time per cycle: model, constraints (incl. planner), solve.")
+    )
     return out

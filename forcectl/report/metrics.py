@@ -35,7 +35,9 @@ def _stats(x: np.ndarray) -> dict[str, float]:
     }
 
 
-def force_metrics(t: np.ndarray, f: np.ndarray, ref: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> dict[str, Any]:
+def force_metrics(
+    t: np.ndarray, f: np.ndarray, ref: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> dict[str, Any]:
     """Metrics of one phase's normal force (time from the phase start)."""
     out: dict[str, Any] = {
         "peak": float(np.max(f)) if f.size else 0.0,
@@ -47,15 +49,19 @@ def force_metrics(t: np.ndarray, f: np.ndarray, ref: np.ndarray, lo: np.ndarray,
         e = f - ref
         band = max(SETTLING_BAND * float(np.max(np.abs(ref))), 0.02)
         outside = np.nonzero(np.abs(e) > band)[0]
-        settle = 0.0 if not outside.size else (
-            float(t[outside[-1] + 1] - t0) if outside[-1] + 1 < t.size else float("nan")
+        settle = (
+            0.0
+            if not outside.size
+            else (float(t[outside[-1] + 1] - t0) if outside[-1] + 1 < t.size else float("nan"))
         )
         out.update(
             reference=float(ref[0]),
             error_rms=float(np.sqrt(np.mean(e**2))),
             error_max=float(np.max(np.abs(e))),
             settling_time=settle,
-            steady_mean_abs_error=float(np.mean(np.abs(e[steady]))) if np.any(steady) else float("nan"),
+            steady_mean_abs_error=float(np.mean(np.abs(e[steady])))
+            if np.any(steady)
+            else float("nan"),
         )
     if np.all(np.isfinite(lo)) and lo.size:
         inside = (f >= lo - 1e-6) & (f <= hi + 1e-6)

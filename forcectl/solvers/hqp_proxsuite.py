@@ -141,9 +141,7 @@ class ProxsuiteHQP:
             extras={"qp_solves": float(n_qp)},
         )
 
-    def _level(
-        self, level: Level, x: Vector, Z: Matrix, kept: _Kept
-    ) -> tuple[Vector, Matrix, int]:
+    def _level(self, level: Level, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, Matrix, int]:
         A, lower, upper = level.A, level.lower, level.upper
         if level.n_rows == 0:
             return x, Z, 0
@@ -155,12 +153,12 @@ class ProxsuiteHQP:
             if kept.holds(x_try):
                 return x_try, Z @ null_AZ, 0
         else:
-            x_try = self._satisfying_point(level, x, Z, AZ, kept)
-            if x_try is not None:
+            x_ok = self._satisfying_point(level, x, Z, AZ, kept)
+            if x_ok is not None:
                 # every row holds: zero slack is optimal; equalities freeze, inequalities stay
                 Z_new = Z @ null_space(AZ[eq]) if np.any(eq) else Z
                 kept.add(A[~eq], lower[~eq], upper[~eq])
-                return x_try, Z_new, 0
+                return x_ok, Z_new, 0
         dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
         x_new = x + Z @ dz
         frozen = eq | (np.abs(w) > _SLACK_TOL)

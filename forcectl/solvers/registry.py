@@ -13,9 +13,7 @@ from forcectl.solvers.problem import HierarchicalProblem, Solution, Vector
 class Backend(Protocol):
     name: str
 
-    def solve(
-        self, problem: HierarchicalProblem, warm_start: Vector | None = None
-    ) -> Solution: ...
+    def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution: ...
 
 
 @dataclass(frozen=True)
@@ -49,9 +47,7 @@ def get_solver(name: str, **options: float) -> Backend:
     """A fresh backend instance; unknown or missing backends raise ``SolverUnavailable``."""
     entry = _BACKENDS.get(name)
     if entry is None:
-        raise SolverUnavailable(
-            f"unknown solver {name!r}; known: {', '.join(sorted(_BACKENDS))}"
-        )
+        raise SolverUnavailable(f"unknown solver {name!r}; known: {', '.join(sorted(_BACKENDS))}")
     try:
         importlib.import_module(entry.package)
     except ImportError as exc:

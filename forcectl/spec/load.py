@@ -54,12 +54,11 @@ def _yaml_loc(loc: tuple[str | int, ...], data: Any) -> Location:
     out: list[str | int] = []
     node = data
     for part in loc:
-        if isinstance(node, dict) and part in node:
+        is_key = isinstance(node, dict) and part in node
+        is_index = isinstance(node, list) and isinstance(part, int) and part < len(node)
+        if is_key or is_index:
             out.append(part)
-            node = node[part]
-        elif isinstance(node, list) and isinstance(part, int) and part < len(node):
-            out.append(part)
-            node = node[part]
+            node = node[part]  # type: ignore[index]
         elif isinstance(node, dict) and len(node) == 1 and part in CONSTRAINT_TYPES:
             # a stack item {force: {...}}: pydantic's discriminator tag is the YAML key
             key = next(iter(node))
@@ -80,8 +79,10 @@ def _describe(error: Any) -> str:
         )
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
-    if "input" in error and kind not in ("missing",) and not isinstance(
-        error["input"], dict | list
+    if (
+        "input" in error
+        and kind not in ("missing",)
+        and not isinstance(error["input"], dict | list)
     ):
         msg += f" (got {error['input']!r})"
     return msg

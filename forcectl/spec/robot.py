@@ -43,8 +43,7 @@ class ArmSpec(Strict):
         n = len(self.joints)
         if len(self.acceleration_limits) != n:
             raise ValueError(
-                f"acceleration_limits has {len(self.acceleration_limits)} values "
-                f"for {n} joints"
+                f"acceleration_limits has {len(self.acceleration_limits)} values for {n} joints"
             )
         if self.velocity_limits is not None and len(self.velocity_limits) != n:
             raise ValueError(

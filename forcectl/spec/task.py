@@ -16,6 +16,7 @@ from forcectl.spec.robot import Vec3
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 
+Row = Literal["x", "y", "z", "rx", "ry", "rz"]
 ROW_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 """Task-space rows of the path frame: position x y z, then the XZX Euler angles (5.3)."""
 
@@ -45,7 +46,7 @@ class ClikSpec(Strict):
     """Second-order closed-loop IK on the path (4.52–4.56) for the chosen rows."""
 
     type: Literal["clik"] = "clik"
-    rows: list[Literal["x", "y", "z", "rx", "ry", "rz"]] = list(ROW_NAMES)  # type: ignore[assignment]
+    rows: list[Row] = ["x", "y", "z", "rx", "ry", "rz"]
     kp: Positive = 50.0
     kd: Positive = 50.0
 
