@@ -58,7 +58,7 @@ def _yaml_loc(loc: tuple[str | int, ...], data: Any) -> Location:
         is_index = isinstance(node, list) and isinstance(part, int) and part < len(node)
         if is_key or is_index:
             out.append(part)
-            node = node[part]  # type: ignore[index]
+            node = node[part]
         elif isinstance(node, dict) and len(node) == 1 and part in CONSTRAINT_TYPES:
             # a stack item {force: {...}}: pydantic's discriminator tag is the YAML key
             key = next(iter(node))
