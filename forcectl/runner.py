@@ -8,6 +8,7 @@ also on a solver failure (the robot is braked to rest first), Ctrl-C, or a crash
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import time
 import traceback
 from collections.abc import Callable
@@ -28,7 +29,7 @@ from forcectl.paths import Circle, Path, Segment
 from forcectl.recording.writer import LogWriter
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
-from forcectl.solvers import Backend, Solution, get_solver
+from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
 from forcectl.spec import task as ts
 from forcectl.stack import CompiledTask, Phase
 from forcectl.trajectory import PlannedStep, Planner
@@ -242,11 +243,18 @@ class Runner:
         solution = self.solver.solve(problem)
         t_total = time.perf_counter() - c0
         if not solution.ok or not np.all(np.isfinite(solution.x)):
+            # the failed answer is not applied: record it as "no acceleration"
+            failed = dataclasses.replace(
+                solution,
+                x=np.zeros(ctx.n_u),
+                status=SolveStatus.FAILED,
+                residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
+            )
             self._record(
                 run,
                 ctx,
                 tool,
-                solution,
+                failed,
                 f_meas,
                 f_true,
                 normal.depth,

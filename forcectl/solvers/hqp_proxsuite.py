@@ -225,11 +225,10 @@ class ProxsuiteHQP:
         y = self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi)
         return x + Z @ y, 1
 
-    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector) -> Vector:
-        # ProxSuite wants finite-looking bounds; it treats ±1e20 as free.
-        lo = np.where(np.isfinite(lo), lo, -1e20)
-        hi = np.where(np.isfinite(hi), hi, 1e20)
-        result = proxsuite.proxqp.dense.solve(
+    def _proxqp(
+        self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, closest: bool
+    ) -> proxsuite.proxqp.Results:
+        return proxsuite.proxqp.dense.solve(
             H,
             g,
             None,
@@ -240,10 +239,24 @@ class ProxsuiteHQP:
             eps_abs=self.eps_abs,
             eps_rel=0.0,
             max_iter=self.max_iter,
+            primal_infeasibility_solving=closest,
         )
-        status = result.info.status
-        if status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED or not np.all(
-            np.isfinite(result.x)
-        ):
-            raise _QPFailure(str(status))
+
+    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector) -> Vector:
+        # ProxSuite wants finite-looking bounds; it treats ±1e20 as free.
+        lo = np.where(np.isfinite(lo), lo, -1e20)
+        hi = np.where(np.isfinite(hi), hi, 1e20)
+        out = proxsuite.proxqp.QPSolverOutput
+        result = self._proxqp(H, g, C, lo, hi, False)
+        if result.info.status != out.PROXQP_SOLVED:
+            # Every QP here is feasible by construction (dz = 0 meets the kept rows and the
+            # slack absorbs the level), but ProxSuite's infeasibility test can trip on
+            # degenerate, exactly-active rows: retry in its closest-feasible mode and accept
+            # the answer only if it is feasible to tolerance.
+            result = self._proxqp(H, g, C, lo, hi, True)
+            ok = (out.PROXQP_SOLVED, out.PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE)
+            if result.info.status not in ok or result.info.pri_res > 1e-6:
+                raise _QPFailure(str(result.info.status))
+        if not np.all(np.isfinite(result.x)):
+            raise _QPFailure("non-finite solution")
         return np.asarray(result.x, dtype=float)

@@ -1,0 +1,93 @@
+"""Run-time faults: solver failure, Ctrl-C, unreachable paths, no overwriting."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.api import load, new_run_dir, run
+from forcectl.solvers import HierarchicalProblem, Solution, SolveStatus, get_solver
+from tests_paths import TASKS
+
+SHORT = ["phases.wipe.path.circle.turns=0.02"]
+
+
+class FailingAfter:
+    """A real backend that starts reporting failure after ``n`` solves (fault injection)."""
+
+    name = "failing-after"
+
+    def __init__(self, n: int) -> None:
+        self.inner = get_solver("hqp-proxsuite")
+        self.n = n
+
+    def solve(self, problem: HierarchicalProblem, warm_start=None) -> Solution:
+        self.n -= 1
+        if self.n > 0:
+            return self.inner.solve(problem)
+        x = np.full(problem.n_variables, np.nan)
+        return Solution(x, SolveStatus.FAILED, problem.residuals(np.zeros_like(x)), 0.0)
+
+
+def _run_with(task, backend, tmp_path, **kw):
+    import forcectl.api as api
+
+    original = api.get_solver
+    api.get_solver = lambda name: backend  # the run uses the injected backend
+    try:
+        return run(task, results=tmp_path, **kw)
+    finally:
+        api.get_solver = original
+
+
+def test_solver_failure_brakes_to_rest_and_exits_3(tmp_path):
+    task = load(TASKS / "wipe_circle.yaml", SHORT)
+    result = _run_with(task, FailingAfter(1500), tmp_path)
+    assert result.outcome.exit_code == 3
+    assert result.outcome.status == "failed"
+    log = result.log
+    kinds = [e["kind"] for e in log.events]
+    assert "solver_failure" in kinds and kinds[-1] == "stopped"
+    qd = log.matrix("/joint_state", "velocity")
+    assert np.all(qd[-1] == 0.0)
+    qdd = log.matrix("/joint_state", "acceleration")
+    assert np.all(np.abs(qdd) <= task.model.acc_max * (1 + 1e-9))
+    assert result.metrics["outcome"]["status"] == "failed"
+    assert "did not complete" in (result.out_dir / "report.md").read_text()
+
+
+def test_ctrl_c_finalises_and_exits_130(tmp_path):
+    task = load(TASKS / "wipe_circle.yaml", SHORT)
+    calls = {"n": 0}
+
+    def stop() -> bool:
+        calls["n"] += 1
+        return calls["n"] > 300
+
+    result = run(task, results=tmp_path, should_stop=stop)
+    assert result.outcome.exit_code == 130
+    assert result.log.events[-1]["kind"] == "stopped"
+    assert result.log.metadata["outcome"]["status"] == "interrupted"
+
+
+def test_unreachable_path_warns_once_and_is_reported(tmp_path):
+    task = load(
+        TASKS / "wipe_circle.yaml",
+        [
+            "phases.wipe.path.circle.radius=1.5",
+            "phases.wipe.path.circle.turns=0.1",
+            "phases.wipe.timeout=6",
+        ],
+    )
+    result = run(task, results=tmp_path)
+    # the arm stalls at the edge of its workspace: the phase times out, braked, exit 3
+    assert result.outcome.exit_code == 3
+    warnings = [e for e in result.log.events if e["kind"] == "warning"]
+    assert len(warnings) == 1
+    assert "wipe" in warnings[0]["message"] and "t =" in warnings[0]["message"]
+    assert result.metrics["warnings"] == [warnings[0]["message"]]
+    assert result.metrics["phases"]["wipe"]["path_error_max"] > task.task.spec.path_error_warning
+
+
+def test_runs_never_overwrite(tmp_path):
+    dirs = {new_run_dir(tmp_path, "same") for _ in range(3)}
+    assert len(dirs) == 3
