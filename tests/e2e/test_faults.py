@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from forcectl.api import load, new_run_dir, run
 from forcectl.solvers import HierarchicalProblem, Solution, SolveStatus, get_solver
-from tests_paths import TASKS
 
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
 SHORT = ["phases.wipe.path.circle.turns=0.02"]
 
 
