@@ -6,7 +6,14 @@ class ForcectlError(Exception):
 
 
 class SpecError(ForcectlError):
-    """A task or robot file is wrong: the message names the file, the line and the field."""
+    """A task or robot file is wrong: the message names the file, the line and the field.
+
+    ``loc`` (optional) is the field's path in the file, for callers that add file:line.
+    """
+
+    def __init__(self, message: str, loc: tuple[str | int, ...] | None = None) -> None:
+        super().__init__(message)
+        self.loc = loc
 
 
 class SolverUnavailable(ForcectlError):

@@ -30,6 +30,7 @@ from forcectl.errors import SpecError
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
 from forcectl.solvers import HierarchicalProblem, Level
+from forcectl.solvers.registry import known_solvers
 from forcectl.spec import LoadedTask
 from forcectl.spec import task as ts
 
@@ -146,12 +147,6 @@ def _check_force_loop(
 ) -> None:
     """Reject time constants that make the force loop (4.27) unstable or marginal."""
     G, R = delta1 / Ts, K / K_amb
-    if delta2 > delta1:
-        raise task.error(
-            (*loc, "delta2"),
-            f"delta2 = {delta2:g} s exceeds delta1 = {delta1:g} s; δ1 is the dominant "
-            "time constant of (4.14)",
-        )
     if not is_asymptotically_stable(G, R):
         poles = ", ".join(f"{abs(p):.3f}" for p in force_loop_poles(G, R))
         why = (
@@ -163,6 +158,12 @@ def _check_force_loop(
             (*loc, "delta1"),
             f"{why}: the force loop (4.27) with G = δ1/Ts = {G:.3g}, R = {R:.3g} has pole "
             f"magnitudes {poles} (needs < 1; G = 1 is the stability limit of 4.28)",
+        )
+    if delta2 > delta1:
+        raise task.error(
+            (*loc, "delta2"),
+            f"delta2 = {delta2:g} s exceeds delta1 = {delta1:g} s; δ1 is the dominant "
+            "time constant of (4.14)",
         )
 
 
@@ -201,8 +202,7 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     try:
         model = RobotModel(task.robot, task.robot_path)
     except SpecError as exc:
-        where = ("urdf", "path") if "URDF" in str(exc) or "package" in str(exc) else ("arms",)
-        raise task.robot_error(where, str(exc)) from None
+        raise task.robot_error(exc.loc or (), str(exc)) from None
     if spec.task_arm not in model.arms:
         raise task.error(
             ("task_arm",), f"unknown arm {spec.task_arm!r}; the robot has {list(model.arms)}"
@@ -218,6 +218,10 @@ def compile_task(task: LoadedTask) -> CompiledTask:
             raise task.error(
                 ("scene", "surface", "held_by"), "the task arm cannot also hold the surface"
             )
+    if spec.solver not in known_solvers():
+        raise task.error(
+            ("solver",), f"unknown solver {spec.solver!r}; known: {', '.join(known_solvers())}"
+        )
     K_amb = surface_spec.stiffness
     phases: list[Phase] = []
     task_joints = np.array(model.arms[spec.task_arm].joint_indices)

@@ -32,7 +32,7 @@ def resolve_urdf(spec: RobotSpec, robot_path: Path) -> Path:
         candidates[1] = candidates[1] / spec.urdf.path
         path = next((c for c in candidates if c.is_file()), candidates[0])
     if not path.is_file():
-        raise SpecError(f"URDF {path} not found")
+        raise SpecError(f"URDF {path} not found", ("urdf", "path"))
     return path
 
 
@@ -56,11 +56,13 @@ class RobotModel:
         try:
             full = pin.buildModelFromUrdf(str(urdf))
         except (RuntimeError, ValueError) as exc:
-            raise SpecError(f"URDF {urdf} could not be parsed: {exc}") from None
+            raise SpecError(f"URDF {urdf} could not be parsed: {exc}", ("urdf", "path")) from None
         lock_ids = []
-        for name in spec.locked_joints:
+        for k, name in enumerate(spec.locked_joints):
             if not full.existJointName(name):
-                raise SpecError(f"locked joint {name!r} is not in {urdf.name}")
+                raise SpecError(
+                    f"locked joint {name!r} is not in {urdf.name}", ("locked_joints", k)
+                )
             lock_ids.append(full.getJointId(name))
         model = pin.buildReducedModel(full, lock_ids, pin.neutral(full))
         self.name = spec.name
@@ -75,10 +77,15 @@ class RobotModel:
             indices = []
             for k, joint in enumerate(arm.joints):
                 if not model.existJointName(joint):
-                    raise SpecError(f"arm {arm_name!r}: joint {joint!r} is not in {urdf.name}")
+                    raise SpecError(
+                        f"arm {arm_name!r}: joint {joint!r} is not in {urdf.name}",
+                        ("arms", arm_name, "joints", k),
+                    )
                 jmodel = model.joints[model.getJointId(joint)]
                 if jmodel.nv != 1 or jmodel.nq != 1:
-                    raise SpecError(f"joint {joint!r} is not a 1-DoF joint")
+                    raise SpecError(
+                        f"joint {joint!r} is not a 1-DoF joint", ("arms", arm_name, "joints", k)
+                    )
                 indices.append(len(self.names))
                 self.names.append(joint)
                 perm.append(jmodel.idx_v)
@@ -89,7 +96,10 @@ class RobotModel:
                     else float(model.velocityLimit[jmodel.idx_v])
                 )
             if not model.existFrame(arm.flange):
-                raise SpecError(f"arm {arm_name!r}: flange frame {arm.flange!r} is not in the URDF")
+                raise SpecError(
+                    f"arm {arm_name!r}: flange frame {arm.flange!r} is not in the URDF",
+                    ("arms", arm_name, "flange"),
+                )
             flange = model.getFrameId(arm.flange)
             parent = model.frames[flange].parentJoint
             placement = model.frames[flange].placement * pin.SE3(
@@ -103,7 +113,7 @@ class RobotModel:
             missing = [
                 model.names[j] for j in range(1, model.njoints) if model.joints[j].idx_v not in perm
             ]
-            raise SpecError(f"joints {missing} are neither in an arm nor locked")
+            raise SpecError(f"joints {missing} are neither in an arm nor locked", ("arms",))
         self.model = model
         self.data = model.createData()
         self.arms = arms

@@ -31,6 +31,11 @@ _BACKENDS: dict[str, _Entry] = {
 }
 
 
+def known_solvers() -> list[str]:
+    """Every backend name, installed or not."""
+    return sorted(_BACKENDS)
+
+
 def available_solvers() -> list[str]:
     """Names of the backends whose solver package imports on this machine."""
     names = []

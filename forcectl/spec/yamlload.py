@@ -37,6 +37,13 @@ def _construct(node: yaml.Node, loc: Location, lines: dict[Location, int]) -> An
             key = _construct(key_node, (*loc, "<key>"), {})
             if isinstance(key, list):
                 key = tuple(key)
+            line = key_node.start_mark.line + 1
+            try:
+                duplicate = key in out
+            except TypeError:
+                raise _KeyProblem(line, "a mapping key must be a plain value") from None
+            if duplicate:
+                raise _KeyProblem(line, f"duplicate key {key!r}")
             lines[(*loc, key)] = key_node.start_mark.line + 1
             out[key] = _construct(value_node, (*loc, key), lines)
         return out
@@ -46,6 +53,12 @@ def _construct(node: yaml.Node, loc: Location, lines: dict[Location, int]) -> An
 
 
 _SCALAR_LOADER = yaml.SafeLoader("")
+
+
+class _KeyProblem(Exception):
+    def __init__(self, line: int, message: str) -> None:
+        super().__init__(message)
+        self.line = line
 
 
 def _scalar(node: yaml.Node) -> Any:
@@ -69,12 +82,21 @@ def load_yaml(path: Path) -> LocatedDocument:
         line = mark.line + 1 if mark is not None else 1
         raise SpecError(f"{path}:{line}: malformed YAML: {exc.problem}") from None
     except yaml.YAMLError as exc:
-        raise SpecError(f"{path}: malformed YAML: {exc}") from None
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise SpecError(f"{path}: malformed YAML: {first}") from None
     if node is None:
         raise SpecError(f"{path}:1: the file is empty")
     lines: dict[Location, int] = {}
     try:
         data = _construct(node, (), lines)
+    except _KeyProblem as exc:
+        raise SpecError(f"{path}:{exc.line}: {exc}") from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else 1
+        what = (exc.problem or exc.context or "cannot be read").splitlines()[0]
+        raise SpecError(f"{path}:{line}: malformed YAML: {what}") from None
     except yaml.YAMLError as exc:
-        raise SpecError(f"{path}: malformed YAML: {exc}") from None
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise SpecError(f"{path}: malformed YAML: {first}") from None
     return LocatedDocument(path, data, lines)

@@ -1,0 +1,1 @@
+# defect: empty file (this comment only) | line: 1 | expect: empty
