@@ -38,13 +38,12 @@ class ClosedLoopIK(Constraint):
     name = "clik"
 
     def __init__(self, rows: Sequence[str], kp: float = 50.0, kd: float = 50.0) -> None:
+        who = type(self).__name__
         unknown = [r for r in rows if r not in ROW_INDEX]
         if unknown or not rows:
-            raise ValueError(
-                f"ClosedLoopIK: rows must be among {list(ROW_INDEX)}, got {list(rows)}"
-            )
-        if kp <= 0 or kd <= 0:
-            raise ValueError(f"ClosedLoopIK: kp and kd must be positive, got kp={kp}, kd={kd}")
+            raise ValueError(f"{who}: rows must be among {list(ROW_INDEX)}, got {list(rows)}")
+        if not (kp > 0 and kd > 0):
+            raise ValueError(f"{who}: kp and kd must be positive, got kp={kp}, kd={kd}")
         self.row_names = tuple(rows)
         self.index = np.array([ROW_INDEX[r] for r in rows])
         self.kp = kp

@@ -24,8 +24,8 @@ class PathLimits(Constraint):
         ub3 = (self.sd_max - path.sd) / ctx.Ts
         lo = max(lb3, -self.sdd_max)  # (4.70)
         hi = min(ub3, self.sdd_max)
-        if lo > hi:  # ṡ already above ṡ_max by more than one cycle of braking: brake fully
-            lo = hi = -self.sdd_max
+        if lo > hi:  # ṡ outside [0, ṡ_max] by more than a cycle: the nearest allowed s̈
+            lo = hi = self.sdd_max if path.sd < 0.0 else -self.sdd_max
         A = np.zeros((1, ctx.n_u))
         A[0, ctx.n_joints] = 1.0
         return Rows(A, np.array([lo]), np.array([hi]))

@@ -9,7 +9,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from forcectl.solvers.registry import available_solvers, get_solver  # noqa: E402
+from forcectl.solvers.registry import available_solvers, get_solver
 
 STRICT_HQP_BACKENDS = ("hqp-proxsuite",)
 """Backends that promise the exact strict-priority, least-norm semantics.

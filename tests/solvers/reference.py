@@ -34,7 +34,8 @@ Numerics (documented, not hidden):
 * The fixed band of level ``j`` is widened by ``band_tol * (1 + |A_j x_j|)`` on each side
   (``1e-10`` first, see ``LADDER``), and further, if needed, to contain every later level's
   optimum (an interior-point answer meets the constraints only to solver tolerance), so
-  each QP of the cascade is feasible by construction. Without it, two frozen rows that are linearly dependent but whose
+  each QP of the cascade is feasible by construction. Without it, two frozen rows that are
+  linearly dependent but whose
   computed targets differ in the last digits would make the next QP infeasible. This
   perturbs residuals of lower levels by ``O(band_tol)``, far below the test tolerances.
 """
@@ -268,9 +269,7 @@ def nested_pinv_solution(levels: list[tuple[Matrix, Vector]], n: int) -> Vector:
     return x
 
 
-def assert_same_hierarchy(
-    got: Vector, expected: Vector, tol: float, context: str = ""
-) -> None:
+def assert_same_hierarchy(got: Vector, expected: Vector, tol: float, context: str = "") -> None:
     """Lexicographic comparison of per-level residual norms, highest priority first.
 
     At the first level where they differ by more than ``tol``: ``got`` worse means the

@@ -1,0 +1,32 @@
+"""Joint-velocity minimisation as the lowest level, Ts q̈ = −q̇ (4.71–4.72)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from ctxhelp import TS, random_context
+
+from forcectl.constraints import MinJointVelocity
+
+
+@pytest.mark.parametrize("n_paths", [0, 1])
+def test_rows_are_4_72(n_paths: int) -> None:
+    rng = np.random.default_rng(1)
+    ctx = random_context(rng, n_paths=n_paths)
+    rows = MinJointVelocity().rows(ctx)
+    n = ctx.n_joints
+    np.testing.assert_array_equal(rows.A[:, :n], TS * np.eye(n))
+    np.testing.assert_array_equal(rows.A[:, n:], 0.0)
+    np.testing.assert_array_equal(rows.lower, -ctx.qd)
+    np.testing.assert_array_equal(rows.upper, -ctx.qd)
+
+
+def test_residual_is_the_next_velocity() -> None:
+    """(4.71): the row residual A u − b is q̇[k+1] = q̇ + Ts q̈ (4.35), zero when it stops."""
+    rng = np.random.default_rng(2)
+    ctx = random_context(rng)
+    rows = MinJointVelocity().rows(ctx)
+    u = rng.normal(size=ctx.n_u)
+    np.testing.assert_allclose(rows.A @ u - rows.lower, ctx.qd + TS * u[:7], atol=1e-15)
+    stop = np.concatenate([-ctx.qd / TS, [0.0]])
+    np.testing.assert_allclose(rows.A @ stop - rows.lower, 0.0, atol=1e-15)

@@ -1,0 +1,38 @@
+"""Robot models for the model tests; makes the shared ``fdhelp`` module importable."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from forcectl.model.robot import RobotModel
+from forcectl.spec.load import load_robot
+
+REPO = Path(__file__).resolve().parents[2]
+ROBOTS = REPO / "robots"
+
+
+def build_robot(name: str) -> RobotModel:
+    path = ROBOTS / f"{name}.yaml"
+    spec, _ = load_robot(path)
+    return RobotModel(spec, path.resolve())
+
+
+@pytest.fixture(scope="session")
+def panda() -> RobotModel:
+    return build_robot("panda")
+
+
+@pytest.fixture(scope="session")
+def baxter() -> RobotModel:
+    return build_robot("baxter")
+
+
+@pytest.fixture(scope="session", params=["panda", "baxter"])
+def robot(request: pytest.FixtureRequest) -> RobotModel:
+    """Each shipped robot in turn."""
+    return build_robot(request.param)
