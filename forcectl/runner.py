@@ -25,6 +25,7 @@ from forcectl.model.frames import (
     normal_kinematics,
     tool_state,
 )
+from forcectl.monitor import PathWatch
 from forcectl.paths import Circle, Path, Segment
 from forcectl.recording.writer import LogWriter
 from forcectl.sim.contact import ElasticContact
@@ -72,7 +73,7 @@ class _PhaseRun:
     clik_rows: np.ndarray | None = None
     on_surface: bool = False
     """Waviness (5.24) applies: a circle in the surface frame."""
-    warned: bool = False
+    watch: PathWatch | None = None
 
 
 class Runner:
@@ -153,6 +154,7 @@ class Runner:
                 xzx_from_matrix(frame.rotation.T @ R),
                 np.array(rows, dtype=int),
                 on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
+                watch=PathWatch(phase.name, self.spec.path_error_warning, lim.sd_max),
             )
         self._event(
             "phase_start",
@@ -357,15 +359,11 @@ class Runner:
             if run.clik_rows.size:
                 err = (ref_frame - tool.x[:3])[run.clik_rows]
                 path_error = float(np.linalg.norm(err))
-                if path_error > self.spec.path_error_warning and not run.warned:
-                    run.warned = True
-                    msg = (
-                        f"path error {path_error * 1000:.1f} mm exceeds "
-                        f"{self.spec.path_error_warning * 1000:.1f} mm in phase '{name}' at "
-                        f"t = {t:.2f} s (out of reach or near a singularity?)"
-                    )
-                    self.warnings.append(msg)
-                    self._event("warning", msg, name)
+            assert run.watch is not None
+            msg = run.watch.update(t, plant.s, path_error, run.path.s_end)
+            if msg is not None:
+                self.warnings.append(msg)
+                self._event("warning", msg, name)
             lim = phase.path_limits
             assert lim is not None
             log.write(

@@ -328,7 +328,8 @@ class TaskSpec(Strict):
     scene: SceneSpec
     phases: list[PhaseSpec] = Field(min_length=1)
     path_error_warning: Positive = 0.01
-    """Warn once when the tool's position error on the path exceeds this [m]."""
+    """Warn once per phase when the tool's position error on the path exceeds this [m]
+    (or when the path stalls: see ``forcectl.monitor``)."""
 
     @field_validator("sensing", mode="before")
     @classmethod

@@ -87,7 +87,11 @@ def test_unreachable_path_warns_once_and_is_reported(tmp_path):
     assert len(warnings) == 1
     assert "wipe" in warnings[0]["message"] and "t =" in warnings[0]["message"]
     assert result.metrics["warnings"] == [warnings[0]["message"]]
-    assert result.metrics["phases"]["wipe"]["path_error_max"] > task.task.spec.path_error_warning
+    # the hierarchy keeps the tool on its path and gives way on s (a decision variable of
+    # the CLIK level): the arm stalls at the edge of its workspace, and says so
+    assert "stalled" in warnings[0]["message"] or "path error" in warnings[0]["message"]
+    s = result.log.column("/path", "s")
+    assert s[-1] < 0.5 * task.phases[2].spec.path.circle.turns * 2 * np.pi
 
 
 def test_runs_never_overwrite(tmp_path):

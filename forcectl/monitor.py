@@ -1,0 +1,46 @@
+"""Watch a path phase for a path the arm cannot follow: a growing error or a stalled path."""
+
+from __future__ import annotations
+
+
+class PathWatch:
+    """One warning per phase, when the tool leaves its path or the path stops progressing.
+
+    An arm that cannot follow (out of reach, singular) shows either as a growing position
+    error on the CLIK rows, or — because ``sdd`` is a decision variable of the CLIK level
+    (4.55) — as the abscissa s stalling while the planner still asks for motion.
+    """
+
+    def __init__(self, phase: str, error_limit: float, sd_max: float, window: float = 1.0) -> None:
+        self.phase = phase
+        self.error_limit = error_limit
+        self.min_progress = 0.02 * sd_max * window
+        """Less than 2 % of full speed over a window counts as stalled."""
+        self.window = window
+        self.warned = False
+        self._mark: tuple[float, float] | None = None
+
+    def update(self, t: float, s: float, path_error: float | None, s_end: float) -> str | None:
+        """A warning message the first time something is wrong in this phase, else None."""
+        if self.warned:
+            return None
+        message = None
+        if path_error is not None and path_error > self.error_limit:
+            message = (
+                f"path error {path_error * 1000:.1f} mm exceeds {self.error_limit * 1000:.1f} mm "
+                f"in phase '{self.phase}' at t = {t:.2f} s (out of reach or near a singularity?)"
+            )
+        elif self._mark is None:
+            self._mark = (t, s)
+        elif t - self._mark[0] >= self.window:
+            progress = s - self._mark[1]
+            if progress < self.min_progress and s_end - s > self.min_progress:
+                message = (
+                    f"path stalled in phase '{self.phase}' at t = {t:.2f} s: s advanced "
+                    f"{progress:.3g} in {self.window:g} s at s = {s:.3g} "
+                    "(out of reach or near a singularity?)"
+                )
+            self._mark = (t, s)
+        if message is not None:
+            self.warned = True
+        return message
