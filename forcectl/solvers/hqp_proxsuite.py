@@ -86,8 +86,8 @@ class _Kept:
             return True
         y = self.C @ x
         scale = 1.0 + np.abs(y)
-        return bool(np.all(y >= self.lower - _FEAS_TOL * scale)) and bool(
-            np.all(y <= self.upper + _FEAS_TOL * scale)
+        return bool((y >= self.lower - _FEAS_TOL * scale).all()) and bool(
+            (y <= self.upper + _FEAS_TOL * scale).all()
         )
 
 
@@ -121,7 +121,7 @@ class ProxsuiteHQP:
             n_qp += used_qp
         except _QPFailure:
             return self._failed(problem, start, n_qp)
-        if not np.all(np.isfinite(x)):
+        if not np.isfinite(x).all():
             return self._failed(problem, start, n_qp)
         return Solution(
             x=x,
@@ -147,7 +147,7 @@ class ProxsuiteHQP:
             return x, Z, 0
         eq = level.is_equality
         AZ = A @ Z
-        if np.all(eq):
+        if eq.all():
             dz, null_AZ = min_norm_lstsq(AZ, lower - A @ x)
             x_try = x + Z @ dz
             if kept.holds(x_try):
@@ -156,13 +156,13 @@ class ProxsuiteHQP:
             x_ok = self._satisfying_point(level, x, Z, AZ, kept)
             if x_ok is not None:
                 # every row holds: zero slack is optimal; equalities freeze, inequalities stay
-                Z_new = Z @ null_space(AZ[eq]) if np.any(eq) else Z
+                Z_new = Z @ null_space(AZ[eq]) if eq.any() else Z
                 kept.add(A[~eq], lower[~eq], upper[~eq])
                 return x_ok, Z_new, 0
         dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
         x_new = x + Z @ dz
         frozen = eq | (np.abs(w) > _SLACK_TOL)
-        Z_new = Z @ null_space(AZ[frozen]) if np.any(frozen) else Z
+        Z_new = Z @ null_space(AZ[frozen]) if frozen.any() else Z
         kept.add(A[~frozen], lower[~frozen], upper[~frozen])
         return x_new, Z_new, 1
 
@@ -185,10 +185,10 @@ class ProxsuiteHQP:
             tol = _FEAS_TOL * (1.0 + np.abs(y))
             low = y < lower - tol
             high = y > upper + tol
-            if not np.any(low | high):
+            if not (low | high).any():
                 return x_try if kept.holds(x_try) else None
             new = (low | high) & ~pinned
-            if not np.any(new) and np.any(pinned & ~eq & (low | high)):
+            if not new.any() and (pinned & ~eq & (low | high)).any():
                 return None  # the pinned system itself cannot be met
             pinned |= low | high
             target = np.where(low & ~eq, lower, np.where(high & ~eq, upper, target))
@@ -257,6 +257,6 @@ class ProxsuiteHQP:
             ok = (out.PROXQP_SOLVED, out.PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE)
             if result.info.status not in ok or result.info.pri_res > 1e-6:
                 raise _QPFailure(str(result.info.status))
-        if not np.all(np.isfinite(result.x)):
+        if not np.isfinite(result.x).all():
             raise _QPFailure("non-finite solution")
         return np.asarray(result.x, dtype=float)

@@ -42,6 +42,7 @@ class Level:
         object.__setattr__(self, "A", A)
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
+        object.__setattr__(self, "_eq", lower == upper)
 
     @property
     def n_rows(self) -> int:
@@ -50,7 +51,8 @@ class Level:
     @property
     def is_equality(self) -> NDArray[np.bool_]:
         """Rows with ``lower == upper``."""
-        return np.asarray(self.lower == self.upper)
+        eq: NDArray[np.bool_] = self._eq  # type: ignore[attr-defined]
+        return eq
 
     def violation(self, x: Vector) -> Vector:
         """Per-row violation of ``lower <= A x <= upper`` in row units (0 inside the band)."""
