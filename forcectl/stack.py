@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.analysis.stability import force_loop_poles, is_asymptotically_stable
+from forcectl.analysis.stability import force_loop_poles, loop_poles
 from forcectl.constraints import (
     CartesianLimits,
     ClosedLoopIK,
@@ -145,19 +145,25 @@ def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, K_amb: float)
 def _check_force_loop(
     delta1: float, delta2: float, K: float, K_amb: float, Ts: float, loc: Any, task: LoadedTask
 ) -> None:
-    """Reject time constants that make the force loop (4.27) unstable or marginal."""
+    """Reject time constants that make the force loop unstable or marginal.
+
+    Poles of (4.27) for δ2 = Ts; for another δ2, of the same closed loop (4.24–4.25) with
+    δ2 kept (``forcectl.analysis.stability.loop_poles``).
+    """
     G, R = delta1 / Ts, K / K_amb
-    if not is_asymptotically_stable(G, R):
-        poles = ", ".join(f"{abs(p):.3f}" for p in force_loop_poles(G, R))
+    poles = force_loop_poles(G, R) if delta2 == Ts else loop_poles(Ts, delta1, delta2, K, K_amb)
+    radius = float(np.max(np.abs(poles)))
+    if radius >= 1.0 - 1e-9:
+        mags = ", ".join(f"{abs(p):.3f}" for p in poles)
         why = (
             f"delta1 = {delta1:g} s must be greater than the cycle time Ts = {Ts:g} s"
             if G <= 1.0
-            else f"delta1 = {delta1:g} s with K/K_amb = {R:g}"
+            else f"delta1 = {delta1:g} s, delta2 = {delta2:g} s with K/K_amb = {R:g}"
         )
         raise task.error(
             (*loc, "delta1"),
             f"{why}: the force loop (4.27) with G = δ1/Ts = {G:.3g}, R = {R:.3g} has pole "
-            f"magnitudes {poles} (needs < 1; G = 1 is the stability limit of 4.28)",
+            f"magnitudes {mags} (needs < 1; G = 1 is the stability limit of 4.28)",
         )
     if delta2 > delta1:
         raise task.error(

@@ -32,4 +32,13 @@ class CartesianLimits(Constraint):
         ub1 = (self.v_max - xd - Ts * bias) / Ts
         lb2 = -self.a_max - bias  # (4.66)
         ub2 = self.a_max - bias
-        return Rows(joint_rows(ctx, J), np.maximum(lb1, lb2), np.minimum(ub1, ub2))
+        lo = np.maximum(lb1, lb2)  # (4.69)
+        hi = np.minimum(ub1, ub2)
+        # |ẋ| already so far above ẋ_max that one cycle at ẍ_max cannot bring it back:
+        # decelerate as hard as allowed (the acceleration band), as JointLimits does
+        empty = lo > hi
+        if empty.any():
+            brake = np.where(xd > 0.0, lb2, ub2)
+            lo = np.where(empty, brake, lo)
+            hi = np.where(empty, brake, hi)
+        return Rows(joint_rows(ctx, J), lo, hi)

@@ -41,6 +41,8 @@ class ForceReference(_ForceRow):
 
     def __init__(self, reference: float, delta1: float, delta2: float, stiffness: float) -> None:
         super().__init__(delta1, delta2, stiffness)
+        if not np.isfinite(reference):
+            raise ValueError(f"ForceReference: reference must be finite, got {reference}")
         self.reference = reference
 
     def rows(self, ctx: CycleContext) -> Rows:
@@ -60,6 +62,8 @@ class ForceBounds(_ForceRow):
         self, lower: float, upper: float, delta1: float, delta2: float, stiffness: float
     ) -> None:
         super().__init__(delta1, delta2, stiffness)
+        if not (np.isfinite(lower) and np.isfinite(upper)):
+            raise ValueError(f"ForceBounds: bounds must be finite, got {lower}, {upper}")
         if lower > upper:
             raise ValueError(f"ForceBounds: lower = {lower} N is greater than upper = {upper} N")
         self.lower = lower

@@ -25,11 +25,15 @@ def resolve_urdf(spec: RobotSpec, robot_path: Path) -> Path:
             dist = importlib.metadata.distribution(spec.urdf.package)
         except importlib.metadata.PackageNotFoundError:
             raise SpecError(
-                f"package {spec.urdf.package!r} is not installed (pip install {spec.urdf.package})"
+                f"package {spec.urdf.package!r} is not installed (pip install {spec.urdf.package})",
+                ("urdf", "package"),
             ) from None
         base = Path(str(dist.locate_file("")))
-        candidates = [base / spec.urdf.path, base / "cmeel.prefix/share" / spec.urdf.package]
-        candidates[1] = candidates[1] / spec.urdf.path
+        # cmeel wheels (example-robot-data) keep their data under cmeel.prefix/share/<name>
+        candidates = [
+            base / spec.urdf.path,
+            base / "cmeel.prefix/share" / spec.urdf.package / spec.urdf.path,
+        ]
         path = next((c for c in candidates if c.is_file()), candidates[0])
     if not path.is_file():
         raise SpecError(f"URDF {path} not found", ("urdf", "path"))

@@ -29,6 +29,13 @@ def _clean(obj: Any) -> Any:
     return obj
 
 
+def _target(force: dict[str, Any]) -> str:
+    bounds = f"{_fmt(force['lower'])}–{_fmt(force['upper'])}" if "lower" in force else ""
+    if "reference" in force:
+        return _fmt(force["reference"]) + (f" ({bounds})" if bounds else "")
+    return bounds or "–"
+
+
 def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
     """The short per-phase table (also printed at the end of a run)."""
     rows = []
@@ -38,11 +45,9 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
             [
                 name,
                 _fmt(p["duration"]),
-                _fmt(force.get("reference", force.get("lower")))
-                + (f"–{_fmt(force['upper'])}" if "upper" in force else ""),
-                _fmt(force.get("steady_mean"))
-                if "steady_mean" in force
-                else _fmt(force.get("steady_mean_abs_error")),
+                _target(force),
+                _fmt(force.get("steady_mean")),
+                _fmt(force.get("steady_mean_abs_error")),
                 _fmt(force.get("error_rms")),
                 _fmt(force.get("peak", p.get("force_peak"))),
                 _fmt(p.get("path_error_max"), 1000),
@@ -53,12 +58,13 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
 
 PHASE_HEADER = [
     "phase",
-    "duration [s]",
-    "f ref/bounds [N]",
-    "steady f mean | |e| [N]",
-    "f error RMS [N]",
+    "time [s]",
+    "f ref (bounds) [N]",
+    "steady f [N]",
+    "steady |e| [N]",
+    "e RMS [N]",
     "f peak [N]",
-    "path error max [mm]",
+    "path err [mm]",
 ]
 
 

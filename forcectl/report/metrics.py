@@ -45,6 +45,7 @@ def force_metrics(
     }
     t0 = t[0] if t.size else 0.0
     steady = t - t0 >= TRANSIENT
+    out["steady_mean"] = float(np.mean(f[steady])) if np.any(steady) else float("nan")
     if np.all(np.isfinite(ref)) and ref.size:
         e = f - ref
         band = max(SETTLING_BAND * float(np.max(np.abs(ref))), 0.02)
@@ -69,7 +70,6 @@ def force_metrics(
             lower=float(lo[0]),
             upper=float(hi[0]),
             steady_within_bounds=float(np.mean(inside[steady])) if np.any(steady) else float("nan"),
-            steady_mean=float(np.mean(f[steady])) if np.any(steady) else float("nan"),
             steady_min=float(np.min(f[steady])) if np.any(steady) else float("nan"),
             steady_max=float(np.max(f[steady])) if np.any(steady) else float("nan"),
         )

@@ -41,9 +41,9 @@ def _construct(node: yaml.Node, loc: Location, lines: dict[Location, int]) -> An
             try:
                 duplicate = key in out
             except TypeError:
-                raise _KeyProblem(line, "a mapping key must be a plain value") from None
+                raise _KeyProblem(line, loc, "a mapping key must be a plain value") from None
             if duplicate:
-                raise _KeyProblem(line, f"duplicate key {key!r}")
+                raise _KeyProblem(line, (*loc, key), f"duplicate key {key!r}")
             lines[(*loc, key)] = key_node.start_mark.line + 1
             out[key] = _construct(value_node, (*loc, key), lines)
         return out
@@ -56,9 +56,16 @@ _SCALAR_LOADER = yaml.SafeLoader("")
 
 
 class _KeyProblem(Exception):
-    def __init__(self, line: int, message: str) -> None:
+    def __init__(self, line: int, loc: Location, message: str) -> None:
         super().__init__(message)
         self.line = line
+        self.where = (
+            "".join(
+                f"[{p}]" if isinstance(p, int) else (f".{p}" if i else str(p))
+                for i, p in enumerate(loc)
+            )
+            or "(top level)"
+        )
 
 
 def _scalar(node: yaml.Node) -> Any:
@@ -90,7 +97,7 @@ def load_yaml(path: Path) -> LocatedDocument:
     try:
         data = _construct(node, (), lines)
     except _KeyProblem as exc:
-        raise SpecError(f"{path}:{exc.line}: {exc}") from None
+        raise SpecError(f"{path}:{exc.line}: {exc.where}: {exc}") from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 1

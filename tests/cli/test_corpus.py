@@ -61,11 +61,6 @@ CASES = [parse_header(p) for p in sorted(CORPUS.glob("bad_*.yaml"))]
 KNOWN_BUGS = {
     "bad_yaml_unclosed_bracket": "the line reported is where PyYAML noticed (15, the next key), "
     "not the line of the unclosed '[' (14); load_yaml drops the context_mark",
-    "bad_yaml_mapping_key": "a mapping as a key raises TypeError (unhashable dict) in "
-    "yamlload._construct: a traceback, exit code 1",
-    "bad_robot_urdf_package": "an uninstalled urdf.package is reported at urdf.path (line 5), "
-    "not urdf.package (line 4): stack.compile_task maps any message with 'package' to "
-    "('urdf', 'path')",
 }
 
 

@@ -26,8 +26,10 @@ def test_bounds_are_4_65_4_66_combined_by_4_69() -> None:
         lb2, ub2 = -a_max - b, a_max - b  # (4.66)
         rows = CartesianLimits(v_max, a_max).rows(ctx)
         np.testing.assert_array_equal(rows.A, np.hstack([J, np.zeros((3, 1))]))
-        np.testing.assert_allclose(rows.lower, np.maximum(lb1, lb2), rtol=1e-12, atol=1e-9)
-        np.testing.assert_allclose(rows.upper, np.minimum(ub1, ub2), rtol=1e-12, atol=1e-9)
+        lo, hi = np.maximum(lb1, lb2), np.minimum(ub1, ub2)
+        band = lo <= hi  # rows with an empty band are pinned (next test)
+        np.testing.assert_allclose(rows.lower[band], lo[band], rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(rows.upper[band], hi[band], rtol=1e-12, atol=1e-9)
 
 
 def test_bounds_keep_next_velocity_and_acceleration_inside() -> None:
@@ -51,16 +53,25 @@ def test_bounds_keep_next_velocity_and_acceleration_inside() -> None:
             assert np.all(tight)
 
 
-def test_band_is_not_empty_for_reachable_states() -> None:
-    """max(lb) ≤ min(ub) exactly when |ẋ| ≤ ẋ_max + Ts ẍ_max (derived from 4.65–4.66)."""
+def test_unreachable_rows_are_pinned_to_the_hardest_braking() -> None:
+    """(4.65) and (4.66) cannot both hold when |ẋ| > ẋ_max + Ts ẍ_max (derived from them):
+    such a row is pinned to ẍ = ∓ẍ_max against the motion; the others keep a band."""
     rng = np.random.default_rng(3)
     v_max, a_max = 0.1, 1.5
+    seen = 0
     for _ in range(30):
         ctx = random_context(rng)
         assert ctx.tool is not None
         rows = CartesianLimits(v_max, a_max).rows(ctx)
-        reachable = np.abs(ctx.tool.xd[:3]) <= v_max + TS * a_max
-        np.testing.assert_array_equal(rows.lower <= rows.upper, reachable)
+        xd, bias = ctx.tool.xd[:3], ctx.tool.bias[:3]
+        reachable = np.abs(xd) <= v_max + TS * a_max
+        assert np.all(rows.lower[reachable] <= rows.upper[reachable])
+        pinned = ~reachable
+        seen += int(pinned.sum())
+        np.testing.assert_array_equal(rows.lower[pinned], rows.upper[pinned])
+        brake = -np.sign(xd[pinned]) * a_max - bias[pinned]  # ẍ = J̇q̇ + J q̈ = ∓ẍ_max
+        np.testing.assert_allclose(rows.lower[pinned], brake, rtol=1e-12, atol=1e-12)
+    assert seen > 0  # the random states do include unreachable rows
 
 
 def test_needs_a_tool() -> None:
