@@ -56,6 +56,10 @@ class Stack:
     def problem(self, ctx: CycleContext) -> HierarchicalProblem:
         out = []
         for level in self.levels:
+            if len(level.constraints) == 1:
+                r = level.constraints[0].rows(ctx)
+                out.append(Level(r.A, r.lower, r.upper, level.name))
+                continue
             rows = [c.rows(ctx) for c in level.constraints]
             out.append(
                 Level(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import abc
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,6 +92,14 @@ class Constraint(abc.ABC):
 
     def describe(self) -> str:
         return self.name
+
+
+@functools.lru_cache(maxsize=64)
+def identity_rows(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
+    """``scale · [I 0]`` over ``u = [qdd; sdd]`` (shared, read-only: built once per shape)."""
+    A = np.hstack([scale * np.eye(n_joints), np.zeros((n_joints, n_paths))])
+    A.setflags(write=False)
+    return A
 
 
 def joint_rows(ctx: CycleContext, A_joints: Matrix) -> Matrix:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.constraints.base import Constraint, CycleContext, Rows, joint_rows
+from forcectl.constraints.base import Constraint, CycleContext, Rows, identity_rows
 from forcectl.solvers.problem import Vector
 
 
@@ -38,8 +38,16 @@ def braking_bounds(
     that cannot be saved in one cycle), the acceleration bound wins and the row is pinned
     to the admissible acceleration nearest to the position/velocity interval.
     """
-    ub1 = position_upper_bound(q, qd, upper, a_max, Ts)  # (4.43)
-    lb2 = -position_upper_bound(-q, -qd, -lower, a_max, Ts)  # (4.44), by symmetry
+    n = q.shape[0]
+    # (4.43) for the upper limit and, mirrored, (4.44) for the lower one, in one pass
+    both = position_upper_bound(
+        np.concatenate([q, -q]),
+        np.concatenate([qd, -qd]),
+        np.concatenate([upper, -lower]),
+        np.concatenate([a_max, a_max]),
+        Ts,
+    )
+    ub1, lb2 = both[:n], -both[n:]
     ub3 = (v_max - qd) / Ts  # (4.45)
     lb3 = -(v_max + qd) / Ts  # (4.46)
     lo_pv = np.maximum(lb2, lb3)
@@ -66,4 +74,4 @@ class JointLimits(Constraint):
         lo, hi = braking_bounds(
             ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max, ctx.Ts
         )
-        return Rows(joint_rows(ctx, np.eye(ctx.n_joints)), lo, hi)
+        return Rows(identity_rows(ctx.n_joints, ctx.n_paths), lo, hi)

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from forcectl.constraints.base import Constraint, CycleContext, Rows, joint_rows
+from forcectl.constraints.base import Constraint, CycleContext, Rows, identity_rows
 
 
 class MinJointVelocity(Constraint):
     name = "min_joint_velocity"
 
     def rows(self, ctx: CycleContext) -> Rows:
-        return Rows.equality(joint_rows(ctx, ctx.Ts * np.eye(ctx.n_joints)), -ctx.qd)
+        return Rows.equality(identity_rows(ctx.n_joints, ctx.n_paths, ctx.Ts), -ctx.qd)

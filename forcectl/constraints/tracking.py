@@ -9,7 +9,7 @@ from forcectl.constraints.base import (
     ContextError,
     CycleContext,
     Rows,
-    joint_rows,
+    identity_rows,
     require_path,
 )
 
@@ -68,5 +68,5 @@ class JointReference(_Tracking):
         target = ctx.joint_target
         if target is None:
             raise ContextError("joint_reference needs a joint move")
-        A = joint_rows(ctx, np.eye(ctx.n_joints))
+        A = identity_rows(ctx.n_joints, ctx.n_paths)
         return self._stack(ctx.Ts, A, ctx.q, ctx.qd, target.q_ref, target.qd_ref)

@@ -17,6 +17,18 @@ Vector = NDArray[np.float64]
 Matrix = NDArray[np.float64]
 
 
+def _as_matrix(a: object) -> Matrix:
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 2:
+        return a
+    return np.atleast_2d(np.asarray(a, dtype=float))
+
+
+def _as_vector(a: object) -> Vector:
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1:
+        return a
+    return np.asarray(a, dtype=float).reshape(-1)
+
+
 @dataclass(frozen=True)
 class Level:
     """One priority level: rows ``lower <= A x <= upper``.
@@ -31,9 +43,9 @@ class Level:
     name: str = ""
 
     def __post_init__(self) -> None:
-        A = np.atleast_2d(np.asarray(self.A, dtype=float))
-        lower = np.asarray(self.lower, dtype=float).reshape(-1)
-        upper = np.asarray(self.upper, dtype=float).reshape(-1)
+        A = _as_matrix(self.A)
+        lower = _as_vector(self.lower)
+        upper = _as_vector(self.upper)
         if A.shape[0] != lower.shape[0] or A.shape[0] != upper.shape[0]:
             raise ValueError(
                 f"Level {self.name!r}: A has {A.shape[0]} rows but lower/upper have "
