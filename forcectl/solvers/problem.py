@@ -96,7 +96,11 @@ class HierarchicalProblem:
 
     def residuals(self, x: Vector) -> Vector:
         """Norm of each level's violation at ``x``, in row units."""
-        return np.array([float(np.linalg.norm(level.violation(x))) for level in self.levels])
+        out = np.empty(len(self.levels))
+        for i, level in enumerate(self.levels):
+            v = level.violation(x)
+            out[i] = np.sqrt(v @ v)
+        return out
 
 
 class SolveStatus(enum.Enum):

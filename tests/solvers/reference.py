@@ -10,11 +10,11 @@ Why this is an independent check of ``hqp-proxsuite``:
 * **Different formulation.** Every level is a QP over the *full* variable space
   ``(x, w_i)``; the higher levels enter as explicit constraints on ``x``, not through a
   basis of their null space. There is no null-space basis, no SVD, no rank decision and
-  no "kept inequality" bookkeeping anywhere in this module.
+  no "frozen vs kept" classification of rows anywhere in this module.
 * **Different solver.** The QPs are solved by Clarabel, an interior-point method, instead
   of ProxSuite's proximal augmented Lagrangian.
 * **No shortcuts.** There is no equality-only fast path and no "already feasible" skip:
-  every level costs one QP, and the least-norm step is one more QP.
+  every non-empty level costs one QP, and the least-norm step is one more QP.
 
 The cascade (3.11–3.15 in its plain, full-space form). For level ``i``::
 
@@ -23,21 +23,24 @@ The cascade (3.11–3.15 in its plain, full-space form). For level ``i``::
                   l_j <= A_j x - w_j* <= u_j     for every higher level j
 
 with ``w_j*`` fixed at level ``j``'s optimal slack. The optimal slack of a level is unique
-(strictly convex in ``w``), so the second line is *exactly* the optimal set of level ``j``:
-an ``x`` of the previous optimal set is optimal for ``j`` iff its violation vector equals
-``w_j*``. Infinite bounds drop that side of a row.
+(the objective is strictly convex in ``w``), so the second line is *exactly* the optimal
+set of level ``j``: an ``x`` of the previous optimal set is optimal for ``j`` iff its
+violation vector equals ``w_j*``. Infinite bounds drop that side of a row. Finally
+``min ||x||^2`` over all the levels' optimal sets.
 
 Numerics (documented, not hidden):
 
 * ``w_j*`` is taken as the signed violation ``A_j x_j - clip(A_j x_j, l_j, u_j)`` at the
-  level-``j`` optimum ``x_j``, so ``x_j`` satisfies the fixed band exactly.
+  level-``j`` optimum ``x_j``, so ``x_j`` satisfies its own fixed band exactly.
 * The fixed band of level ``j`` is widened by ``band_tol * (1 + |A_j x_j|)`` on each side
   (``1e-10`` first, see ``LADDER``), and further, if needed, to contain every later level's
-  optimum (an interior-point answer meets the constraints only to solver tolerance), so
-  each QP of the cascade is feasible by construction. Without it, two frozen rows that are
-  linearly dependent but whose
-  computed targets differ in the last digits would make the next QP infeasible. This
-  perturbs residuals of lower levels by ``O(band_tol)``, far below the test tolerances.
+  optimum (an interior-point answer meets constraints only to solver tolerance), so each
+  QP of the cascade is feasible by construction. Without the widening, two frozen rows that
+  are linearly dependent but whose computed targets differ in the last digits would make
+  the next QP infeasible. This perturbs lower levels by ``O(band_tol)``.
+* Every problem is solved twice, at two different settings; their difference is reported
+  as the reference's uncertainty. On the random problems of ``problems.py`` the reference
+  agrees with a high-accuracy solve to ~1e-9 typically and ~5e-6 (row units) at worst.
 """
 
 from __future__ import annotations
@@ -52,9 +55,20 @@ from forcectl.solvers.problem import HierarchicalProblem, Level, Matrix, Vector
 
 _ACCEPTED = {"Solved", "AlmostSolved"}
 
+LADDER: tuple[tuple[float, float], ...] = (
+    (1e-11, 1e-10),
+    (1e-10, 1e-10),
+    (1e-10, 1e-9),
+    (1e-9, 1e-8),
+)
+"""``(Clarabel tolerance, band_tol)`` pairs tried in turn until the whole cascade solves."""
+
+CHECK_LADDER: tuple[tuple[float, float], ...] = ((1e-10, 1e-8), (1e-9, 1e-8), (1e-9, 1e-7))
+"""Settings of the second, cross-checking cascade (a 100x wider band than the first)."""
+
 
 class ReferenceFailure(RuntimeError):
-    """Clarabel did not solve one of the cascade's QPs."""
+    """Clarabel did not solve one of the cascade's QPs at any of the settings tried."""
 
 
 @dataclass(frozen=True)
@@ -68,7 +82,23 @@ class ReferenceSolution:
     settings: tuple[float, float]
     """The ``(tol, band_tol)`` of ``LADDER`` that solved it."""
     max_widen: float
-    """Largest widening of any frozen band, row units (``band_tol`` scale unless covering)."""
+    """Largest widening of any frozen band, row units."""
+    residual_uncertainty: Vector
+    """Per level, ``|residuals - residuals'|`` against the cross-checking cascade
+    (``CHECK_LADDER``): an a-posteriori estimate of the reference's own error."""
+    x_uncertainty: float
+    """``||x - x'||`` against the cross-checking cascade."""
+
+
+@dataclass(frozen=True)
+class _CascadeResult:
+    x: Vector
+    level_optima: Vector
+    settings: tuple[float, float]
+    max_widen: float
+
+
+# --- Clarabel plumbing -------------------------------------------------------------------
 
 
 def _settings(tol: float) -> clarabel.DefaultSettings:
@@ -118,18 +148,21 @@ class _Constraints:
 
 
 def _solve_qp(P_diag: Vector, cons: _Constraints, tol: float, what: str) -> Vector:
-    P = sp.csc_matrix(sp.diags(P_diag))
-    q = np.zeros(cons.dim)
+    """``argmin ½ zᵀ diag(P_diag) z`` subject to ``cons``."""
     A, b, cones = cons.assemble()
     if not cones:
-        # Unconstrained with P = diag(P_diag) >= 0 and q = 0: z = 0 is optimal (and least norm).
+        # Unconstrained, P >= 0 diagonal and no linear term: z = 0 is optimal.
         return np.zeros(cons.dim)
-    solver = clarabel.DefaultSolver(P, q, A, b, cones, _settings(tol))
+    P = sp.csc_matrix(sp.diags(P_diag))
+    solver = clarabel.DefaultSolver(P, np.zeros(cons.dim), A, b, cones, _settings(tol))
     result = solver.solve()
     status = str(result.status)
     if status not in _ACCEPTED:
         raise ReferenceFailure(f"Clarabel: {status} while solving {what}")
     return np.asarray(result.x, dtype=float)
+
+
+# --- the cascade -------------------------------------------------------------------------
 
 
 def _signed_violation(level: Level, x: Vector) -> Vector:
@@ -138,13 +171,12 @@ def _signed_violation(level: Level, x: Vector) -> Vector:
 
 
 class _Frozen:
-    """Level ``j``'s optimal set as bands ``l_j + w_j* - widen <= A_j x <= u_j + w_j* + widen``."""
+    """Level ``j``'s optimal set: ``l_j + w_j* - widen <= A_j x <= u_j + w_j* + widen``."""
 
     def __init__(self, level: Level, x_j: Vector, band_tol: float) -> None:
         self.level = level
-        y = level.A @ x_j
         self.w_star = _signed_violation(level, x_j)
-        self.widen = band_tol * (1.0 + np.abs(y))
+        self.widen = band_tol * (1.0 + np.abs(level.A @ x_j))
         self._lo = level.lower + self.w_star  # ±inf sides stay infinite
         self._hi = level.upper + self.w_star
 
@@ -157,7 +189,7 @@ class _Frozen:
         return self._hi + self.widen
 
     def cover(self, x: Vector) -> None:
-        """Widen rows that ``x`` (a later level's optimum) misses, so it stays feasible."""
+        """Widen the rows that ``x`` (a later level's optimum) misses, so it stays feasible."""
         y = self.level.A @ x
         excess = np.maximum(self.lo - y, 0.0) + np.maximum(y - self.hi, 0.0)
         self.widen = self.widen + 2.0 * excess
@@ -171,31 +203,7 @@ class _Frozen:
             cons.band(row, lo[k], hi[k])
 
 
-LADDER: tuple[tuple[float, float], ...] = (
-    (1e-11, 1e-10),
-    (1e-10, 1e-10),
-    (1e-10, 1e-9),
-    (1e-9, 1e-8),
-)
-"""``(Clarabel tolerance, band_tol)`` pairs tried in turn until the whole cascade solves."""
-
-
-def reference_solve(problem: HierarchicalProblem) -> ReferenceSolution:
-    """The lexicographic least-norm optimum of ``problem`` by a full-space Clarabel cascade.
-
-    Tries the settings of ``LADDER`` from the tightest; a Clarabel failure (it reports
-    ``NumericalError`` on some thin-band problems at the tightest tolerance) moves to the next.
-    """
-    failures = []
-    for tol, band_tol in LADDER:
-        try:
-            return _cascade(problem, tol, band_tol)
-        except ReferenceFailure as exc:
-            failures.append(f"tol={tol:g}, band_tol={band_tol:g}: {exc}")
-    raise ReferenceFailure("; ".join(failures))
-
-
-def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> ReferenceSolution:
+def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> _CascadeResult:
     n = problem.n_variables
     frozen: list[_Frozen] = []
     optima = []
@@ -214,8 +222,6 @@ def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> Refer
             f.add_to(cons)
         z = _solve_qp(np.concatenate([np.zeros(n), np.ones(m)]), cons, tol, f"level {i}")
         x_i = z[:n]
-        # Interior-point answers meet the higher bands only to solver tolerance: widen those
-        # bands to take x_i in, so the next QP is feasible by construction.
         for f in frozen:
             f.cover(x_i)
         new = _Frozen(level, x_i, band_tol)
@@ -225,13 +231,97 @@ def _cascade(problem: HierarchicalProblem, tol: float, band_tol: float) -> Refer
     for f in frozen:
         f.add_to(cons)
     x = _solve_qp(np.ones(n), cons, tol, "the least-norm step")
-    max_widen = max((float(np.max(f.widen)) for f in frozen if f.widen.size), default=0.0)
+    max_widen = max((float(np.max(f.widen)) for f in frozen), default=0.0)
+    return _CascadeResult(x, np.array(optima), (tol, band_tol), max_widen)
+
+
+def _first_that_solves(
+    problem: HierarchicalProblem, ladder: tuple[tuple[float, float], ...]
+) -> _CascadeResult:
+    failures = []
+    for tol, band_tol in ladder:
+        try:
+            return _cascade(problem, tol, band_tol)
+        except ReferenceFailure as exc:
+            failures.append(f"tol={tol:g}, band_tol={band_tol:g}: {exc}")
+    raise ReferenceFailure("; ".join(failures))
+
+
+def reference_solve(problem: HierarchicalProblem) -> ReferenceSolution:
+    """The lexicographic least-norm optimum of ``problem`` by a full-space Clarabel cascade.
+
+    The cascade runs at the first settings of ``LADDER`` that solve every QP (Clarabel
+    reports ``NumericalError``/``PrimalInfeasible`` on a few thin-band problems at the
+    tightest ones), then once more at ``CHECK_LADDER`` settings; the difference between the
+    two is returned as the reference's uncertainty, so that a test can widen its tolerance
+    on the rare ill-conditioned problem instead of blaming a backend for the reference's
+    own error.
+    """
+    main = _first_that_solves(problem, LADDER)
+    check = _first_that_solves(problem, CHECK_LADDER)
+    residuals = problem.residuals(main.x)
     return ReferenceSolution(
-        x=x,
-        residuals=problem.residuals(x),
-        level_optima=np.array(optima),
-        settings=(tol, band_tol),
-        max_widen=max_widen,
+        x=main.x,
+        residuals=residuals,
+        level_optima=main.level_optima,
+        settings=main.settings,
+        max_widen=main.max_widen,
+        residual_uncertainty=np.abs(residuals - problem.residuals(check.x)),
+        x_uncertainty=float(np.linalg.norm(main.x - check.x)),
+    )
+
+
+# --- comparing a backend with the reference ----------------------------------------------
+
+RES_RTOL = 1e-6
+"""Per-level residual tolerance ``RES_RTOL * (1 + residual)`` (row units) ..."""
+X_RTOL = 1e-5
+"""... and ``X_RTOL * (1 + ||x||)`` on ``x``; both plus 10x the reference's uncertainty."""
+
+
+def assert_same_hierarchy(
+    got: Vector, expected: Vector, tol: Vector | float, context: str = ""
+) -> None:
+    """Lexicographic comparison of per-level residual norms, highest priority first.
+
+    At the first level where they differ by more than ``tol``: ``got`` worse means the
+    backend broke priority or optimality; ``got`` better, with every higher level equal,
+    means the expected values were not optimal (or the backend is not feasible for the
+    higher levels' optimal sets in some way the residual norms do not show).
+    """
+    tols = np.broadcast_to(np.asarray(tol, dtype=float), np.shape(expected))
+    for k, (g, e, t) in enumerate(zip(got, expected, tols, strict=True)):
+        if g > e + t:
+            raise AssertionError(
+                f"{context}level {k}: residual {g:.9g} worse than expected {e:.9g} by "
+                f"{g - e:.2e} > tol {t:.1e} (higher levels equal within tolerance)\n"
+                f"  got      {np.array2string(np.asarray(got), precision=9)}\n"
+                f"  expected {np.array2string(np.asarray(expected), precision=9)}"
+            )
+        if g < e - t:
+            raise AssertionError(
+                f"{context}level {k}: residual {g:.9g} *better* than expected {e:.9g} by "
+                f"{e - g:.2e} > tol {t:.1e} with every higher level equal: the expected "
+                f"values are not the optimum, or a higher level's optimal set was left\n"
+                f"  got      {np.array2string(np.asarray(got), precision=9)}\n"
+                f"  expected {np.array2string(np.asarray(expected), precision=9)}"
+            )
+
+
+def assert_matches_reference(
+    problem: HierarchicalProblem, x: Vector, ref: ReferenceSolution, context: str = ""
+) -> None:
+    """``x`` has the reference's per-level residuals (lexicographically) and is close to it."""
+    res_tol = RES_RTOL * (1.0 + ref.residuals) + 10.0 * ref.residual_uncertainty
+    assert_same_hierarchy(problem.residuals(x), ref.residuals, res_tol, context)
+    x_tol = X_RTOL * (1.0 + float(np.linalg.norm(ref.x))) + 10.0 * ref.x_uncertainty
+    dx = float(np.linalg.norm(x - ref.x))
+    assert dx <= x_tol, (
+        f"{context}residuals match but ||x - x_ref|| = {dx:.2e} > tol {x_tol:.1e} "
+        f"(not the least-norm point of the optimal set?)\n"
+        f"  x     {np.array2string(x, precision=9)}\n"
+        f"  x_ref {np.array2string(ref.x, precision=9)}\n"
+        f"  ||x|| = {np.linalg.norm(x):.9g}, ||x_ref|| = {np.linalg.norm(ref.x):.9g}"
     )
 
 
@@ -253,8 +343,8 @@ def nested_pinv_solution(levels: list[tuple[Matrix, Vector]], n: int) -> Vector:
     ``x_k = x_{k-1} + (A_k N_{k-1})^+ (b_k - A_k x_{k-1})``,
     ``N_k = N_{k-1} - (A_k N_{k-1})^+ (A_k N_{k-1})`` with ``x_0 = 0, N_0 = I``
     (Siciliano–Slotine). Singular values below ``1e-9 * max(1, ||A_k||)`` count as zero,
-    relative to the *unprojected* level so that a level lying wholly in fixed directions
-    projects to (numerical) zero and is left alone.
+    relative to the *unprojected* level, so that a level lying wholly in directions fixed
+    above projects to (numerical) zero and is left alone.
     """
     x = np.zeros(n)
     N = np.eye(n)
@@ -269,23 +359,11 @@ def nested_pinv_solution(levels: list[tuple[Matrix, Vector]], n: int) -> Vector:
     return x
 
 
-def assert_same_hierarchy(got: Vector, expected: Vector, tol: float, context: str = "") -> None:
-    """Lexicographic comparison of per-level residual norms, highest priority first.
-
-    At the first level where they differ by more than ``tol``: ``got`` worse means the
-    backend broke priority or optimality; ``got`` better means the expected values were not
-    optimal (reference broken) or the backend bought it by a difference at a higher level
-    (already excluded, since the walk stops at the first difference).
-    """
-    for k, (g, e) in enumerate(zip(got, expected, strict=True)):
-        if g > e + tol:
-            raise AssertionError(
-                f"{context}level {k}: residual {g:.3e} worse than reference {e:.3e} "
-                f"(all higher levels equal within {tol:g}); got {got}, expected {expected}"
-            )
-        if g < e - tol:
-            raise AssertionError(
-                f"{context}level {k}: residual {g:.3e} *better* than reference {e:.3e} "
-                f"with higher levels equal: reference not optimal? got {got}, "
-                f"expected {expected}"
-            )
+def weighted_lstsq_under_equalities(
+    C: Matrix, d: Vector, A: Matrix, b: Vector, q: Vector
+) -> Vector:
+    """``argmin sum_k q_k (A_k x - b_k)^2`` s.t. ``C x = d`` via the KKT system (unique case)."""
+    n, p = A.shape[1], C.shape[0]
+    K = np.block([[A.T @ (q[:, None] * A), C.T], [C, np.zeros((p, p))]])
+    rhs = np.concatenate([A.T @ (q * b), d])
+    return np.linalg.solve(K, rhs)[:n]
