@@ -19,12 +19,16 @@ How (cost does not grow like a full re-solve per level, unlike the cascade 3.11�
 3. A level whose rows already hold at the current point needs nothing: its equality rows
    are frozen, its inequalities kept.
 4. Otherwise one ProxSuite QP over ``[dz; w]``:
-   ``min ½||w||² + ½·eps·||dz||²`` s.t. ``lower - A x <= A Z dz - w <= upper - A x`` and the
-   kept inequalities. ``eps = 1e-10`` (documented damping, far below row units) only makes
-   the QP strictly convex in ``dz``. Rows with non-zero slack and equality rows are then
+   ``min ½||w||²`` s.t. ``lower - A x <= A Z dz - w <= upper - A x`` and the kept
+   inequalities. ProxSuite gets a damping ``1e-8·||dz||²`` to keep the flat directions
+   bounded; its answer is then *polished* (``forcectl.solvers.polish``: a primal
+   active-set method on the undamped QP, accepted only if it passes the optimality
+   conditions), so neither the damping nor ProxSuite's tolerances bias the slack. If no
+   polish verifies, ProxSuite's own answer is used and counted in
+   ``extras["unverified_qps"]``. Rows with non-zero slack and equality rows are then
    frozen at their optimal values (3.14); inequality rows with zero slack are kept as
-   inequalities for the levels below (3.15). The slack is unique, so this describes exactly
-   the level's optimal set.
+   inequalities for the levels below (3.15). The slack is unique, so this describes
+   exactly the level's optimal set.
 5. A final step projects to the least-norm point of that set (a QP only if a kept
    inequality would break).
 
@@ -39,6 +43,7 @@ import numpy as np
 import proxsuite
 
 from forcectl.solvers.linalg import min_norm_lstsq, null_space
+from forcectl.solvers.polish import polish
 from forcectl.solvers.problem import (
     HierarchicalProblem,
     Level,
@@ -48,7 +53,7 @@ from forcectl.solvers.problem import (
     Vector,
 )
 
-_DAMPING = 1e-10
+_DAMPING = 1e-8
 _SLACK_TOL = 1e-6
 _FEAS_TOL = 1e-8
 
@@ -111,6 +116,7 @@ class ProxsuiteHQP:
         Z = np.eye(n)
         kept = _Kept(n)
         n_qp = 0
+        self._unverified = 0
         try:
             for level in problem.levels:
                 if Z.shape[1] == 0:
@@ -128,7 +134,7 @@ class ProxsuiteHQP:
             status=SolveStatus.OPTIMAL,
             residuals=problem.residuals(x),
             solve_time=time.perf_counter() - start,
-            extras={"qp_solves": float(n_qp)},
+            extras={"qp_solves": float(n_qp), "unverified_qps": float(self._unverified)},
         )
 
     def _failed(self, problem: HierarchicalProblem, start: float, n_qp: int) -> Solution:
@@ -201,7 +207,6 @@ class ProxsuiteHQP:
     ) -> tuple[Vector, Vector]:
         m, r = AZ.shape
         H = np.zeros((r + m, r + m))
-        H[:r, :r] = _DAMPING * np.eye(r)
         H[r:, r:] = np.eye(m)
         C = np.hstack([AZ, -np.eye(m)])
         lo_all, hi_all = lo, hi
@@ -210,7 +215,7 @@ class ProxsuiteHQP:
             C = np.vstack([C, np.hstack([CZ, np.zeros((CZ.shape[0], m))])])
             lo_all = np.concatenate([lo, k_lo])
             hi_all = np.concatenate([hi, k_hi])
-        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all)
+        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, damp=r)
         return y[:r], y[r:]
 
     def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, int]:
@@ -242,21 +247,37 @@ class ProxsuiteHQP:
             primal_infeasibility_solving=closest,
         )
 
-    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector) -> Vector:
-        # ProxSuite wants finite-looking bounds; it treats ±1e20 as free.
-        lo = np.where(np.isfinite(lo), lo, -1e20)
-        hi = np.where(np.isfinite(hi), hi, 1e20)
-        out = proxsuite.proxqp.QPSolverOutput
-        result = self._proxqp(H, g, C, lo, hi, False)
-        if result.info.status != out.PROXQP_SOLVED:
-            # Every QP here is feasible by construction (dz = 0 meets the kept rows and the
-            # slack absorbs the level), but ProxSuite's infeasibility test can trip on
-            # degenerate, exactly-active rows: retry in its closest-feasible mode and accept
-            # the answer only if it is feasible to tolerance.
-            result = self._proxqp(H, g, C, lo, hi, True)
-            ok = (out.PROXQP_SOLVED, out.PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE)
-            if result.info.status not in ok or result.info.pri_res > 1e-6:
-                raise _QPFailure(str(result.info.status))
-        if not np.isfinite(result.x).all():
-            raise _QPFailure("non-finite solution")
-        return np.asarray(result.x, dtype=float)
+    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, damp: int = 0) -> Vector:
+        """Solve with ProxSuite, then polish to an exact, verified optimum (``polish``).
+
+        The first ``damp`` variables (dz, flat directions of ``H``) get the damping
+        ``_DAMPING`` in ProxSuite's problem only, to keep them bounded and its iterations
+        short; the polish then solves the undamped KKT system, so no bias remains.
+
+        ProxSuite alone can stop at small residuals with a sub-optimal objective, and a
+        frozen sub-optimal slack would corrupt every lower level; its duality-gap test is
+        unusable here because free sides of rows are ±1e20. Every QP here is feasible by
+        construction (dz = 0 meets the kept rows, the slack absorbs the level), so a
+        "primal infeasible" answer is retried in ProxSuite's closest-feasible mode.
+        """
+        lo_f = np.where(np.isfinite(lo), lo, -1e20)  # ProxSuite treats ±1e20 as free
+        hi_f = np.where(np.isfinite(hi), hi, 1e20)
+        H_damped = H.copy()
+        H_damped[:damp, :damp] += _DAMPING * np.eye(damp)  # bounded free directions
+        solved = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+        fallback = None
+        for closest in (False, True):
+            result = self._proxqp(H_damped, g, C, lo_f, hi_f, closest)
+            y = np.asarray(result.x, dtype=float)
+            if not np.isfinite(y).all():
+                continue
+            exact = polish(H, g, C, lo, hi, y, np.asarray(result.z, dtype=float))
+            if exact is not None:
+                return exact
+            if fallback is None and result.info.status == solved:
+                fallback = y
+        if fallback is not None:
+            # ProxSuite's own answer, optimal to its tolerances but not verified exactly
+            self._unverified += 1
+            return fallback
+        raise _QPFailure(str(result.info.status))
