@@ -64,6 +64,8 @@ def polish(
     Two numerically different solves of the equality-constrained steps are tried (the
     null-space method, then the full KKT system); the first answer that verifies wins.
     """
+    if _kkt_holds(H, g, C, lo, hi, y, z):
+        return y
     for step in (_null_space_step, _kkt_step):
         out = _active_set(H, g, C, lo, hi, y, z, step)
         if out is not None:
@@ -122,6 +124,26 @@ def _active_set(
             working[i] = True
             upper[i] = bool(to_hi[i] <= to_lo[i])
     return None
+
+
+def _kkt_holds(
+    H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, y: Vector, z: Vector
+) -> bool:
+    """The optimality conditions at ``(y, z)`` as given: nothing to polish."""
+    Cy = C @ y
+    tol = _TOL * (1.0 + np.abs(Cy))
+    if (Cy < lo - tol).any() or (Cy > hi + tol).any():
+        return False
+    grad = H @ y + g
+    Ctz = C.T @ z
+    scale = 1.0 + max(np.abs(grad).max(initial=0.0), np.abs(Ctz).max(initial=0.0))
+    if np.abs(grad + Ctz).max(initial=0.0) > _TOL * scale:
+        return False
+    # complementarity: a multiplier only on a bound the row sits on
+    z_tol = _TOL * (1.0 + np.abs(z).max(initial=0.0))
+    on_hi = np.abs(hi - Cy) <= tol
+    on_lo = np.abs(Cy - lo) <= tol
+    return bool((((z <= z_tol) | on_hi) & ((z >= -z_tol) | on_lo)).all())
 
 
 def _project(y: Vector, C: Matrix, bound: Vector, working: np.ndarray) -> Vector:
