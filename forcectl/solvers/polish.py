@@ -19,8 +19,14 @@ from forcectl.solvers.linalg import null_space
 from forcectl.solvers.problem import Matrix, Vector
 
 _TOL = 1e-9
+_KKT_TOL = 1e-8
+"""Optimality conditions met this well by the solver's own answer need no polish (the
+level slack is then exact far below the 1e-6 freezing threshold)."""
 _MAX_ITER = 50
 _STEP_TOL = 1e-9
+_KKT_TOL = 1e-8
+"""Optimality conditions met this well by the solver's own answer need no polish (the
+level slack is then exact far below the 1e-6 freezing threshold)."""
 """A step this small (relative) is the numerical zero of the KKT solve: check optimality."""
 
 
@@ -131,16 +137,16 @@ def _kkt_holds(
 ) -> bool:
     """The optimality conditions at ``(y, z)`` as given: nothing to polish."""
     Cy = C @ y
-    tol = _TOL * (1.0 + np.abs(Cy))
+    tol = _KKT_TOL * (1.0 + np.abs(Cy))
     if (Cy < lo - tol).any() or (Cy > hi + tol).any():
         return False
     grad = H @ y + g
     Ctz = C.T @ z
     scale = 1.0 + max(np.abs(grad).max(initial=0.0), np.abs(Ctz).max(initial=0.0))
-    if np.abs(grad + Ctz).max(initial=0.0) > _TOL * scale:
+    if np.abs(grad + Ctz).max(initial=0.0) > _KKT_TOL * scale:
         return False
     # complementarity: a multiplier only on a bound the row sits on
-    z_tol = _TOL * (1.0 + np.abs(z).max(initial=0.0))
+    z_tol = _KKT_TOL * (1.0 + np.abs(z).max(initial=0.0))
     on_hi = np.abs(hi - Cy) <= tol
     on_lo = np.abs(Cy - lo) <= tol
     return bool((((z <= z_tol) | on_hi) & ((z >= -z_tol) | on_lo)).all())
