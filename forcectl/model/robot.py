@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import importlib.metadata
+import os
+import sys
+import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -14,6 +19,33 @@ from forcectl.solvers.problem import Matrix, Vector
 from forcectl.spec.robot import RobotSpec
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class _Captured:
+    """What was written to file descriptor 2 inside ``_native_stderr``."""
+
+    def __init__(self) -> None:
+        self.data = b""
+
+    def text(self) -> str:
+        return self.data.decode(errors="replace")
+
+
+@contextlib.contextmanager
+def _native_stderr() -> Iterator[_Captured]:
+    """Hold what C++ code (urdfdom) writes to file descriptor 2, for a one-line message."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    captured = _Captured()
+    with tempfile.TemporaryFile() as tmp:
+        os.dup2(tmp.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            tmp.seek(0)
+            captured.data = tmp.read()
 
 
 def resolve_urdf(spec: RobotSpec, robot_path: Path) -> Path:
@@ -57,10 +89,18 @@ class RobotModel:
 
     def __init__(self, spec: RobotSpec, robot_path: Path) -> None:
         urdf = resolve_urdf(spec, robot_path)
-        try:
-            full = pin.buildModelFromUrdf(str(urdf))
-        except (RuntimeError, ValueError) as exc:
-            raise SpecError(f"URDF {urdf} could not be parsed: {exc}", ("urdf", "path")) from None
+        with _native_stderr() as native:
+            try:
+                full = pin.buildModelFromUrdf(str(urdf))
+            except (RuntimeError, ValueError) as exc:
+                error: Exception | None = exc
+            else:
+                error = None
+        if error is not None:
+            detail = native.text().strip().splitlines()[:1] or [str(error)]
+            raise SpecError(
+                f"URDF {urdf} could not be parsed: {detail[0].strip()}", ("urdf", "path")
+            ) from None
         lock_ids = []
         for k, name in enumerate(spec.locked_joints):
             if not full.existJointName(name):

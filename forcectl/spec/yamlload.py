@@ -32,6 +32,7 @@ class LocatedDocument:
 def _construct(node: yaml.Node, loc: Location, lines: dict[Location, int]) -> Any:
     lines.setdefault(loc, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
+        _SCALAR_LOADER.flatten_mapping(node)  # merge keys (<<: *anchor), as safe_load does
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
             key = _construct(key_node, (*loc, "<key>"), {})
@@ -85,9 +86,22 @@ def load_yaml(path: Path) -> LocatedDocument:
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
+        # an unclosed bracket or quote is noticed where parsing gives up; the context mark
+        # is where it opened, which is the line to look at
+        opened = exc.context_mark is not None and any(
+            word in (exc.context or "") for word in ("flow", "quoted")
+        )
+        mark = exc.context_mark if opened else exc.problem_mark
         line = mark.line + 1 if mark is not None else 1
-        raise SpecError(f"{path}:{line}: malformed YAML: {exc.problem}") from None
+        what = exc.problem or "cannot be parsed"
+        if exc.context:
+            what = f"{exc.context}: {what}"
+        raise SpecError(f"{path}:{line}: malformed YAML: {what}") from None
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise SpecError(
+            f"{path}:{line}: malformed YAML: character {exc.character!r} is not allowed"
+        ) from None
     except yaml.YAMLError as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise SpecError(f"{path}: malformed YAML: {first}") from None

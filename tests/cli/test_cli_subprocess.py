@@ -35,18 +35,7 @@ CASES = [
     ("bad_joint_outside_limits.yaml", None, 15, ("joint_move.left[3]", "left_e1")),
     ("bad_robot_missing.yaml", None, 2, ("robot", "not found")),
     ("bad_robot_urdf_missing.yaml", "robots/urdf_missing.yaml", 5, ("urdf.path",)),
-    pytest.param(
-        "bad_robot_urdf_unparseable.yaml",
-        "robots/urdf_unparseable.yaml",
-        5,
-        ("urdf.path",),
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="urdfdom prints a 2-line 'Error: XML_ERROR_PARSING_ELEMENT ... at line 103 "
-            "in .../model.cpp' to fd 2 before forcectl's own line: 3 lines on stderr",
-        ),
-        id="bad_robot_urdf_unparseable.yaml",
-    ),
+    ("bad_robot_urdf_unparseable.yaml", "robots/urdf_unparseable.yaml", 5, ("urdf.path",)),
 ]
 
 

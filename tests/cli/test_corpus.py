@@ -58,10 +58,7 @@ def parse_header(path: Path) -> Case:
 CASES = [parse_header(p) for p in sorted(CORPUS.glob("bad_*.yaml"))]
 
 # Cases that fail today; strict, so each turns into a failure once the bug is fixed.
-KNOWN_BUGS = {
-    "bad_yaml_unclosed_bracket": "the line reported is where PyYAML noticed (15, the next key), "
-    "not the line of the unclosed '[' (14); load_yaml drops the context_mark",
-}
+KNOWN_BUGS = {}
 
 
 def _params() -> list[object]:

@@ -201,11 +201,6 @@ def test_malformed_yaml_names_the_line(tmp_path: Path, text: str, line: int):
     assert _error(path).startswith(f"{path}:{line}: malformed YAML: ")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the line is PyYAML's problem_mark (where it gave up: the end of the file, line 3 "
-    "of a 2-line file), not the context_mark where the bracket or quote opened (line 2)",
-)
 @pytest.mark.parametrize("text", ["a: 1\nb: [1, 2\n", "a: 1\nb: 'unclosed\n"], ids=["[", "'"])
 def test_unclosed_bracket_or_quote_names_the_line_it_opens_on(tmp_path: Path, text: str):
     path = tmp_path / "u.yaml"
@@ -224,21 +219,12 @@ def test_unknown_tag_is_one_line_with_its_line(tmp_path: Path, text: str):
     assert _error(path).startswith(f"{path}:2: malformed YAML: ")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a NUL character gives a ReaderError printed with str(exc): two lines, no line",
-)
 def test_control_character_is_one_line(tmp_path: Path):
     path = tmp_path / "n.yaml"
     path.write_text("a: 1\nb: 1\x000\n", encoding="utf-8")
     assert _error(path).startswith(f"{path}:2: ")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="merge keys (<<: *anchor), which yaml.safe_load supports, are rejected with a "
-    "multi-line 'could not determine a constructor for the tag ...merge' error",
-)
 def test_merge_keys(tmp_path: Path):
     path = tmp_path / "m.yaml"
     path.write_text("base: &b {x: 1}\nderived:\n  <<: *b\n  y: 2\n", encoding="utf-8")
