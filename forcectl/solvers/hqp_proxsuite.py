@@ -215,7 +215,9 @@ class ProxsuiteHQP:
             C = np.vstack([C, np.hstack([CZ, np.zeros((CZ.shape[0], m))])])
             lo_all = np.concatenate([lo, k_lo])
             hi_all = np.concatenate([hi, k_hi])
-        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, damp=r)
+        # dz = 0 with the slack taking up the level is feasible: the polish's last resort
+        start = np.concatenate([np.zeros(r), -np.clip(0.0, lo, hi)])
+        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, damp=r, feasible=start)
         return y[:r], y[r:]
 
     def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, int]:
@@ -227,7 +229,7 @@ class ProxsuiteHQP:
             return x_ln, 0
         r = Z.shape[1]
         CZ, k_lo, k_hi = kept.in_null_space(x, Z)
-        y = self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi)
+        y = self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi, feasible=np.zeros(r))
         return x + Z @ y, 1
 
     def _proxqp(
@@ -247,7 +249,16 @@ class ProxsuiteHQP:
             primal_infeasibility_solving=closest,
         )
 
-    def _qp(self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, damp: int = 0) -> Vector:
+    def _qp(
+        self,
+        H: Matrix,
+        g: Vector,
+        C: Matrix,
+        lo: Vector,
+        hi: Vector,
+        damp: int = 0,
+        feasible: Vector | None = None,
+    ) -> Vector:
         """Solve with ProxSuite, then polish to an exact, verified optimum (``polish``).
 
         The first ``damp`` variables (dz, flat directions of ``H``) get the damping
@@ -271,7 +282,8 @@ class ProxsuiteHQP:
             y = np.asarray(result.x, dtype=float)
             if not np.isfinite(y).all():
                 continue
-            exact = polish(H, g, C, lo, hi, y, np.asarray(result.z, dtype=float))
+            z = np.asarray(result.z, dtype=float)
+            exact = polish(H, g, C, lo, hi, y, z, feasible)
             if exact is not None:
                 return exact
             if fallback is None and result.info.status == solved:

@@ -63,19 +63,30 @@ def _null_space_step(H: Matrix, g: Vector, Cw: Matrix, y: Vector) -> tuple[Vecto
 
 
 def polish(
-    H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, y: Vector, z: Vector
+    H: Matrix,
+    g: Vector,
+    C: Matrix,
+    lo: Vector,
+    hi: Vector,
+    y: Vector,
+    z: Vector,
+    feasible: Vector | None = None,
 ) -> Vector | None:
     """An exact optimum near ``y`` (``z``: the solver's multipliers of ``C y``), or None.
 
     Two numerically different solves of the equality-constrained steps are tried (the
     null-space method, then the full KKT system); the first answer that verifies wins.
+    ``feasible``, a point known to meet every row, is the start of last resort when the
+    solver's answer is not feasible enough to start from.
     """
     if _kkt_holds(H, g, C, lo, hi, y, z):
         return y
-    for step in (_null_space_step, _kkt_step):
-        out = _active_set(H, g, C, lo, hi, y, z, step)
-        if out is not None:
-            return out
+    starts = [(y, z)] if feasible is None else [(y, z), (feasible, np.zeros_like(z))]
+    for y0, z0 in starts:
+        for step in (_null_space_step, _kkt_step):
+            out = _active_set(H, g, C, lo, hi, y0, z0, step)
+            if out is not None:
+                return out
     return None
 
 
@@ -102,7 +113,8 @@ def _active_set(
     upper = eq | at_hi
     z_scale = 1e-9 * (1.0 + np.abs(z).max(initial=0.0))
     # rows at a bound with a clearly zero multiplier start outside the working set
-    working &= eq | (np.abs(z) > z_scale) | ~np.isfinite(z)
+    if z.any():
+        working &= eq | (np.abs(z) > z_scale) | ~np.isfinite(z)
     y = _project(y, C, np.where(upper, hi, lo), working)
     for _ in range(_MAX_ITER):
         Cw = C[working]
@@ -132,23 +144,38 @@ def _active_set(
     return None
 
 
+def _feasible_and_stationary(
+    H: Matrix,
+    g: Vector,
+    C: Matrix,
+    lo: Vector,
+    hi: Vector,
+    y: Vector,
+    Ct_lam: Vector,
+    tol: float,
+) -> bool:
+    """``lo <= C y <= hi`` and ``H y + g + Cᵀλ = 0``, both to a relative ``tol``."""
+    Cy = C @ y
+    band = tol * (1.0 + np.abs(Cy))
+    if (Cy < lo - band).any() or (Cy > hi + band).any():
+        return False
+    grad = H @ y + g
+    scale = 1.0 + max(np.abs(grad).max(initial=0.0), np.abs(Ct_lam).max(initial=0.0))
+    return bool(np.abs(grad + Ct_lam).max(initial=0.0) <= tol * scale)
+
+
 def _kkt_holds(
     H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, y: Vector, z: Vector
 ) -> bool:
     """The optimality conditions at ``(y, z)`` as given: nothing to polish."""
-    Cy = C @ y
-    tol = _KKT_TOL * (1.0 + np.abs(Cy))
-    if (Cy < lo - tol).any() or (Cy > hi + tol).any():
-        return False
-    grad = H @ y + g
-    Ctz = C.T @ z
-    scale = 1.0 + max(np.abs(grad).max(initial=0.0), np.abs(Ctz).max(initial=0.0))
-    if np.abs(grad + Ctz).max(initial=0.0) > _KKT_TOL * scale:
+    if not _feasible_and_stationary(H, g, C, lo, hi, y, C.T @ z, _KKT_TOL):
         return False
     # complementarity: a multiplier only on a bound the row sits on
+    Cy = C @ y
+    band = _KKT_TOL * (1.0 + np.abs(Cy))
     z_tol = _KKT_TOL * (1.0 + np.abs(z).max(initial=0.0))
-    on_hi = np.abs(hi - Cy) <= tol
-    on_lo = np.abs(Cy - lo) <= tol
+    on_hi = np.abs(hi - Cy) <= band
+    on_lo = np.abs(Cy - lo) <= band
     return bool((((z <= z_tol) | on_hi) & ((z >= -z_tol) | on_lo)).all())
 
 
@@ -172,11 +199,4 @@ def _optimal(
     working: np.ndarray,
 ) -> bool:
     """Primal feasibility and stationarity to tolerance (signs were checked by the caller)."""
-    Cy = C @ y
-    scale = _TOL * 10 * (1.0 + np.abs(Cy))
-    if (Cy < lo - scale).any() or (Cy > hi + scale).any():
-        return False
-    Hy_g = H @ y + g
-    Ct_lam = C[working].T @ lam
-    scale = 1.0 + max(np.abs(Hy_g).max(initial=0.0), np.abs(Ct_lam).max(initial=0.0))
-    return bool(np.abs(Hy_g + Ct_lam).max(initial=0.0) <= 1e-8 * scale)
+    return _feasible_and_stationary(H, g, C, lo, hi, y, C[working].T @ lam, 10 * _TOL)

@@ -126,15 +126,20 @@ def test_parameters_must_be_positive(cls: type, arg: str, kwargs: dict[str, floa
 
 
 def simulate_force_loop(
-    G: float, R: float, steps: int, K_amb: float = 1000.0, f_ref: float = 3.0
+    G: float,
+    R: float,
+    steps: int,
+    K_amb: float = 1000.0,
+    f_ref: float = 3.0,
+    delta2: float = TS,
 ) -> tuple[np.ndarray, np.ndarray]:
     """1-D contact, J_Δ = 1: ε̈ from the force row, ε integrated by (4.34–4.35), f = K_amb ε.
 
-    δ2 = Ts, δ1 = G Ts, the row's stiffness K = R K_amb (4.26).
+    δ1 = G Ts, δ2 (Ts by default, as in 4.26), the row's stiffness K = R K_amb.
     Returns f_k − f_ref and ε̇_k.
     """
     k = R * K_amb
-    row = ForceReference(f_ref, G * TS, TS, k)
+    row = ForceReference(f_ref, G * TS, delta2, k)
     eps, eps_dot = 0.0, 0.0
     errors, rates = [], []
     for _ in range(steps):
@@ -201,3 +206,19 @@ def test_closed_loop_g_equal_one_is_marginal() -> None:
 def test_closed_loop_g_below_one_diverges() -> None:
     e, _ = simulate_force_loop(0.8, 1.0, 200)
     assert abs(e[-1]) > 1e3 * abs(e[0])
+
+
+@pytest.mark.parametrize(("delta1", "delta2"), [(0.03, 0.008), (0.3, 0.02), (0.05, 0.004)])
+def test_closed_loop_decay_matches_the_poles_for_any_delta2(delta1: float, delta2: float) -> None:
+    """``loop_poles`` (4.24–4.25 with δ2 kept) predicts the simulated error decay."""
+    from forcectl.analysis.stability import loop_poles
+
+    radius = float(np.max(np.abs(loop_poles(TS, delta1, delta2, 1000.0, 1000.0))))
+    errors, _ = simulate_force_loop(delta1 / TS, 1.0, 4000, delta2=delta2)
+    e = np.abs(errors)
+    window = np.nonzero((e < 1e-3) & (e > 1e-9))[0]  # away from the start and the FP floor
+    assert window.size > 20
+    ratios = e[window[1:]] / e[window[:-1]]
+    measured = float(np.exp(np.mean(np.log(ratios[np.diff(window) == 1]))))
+    assert radius < 1.0
+    assert measured == pytest.approx(radius, rel=1e-3)
