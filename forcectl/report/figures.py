@@ -20,84 +20,130 @@ def _plt() -> Any:
 
 
 def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
+    """Shade alternate phases; name each at the top, staggered so short phases stay legible."""
     if not t.size:
         return
     start = 0
     colors = ["#f2f2f2", "#ffffff"]
+    k = 0
     for i in range(1, len(phases) + 1):
         if i == len(phases) or phases[i] != phases[start]:
-            ax.axvspan(t[start], t[i - 1], color=colors[len(ax.patches) % 2], zorder=0)
+            ax.axvspan(t[start], t[i - 1], color=colors[k % 2], zorder=0, lw=0)
             ax.text(
                 t[start],
-                1.0,
+                0.99 - 0.07 * (k % 3),
                 f" {phases[start]}",
                 transform=ax.get_xaxis_transform(),
                 va="top",
                 fontsize=7,
-                color="0.4",
+                color="0.35",
+                clip_on=True,
             )
+            k += 1
             start = i
 
 
-def force_figure(log: RunLog, path: Path) -> None:
-    """Normal force with reference and bounds (Fig. 5.4, 5.8)."""
-    plt = _plt()
-    t = log.column("/force", "t")
-    fig, ax = plt.subplots(figsize=(8, 3.6))
-    _phase_spans(ax, t, log.strings("/force", "phase"))
-    ax.plot(t, log.column("/force", "measured"), color="tab:blue", lw=1.2, label="measured f")
-    true = log.column("/force", "true")
-    if not np.allclose(true, log.column("/force", "measured"), equal_nan=True):
-        ax.plot(t, true, color="tab:green", lw=0.8, label="true f")
-    ax.plot(t, log.column("/force", "reference"), color="tab:red", lw=1.0, label="reference")
-    ax.plot(t, log.column("/force", "lower"), color="tab:red", lw=0.8, ls="--", label="bounds")
-    ax.plot(t, log.column("/force", "upper"), color="tab:red", lw=0.8, ls="--")
+Series = tuple[np.ndarray, dict[str, Any]]
+
+
+def _time_axes(ax: Any, log: RunLog, topic: str, series: list[Series], ylabel: str) -> None:
+    t = log.column(topic, "t")
+    _phase_spans(ax, t, log.strings(topic, "phase"))
+    for values, style in series:
+        if values.size:
+            ax.plot(t, values, **style)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("normal force [N]")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_ylabel(ylabel)
+    ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
+
+
+def _save(fig: Any, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _plt().close(fig)
+
+
+def _force_series(log: RunLog) -> list[Series]:
+    measured = log.column("/force", "measured")
+    true = log.column("/force", "true")
+    series: list[Series] = [(measured, {"color": "tab:blue", "lw": 1.2, "label": "measured f"})]
+    if not np.allclose(true, measured, equal_nan=True):
+        series.append((true, {"color": "tab:green", "lw": 0.8, "label": "true f"}))
+    series += [
+        (log.column("/force", "reference"), {"color": "tab:red", "lw": 1.0, "label": "reference"}),
+        (
+            log.column("/force", "lower"),
+            {"color": "tab:red", "lw": 0.8, "ls": "--", "label": "bounds"},
+        ),
+        (log.column("/force", "upper"), {"color": "tab:red", "lw": 0.8, "ls": "--"}),
+    ]
+    return series
+
+
+def _contact_window(log: RunLog) -> tuple[float, float] | None:
+    """From just before the first contact to 1.5 s after it."""
+    t = log.column("/force", "t")
+    hit = np.nonzero(log.column("/force", "true") > 0.0)[0]
+    if not hit.size:
+        return None
+    t0 = float(t[hit[0]])
+    return t0 - 0.2, t0 + 1.5
+
+
+def force_figure(log: RunLog, path: Path) -> None:
+    """Normal force with reference and bounds (Fig. 5.4, 5.8), and a zoom on the contact."""
+    plt = _plt()
+    window = _contact_window(log)
+    if window is None:
+        fig, ax = plt.subplots(figsize=(8, 3.6))
+        _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
+    else:
+        fig, (ax, zoom) = plt.subplots(
+            1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]}
+        )
+        _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
+        _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]")
+        zoom.set_xlim(*window)
+        zoom.set_title("contact transient", fontsize=9)
+    _save(fig, path)
 
 
 def normal_position_figure(log: RunLog, path: Path) -> None:
     """Tool position along the surface normal and its reference (Fig. 5.3, 5.7)."""
     plt = _plt()
-    t = log.column("/tool", "t")
     pos = log.matrix("/tool", "position")
     ref = log.matrix("/tool", "position_ref")
+    series: list[Series] = []
+    if pos.size and ref.size:
+        # path phases only: in joint moves the surface frame is still being placed
+        x = np.where(np.isfinite(ref[:, 0]), pos[:, 0], np.nan) * 1000
+        series.append((x, {"color": "tab:blue", "lw": 1.2, "label": "tool x (normal)"}))
+        series.append((ref[:, 0] * 1000, {"color": "tab:red", "lw": 1.0, "label": "reference"}))
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    _phase_spans(ax, t, log.strings("/tool", "phase"))
-    if pos.size:
-        ax.plot(t, pos[:, 0] * 1000, color="tab:blue", lw=1.2, label="tool x (normal)")
-    if ref.size:
-        ax.plot(t, ref[:, 0] * 1000, color="tab:red", lw=1.0, label="reference")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("position along the normal [mm]\n(> 0: inside the surface)")
-    ax.legend(loc="lower right", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _time_axes(
+        ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside the surface)"
+    )
+    _save(fig, path)
 
 
 def path_speed_figure(log: RunLog, path: Path) -> None:
     """ṡ against ṡ_max per path phase."""
     plt = _plt()
-    t = log.column("/path", "t")
+    series: list[Series] = [
+        (log.column("/path", "sd"), {"color": "tab:blue", "lw": 1.2, "label": "ṡ"}),
+        (
+            log.column("/path", "sd_ref"),
+            {"color": "tab:orange", "lw": 0.8, "label": "planner ṡ_ref"},
+        ),
+        (
+            log.column("/path", "sd_max"),
+            {"color": "tab:red", "lw": 1.0, "ls": "--", "label": "ṡ_max"},
+        ),
+    ]
     fig, ax = plt.subplots(figsize=(8, 3.2))
-    _phase_spans(ax, t, log.strings("/path", "phase"))
-    ax.plot(t, log.column("/path", "sd"), color="tab:blue", lw=1.2, label="ṡ")
-    ax.plot(t, log.column("/path", "sd_ref"), color="tab:orange", lw=0.8, label="planner ṡ_ref")
-    ax.plot(t, log.column("/path", "sd_max"), color="tab:red", lw=1.0, ls="--", label="ṡ_max")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("ṡ [unit of s / s]")
-    ax.legend(loc="upper right", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _time_axes(ax, log, "/path", series, "ṡ [unit of s / s]")
+    _save(fig, path)
 
 
 def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
@@ -109,10 +155,15 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     fig, (ax, hx) = plt.subplots(1, 2, figsize=(10, 3.4), gridspec_kw={"width_ratios": [3, 1]})
     if t.size:
         ax.stackplot(t, *parts.values(), labels=list(parts), alpha=0.8)
-        ax.axhline(
-            budget * 1e6, color="tab:red", ls="--", lw=1.0, label=f"cycle {budget * 1e3:g} ms"
+        top = max(float(np.percentile(cycle, 99.9)) * 1.3, 1.0)
+        if budget * 1e6 <= top:
+            ax.axhline(budget * 1e6, color="tab:red", ls="--", lw=1.0, label="cycle budget")
+        ax.set_ylim(0, top)
+        ax.set_title(
+            f"median {np.median(cycle):.0f} µs, p99 {np.percentile(cycle, 99):.0f} µs "
+            f"(budget {budget * 1e6:.0f} µs)",
+            fontsize=9,
         )
-        ax.set_ylim(0, max(float(np.percentile(cycle, 99.9)) * 1.3, 1.0))
         hx.hist(cycle, bins=60, color="tab:blue", alpha=0.8)
         hx.axvline(float(np.median(cycle)), color="k", lw=1, label="median")
         hx.axvline(float(np.percentile(cycle, 99)), color="tab:orange", lw=1, label="p99")
@@ -122,9 +173,7 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     hx.set_xlabel("cycle time [µs]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, str]]:
