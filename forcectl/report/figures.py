@@ -54,7 +54,8 @@ def _time_axes(ax: Any, log: RunLog, topic: str, series: list[Series], ylabel: s
             ax.plot(t, values, **style)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(ylabel)
-    ax.legend(loc="best", fontsize=8)
+    if ax.get_legend_handles_labels()[0]:  # a run stopped before any path has nothing to list
+        ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
 
 
