@@ -105,7 +105,7 @@ class ProxsuiteHQP:
 
     name = "hqp-proxsuite"
 
-    def __init__(self, eps_abs: float = 1e-8, max_iter: int = 2000) -> None:
+    def __init__(self, eps_abs: float = 1e-8, max_iter: int = 200) -> None:
         self.eps_abs = eps_abs
         self.max_iter = int(max_iter)
 
@@ -286,8 +286,8 @@ class ProxsuiteHQP:
             exact = polish(H, g, C, lo, hi, y, z, feasible)
             if exact is not None:
                 return exact
-            if fallback is None and result.info.status == solved:
-                fallback = y
+            if fallback is None and (result.info.status == solved or result.info.pri_res <= 1e-7):
+                fallback = y  # feasible, and as optimal as ProxSuite got it
         if fallback is not None:
             # ProxSuite's own answer, optimal to its tolerances but not verified exactly
             self._unverified += 1

@@ -22,7 +22,7 @@ _TOL = 1e-9
 _KKT_TOL = 1e-8
 """Optimality conditions met this well by the solver's own answer need no polish (the
 level slack is then exact far below the 1e-6 freezing threshold)."""
-_MAX_ITER = 50
+_MAX_ITER = 100
 _STEP_TOL = 1e-9
 _KKT_TOL = 1e-8
 """Optimality conditions met this well by the solver's own answer need no polish (the
@@ -115,6 +115,9 @@ def _active_set(
     # rows at a bound with a clearly zero multiplier start outside the working set
     if z.any():
         working &= eq | (np.abs(z) > z_scale) | ~np.isfinite(z)
+    # a degenerate point (more rows on bounds than it has dimensions) gives non-unique
+    # multipliers: keep a linearly independent working set, equalities first
+    working = _independent(C, working, eq)
     y = _project(y, C, np.where(upper, hi, lo), working)
     for _ in range(_MAX_ITER):
         Cw = C[working]
@@ -177,6 +180,23 @@ def _kkt_holds(
     on_hi = np.abs(hi - Cy) <= band
     on_lo = np.abs(Cy - lo) <= band
     return bool((((z <= z_tol) | on_hi) & ((z >= -z_tol) | on_lo)).all())
+
+
+def _independent(C: Matrix, candidates: np.ndarray, first: np.ndarray) -> np.ndarray:
+    """A maximal linearly independent subset of the candidate rows, ``first`` rows first."""
+    order = [i for i in np.nonzero(candidates & first)[0]] + [
+        i for i in np.nonzero(candidates & ~first)[0]
+    ]
+    chosen = np.zeros_like(candidates)
+    basis = np.zeros((0, C.shape[1]))
+    for i in order:
+        row = C[i]
+        residual = row - basis.T @ (basis @ row) if basis.shape[0] else row
+        norm = float(np.linalg.norm(residual))
+        if norm > 1e-9 * (1.0 + float(np.linalg.norm(row))):
+            basis = np.vstack([basis, residual / norm])
+            chosen[i] = True
+    return chosen
 
 
 def _project(y: Vector, C: Matrix, bound: Vector, working: np.ndarray) -> Vector:
