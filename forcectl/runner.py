@@ -74,6 +74,7 @@ class _PhaseRun:
     on_surface: bool = False
     """Waviness (5.24) applies: a circle in the surface frame."""
     watch: PathWatch | None = None
+    solver_warned: bool = False
 
 
 class Runner:
@@ -244,6 +245,14 @@ class Runner:
 
         solution = self.solver.solve(problem)
         t_total = time.perf_counter() - c0
+        if solution.extras.get("unverified_qps", 0.0) > 0 and not run.solver_warned:
+            run.solver_warned = True
+            msg = (
+                f"solver answer not verified optimal in phase '{phase.name}' at "
+                f"t = {self.t:.2f} s (used within ProxSuite's tolerances)"
+            )
+            self.warnings.append(msg)
+            self._event("warning", msg, phase.name)
         if not solution.ok or not np.all(np.isfinite(solution.x)):
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(

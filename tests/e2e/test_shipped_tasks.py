@@ -23,6 +23,7 @@ def test_completes_with_every_artifact(shipped_runs, name):
         assert (result.out_dir / f).is_file(), f
     summary = json.loads((result.out_dir / "summary.json").read_text())
     assert summary["outcome"]["status"] == "completed"
+    assert summary["warnings"] == []  # no path trouble, every solver answer verified
     assert "contact_peak" in summary
 
 
