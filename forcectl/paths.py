@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from forcectl.solvers.problem import Vector
+from forcectl.spec.task import PathSpec
 
 
 @dataclass(frozen=True)
@@ -75,3 +76,22 @@ class Circle:
 
 
 Path = Segment | Circle
+
+
+def path_from_spec(spec: PathSpec, start: Vector, surface_origin: Vector) -> Path:
+    """The phase's path in its frame, starting at the tool's current position ``start``."""
+    if spec.segment is not None:
+        seg = spec.segment
+        if seg.by is not None:
+            end = start + np.array(seg.by)
+        elif seg.to == "surface":
+            end = np.array(surface_origin, dtype=float)
+        else:
+            end = np.array(seg.to, dtype=float)
+        path = Segment.between(start, end)
+        if seg.overshoot > 0:
+            path = Segment(path.start, path.direction, path.length + seg.overshoot)
+        return path
+    assert spec.circle is not None
+    c = spec.circle
+    return Circle(np.asarray(start, dtype=float), c.radius, c.k, c.turns)

@@ -26,7 +26,8 @@ from forcectl.model.frames import (
     tool_state,
 )
 from forcectl.monitor import PathWatch
-from forcectl.paths import Circle, Path, Segment
+from forcectl.paths import Circle, Path, path_from_spec
+from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
@@ -90,7 +91,6 @@ class Runner:
         self.spec = task.task.spec
         self.model = task.model
         self.Ts = task.Ts
-        self.log = log
         self.solver = solver if solver is not None else get_solver(self.spec.solver)
         self.progress = progress
         self.should_stop = should_stop
@@ -103,13 +103,16 @@ class Runner:
         self.arm = self.spec.task_arm
         self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
         self.warnings: list[str] = []
+        self.rec = CycleRecorder(log, self.model.names)
 
     # --- events ------------------------------------------------------------------------
 
     def _event(self, kind: str, message: str, phase: str) -> None:
-        self.log.write(
-            "/events", self.t, {"t": self.t, "phase": phase, "kind": kind, "message": message}
-        )
+        self.rec.event(self.t, phase, kind, message)
+
+    def _warn(self, message: str, phase: str) -> None:
+        self.warnings.append(message)
+        self._event("warning", message, phase)
 
     def _enter(self, phase: Phase) -> _PhaseRun:
         self.plant.reset_path()
@@ -131,7 +134,7 @@ class Runner:
             )
             p, R = model.tool_pose(self.arm)
             start = frame.to_local(p)
-            path = build_path(phase.spec.path, start, frame.to_local(surface.position))
+            path = path_from_spec(phase.spec.path, start, frame.to_local(surface.position))
             lim = phase.path_limits
             planner = Planner(
                 self.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max])
@@ -247,12 +250,11 @@ class Runner:
         t_total = time.perf_counter() - c0
         if solution.extras.get("unverified_qps", 0.0) > 0 and not run.solver_warned:
             run.solver_warned = True
-            msg = (
+            self._warn(
                 f"solver answer not verified optimal in phase '{phase.name}' at "
-                f"t = {self.t:.2f} s (used within ProxSuite's tolerances)"
+                f"t = {self.t:.2f} s (used within ProxSuite's tolerances)",
+                phase.name,
             )
-            self.warnings.append(msg)
-            self._event("warning", msg, phase.name)
         if not solution.ok or not np.all(np.isfinite(solution.x)):
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(
@@ -261,31 +263,15 @@ class Runner:
                 status=SolveStatus.FAILED,
                 residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
             )
-            self._record(
-                run,
-                ctx,
-                tool,
-                failed,
-                f_meas,
-                f_true,
-                normal.depth,
-                (t_model, t_constraints, solution.solve_time, t_total),
-            )
+            times = (t_model, t_constraints, solution.solve_time, t_total)
+            self._record(run, ctx, tool, failed, f_meas, f_true, normal.depth, times, surface)
             raise _Abort(
                 "solver_failure",
                 f"solver {self.solver.name} failed at t = {self.t:.3f} s "
                 f"in phase '{phase.name}' ({solution.status.value})",
             )
-        self._record(
-            run,
-            ctx,
-            tool,
-            solution,
-            f_meas,
-            f_true,
-            normal.depth,
-            (t_model, t_constraints, solution.solve_time, t_total),
-        )
+        times = (t_model, t_constraints, solution.solve_time, t_total)
+        self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth, times, surface)
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
         self.t = (cycle + 1) * self.Ts
@@ -324,7 +310,15 @@ class Runner:
         )
         return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
 
-    # --- recording ---------------------------------------------------------------------
+    # --- monitoring and recording --------------------------------------------------
+
+    def _path_error(self, run: _PhaseRun, tool: ToolState) -> float | None:
+        """‖g(s) − p‖ over the CLIK's position rows [m] (None when it has none)."""
+        assert run.path is not None and run.clik_rows is not None
+        if not run.clik_rows.size:
+            return None
+        err = (run.path.g(self.plant.s) - tool.x[:3])[run.clik_rows]
+        return float(np.linalg.norm(err))
 
     def _record(
         self,
@@ -336,104 +330,55 @@ class Runner:
         f_true: float,
         depth: float,
         times: tuple[float, float, float, float],
+        surface: FramePose,
     ) -> None:
-        t, name, plant, phase = self.t, run.phase.name, self.plant, run.phase
+        t, name, plant, phase, rec = self.t, run.phase.name, self.plant, run.phase, self.rec
         n = len(phase.active)
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
-        log = self.log
-        log.write(
-            "/joint_state",
-            t,
-            {
-                "t": t,
-                "phase": name,
-                "name": self.model.names,
-                "position": plant.q.tolist(),
-                "velocity": plant.qd.tolist(),
-                "acceleration": qdd.tolist(),
-            },
-        )
-        surface = self.task.surface.pose(self.model)
+        rec.joint_state(t, name, plant.q, plant.qd, qdd)
         p_tool, R_tool = self.model.tool_pose(self.arm)
-        pos_s = surface.to_local(p_tool)
         ref_s = None
         path_error = None
-        if phase.is_path and ctx.path is not None:
-            assert run.frame is not None and run.path is not None and run.clik_rows is not None
-            assert tool is not None
-            ref_frame = run.path.g(plant.s)
-            ref_world = run.frame.rotation @ ref_frame + run.frame.position
-            ref_s = surface.to_local(ref_world).tolist()
-            if run.clik_rows.size:
-                err = (ref_frame - tool.x[:3])[run.clik_rows]
-                path_error = float(np.linalg.norm(err))
-            assert run.watch is not None
-            msg = run.watch.update(t, plant.s, path_error, run.path.s_end)
-            if msg is not None:
-                self.warnings.append(msg)
-                self._event("warning", msg, name)
-            lim = phase.path_limits
-            assert lim is not None
-            log.write(
-                "/path",
+        if ctx.path is not None:
+            assert run.frame is not None and run.path is not None and tool is not None
+            assert run.watch is not None and phase.path_limits is not None
+            ref_world = run.frame.rotation @ run.path.g(plant.s) + run.frame.position
+            ref_s = surface.to_local(ref_world)
+            path_error = self._path_error(run, tool)
+            message = run.watch.update(t, plant.s, path_error, run.path.s_end)
+            if message is not None:
+                self._warn(message, name)
+            rec.path(
                 t,
-                {
-                    "t": t,
-                    "phase": name,
-                    "s": plant.s,
-                    "sd": plant.sd,
-                    "sdd": float(solution.x[n]),
-                    "s_ref": ctx.path.s_ref,
-                    "sd_ref": ctx.path.sd_ref,
-                    "sd_max": lim.sd_max,
-                    "s_end": run.path.s_end,
-                },
+                name,
+                plant.s,
+                plant.sd,
+                float(solution.x[n]),
+                ctx.path.s_ref,
+                ctx.path.sd_ref,
+                phase.path_limits.sd_max,
+                run.path.s_end,
             )
-        log.write(
-            "/tool",
+        rec.tool(
             t,
-            {
-                "t": t,
-                "phase": name,
-                "position": pos_s.tolist(),
-                "orientation_xzx": xzx_from_matrix(surface.rotation.T @ R_tool).tolist(),
-                "position_ref": ref_s,
-                "path_error": path_error,
-            },
+            name,
+            surface.to_local(p_tool),
+            xzx_from_matrix(surface.rotation.T @ R_tool),
+            ref_s,
+            path_error,
         )
-        log.write(
-            "/force",
+        rec.force(
             t,
-            {
-                "t": t,
-                "phase": name,
-                "measured": f_meas,
-                "true": f_true,
-                "reference": phase.force_reference,
-                "lower": phase.force_lower,
-                "upper": phase.force_upper,
-                "depth": depth,
-            },
+            name,
+            f_meas,
+            f_true,
+            phase.force_reference,
+            phase.force_lower,
+            phase.force_upper,
+            depth,
         )
-        t_model, t_constraints, t_solve, t_total = times
-        res = solution.residuals
-        log.write(
-            "/solver",
-            t,
-            {
-                "t": t,
-                "phase": name,
-                "status": solution.status.value,
-                "levels": phase.stack.names,
-                "residuals": [float(r) if np.isfinite(r) else -1.0 for r in res],
-                "model_time": t_model,
-                "constraints_time": t_constraints,
-                "solve_time": t_solve,
-                "cycle_time": t_total,
-                "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
-            },
-        )
+        rec.solver(t, name, solution, phase.stack.names, times)
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""
@@ -445,39 +390,8 @@ class Runner:
             qdd = np.clip(-plant.qd / self.Ts, -model.acc_max, model.acc_max)
             plant.step(all_joints, qdd, -plant.sd / self.Ts)
             self.t += self.Ts
-            model.update(plant.q, plant.qd)
-            self.log.write(
-                "/joint_state",
-                self.t,
-                {
-                    "t": self.t,
-                    "phase": phase_name,
-                    "name": model.names,
-                    "position": plant.q.tolist(),
-                    "velocity": plant.qd.tolist(),
-                    "acceleration": qdd.tolist(),
-                },
-            )
+            self.rec.joint_state(self.t, phase_name, plant.q, plant.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)
-
-
-def build_path(spec: ts.PathSpec, start: np.ndarray, surface_origin: np.ndarray) -> Path:
-    """The phase's path in its frame, starting at the tool's current position."""
-    if spec.segment is not None:
-        seg = spec.segment
-        if seg.by is not None:
-            end = start + np.array(seg.by)
-        elif seg.to == "surface":
-            end = surface_origin.copy()
-        else:
-            end = np.array(seg.to, dtype=float)
-        path = Segment.between(start, end)
-        if seg.overshoot > 0:
-            path = Segment(path.start, path.direction, path.length + seg.overshoot)
-        return path
-    assert spec.circle is not None
-    c = spec.circle
-    return Circle(start, c.radius, c.k, c.turns)
 
 
 def _until_text(until: ts.Until) -> str:

@@ -1,0 +1,139 @@
+"""One cycle's messages on the log's channels (schemas in ``forcectl.recording.schemas``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from forcectl.recording.writer import LogWriter
+from forcectl.solvers import Solution
+from forcectl.solvers.problem import Vector
+
+
+class CycleRecorder:
+    """Writes the per-cycle channels; every message carries ``t`` [s] and the phase name."""
+
+    def __init__(self, log: LogWriter, joint_names: Sequence[str]) -> None:
+        self.log = log
+        self.joint_names = list(joint_names)
+
+    def event(self, t: float, phase: str, kind: str, message: str) -> None:
+        self.log.write("/events", t, {"t": t, "phase": phase, "kind": kind, "message": message})
+
+    def joint_state(self, t: float, phase: str, q: Vector, qd: Vector, qdd: Vector) -> None:
+        self.log.write(
+            "/joint_state",
+            t,
+            {
+                "t": t,
+                "phase": phase,
+                "name": self.joint_names,
+                "position": q.tolist(),
+                "velocity": qd.tolist(),
+                "acceleration": qdd.tolist(),
+            },
+        )
+
+    def path(
+        self,
+        t: float,
+        phase: str,
+        s: float,
+        sd: float,
+        sdd: float,
+        s_ref: float,
+        sd_ref: float,
+        sd_max: float,
+        s_end: float,
+    ) -> None:
+        self.log.write(
+            "/path",
+            t,
+            {
+                "t": t,
+                "phase": phase,
+                "s": s,
+                "sd": sd,
+                "sdd": sdd,
+                "s_ref": s_ref,
+                "sd_ref": sd_ref,
+                "sd_max": sd_max,
+                "s_end": s_end,
+            },
+        )
+
+    def tool(
+        self,
+        t: float,
+        phase: str,
+        position: Vector,
+        orientation_xzx: Vector,
+        position_ref: Vector | None,
+        path_error: float | None,
+    ) -> None:
+        self.log.write(
+            "/tool",
+            t,
+            {
+                "t": t,
+                "phase": phase,
+                "position": position.tolist(),
+                "orientation_xzx": orientation_xzx.tolist(),
+                "position_ref": None if position_ref is None else position_ref.tolist(),
+                "path_error": path_error,
+            },
+        )
+
+    def force(
+        self,
+        t: float,
+        phase: str,
+        measured: float,
+        true: float,
+        reference: float | None,
+        lower: float | None,
+        upper: float | None,
+        depth: float,
+    ) -> None:
+        self.log.write(
+            "/force",
+            t,
+            {
+                "t": t,
+                "phase": phase,
+                "measured": measured,
+                "true": true,
+                "reference": reference,
+                "lower": lower,
+                "upper": upper,
+                "depth": depth,
+            },
+        )
+
+    def solver(
+        self,
+        t: float,
+        phase: str,
+        solution: Solution,
+        levels: Sequence[str],
+        times: tuple[float, float, float, float],
+    ) -> None:
+        """``times``: model, constraints (with the planner), solve and the whole cycle [s]."""
+        t_model, t_constraints, t_solve, t_total = times
+        self.log.write(
+            "/solver",
+            t,
+            {
+                "t": t,
+                "phase": phase,
+                "status": solution.status.value,
+                "levels": list(levels),
+                "residuals": [float(r) if np.isfinite(r) else -1.0 for r in solution.residuals],
+                "model_time": t_model,
+                "constraints_time": t_constraints,
+                "solve_time": t_solve,
+                "cycle_time": t_total,
+                "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
+            },
+        )
