@@ -23,8 +23,8 @@ def position_upper_bound(q: Vector, qd: Vector, q_sup: Vector, a: Vector, Ts: fl
     C = q - q_sup + Ts * qd + qd**2 / (2.0 * a)
     disc = np.maximum(B**2 - 4.0 * A2 * C, 0.0)
     sq = np.sqrt(disc)
-    with np.errstate(divide="ignore", invalid="ignore"):  # larger root, without cancellation
-        root = np.where(B >= 0.0, -2.0 * C / (B + sq), (-B + sq) / (2.0 * A2))
+    # the larger root, in the form without cancellation for either sign of B
+    root = np.where(B >= 0.0, -2.0 * C / np.maximum(B + sq, 1e-300), (-B + sq) / (2.0 * A2))
     linear = 2.0 * (q_sup - q - Ts * qd) / Ts**2
     return np.where(q + 0.5 * Ts * qd <= q_sup, root, linear)
 
