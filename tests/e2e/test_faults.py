@@ -97,3 +97,31 @@ def test_unreachable_path_warns_once_and_is_reported(tmp_path):
 def test_runs_never_overwrite(tmp_path):
     dirs = {new_run_dir(tmp_path, "same") for _ in range(3)}
     assert len(dirs) == 3
+
+
+def test_estimated_stiffness_is_independent_of_the_true_one(tmp_path):
+    """K in the force row (4.18–4.19) is an estimate: with K = 0.5 K_amb the loop is still
+    stable by (4.27) (G = 7.5, R = 0.5) and its static gain is one (4.29), so the wipe still
+    settles on 3 N of *true* force — at a different speed than with K = K_amb."""
+    from forcectl.analysis.stability import is_asymptotically_stable
+
+    assert is_asymptotically_stable(0.03 / 0.004, 0.5)
+    runs = {}
+    for K in (500.0, 1000.0):
+        task = load(
+            TASKS / "wipe_circle.yaml",
+            [*SHORT, f"phases.wipe.stack.3.force.stiffness={K}"],
+        )
+        assert task.phases[2].stack.levels[3].constraints[0].stiffness == K
+        runs[K] = run(task, results=tmp_path / str(K))
+    for K, result in runs.items():
+        f = result.log.column("/force", "true")
+        phases = np.array(result.log.strings("/force", "phase"))
+        wipe = f[phases == "wipe"]
+        assert abs(np.mean(wipe[-100:]) - 3.0) < 0.01, K
+    # the two estimates give measurably different transients
+    early = {
+        K: r.log.column("/force", "true")[np.array(r.log.strings("/force", "phase")) == "wipe"][:40]
+        for K, r in runs.items()
+    }
+    assert np.max(np.abs(early[500.0] - early[1000.0])) > 0.05
