@@ -110,6 +110,8 @@ class ProxsuiteHQP:
         self.max_iter = int(max_iter)
 
     def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
+        """Solve ``problem``; ``warm_start`` is part of the common backend signature and is
+        not used here (each level starts from the higher levels' solution)."""
         start = time.perf_counter()
         n = problem.n_variables
         x = np.zeros(n)

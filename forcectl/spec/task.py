@@ -17,7 +17,6 @@ Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
 
 Row = Literal["x", "y", "z", "rx", "ry", "rz"]
-ROW_NAMES = ("x", "y", "z", "rx", "ry", "rz")
 """Task-space rows of the path frame: position x y z, then the XZX Euler angles (5.3)."""
 
 
