@@ -140,14 +140,7 @@ class ProxsuiteHQP:
         )
 
     def _failed(self, problem: HierarchicalProblem, start: float, n_qp: int) -> Solution:
-        x = np.zeros(problem.n_variables)
-        return Solution(
-            x=x,
-            status=SolveStatus.FAILED,
-            residuals=problem.residuals(x),
-            solve_time=time.perf_counter() - start,
-            extras={"qp_solves": float(n_qp)},
-        )
+        return Solution.failed(problem, time.perf_counter() - start, {"qp_solves": float(n_qp)})
 
     def _level(self, level: Level, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, Matrix, int]:
         A, lower, upper = level.A, level.lower, level.upper

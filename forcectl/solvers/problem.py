@@ -94,6 +94,14 @@ class HierarchicalProblem:
     def n_variables(self) -> int:
         return int(self.levels[0].A.shape[1])
 
+    def stacked(self) -> tuple[Matrix, Vector, Vector, NDArray[np.intp]]:
+        """Every level's rows in one block: ``(A, lower, upper, level index of each row)``."""
+        A = np.vstack([level.A for level in self.levels])
+        lower = np.concatenate([level.lower for level in self.levels])
+        upper = np.concatenate([level.upper for level in self.levels])
+        index = np.repeat(np.arange(len(self.levels)), [lv.n_rows for lv in self.levels])
+        return A, lower, upper, index
+
     def residuals(self, x: Vector) -> Vector:
         """Norm of each level's violation at ``x``, in row units."""
         out = np.empty(len(self.levels))
@@ -128,3 +136,11 @@ class Solution:
     @property
     def ok(self) -> bool:
         return self.status is not SolveStatus.FAILED
+
+    @classmethod
+    def failed(
+        cls, problem: HierarchicalProblem, solve_time: float, extras: dict[str, float] | None = None
+    ) -> Solution:
+        """The answer of a numerical failure: zeros, never NaN."""
+        x = np.zeros(problem.n_variables)
+        return cls(x, SolveStatus.FAILED, problem.residuals(x), solve_time, dict(extras or {}))

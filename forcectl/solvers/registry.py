@@ -28,7 +28,21 @@ _BACKENDS: dict[str, _Entry] = {
     "hqp-proxsuite": _Entry(
         "forcectl.solvers.hqp_proxsuite", "ProxsuiteHQP", "proxsuite", "pip install proxsuite"
     ),
+    "hqp-daqp": _Entry("forcectl.solvers.hqp_daqp", "DaqpHQP", "daqp", "pip install daqp"),
+    "cascade-osqp": _Entry(
+        "forcectl.solvers.cascade_osqp", "CascadeOSQP", "osqp", "pip install osqp"
+    ),
+    "nullspace": _Entry(
+        "forcectl.solvers.nullspace", "NullSpaceProjection", "numpy", "pip install numpy"
+    ),
+    "weighted": _Entry(
+        "forcectl.solvers.weighted", "WeightedQP", "proxsuite", "pip install proxsuite"
+    ),
 }
+
+STRICT_BACKENDS = ("hqp-proxsuite", "cascade-osqp", "hqp-daqp")
+"""Backends whose answer honours strict priority (``hqp-daqp`` with its rows normalised
+inside each level); ``nullspace`` and ``weighted`` say per solve whether they could."""
 
 
 def known_solvers() -> list[str]:
@@ -48,7 +62,7 @@ def available_solvers() -> list[str]:
     return names
 
 
-def get_solver(name: str, **options: float) -> Backend:
+def get_solver(name: str, **options: float | bool) -> Backend:
     """A fresh backend instance; unknown or missing backends raise ``SolverUnavailable``."""
     entry = _BACKENDS.get(name)
     if entry is None:

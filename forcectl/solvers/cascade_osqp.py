@@ -1,0 +1,228 @@
+"""``cascade-osqp``: the thesis' sequence of QPs (3.11–3.15), each solved by OSQP.
+
+Level ``i`` is one QP over the *full* decision vector and the level's slack::
+
+    min_{x, w}  ½ ||w||² + ½ ε ||x||²
+    s.t.        lower_i <= A_i x - w <= upper_i                  (3.11–3.13)
+                every higher level's rows, as that level left them:
+                  rows with non-zero slack, and equality rows, frozen at their values
+                  c_j x = c_j x_j                                  (3.14)
+                  rows with zero slack kept as inequalities         (3.15)
+
+and a last QP ``min ||x||²`` over all of it gives the least-norm tie-break. Faithful to the
+method, including its cost: ``p`` levels are ``p + 1`` QPs that each re-solve every
+variable under every constraint of the levels above, so the cost grows with ``p``.
+
+Numerics (documented, not hidden):
+
+* OSQP is a first-order method (ADMM); its answers are *polished* (OSQP's own active-set
+  refinement), so a converged QP is exact to a few 1e-8 rather than to ``eps_abs``.
+  OSQP's C code reports polishing on the terminal even with ``verbose`` off, so its
+  solve runs with the process' standard output silenced.
+* Only frozen rows that are linearly independent of the rows frozen so far are added
+  (3.14 for the others is implied); two dependent equalities whose values differ in the
+  last digits would make the next QP infeasible.
+* OSQP's infeasibility detection is switched off: every QP here is feasible by
+  construction (the previous level's ``x`` meets every constraint, the slack absorbs the
+  level), and OSQP's certificate test misfires on nearly degenerate frozen sets.
+* ``ε`` (``regularization``, default 1e-9) keeps the free directions of ``x`` bounded.
+
+Status: ``OPTIMAL`` when every QP reached ``solved``. A QP that stopped at ``solved
+inaccurate``, or at the iteration limit with a primal residual below ``1e3·eps_abs``,
+gives ``HIERARCHY_NOT_HONOURED`` (the frozen values may be off by more than the
+tolerance); any other outcome is a failure. On hard random stacks ADMM does hit the
+iteration limit now and then (about 3 in 40 of the test generators' problems).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import time
+from collections.abc import Iterator
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from forcectl.solvers.problem import (
+    HierarchicalProblem,
+    Level,
+    Matrix,
+    Solution,
+    SolveStatus,
+    Vector,
+)
+
+_SLACK_TOL = 1e-6
+"""Slack above this (row units) freezes a row as an equality (3.14)."""
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence OSQP's C-level ``printf`` (its polishing reports even with verbose off)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    null = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(null)
+        os.close(saved)
+
+
+class _QPFailure(Exception):
+    pass
+
+
+class _Rows:
+    """The constraints the higher levels leave for the lower ones (full-space rows)."""
+
+    def __init__(self, n: int) -> None:
+        self.C = np.zeros((0, n))
+        self.lower = np.zeros(0)
+        self.upper = np.zeros(0)
+        self.frozen = np.zeros((0, n))
+
+    def add(self, C: Matrix, lower: Vector, upper: Vector) -> None:
+        self.C = np.vstack([self.C, C])
+        self.lower = np.concatenate([self.lower, lower])
+        self.upper = np.concatenate([self.upper, upper])
+
+
+class CascadeOSQP:
+    """A cascade of full-space QPs, one per level (3.11–3.15), on OSQP."""
+
+    name = "cascade-osqp"
+
+    def __init__(
+        self,
+        eps_abs: float = 1e-6,
+        max_iter: int = 20000,
+        regularization: float = 1e-9,
+        polishing: bool = True,
+    ) -> None:
+        self.polishing = bool(polishing)
+        self.eps_abs = eps_abs
+        self.max_iter = int(max_iter)
+        self.regularization = regularization
+
+    def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
+        """Solve ``problem`` level by level; ``warm_start`` seeds the first QP's primal."""
+        start = time.perf_counter()
+        n = problem.n_variables
+        above = _Rows(n)
+        x = np.zeros(n) if warm_start is None else np.asarray(warm_start, dtype=float)
+        self._inaccurate = 0
+        n_qp = 0
+        try:
+            for level in problem.levels:
+                if level.n_rows == 0:
+                    continue
+                x = self._level(level, above, x)
+                n_qp += 1
+            x = self._least_norm(above, x, n)
+            n_qp += 1
+        except _QPFailure:
+            return Solution.failed(problem, time.perf_counter() - start, {"qp_solves": n_qp})
+        status = (
+            SolveStatus.OPTIMAL if self._inaccurate == 0 else SolveStatus.HIERARCHY_NOT_HONOURED
+        )
+        return Solution(
+            x,
+            status,
+            problem.residuals(x),
+            time.perf_counter() - start,
+            {"qp_solves": float(n_qp), "inaccurate_qps": float(self._inaccurate)},
+        )
+
+    def _level(self, level: Level, above: _Rows, x0: Vector) -> Vector:
+        n, m, k = above.C.shape[1], level.n_rows, above.C.shape[0]
+        P = sp.block_diag([self.regularization * sp.eye(n), sp.eye(m)], format="csc")
+        C = sp.vstack(
+            [
+                sp.hstack([sp.csc_matrix(level.A), -sp.eye(m)]),  # (3.12–3.13)
+                sp.hstack([sp.csc_matrix(above.C), sp.csc_matrix((k, m))]),
+            ],
+            format="csc",
+        )
+        lower = np.concatenate([level.lower, above.lower])
+        upper = np.concatenate([level.upper, above.upper])
+        start = np.concatenate([x0, level.A @ x0 - np.clip(level.A @ x0, level.lower, level.upper)])
+        z = self._qp(P, np.zeros(n + m), C, lower, upper, start)
+        x, w = z[:n], z[n:]
+        y = level.A @ x
+        frozen = level.is_equality | (np.abs(w) > _SLACK_TOL)
+        rows = _independent(level.A[frozen], above.frozen)
+        above.add(level.A[frozen][rows], y[frozen][rows], y[frozen][rows])  # (3.14)
+        above.frozen = np.vstack([above.frozen, level.A[frozen][rows]])
+        above.add(level.A[~frozen], level.lower[~frozen], level.upper[~frozen])  # (3.15)
+        return x
+
+    def _least_norm(self, above: _Rows, x0: Vector, n: int) -> Vector:
+        if above.C.shape[0] == 0:
+            return np.zeros(n)
+        return self._qp(
+            sp.eye(n, format="csc"),
+            np.zeros(n),
+            sp.csc_matrix(above.C),
+            above.lower,
+            above.upper,
+            x0,
+        )
+
+    def _qp(
+        self, P: sp.csc_matrix, q: Vector, C: sp.csc_matrix, lo: Vector, hi: Vector, x0: Vector
+    ) -> Vector:
+        solver = osqp.OSQP()
+        solver.setup(
+            sp.triu(P, format="csc"),
+            q,
+            C,
+            np.where(np.isfinite(lo), lo, -np.inf),
+            np.where(np.isfinite(hi), hi, np.inf),
+            verbose=False,
+            eps_abs=self.eps_abs,
+            eps_rel=0.0,
+            max_iter=self.max_iter,
+            polishing=self.polishing,
+            eps_prim_inf=1e-15,
+            eps_dual_inf=1e-15,
+        )
+        solver.warm_start(x=x0)
+        with _quiet_stdout():
+            result = solver.solve()
+        status = result.info.status_val
+        z = np.asarray(result.x, dtype=float)
+        if not np.isfinite(z).all():
+            raise _QPFailure(result.info.status)
+        if status == osqp.SolverStatus.OSQP_SOLVED:
+            return z
+        close = status == osqp.SolverStatus.OSQP_MAX_ITER_REACHED and (
+            result.info.prim_res <= 1e3 * self.eps_abs
+        )
+        if status == osqp.SolverStatus.OSQP_SOLVED_INACCURATE or close:
+            self._inaccurate += 1
+            return z
+        raise _QPFailure(result.info.status)
+
+
+def _independent(new: Matrix, frozen: Matrix) -> NDArray[np.intp]:
+    """Indices of rows of ``new`` that are independent of ``frozen`` and of each other.
+
+    A frozen row that depends on others is implied by them; freezing it too would give
+    OSQP a pair of equalities that differ in the last digits, i.e. an infeasible QP.
+    """
+    keep: list[int] = []
+    basis = frozen
+    for i, row in enumerate(new):
+        rank = np.linalg.matrix_rank(basis) if basis.shape[0] else 0
+        trial = np.vstack([basis, row])
+        if np.linalg.matrix_rank(trial, tol=1e-9 * max(1.0, np.abs(trial).max())) > rank:
+            keep.append(i)
+            basis = trial
+    return np.array(keep, dtype=np.intp)
