@@ -58,8 +58,13 @@ def run(
     solver: str | None = None,
     progress: Progress | None = None,
     should_stop: Callable[[], bool] | None = None,
+    record_problems: bool = False,
 ) -> RunResult:
-    """Run every phase, write log.mcap, summary.json, report.md and figures."""
+    """Run every phase, write log.mcap, summary.json, report.md and figures.
+
+    ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
+    ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
+    """
     spec = task.task.spec
     backend = get_solver(solver or spec.solver)
     name = task.task.path.stem
@@ -96,7 +101,7 @@ def run(
                 ),
             },
         )
-        outcome = Runner(task, log, backend, progress, should_stop).run()
+        outcome = Runner(task, log, backend, progress, should_stop, record_problems).run()
     finally:
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:

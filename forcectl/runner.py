@@ -86,8 +86,10 @@ class Runner:
         solver: Backend | None = None,
         progress: Progress | None = None,
         should_stop: Callable[[], bool] | None = None,
+        record_problems: bool = False,
     ) -> None:
         self.task = task
+        self.record_problems = record_problems
         self.spec = task.task.spec
         self.model = task.model
         self.Ts = task.Ts
@@ -248,6 +250,8 @@ class Runner:
 
         solution = self.solver.solve(problem)
         t_total = time.perf_counter() - c0
+        if self.record_problems:  # after the clock: recording is not part of the cycle
+            self.rec.problem(self.t, phase.name, problem)
         if solution.extras.get("unverified_qps", 0.0) > 0 and not run.solver_warned:
             run.solver_warned = True
             self._warn(

@@ -6,8 +6,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from forcectl.recording.problems import encode_problem
 from forcectl.recording.writer import LogWriter
-from forcectl.solvers import Solution
+from forcectl.solvers import HierarchicalProblem, Solution
 from forcectl.solvers.problem import Vector
 
 
@@ -137,3 +138,7 @@ class CycleRecorder:
                 "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
             },
         )
+
+    def problem(self, t: float, phase: str, problem: HierarchicalProblem) -> None:
+        """The cycle's problem, bit-exact (``--record-problems``)."""
+        self.log.write("/problem", t, {"t": t, "phase": phase, **encode_problem(problem)})

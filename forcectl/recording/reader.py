@@ -12,7 +12,9 @@ from mcap.exceptions import McapError
 from mcap.reader import make_reader
 
 from forcectl.errors import ForcectlError
+from forcectl.recording.problems import decode_problem
 from forcectl.recording.schemas import TOPICS
+from forcectl.solvers import HierarchicalProblem
 
 
 class LogError(ForcectlError):
@@ -47,6 +49,18 @@ class RunLog:
     @property
     def events(self) -> list[dict[str, Any]]:
         return self.messages.get("/events", [])
+
+    def problems(self) -> list[tuple[float, str, HierarchicalProblem]]:
+        """The recorded ``/problem`` messages as ``(t, phase, problem)``."""
+        out = []
+        for m in self.messages.get("/problem", []):
+            try:
+                out.append((float(m["t"]), str(m["phase"]), decode_problem(m)))
+            except (KeyError, TypeError, ValueError) as exc:
+                raise LogError(
+                    f"a /problem message at t = {m.get('t')} is malformed ({exc})"
+                ) from None
+        return out
 
     @property
     def task(self) -> dict[str, Any]:

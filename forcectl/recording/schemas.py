@@ -82,6 +82,27 @@ TOPICS: dict[str, dict[str, Any]] = {
             "qp_solves": _NUM,
         },
     ),
+    "/problem": _obj(
+        "forcectl.HierarchicalProblem",
+        {
+            "n_variables": {"type": "integer"},
+            "levels": {
+                "type": "array",
+                "description": "highest priority first; rows lower <= A u <= upper",
+                "items": {
+                    "type": "object",
+                    "properties": {
+                        "name": _STR,
+                        "rows": {"type": "integer"},
+                        "A": {**_STR, "description": "base64 of row-major little-endian float64"},
+                        "lower": {**_STR, "description": "base64 of little-endian float64"},
+                        "upper": {**_STR, "description": "base64 of little-endian float64"},
+                    },
+                    "required": ["name", "rows", "A", "lower", "upper"],
+                },
+            },
+        },
+    ),
     "/events": _obj(
         "forcectl.Event",
         {"kind": _STR, "message": _STR},

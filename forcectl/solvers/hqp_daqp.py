@@ -51,8 +51,16 @@ class DaqpHQP:
         # DAQP holds its first level as hard constraints (an unsatisfiable top level is an
         # error there, exit flag -6); a free row on top makes every real level soft.
         A = np.vstack([np.zeros((1, problem.n_variables))] + [level.A for level in levels])
-        upper = np.minimum(np.concatenate([[_DAQP_INF]] + [lv.upper for lv in levels]), _DAQP_INF)
-        lower = np.maximum(np.concatenate([[-_DAQP_INF]] + [lv.lower for lv in levels]), -_DAQP_INF)
+        upper = np.concatenate([[np.inf]] + [level.upper for level in levels])
+        lower = np.concatenate([[-np.inf]] + [level.lower for level in levels])
+        # DAQP normalises rows itself but takes a row whose squared norm is below its
+        # zero_tol (1e-11) for a zero row; the position row of (7.14) has norm ~1e-6.
+        # Normalising here is the same problem for DAQP, without that trap.
+        norm = np.linalg.norm(A, axis=1)
+        scale = np.where(norm > 0.0, 1.0 / np.where(norm > 0.0, norm, 1.0), 1.0)
+        A = A * scale[:, None]
+        upper = np.minimum(upper * scale, _DAQP_INF)
+        lower = np.maximum(lower * scale, -_DAQP_INF)
         sense = np.zeros(A.shape[0], dtype=np.intc)
         break_points = np.cumsum([1] + [level.n_rows for level in levels]).astype(np.intc)
         x, _, exitflag, info = daqp.solve(
