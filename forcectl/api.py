@@ -59,11 +59,13 @@ def run(
     progress: Progress | None = None,
     should_stop: Callable[[], bool] | None = None,
     record_problems: bool = False,
+    time_limit: float | None = None,
 ) -> RunResult:
     """Run every phase, write log.mcap, summary.json, report.md and figures.
 
     ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
+    ``time_limit`` [s of simulated time] stops the run as failed once passed.
     """
     spec = task.task.spec
     backend = get_solver(solver or spec.solver)
@@ -101,7 +103,9 @@ def run(
                 ),
             },
         )
-        outcome = Runner(task, log, backend, progress, should_stop, record_problems).run()
+        outcome = Runner(
+            task, log, backend, progress, should_stop, record_problems, time_limit
+        ).run()
     finally:
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:

@@ -23,6 +23,15 @@ SetOpt = Annotated[
     ),
 ]
 
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
+ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.")]
+BackendsOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="Comma-separated backends (default: every installed one).", show_default=False
+    ),
+]
+
 EXIT_USAGE = 2
 
 
@@ -35,11 +44,18 @@ def _fail(message: str, code: int = EXIT_USAGE) -> None:
 def run(
     task: TaskArg = Path("tasks/wipe_circle.yaml"),
     set_: SetOpt = None,
-    results: Annotated[Path, typer.Option(help="Where run folders go.")] = Path("results"),
+    results: ResultsOpt = Path("results"),
     solver: Annotated[
         str | None, typer.Option(help="Solver backend (default: the task's).")
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    quiet: QuietOpt = False,
+    record_problems: Annotated[
+        bool,
+        typer.Option(
+            "--record-problems",
+            help="Also log every cycle's solver problem (for 'forcectl compare solvers RUN_DIR').",
+        ),
+    ] = False,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
     from rich.console import Console
@@ -73,7 +89,9 @@ def run(
         def progress(t: float, index: int, name: str) -> None:
             bar.update(job, completed=index + 1, description=name, t=t)
 
-        result = api.run(compiled, results, solver=solver, progress=progress)
+        result = api.run(
+            compiled, results, solver=solver, progress=progress, record_problems=record_problems
+        )
     _print_summary(result.metrics, result.out_dir, result.outcome.message, result.outcome.status)
     raise typer.Exit(result.outcome.exit_code)
 
@@ -140,6 +158,86 @@ def report(run_dir: Annotated[Path, typer.Argument(help="A run folder with log.m
         _fail(str(exc))
     outcome = metrics["outcome"]
     _print_summary(metrics, run_dir, outcome.get("message", ""), outcome.get("status", ""))
+
+
+compare_app = typer.Typer(no_args_is_help=True, help="Compare solver backends on a task.")
+app.add_typer(compare_app, name="compare")
+
+
+def _progress_bar(quiet: bool) -> Any:
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.fields[detail]}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        disable=quiet,
+        transient=True,
+    )
+
+
+def _print_table(title: str, header: list[str], rows: list[list[str]], out_dir: Path) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(*header, title=title)
+    for row in rows:
+        table.add_row(*row)
+    console = Console()
+    console.print(table)
+    console.print(f"results: {out_dir}")
+
+
+def _names(backends: str | None) -> list[str] | None:
+    return [b.strip() for b in backends.split(",") if b.strip()] if backends else None
+
+
+@compare_app.command("solvers")
+def compare_solvers(
+    target: Annotated[
+        Path,
+        typer.Argument(
+            help="A run folder recorded with --record-problems (open loop: the same problems "
+            "through every backend), or a task file (closed loop: one run per backend).",
+            show_default=False,
+        ),
+    ],
+    backends: BackendsOpt = None,
+    set_: SetOpt = None,
+    results: ResultsOpt = Path("results"),
+    stride: Annotated[int, typer.Option(help="Replay every n-th recorded problem.")] = 1,
+    quiet: QuietOpt = False,
+) -> None:
+    """Compare backends: solve time, failures, agreement with the reference, or closed-loop
+    force and path error; writes results/compare-<UTC time>/."""
+    from forcectl.compare.solvers import compare_solvers as compare
+    from forcectl.errors import ForcectlError
+
+    if not target.exists():
+        _fail(f"{target}: no such run folder or task file")
+    with _progress_bar(quiet) as bar:
+        job = bar.add_task("compare", total=1.0, detail="")
+
+        def progress(what: str, value: float) -> None:
+            if what == "replay":
+                bar.update(job, completed=value, description="replay", detail=f"{value:.0%}")
+            else:
+                bar.update(job, description=what, detail=f"t = {value:6.2f} s", total=None)
+
+        try:
+            result = compare(target, _names(backends), results, stride, progress, set_ or [])
+        except ForcectlError as exc:
+            bar.stop()
+            _fail(str(exc))
+    title = f"{result.out_dir.name}: {result.kind.replace('_', ' ')}"
+    # the terminal gets the figures; the per-level detail is in report.md
+    header, rows = result.header, result.rows
+    if result.kind == "open_loop":
+        header, rows = header[:-1], [r[:-1] for r in rows]
+    _print_table(title, header, rows, result.out_dir)
 
 
 def main() -> None:  # pragma: no cover

@@ -87,9 +87,11 @@ class Runner:
         progress: Progress | None = None,
         should_stop: Callable[[], bool] | None = None,
         record_problems: bool = False,
+        time_limit: float | None = None,
     ) -> None:
         self.task = task
         self.record_problems = record_problems
+        self.time_limit = time_limit
         self.spec = task.task.spec
         self.model = task.model
         self.Ts = task.Ts
@@ -176,7 +178,10 @@ class Runner:
         if until == "contact":
             return force > self.spec.sensing.contact_threshold
         if until == "path_done":
-            return finished and abs(self.plant.sd) < 1e-3
+            # ṡ >= 0 (4.67): a path end passed at rest is done even if the planner,
+            # whose target is behind, never reports it
+            passed = run.path is not None and self.plant.s >= run.path.s_end
+            return (finished or passed) and abs(self.plant.sd) < 1e-3
         return finished and float(np.max(np.abs(self.plant.qd))) < 1e-3  # motion_done
 
     # --- the loop ----------------------------------------------------------------------
@@ -238,6 +243,8 @@ class Runner:
             index += 1
             run = self._enter(self.task.phases[index])
             return False, run, index
+        if self.time_limit is not None and self.t > self.time_limit:
+            raise _Abort("time_limit", f"stopped at the run's time limit of {self.time_limit:g} s")
         if self.t - run.start_t > phase.spec.timeout:
             raise _Abort(
                 "timeout",

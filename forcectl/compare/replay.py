@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from forcectl.report.metrics import summary_stats
 from forcectl.solvers import Backend, HierarchicalProblem, Solution, SolveStatus, get_solver
 
 REFERENCE = "hqp-proxsuite"
@@ -116,16 +117,6 @@ def replay(
     return list(stacks.values())
 
 
-def _time_stats(t: np.ndarray) -> dict[str, float | None]:
-    if not t.size:
-        return {"median": None, "p99": None, "max": None}
-    return {
-        "median": float(np.median(t)),
-        "p99": float(np.percentile(t, 99)),
-        "max": float(t.max()),
-    }
-
-
 def summarise_backend(r: BackendReplay, level_names: Sequence[str]) -> dict[str, Any]:
     """Time median / p99 / max [s], status counts and agreement figures of one backend."""
     statuses = {s: r.statuses.count(s) for s in sorted(set(r.statuses))}
@@ -145,7 +136,7 @@ def summarise_backend(r: BackendReplay, level_names: Sequence[str]) -> dict[str,
     u = np.array(r.u_diff)
     u = u[np.isfinite(u)]
     return {
-        "time": _time_stats(np.array(r.times)),
+        "time": summary_stats(np.array(r.times)),
         "statuses": statuses,
         "failures": statuses.get(SolveStatus.FAILED.value, 0),
         "compared": int(np.count_nonzero(first != NOT_COMPARED)),
@@ -169,7 +160,7 @@ def summarise(stacks: Sequence[StackReplay]) -> dict[str, Any]:
         u = np.concatenate([np.array(s.backends[name].u_diff) for s in stacks])
         u = u[np.isfinite(u)]
         pooled[name] = {
-            "time": _time_stats(times),
+            "time": summary_stats(times),
             "statuses": statuses,
             "failures": statuses.get(SolveStatus.FAILED.value, 0),
             "compared": int(np.count_nonzero(first != NOT_COMPARED)),

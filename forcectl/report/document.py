@@ -12,27 +12,27 @@ from forcectl.report.figures import all_figures
 from forcectl.report.metrics import run_metrics
 
 
-def _fmt(value: Any, scale: float = 1.0, digits: int = 3) -> str:
+def fmt(value: Any, scale: float = 1.0, digits: int = 3) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "–"
     return f"{value * scale:.{digits}g}"
 
 
-def _clean(obj: Any) -> Any:
+def clean_json(obj: Any) -> Any:
     """NaN -> None, so summary.json is strict JSON."""
     if isinstance(obj, float):
         return None if math.isnan(obj) or math.isinf(obj) else obj
     if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
+        return {k: clean_json(v) for k, v in obj.items()}
     if isinstance(obj, list):
-        return [_clean(v) for v in obj]
+        return [clean_json(v) for v in obj]
     return obj
 
 
 def _target(force: dict[str, Any]) -> str:
-    bounds = f"{_fmt(force['lower'])}–{_fmt(force['upper'])}" if "lower" in force else ""
+    bounds = f"{fmt(force['lower'])}–{fmt(force['upper'])}" if "lower" in force else ""
     if "reference" in force:
-        return _fmt(force["reference"]) + (f" ({bounds})" if bounds else "")
+        return fmt(force["reference"]) + (f" ({bounds})" if bounds else "")
     return bounds or "–"
 
 
@@ -44,13 +44,13 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
         rows.append(
             [
                 name,
-                _fmt(p["duration"]),
+                fmt(p["duration"]),
                 _target(force),
-                _fmt(force.get("steady_mean")),
-                _fmt(force.get("steady_mean_abs_error")),
-                _fmt(force.get("error_rms")),
-                _fmt(force.get("peak", p.get("force_peak"))),
-                _fmt(p.get("path_error_max"), 1000),
+                fmt(force.get("steady_mean")),
+                fmt(force.get("steady_mean_abs_error")),
+                fmt(force.get("error_rms")),
+                fmt(force.get("peak", p.get("force_peak"))),
+                fmt(p.get("path_error_max"), 1000),
             ]
         )
     return rows
@@ -77,7 +77,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     budget = float(config.get("cycle_time", 0.004))
     figures = all_figures(log, run_dir, budget)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
-    (run_dir / "summary.json").write_text(json.dumps(_clean(metrics), indent=2) + "\n")
+    (run_dir / "summary.json").write_text(json.dumps(clean_json(metrics), indent=2) + "\n")
     outcome = metrics["outcome"]
     lines = [
         f"# forcectl run: {task.get('name', run_dir.name)}",
@@ -86,7 +86,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
         f"- outcome: **{outcome.get('status') or 'unknown'}** (exit {outcome.get('exit_code')})"
         + (f": {outcome['message']}" if outcome.get("message") else ""),
         f"- solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
-        f"- contact peak: {_fmt(metrics['contact_peak'])} N",
+        f"- contact peak: {fmt(metrics['contact_peak'])} N",
         "",
     ]
     if outcome.get("status") not in ("completed", ""):
@@ -106,14 +106,14 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
         lines += [
             "## Limits",
             "",
-            f"- smallest joint position margin: {_fmt(lim['position_min_margin'])} rad",
-            f"- largest |q̇|/q̇_max: {_fmt(lim['velocity_max_ratio'])}, "
-            f"largest |q̈|/q̈_max: {_fmt(lim['acceleration_max_ratio'])}",
+            f"- smallest joint position margin: {fmt(lim['position_min_margin'])} rad",
+            f"- largest |q̇|/q̇_max: {fmt(lim['velocity_max_ratio'])}, "
+            f"largest |q̈|/q̈_max: {fmt(lim['acceleration_max_ratio'])}",
         ]
         if "sd_min" in lim:
             lines.append(
-                f"- ṡ: min {_fmt(lim['sd_min'])}, largest excess over ṡ_max "
-                f"{_fmt(lim['sd_max_excess'])}"
+                f"- ṡ: min {fmt(lim['sd_min'])}, largest excess over ṡ_max "
+                f"{fmt(lim['sd_max_excess'])}"
             )
         lines.append("")
     ct = metrics["compute_time"]
@@ -125,8 +125,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     ]
     for part, st in ct.items():
         lines.append(
-            f"| {part} | {_fmt(st['median'], 1e6)} | {_fmt(st['p99'], 1e6)} | "
-            f"{_fmt(st['max'], 1e6)} |"
+            f"| {part} | {fmt(st['median'], 1e6)} | {fmt(st['p99'], 1e6)} | {fmt(st['max'], 1e6)} |"
         )
     lines += ["", "## Figures", ""]
     for name, caption in figures:

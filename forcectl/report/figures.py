@@ -10,7 +10,8 @@ import numpy as np
 from forcectl.recording.reader import RunLog
 
 
-def _plt() -> Any:
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (no screen needed), imported on first use."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -59,10 +60,11 @@ def _time_axes(ax: Any, log: RunLog, topic: str, series: list[Series], ylabel: s
     ax.grid(alpha=0.3)
 
 
-def _save(fig: Any, path: Path) -> None:
+def save_figure(fig: Any, path: Path) -> None:
+    """Lay out, write at 110 dpi, close."""
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    _plt().close(fig)
+    pyplot().close(fig)
 
 
 def _force_series(log: RunLog) -> list[Series]:
@@ -94,7 +96,7 @@ def _contact_window(log: RunLog) -> tuple[float, float] | None:
 
 def force_figure(log: RunLog, path: Path) -> None:
     """Normal force with reference and bounds (Fig. 5.4, 5.8), and a zoom on the contact."""
-    plt = _plt()
+    plt = pyplot()
     window = _contact_window(log)
     if window is None:
         fig, ax = plt.subplots(figsize=(8, 3.6))
@@ -107,12 +109,12 @@ def force_figure(log: RunLog, path: Path) -> None:
         _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]")
         zoom.set_xlim(*window)
         zoom.set_title("contact transient", fontsize=9)
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def normal_position_figure(log: RunLog, path: Path) -> None:
     """Tool position along the surface normal and its reference (Fig. 5.3, 5.7)."""
-    plt = _plt()
+    plt = pyplot()
     pos = log.matrix("/tool", "position")
     ref = log.matrix("/tool", "position_ref")
     series: list[Series] = []
@@ -125,12 +127,12 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
     _time_axes(
         ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside the surface)"
     )
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def path_speed_figure(log: RunLog, path: Path) -> None:
     """ṡ against ṡ_max per path phase."""
-    plt = _plt()
+    plt = pyplot()
     series: list[Series] = [
         (log.column("/path", "sd"), {"color": "tab:blue", "lw": 1.2, "label": "ṡ"}),
         (
@@ -144,12 +146,12 @@ def path_speed_figure(log: RunLog, path: Path) -> None:
     ]
     fig, ax = plt.subplots(figsize=(8, 3.2))
     _time_axes(ax, log, "/path", series, "ṡ [unit of s / s]")
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     """Per-cycle compute time split into model / constraints / solve, and its histogram."""
-    plt = _plt()
+    plt = pyplot()
     t = log.column("/solver", "t")
     parts = {k: log.column("/solver", f"{k}_time") * 1e6 for k in ("model", "constraints", "solve")}
     cycle = log.column("/solver", "cycle_time") * 1e6
@@ -174,7 +176,7 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     hx.set_xlabel("cycle time [µs]")
-    _save(fig, path)
+    save_figure(fig, path)
 
 
 def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, str]]:

@@ -24,7 +24,8 @@ def _finite(x: np.ndarray) -> np.ndarray:
     return x[np.isfinite(x)]
 
 
-def _stats(x: np.ndarray) -> dict[str, float]:
+def summary_stats(x: np.ndarray) -> dict[str, float]:
+    """Median, 99th percentile and maximum of the finite values (NaN when there are none)."""
     x = _finite(x)
     if not x.size:
         return {"median": float("nan"), "p99": float("nan"), "max": float("nan")}
@@ -102,7 +103,7 @@ def limit_margins(log: RunLog) -> dict[str, Any]:
 
 def compute_metrics(log: RunLog) -> dict[str, Any]:
     return {
-        key: _stats(log.column("/solver", f"{key}_time"))
+        key: summary_stats(log.column("/solver", f"{key}_time"))
         for key in ("cycle", "model", "constraints", "solve")
     }
 

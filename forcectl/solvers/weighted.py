@@ -2,12 +2,15 @@
 
 ::
 
-    min_{x, w}  ½ Σ_k  ratio^(-k) ||w_k||²  +  ½ damping ||x||²
+    min_{x, w}  ½ Σ_k  ratio^(p-1-k) ||w_k||²  +  ½ damping ||x||²
     s.t.        lower_k <= A_k x - w_k <= upper_k          for every soft level k
                 lower_0 <= A_0 x <= upper_0                 if ``hard_first`` (limits as
                                                             hard constraints, as pink does)
 
-Level ``k`` weighs ``ratio^(-k)`` times the top soft level. There is no strict hierarchy:
+Of the ``p`` soft levels, the lowest weighs 1 and each level above it ``ratio`` times more
+(the scale matters numerically, not in principle: with the top level at 1, the lower
+levels' gradients fall below the QP solver's absolute tolerance and they stop moving at
+all). ``damping`` is relative to the lowest level. There is no strict hierarchy:
 a lower level can buy a large gain with a small loss at a higher one, and the damping
 trades a little of every level for a smaller ``x``. So the status of a solve with more
 than one non-empty level is ``HIERARCHY_NOT_HONOURED`` by construction; ``compare`` shows
@@ -75,7 +78,11 @@ class WeightedQP:
         A, lower, upper, index = problem.stacked()
         soft = index > 0 if hard_first else np.ones(index.shape, dtype=bool)
         m = int(np.count_nonzero(soft))
-        weights = self.ratio ** -(index[soft] - (1 if hard_first else 0)).astype(float)
+        # the lowest soft level weighs 1, each level above ``ratio`` times more: ProxSuite's
+        # absolute tolerances then resolve the lowest level (weights ratio^-k with the top
+        # at 1 leave the lower levels' gradients below eps_abs: they would not move at all)
+        rank = index[soft] - (1 if hard_first else 0)
+        weights = self.ratio ** (float(rank.max()) - rank.astype(float)) if m else np.zeros(0)
         H = np.zeros((n + m, n + m))
         H[:n, :n] = self.damping * np.eye(n)
         H[n:, n:] = np.diag(weights)

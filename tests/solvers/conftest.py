@@ -22,3 +22,10 @@ A new exact backend is tested against the reference by adding its name here.
 def backend(request: pytest.FixtureRequest):
     """A fresh instance of every installed strict-HQP backend."""
     return get_solver(request.param)
+
+
+@pytest.fixture(params=available_solvers())
+def backend_name(request: pytest.FixtureRequest) -> str:
+    """The name of every installed backend, strict or not (``get_solver`` takes options)."""
+    name: str = request.param
+    return name

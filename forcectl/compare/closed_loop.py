@@ -1,0 +1,93 @@
+"""Closed-loop comparison: the same task run once per backend, the runs side by side.
+
+Each backend closes the loop with its own answers, so differences compound: a backend that
+trades force error for path error (``weighted``) or breaks a limit (``nullspace``) shows it
+in the force, the path error and the limit margins. Compute time is the runner's own
+per-cycle measure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from forcectl import api
+from forcectl.compare.replay import REFERENCE
+from forcectl.recording.reader import RunLog
+from forcectl.stack import CompiledTask
+
+
+@dataclass
+class BackendRun:
+    backend: str
+    result: api.RunResult
+
+    @property
+    def log(self) -> RunLog:
+        return self.result.log
+
+
+TIME_LIMIT_FACTOR = 2.0
+"""Runs of other backends stop at this multiple of the reference run's duration (+5 s)."""
+
+
+def run_each(
+    task: CompiledTask,
+    backends: Sequence[str],
+    out_dir: Path,
+    progress: Callable[[str, float], None] | None = None,
+) -> list[BackendRun]:
+    """Run ``task`` once per backend into ``out_dir/runs/``, the reference backend first.
+
+    A backend that stalls (a non-strict one may never finish a path) would otherwise run
+    to every phase's timeout: the others are stopped, as failed, at
+    ``TIME_LIMIT_FACTOR`` times the reference's simulated duration plus 5 s.
+    """
+    order = sorted(backends, key=lambda name: name != REFERENCE)
+    limit: float | None = None
+    runs: dict[str, BackendRun] = {}
+    for name in order:
+
+        def step(t: float, index: int, phase: str, name: str = name) -> None:
+            if progress is not None:
+                progress(name, t)
+
+        result = api.run(task, out_dir / "runs", solver=name, progress=step, time_limit=limit)
+        runs[name] = BackendRun(name, result)
+        if name == REFERENCE and result.outcome.status == "completed":
+            duration = float(result.log.column("/solver", "t")[-1])
+            limit = TIME_LIMIT_FACTOR * duration + 5.0
+    return [runs[name] for name in backends]
+
+
+def _solver_statuses(log: RunLog) -> dict[str, int]:
+    statuses = log.strings("/solver", "status")
+    return {s: statuses.count(s) for s in sorted(set(statuses))}
+
+
+def summarise_run(run: BackendRun) -> dict[str, Any]:
+    """The figures ``compare`` puts side by side for one backend's run."""
+    m = run.result.metrics
+    phases = {}
+    for name, phase in m["phases"].items():
+        force = phase.get("force", {})
+        phases[name] = {
+            "force_error_rms": force.get("error_rms"),
+            "force_steady_mean_abs_error": force.get("steady_mean_abs_error"),
+            "force_steady_within_bounds": force.get("steady_within_bounds"),
+            "path_error_max": phase.get("path_error_max"),
+            "duration": phase["duration"],
+        }
+    return {
+        "run_dir": str(run.result.out_dir),
+        "outcome": run.result.outcome.status,
+        "message": run.result.outcome.message,
+        "warnings": list(run.result.outcome.warnings),
+        "solver_statuses": _solver_statuses(run.log),
+        "phases": phases,
+        "limits": m.get("limits", {}),
+        "solve_time": m["compute_time"]["solve"],
+        "cycle_time": m["compute_time"]["cycle"],
+    }

@@ -1,0 +1,111 @@
+"""Figures of ``forcectl compare solvers``: timing histograms, agreement, overlays."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from forcectl.compare.closed_loop import BackendRun
+from forcectl.compare.replay import StackReplay
+from forcectl.report.figures import pyplot, save_figure
+
+COLORS = {
+    "hqp-proxsuite": "tab:blue",
+    "hqp-daqp": "tab:orange",
+    "cascade-osqp": "tab:green",
+    "nullspace": "tab:red",
+    "weighted": "tab:purple",
+}
+
+
+def _color(name: str) -> str:
+    return COLORS.get(name, "tab:gray")
+
+
+def timing_histogram(times_us: dict[str, np.ndarray], path: Path, what: str) -> None:
+    """One histogram per backend on a shared logarithmic time axis."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    finite = [t[np.isfinite(t) & (t > 0)] for t in times_us.values()]
+    everything = np.concatenate(finite) if finite else np.zeros(0)
+    if everything.size:
+        bins = np.geomspace(everything.min() * 0.9, everything.max() * 1.1, 60)
+        for (name, _), t in zip(times_us.items(), finite, strict=True):
+            if t.size:
+                label = f"{name} (median {np.median(t):.0f} µs)"
+                ax.hist(t, bins=bins, histtype="step", lw=1.5, color=_color(name), label=label)
+        ax.set_xscale("log")
+        ax.legend(fontsize=8)
+    ax.set_xlabel(f"{what} [µs]")
+    ax.set_ylabel("count")
+    ax.grid(alpha=0.3)
+    save_figure(fig, path)
+
+
+def agreement_figure(stacks: Sequence[StackReplay], path: Path) -> None:
+    """Per phase and level, the largest excess of each backend's residual over the reference."""
+    plt = pyplot()
+    fig, axes = plt.subplots(len(stacks), 1, figsize=(9, 2.4 * len(stacks)), squeeze=False)
+    for ax, stack in zip(axes[:, 0], stacks, strict=True):
+        names = list(stack.backends)
+        width = 0.8 / max(len(names), 1)
+        levels = np.arange(len(stack.level_names))
+        for j, name in enumerate(names):
+            excess = np.array(stack.backends[name].excess).reshape(-1, len(stack.level_names))
+            worst = np.array([np.nanmax(c) if np.isfinite(c).any() else np.nan for c in excess.T])
+            shown = np.clip(np.nan_to_num(worst, nan=0.0), 1e-12, None)
+            ax.bar(levels + j * width, shown, width, color=_color(name), label=name)
+        ax.axhline(1e-6, color="k", lw=0.8, ls=":")
+        ax.set_yscale("log")
+        ax.set_xticks(levels + 0.4 - width / 2, stack.level_names, fontsize=7)
+        ax.set_title(
+            f"phase '{stack.phase}': largest residual excess over the reference", fontsize=9
+        )
+        ax.set_ylabel("row units")
+        ax.grid(alpha=0.3, axis="y")
+    axes[0, 0].legend(fontsize=7, ncol=len(stacks[0].backends) if stacks else 1)
+    save_figure(fig, path)
+
+
+def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
+    """True normal force against time for every backend on one plot, with the target."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    for run in runs:
+        t = run.log.column("/force", "t")
+        ax.plot(
+            t,
+            run.log.column("/force", "true"),
+            lw=1.1,
+            color=_color(run.backend),
+            label=run.backend,
+        )
+    if runs:
+        log = runs[0].log
+        t = log.column("/force", "t")
+        ax.plot(t, log.column("/force", "reference"), color="k", lw=0.8, ls="--", label="reference")
+        ax.plot(t, log.column("/force", "lower"), color="k", lw=0.6, ls=":", label="bounds")
+        ax.plot(t, log.column("/force", "upper"), color="k", lw=0.6, ls=":")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("true normal force [N]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save_figure(fig, path)
+
+
+def path_error_overlay(runs: Sequence[BackendRun], path: Path) -> None:
+    """Path error against time for every backend (log scale)."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(9, 3.4))
+    for run in runs:
+        t = run.log.column("/tool", "t")
+        e = run.log.column("/tool", "path_error") * 1000
+        ax.plot(t, np.where(e > 0, e, np.nan), lw=1.0, color=_color(run.backend), label=run.backend)
+    ax.set_yscale("log")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("path error [mm]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save_figure(fig, path)

@@ -1,0 +1,839 @@
+"""Every installed backend on the shared problems, checked against what its module docstring says.
+
+Expected values come only from ``reference.reference_solve`` (on the row-normalised problem for
+``hqp-daqp``, whose documented semantics normalise rows inside each level), from
+``reference.nested_pinv_solution``, or from closed forms worked out in the docstrings here.
+Nothing is pasted from a backend's output.
+
+Random problems are checked per (backend, generator) over a range of seeds, and every seed
+that fails is listed in the one assertion message.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from problems import (
+    equality_stack,
+    equality_stack_as_pairs,
+    random_mixed_problem,
+    robot_like_problem,
+    unsatisfiable_problem,
+)
+from reference import (
+    ReferenceSolution,
+    assert_same_hierarchy,
+    nested_pinv_solution,
+    reference_solve,
+    weighted_lstsq_under_equalities,
+)
+
+from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
+from forcectl.solvers.registry import STRICT_BACKENDS, available_solvers, get_solver, known_solvers
+
+INF = np.inf
+BACKENDS = available_solvers()
+STRICT = [name for name in STRICT_BACKENDS if name in BACKENDS]
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How close a backend must come to the expected answer."""
+
+    closed_form: float
+    """On ``||x - x_expected||`` relative to ``1 + ||x_expected||``, against an exact answer
+    (nested pseudo-inverse, a hand-solved case, the same backend cold-started)."""
+    x: float
+    """The same, against the Clarabel reference (which adds its own error, see below)."""
+    residual: float
+    """On each level's residual against the reference, relative to ``1 + residual``."""
+    min_optimal: float = 1.0
+    """Fraction of a generator's problems that must come back ``OPTIMAL``."""
+
+
+# Bounds leave >= 10x over the worst value measured on the seeds used below (in comments).
+# Against the reference, 10x the reference's own uncertainty is allowed on top, as in
+# reference.assert_matches_reference; the x/residual values there are the reference's own
+# RES_RTOL/X_RTOL except for cascade-osqp.
+TOLERANCES: dict[str, Tolerance] = {
+    # closed forms 2.1e-14 on equality stacks (one SVD per level), 2.4e-9 where polished QPs
+    # are involved (padded robot_like seed 2); reference: residual 4.4e-7, x 3.7e-7 (inside
+    # the reference's uncertainty allowance).
+    "hqp-proxsuite": Tolerance(closed_form=1e-7, x=1e-5, residual=1e-6),
+    # closed forms 2.4e-8 (a fully determined satisfiable stack, seed 29), normalised equality
+    # stacks 5.1e-10; normalised reference: residual and x 4.8e-6 on robot_like seed 14, whose
+    # reference uncertainty is 1e-4 (covered by the allowance), 2.5e-9 elsewhere.
+    "hqp-daqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-6),
+    # ADMM with polishing ("exact to a few 1e-8"): closed forms 4.1e-8; reference: residual
+    # 8.2e-7, x 2.9e-7 on OPTIMAL answers. HIERARCHY_NOT_HONOURED on 2/40 equality stacks,
+    # 2/40 mixed, 1/40 robot-like problems (the docstring says ~3 in 40): at least 90 % OPTIMAL.
+    "cascade-osqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-5, min_optimal=0.9),
+    # closed forms 2.1e-14; compared with the reference only when OPTIMAL (no saturation).
+    "nullspace": Tolerance(closed_form=1e-9, x=1e-5, residual=1e-6, min_optimal=0.0),
+    # not strict: used only where one point meets every level; the damping (1e-6) moves it by
+    # 1.2e-5 on the hand-made satisfiable stack. Never OPTIMAL with > 1 non-empty level.
+    "weighted": Tolerance(closed_form=1e-4, x=1e-4, residual=1e-4, min_optimal=0.0),
+}
+
+WEIGHTED_TOP_LEVEL_EXCESS = 1e-5
+"""Level-0 residual of ``weighted`` (defaults) above the strict one on equality stacks; the
+damping makes it non-zero: measured 1.1e-6 worst (a single 3-row level, seed 21)."""
+
+WEIGHTED_OBJECTIVE_GAP = 1e-9
+"""``weighted``'s objective (3.16) above the closed-form optimum, relative to ``1 + f*``;
+measured 7.3e-11 worst (ProxSuite at eps_abs 1e-9)."""
+
+WEIGHTED_DAMPING_FLOOR = 1e-6
+"""How much the damping 1e-6 can move level 0 of ``weighted`` off its strict optimum
+whatever the ratio: at ratio 1e6 the level-0 excess is measured at 5.6e-6 worst, and it grows
+by at most 9e-8 from ratio 1e2 to 1e6 on stacks where level 0 is not traded at all."""
+
+
+# --- shared problems and cached solves ---------------------------------------------------------
+
+FAMILIES: dict[str, Callable[[np.random.Generator], HierarchicalProblem]] = {
+    "equality_stack": equality_stack,
+    "random_mixed": random_mixed_problem,
+    "robot_like": robot_like_problem,
+    "unsatisfiable": unsatisfiable_problem,
+}
+SEEDS = range(40)
+"""Seeds per generator for the comparisons with the reference (cascade-osqp ~10 ms each)."""
+CONTRACT_SEEDS = range(20)
+
+
+@functools.cache
+def make(family: str, seed: int) -> HierarchicalProblem:
+    return FAMILIES[family](np.random.default_rng(seed))
+
+
+@functools.cache
+def solved(name: str, family: str, seed: int) -> Solution:
+    """One solve per (backend, problem), shared by the tests that look at it."""
+    return get_solver(name).solve(make(family, seed))
+
+
+@functools.cache
+def reference(family: str, seed: int, normalised: bool = False) -> ReferenceSolution:
+    problem = make(family, seed)
+    return reference_solve(row_normalised(problem) if normalised else problem)
+
+
+def L(A, lower, upper, name: str = "") -> Level:
+    return Level(
+        np.array(A, dtype=float), np.array(lower, dtype=float), np.array(upper, dtype=float), name
+    )
+
+
+def empty(n: int) -> Level:
+    return Level(np.zeros((0, n)), np.zeros(0), np.zeros(0), name="empty")
+
+
+def row_normalised(problem: HierarchicalProblem) -> HierarchicalProblem:
+    """``hqp-daqp``'s view of ``problem``: every row and its bounds divided by the row's norm.
+
+    All-zero rows are left as they are (there is nothing to normalise).
+    """
+    levels = []
+    for level in problem.levels:
+        norm = np.linalg.norm(level.A, axis=1)
+        s = np.where(norm > 0.0, norm, 1.0)
+        levels.append(Level(level.A / s[:, None], level.lower / s, level.upper / s, level.name))
+    return HierarchicalProblem(levels)
+
+
+def expected_problem(name: str, problem: HierarchicalProblem) -> HierarchicalProblem:
+    """The problem whose strict answer ``name`` promises: row-normalised for ``hqp-daqp``."""
+    return row_normalised(problem) if name == "hqp-daqp" else problem
+
+
+def relative_error(x: Vector, expected: Vector) -> float:
+    return float(np.linalg.norm(x - expected) / (1.0 + np.linalg.norm(expected)))
+
+
+def assert_matches(
+    problem: HierarchicalProblem, x: Vector, ref: ReferenceSolution, tol: Tolerance, context: str
+) -> None:
+    """``x`` has the reference's per-level residuals (lexicographically) and is close to it."""
+    res_tol = tol.residual * (1.0 + ref.residuals) + 10.0 * ref.residual_uncertainty
+    assert_same_hierarchy(problem.residuals(x), ref.residuals, res_tol, context)
+    x_tol = tol.x * (1.0 + float(np.linalg.norm(ref.x))) + 10.0 * ref.x_uncertainty
+    dx = float(np.linalg.norm(x - ref.x))
+    assert dx <= x_tol, f"{context}||x - x_ref|| = {dx:.2e} > {x_tol:.1e}"
+
+
+def check_all(seeds: Iterable[int], check: Callable[[int], None]) -> None:
+    """Run ``check`` for every seed and report every failing one together."""
+    failures = []
+    for seed in seeds:
+        try:
+            check(seed)
+        except AssertionError as exc:
+            failures.append(f"seed {seed}: {exc}")
+    assert not failures, f"{len(failures)} seed(s) failed:\n" + "\n".join(failures)
+
+
+def assert_contract(problem: HierarchicalProblem, sol: Solution, context: str = "") -> None:
+    """What every answer of every backend must meet (``Solution``'s docstring)."""
+    assert isinstance(sol.status, SolveStatus), context
+    assert sol.x.shape == (problem.n_variables,), context
+    assert np.isfinite(sol.x).all(), f"{context}x is not finite: {sol.x}"
+    assert sol.solve_time > 0.0, context
+    np.testing.assert_array_equal(sol.residuals, problem.residuals(sol.x), err_msg=context)
+    if sol.status is SolveStatus.FAILED:
+        np.testing.assert_array_equal(sol.x, np.zeros(problem.n_variables), err_msg=context)
+
+
+def test_every_known_backend_has_a_tolerance():
+    assert set(TOLERANCES) == set(known_solvers())
+
+
+# --- 1. equality-only stacks -------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", [n for n in BACKENDS if n != "weighted"])
+def test_equality_stacks_match_nested_pseudo_inverse(name):
+    """Strict backends and ``nullspace`` (equalities only: no saturation) give the closed
+    form; for ``hqp-daqp`` the closed form of the row-normalised stack."""
+    tol = TOLERANCES[name]
+    statuses = []
+
+    def check(seed: int) -> None:
+        problem = make("equality_stack", seed)
+        pairs = equality_stack_as_pairs(expected_problem(name, problem))
+        x_star = nested_pinv_solution(pairs, problem.n_variables)
+        sol = solved(name, "equality_stack", seed)
+        statuses.append(sol.status)
+        assert sol.status is not SolveStatus.FAILED
+        if name == "nullspace":
+            assert sol.status is SolveStatus.OPTIMAL, "no inequality, so no saturation"
+        if sol.status is SolveStatus.OPTIMAL:
+            err = relative_error(sol.x, x_star)
+            assert err <= tol.closed_form, f"relative x error {err:.2e} > {tol.closed_form:.0e}"
+
+    check_all(SEEDS, check)
+    optimal = statuses.count(SolveStatus.OPTIMAL) / len(statuses)
+    assert optimal >= tol.min_optimal, f"only {optimal:.0%} OPTIMAL"
+
+
+def satisfiable(problem: HierarchicalProblem, x0: Vector) -> HierarchicalProblem:
+    """``problem``'s rows with targets ``A_k x0``: every level can be met, all at once."""
+    return HierarchicalProblem(
+        [Level(lv.A, lv.A @ x0, lv.A @ x0, lv.name) for lv in problem.levels]
+    )
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_daqp_equals_strict_answer_where_every_level_is_met(seed):
+    """Normalising rows changes nothing when every level can be met: the raw closed form."""
+    base = make("equality_stack", seed)
+    x0 = np.random.default_rng(seed).standard_normal(base.n_variables)
+    problem = satisfiable(base, x0)
+    x_star = nested_pinv_solution(equality_stack_as_pairs(problem), problem.n_variables)
+    np.testing.assert_allclose(problem.residuals(x_star), 0.0, atol=1e-8)
+    sol = get_solver("hqp-daqp").solve(problem)
+    assert sol.status is SolveStatus.OPTIMAL
+    assert relative_error(sol.x, x_star) <= TOLERANCES["hqp-daqp"].closed_form
+
+
+NORMALISATION_CASE = HierarchicalProblem(
+    [L([[1, 1]], [1], [1]), L([[1, 0], [0, 3]], [2, 6], [2, 6])]
+)
+"""``x1 + x2 = 1``, then ``x1 = 2`` and ``3 x2 = 6``. Strict: minimise
+``(x1 - 2)^2 + (3 x2 - 6)^2`` on ``x2 = 1 - x1``: ``2 (x1 - 2) + 18 (x1 + 1) = 0``, so
+``x = (-0.7, 1.7)``. Rows normalised (``x2 = 2``): ``(x1 - 2)^2 + (x2 - 2)^2`` gives
+``x = (0.5, 0.5)``."""
+STRICT_NORMALISATION_ANSWER = np.array([-0.7, 1.7])
+NORMALISED_NORMALISATION_ANSWER = np.array([0.5, 0.5])
+
+
+def test_reference_agrees_with_the_hand_solved_normalisation_case():
+    np.testing.assert_allclose(
+        reference_solve(NORMALISATION_CASE).x, STRICT_NORMALISATION_ANSWER, atol=1e-6
+    )
+    np.testing.assert_allclose(
+        reference_solve(row_normalised(NORMALISATION_CASE)).x,
+        NORMALISED_NORMALISATION_ANSWER,
+        atol=1e-6,
+    )
+
+
+@pytest.mark.parametrize("name", [n for n in BACKENDS if n != "weighted"])
+def test_rows_of_unequal_norm_in_a_conflicting_level(name):
+    """Every strict backend and ``nullspace`` weigh rows in row units; ``hqp-daqp`` does not
+    (its documented difference), so it gives the normalised answer and misses the strict one."""
+    sol = get_solver(name).solve(NORMALISATION_CASE)
+    assert sol.status is SolveStatus.OPTIMAL
+    expected = (
+        NORMALISED_NORMALISATION_ANSWER if name == "hqp-daqp" else STRICT_NORMALISATION_ANSWER
+    )
+    assert relative_error(sol.x, expected) <= TOLERANCES[name].closed_form
+    if name == "hqp-daqp":
+        assert np.linalg.norm(sol.x - STRICT_NORMALISATION_ANSWER) > 1.0
+
+
+@pytest.mark.parametrize("name", BACKENDS)
+def test_satisfiable_stack_with_rows_of_unequal_norm(name):
+    """``2 x1 = 2``; ``x1 + 3 x2 = 7``; ``5 x3 = 5``: one point meets all, ``x = (1, 2, 1)``.
+    Normalisation cannot matter, and ``weighted`` only carries its damping bias."""
+    p = HierarchicalProblem(
+        [L([[2, 0, 0]], [2], [2]), L([[1, 3, 0]], [7], [7]), L([[0, 0, 5]], [5], [5])]
+    )
+    sol = get_solver(name).solve(p)
+    assert sol.status is not SolveStatus.FAILED
+    assert relative_error(sol.x, np.array([1.0, 2.0, 1.0])) <= TOLERANCES[name].closed_form
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_daqp_ignores_row_scaling_inside_a_level(seed):
+    """Documented: weights put inside a level by scaling rows (7.14) have no effect on DAQP,
+    while the strict answer moves (checked on the reference)."""
+    rng = np.random.default_rng(900 + seed)
+    problem = robot_like_problem(rng)
+    task = problem.levels[2]
+    q = rng.uniform(0.2, 5.0, task.n_rows)
+    scaled_task = Level(q[:, None] * task.A, q * task.lower, q * task.upper, task.name)
+    scaled = HierarchicalProblem([*problem.levels[:2], scaled_task, *problem.levels[3:]])
+    assert np.linalg.norm(reference_solve(scaled).x - reference_solve(problem).x) > 1e-3
+    daqp = get_solver("hqp-daqp")
+    x, x_scaled = daqp.solve(problem).x, daqp.solve(scaled).x
+    assert relative_error(x_scaled, x) <= TOLERANCES["hqp-daqp"].closed_form
+
+
+# --- 2. inequalities and conflicts: strict backends against the reference -----------------------
+
+
+@pytest.mark.parametrize("family", ["random_mixed", "robot_like", "unsatisfiable"])
+@pytest.mark.parametrize("name", [n for n in ("hqp-proxsuite", "cascade-osqp") if n in BACKENDS])
+def test_strict_backends_match_reference(name, family):
+    """Lexicographically equal per-level residuals and the same least-norm ``x``.
+
+    ``cascade-osqp`` may say ``HIERARCHY_NOT_HONOURED`` (an ADMM QP stopped inaccurate): that
+    answer carries no promise, so only the contract is checked for it, and at least
+    ``min_optimal`` of the problems must be OPTIMAL. Never FAILED on these generators.
+    """
+    tol = TOLERANCES[name]
+    statuses = []
+
+    def check(seed: int) -> None:
+        problem, sol = make(family, seed), solved(name, family, seed)
+        statuses.append(sol.status)
+        assert sol.status is not SolveStatus.FAILED, f"FAILED, extras {sol.extras}"
+        if sol.status is SolveStatus.OPTIMAL:
+            assert_matches(problem, sol.x, reference(family, seed), tol, f"{name} {family}: ")
+
+    check_all(SEEDS, check)
+    optimal = statuses.count(SolveStatus.OPTIMAL) / len(statuses)
+    assert optimal >= tol.min_optimal, f"only {optimal:.0%} OPTIMAL"
+
+
+@pytest.mark.parametrize("family", ["robot_like", "unsatisfiable"])
+def test_daqp_matches_reference_on_the_row_normalised_problem(family):
+    def check(seed: int) -> None:
+        problem, sol = make(family, seed), solved("hqp-daqp", family, seed)
+        assert sol.status is SolveStatus.OPTIMAL, f"{sol.status.name}, extras {sol.extras}"
+        ref = reference(family, seed, normalised=True)
+        assert_matches(row_normalised(problem), sol.x, ref, TOLERANCES["hqp-daqp"], "hqp-daqp: ")
+
+    check_all(SEEDS, check)
+
+
+@pytest.mark.parametrize("name", STRICT)
+@pytest.mark.parametrize("seed", range(5))
+def test_warm_start_does_not_change_the_strict_answer(name, seed):
+    """``warm_start`` only seeds the solver: the optimum is unique."""
+    problem = make("robot_like", seed)
+    x0 = 3.0 * np.random.default_rng(seed).standard_normal(problem.n_variables)
+    cold = solved(name, "robot_like", seed)
+    warm = get_solver(name).solve(problem, warm_start=x0)
+    assert_contract(problem, warm)
+    if cold.status is SolveStatus.OPTIMAL and warm.status is SolveStatus.OPTIMAL:
+        assert relative_error(warm.x, cold.x) <= TOLERANCES[name].closed_form
+    else:
+        assert name == "cascade-osqp", "only cascade-osqp may be inaccurate"
+
+
+def test_daqp_level_below_a_conflicting_repeated_row_is_still_solved():
+    """``x1 + x2 = 0``; ``x1 + x2 = 2`` (cannot move); ``x1 - x2 = 2``: ``x = (1, -1, 0)``."""
+    p = HierarchicalProblem(
+        [L([[1, 1, 0]], [0], [0]), L([[1, 1, 0]], [2], [2]), L([[1, -1, 0]], [2], [2])]
+    )
+    sol = get_solver("hqp-daqp").solve(p)
+    np.testing.assert_allclose(sol.x, [1.0, -1.0, 0.0], atol=1e-6)
+
+
+def test_daqp_least_norm_with_a_repeated_row():
+    """``x1 + x2 = 1`` twice, then ``x1 + x3 = 2``; with ``x1 = t``: ``||x||^2 =
+    t^2 + (1 - t)^2 + (2 - t)^2``, least at ``t = 1``: ``x = (1, 0, 1)``."""
+    p = HierarchicalProblem(
+        [L([[1, 1, 0]], [1], [1]), L([[1, 1, 0]], [1], [1]), L([[1, 0, 1]], [2], [2])]
+    )
+    sol = get_solver("hqp-daqp").solve(p)
+    np.testing.assert_allclose(sol.x, [1.0, 0.0, 1.0], atol=1e-6)
+
+
+# Known product bug in hqp-daqp: a row that is a combination of several rows of the levels
+# above (not merely a repeat of one) breaks the levels below. The expected answers are
+# worked out by hand and are the same for the raw and the row-normalised problem.
+DAQP_DEPENDENT_ROW_BUG = (
+    "product bug: hqp-daqp mishandles a level whose row is a linear combination of rows "
+    "of the levels above (priority or least norm lost below it)"
+)
+
+
+@pytest.mark.xfail(strict=True, reason=DAQP_DEPENDENT_ROW_BUG)
+def test_daqp_level_below_a_conflicting_dependent_row_is_still_solved():
+    """L0: ``x1 + x2 = 1, x2 - x3 = 0``; L1: their sum ``x1 + 2 x2 - x3 = 3`` is fixed at 1
+    by L0; L2: ``x1 - x2 = 2``. On L0's line ``x = (1 - s, s, s)``, L2 gives ``s = -0.5``:
+    ``x = (1.5, -0.5, -0.5)``, L2 met exactly."""
+    p = HierarchicalProblem(
+        [
+            L([[1, 1, 0], [0, 1, -1]], [1, 0], [1, 0]),
+            L([[1, 2, -1]], [3], [3]),
+            L([[1, -1, 0]], [2], [2]),
+        ]
+    )
+    sol = get_solver("hqp-daqp").solve(p)
+    np.testing.assert_allclose(sol.x, [1.5, -0.5, -0.5], atol=1e-6)
+
+
+@pytest.mark.xfail(strict=True, reason=DAQP_DEPENDENT_ROW_BUG)
+def test_daqp_least_norm_with_a_dependent_row():
+    """L0: ``x1 + x2 = 1, x2 - x4 = 0``; L1: their sum (met); L2: ``x1 + x3 = 2``. With
+    ``x2 = x4 = s``: ``x = (1 - s, s, 1 + s, s)``, ``||x||^2 = 2 + 4 s^2``: ``x = (1, 0, 1, 0)``."""
+    p = HierarchicalProblem(
+        [
+            L([[1, 1, 0, 0], [0, 1, 0, -1]], [1, 0], [1, 0]),
+            L([[1, 2, 0, -1]], [1], [1]),
+            L([[1, 0, 1, 0]], [2], [2]),
+        ]
+    )
+    sol = get_solver("hqp-daqp").solve(p)
+    np.testing.assert_allclose(sol.x, [1.0, 0.0, 1.0, 0.0], atol=1e-6)
+
+
+# --- 2b. nullspace: saturation and what its status says ----------------------------------------
+
+
+def _violated_inequality_rows(problem: HierarchicalProblem, x: Vector, rtol: float) -> int:
+    count = 0
+    for level in problem.levels:
+        y = level.A @ x
+        v = level.violation(x)
+        count += int(np.count_nonzero((v > rtol * (1.0 + np.abs(y))) & ~level.is_equality))
+    return count
+
+
+@pytest.mark.parametrize("family", list(FAMILIES))
+def test_nullspace_status_says_when_the_answer_is_exact(family):
+    """OPTIMAL exactly when no row was saturated and every inequality holds, and then it is
+    the strict optimum; ``violated_rows`` counts the inequality rows broken at the answer."""
+
+    def check(seed: int) -> None:
+        problem, sol = make(family, seed), solved("nullspace", family, seed)
+        saturations, violated = sol.extras["saturations"], sol.extras["violated_rows"]
+        # its tolerance is 1e-8 (1 + |a x|): bracket the count between a looser and a tighter one
+        assert _violated_inequality_rows(problem, sol.x, 1e-6) <= violated
+        assert violated <= _violated_inequality_rows(problem, sol.x, 1e-10)
+        exact = saturations == 0 and violated == 0
+        assert (sol.status is SolveStatus.OPTIMAL) == exact, (
+            f"{sol.status.name} with {saturations:g} saturations, {violated:g} violated rows"
+        )
+        if exact:
+            assert_matches(
+                problem, sol.x, reference(family, seed), TOLERANCES["nullspace"], "nullspace: "
+            )
+
+    check_all(SEEDS, check)
+
+
+def test_nullspace_saturation_misses_the_strict_optimum():
+    """``2 x1 - x2 <= 2`` and ``x1 <= 2`` above ``x = (3.5, 3)``.
+
+    Strict: ``x = (2, 3)`` (only ``x1 <= 2`` active; ``x - t = (-1.5, 0) = -1.5 (1, 0)``,
+    multiplier >= 0), level-1 residual 1.5. Saturation: at ``t`` the first row is the most
+    violated (2 vs 1.5) and is pinned; the projection onto it, ``(2.7, 3.4)``, breaks
+    ``x1 <= 2``, which is pinned too: ``x = (2, 2)``, residual ``sqrt(3.25)``.
+    """
+    p = HierarchicalProblem(
+        [L([[2, -1], [1, 0]], [-INF, -INF], [2, 2]), L(np.eye(2), [3.5, 3], [3.5, 3])]
+    )
+    ref = reference_solve(p)
+    np.testing.assert_allclose(ref.x, [2.0, 3.0], atol=1e-6)
+    sol = get_solver("nullspace").solve(p)
+    assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+    assert sol.extras["saturations"] == 2
+    np.testing.assert_allclose(sol.x, [2.0, 2.0], atol=1e-9)
+    excess = p.residuals(sol.x) - ref.residuals
+    assert excess[0] == pytest.approx(0.0, abs=1e-8)
+    assert excess[1] == pytest.approx(np.sqrt(3.25) - 1.5, abs=1e-6)
+    assert excess[1] > 0.3
+
+
+def test_nullspace_single_saturated_joint_limit_is_the_strict_answer():
+    """``|x1| <= 1, |x2| <= 1`` above ``x = (2, 0.5)``: pinning ``x1 = 1`` gives
+    ``(1, 0.5)``, the projection onto the box, i.e. the strict answer. A saturation
+    happened, so the status does not claim optimality."""
+    p = HierarchicalProblem([L(np.eye(2), [-1, -1], [1, 1]), L(np.eye(2), [2, 0.5], [2, 0.5])])
+    sol = get_solver("nullspace").solve(p)
+    np.testing.assert_allclose(sol.x, [1.0, 0.5], atol=1e-12)
+    assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+    assert sol.extras == {"saturations": 1.0, "violated_rows": 0.0}
+
+
+def test_nullspace_inactive_inequalities_give_an_optimal_answer():
+    """``|x_i| <= 5`` never binds for ``x = (2, 0.5)``: no saturation, OPTIMAL."""
+    p = HierarchicalProblem([L(np.eye(2), [-5, -5], [5, 5]), L(np.eye(2), [2, 0.5], [2, 0.5])])
+    sol = get_solver("nullspace").solve(p)
+    assert sol.status is SolveStatus.OPTIMAL
+    np.testing.assert_allclose(sol.x, [2.0, 0.5], atol=1e-12)
+
+
+# --- 2c. weighted: one QP with a weight per level (3.16) ----------------------------------------
+
+
+def _weighted_objective(
+    problem: HierarchicalProblem, x: Vector, weights: list[float], damping: float
+) -> float:
+    """``½ Σ_k weight_k ||A_k x - b_k||² + ½ damping ||x||²`` (weight 0 drops a level)."""
+    f = 0.5 * damping * float(x @ x)
+    for w, level in zip(weights, problem.levels, strict=True):
+        r = level.A @ x - level.lower
+        f += 0.5 * w * float(r @ r)
+    return f
+
+
+def _weighted_optimum(
+    problem: HierarchicalProblem, weights: list[float], damping: float, hard: Level | None
+) -> Vector:
+    """Closed form of (3.16) for equality levels, with ``hard`` (if any) as a constraint."""
+    n = problem.n_variables
+    H, g = damping * np.eye(n), np.zeros(n)
+    for w, level in zip(weights, problem.levels, strict=True):
+        H += w * level.A.T @ level.A
+        g += w * level.A.T @ level.lower
+    if hard is None:
+        return np.linalg.solve(H, g)
+    m = hard.n_rows
+    K = np.block([[H, hard.A.T], [hard.A, np.zeros((m, m))]])
+    # consistent but possibly singular (dependent hard rows): the x part is still unique
+    return np.linalg.lstsq(K, np.concatenate([g, hard.lower]), rcond=None)[0][:n]
+
+
+def _strict_residuals(problem: HierarchicalProblem) -> Vector:
+    x = nested_pinv_solution(equality_stack_as_pairs(problem), problem.n_variables)
+    return problem.residuals(x)
+
+
+def test_weighted_equality_stacks_keep_the_top_level():
+    """Not strict, but the top level comes out (nearly) at its strict optimum, and the status
+    never claims strict priority once two levels are non-empty."""
+
+    def check(seed: int) -> None:
+        problem, sol = make("equality_stack", seed), solved("weighted", "equality_stack", seed)
+        strict = _strict_residuals(problem)
+        excess = problem.residuals(sol.x)[0] - strict[0]
+        assert excess <= WEIGHTED_TOP_LEVEL_EXCESS, f"level-0 excess {excess:.2e}"
+        non_empty = sum(1 for level in problem.levels if level.n_rows)
+        expected = SolveStatus.OPTIMAL if non_empty <= 1 else SolveStatus.HIERARCHY_NOT_HONOURED
+        assert sol.status is expected
+
+    check_all(SEEDS, check)
+
+
+def test_weighted_top_level_approaches_strict_as_ratio_grows():
+    """With every level soft, level 0 trades less with the levels below at ratio 1e6 than at
+    1e2, down to what the damping costs it (``WEIGHTED_DAMPING_FLOOR``)."""
+    traded = []
+
+    def check(seed: int) -> None:
+        problem = make("equality_stack", seed)
+        strict = _strict_residuals(problem)[0]
+        excess = []
+        for ratio in (1e2, 1e6):
+            sol = get_solver("weighted", ratio=ratio, hard_first=False).solve(problem)
+            assert sol.ok
+            excess.append(problem.residuals(sol.x)[0] - strict)
+        assert excess[1] <= excess[0] + WEIGHTED_DAMPING_FLOOR, f"level-0 excess {excess}"
+        traded.append(excess[0] > 10 * WEIGHTED_DAMPING_FLOOR)
+
+    check_all(SEEDS, check)
+    assert sum(traded) >= 3, "too few stacks where ratio 1e2 trades level 0 at all"
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_weighted_approaches_the_strict_answer_as_ratio_grows(seed):
+    """Two soft levels: 2 equalities over 8 variables, then 10 rows that cannot all hold.
+
+    The strict answer is the least-squares fit of level 1 under level 0. The weighted answer
+    is off by O(1/ratio) while ``1/ratio`` is well above the damping (1e-6); from ~1e4 on, the
+    damping and ProxSuite's accuracy dominate, so the ratios stop at 1e3."""
+    rng = np.random.default_rng(700 + seed)
+    C, d = rng.standard_normal((2, 8)), rng.standard_normal(2)
+    A, b = rng.standard_normal((10, 8)), rng.normal(0.0, 2.0, 10)
+    p = HierarchicalProblem([Level(C, d, d), Level(A, b, b)])
+    strict = weighted_lstsq_under_equalities(C, d, A, b, np.ones(10))
+    errors = [
+        np.linalg.norm(get_solver("weighted", ratio=r, hard_first=False).solve(p).x - strict)
+        for r in (1e1, 1e2, 1e3)
+    ]
+    # 10x per decade in theory; measured 6.3x at least
+    assert errors[1] < errors[0] / 3 and errors[2] < errors[1] / 3, errors
+
+
+@pytest.mark.parametrize("ratio", [1e1, 1e2, 1e4, 1e6])
+def test_weighted_two_soft_levels_1d(ratio):
+    """``x = 1`` over ``x = 3``, both soft: minimise ``½(x-1)² + ½(x-3)²/r + ½ d x²``, so
+    ``x = (1 + 3/r) / (1 + 1/r + d)``, which tends to the strict ``x = 1`` as ``r`` grows."""
+    damping = 1e-6
+    p = HierarchicalProblem([L([[1]], [1], [1]), L([[1]], [3], [3])])
+    sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=False).solve(p)
+    expected = (1.0 + 3.0 / ratio) / (1.0 + 1.0 / ratio + damping)
+    assert sol.x[0] == pytest.approx(expected, abs=1e-8)
+    assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+
+
+def test_weighted_objective_is_optimal_with_every_level_soft():
+    """(3.16) with ``hard_first=False``: level ``k`` weighs ``ratio^-k``; the answer's
+    objective equals the closed-form optimum's."""
+    ratio, damping = 1e3, 1e-6
+
+    def check(seed: int) -> None:
+        problem = make("equality_stack", seed)
+        weights = [ratio**-k for k in range(len(problem.levels))]
+        sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=False).solve(problem)
+        f_star = _weighted_objective(
+            problem, _weighted_optimum(problem, weights, damping, None), weights, damping
+        )
+        gap = _weighted_objective(problem, sol.x, weights, damping) - f_star
+        assert gap <= WEIGHTED_OBJECTIVE_GAP * (1 + f_star), f"objective gap {gap:.2e}"
+
+    check_all(SEEDS, check)
+
+
+def test_weighted_objective_is_optimal_with_the_first_level_hard():
+    """``hard_first=True`` and a level 0 that can be met: level 0 holds, and the soft levels
+    weigh ``ratio^-k`` relative to the top soft level (level 1 weighs 1).
+
+    Stacks whose level 0 is empty or cannot be met, or with one non-empty level, are left
+    to the tests of the relaxed case.
+    """
+    ratio, damping = 1e3, 1e-6
+    checked = []
+
+    def check(seed: int) -> None:
+        problem = make("equality_stack", seed)
+        top = problem.levels[0]
+        non_empty = sum(1 for level in problem.levels if level.n_rows)
+        if top.n_rows == 0 or non_empty < 2 or _strict_residuals(problem)[0] > 1e-9:
+            return
+        checked.append(seed)
+        weights = [0.0] + [ratio ** -(k - 1) for k in range(1, len(problem.levels))]
+        sol = get_solver("weighted", ratio=ratio, damping=damping).solve(problem)
+        assert sol.extras["hard_first_relaxed"] == 0
+        assert problem.residuals(sol.x)[0] <= 1e-8 * (1 + np.abs(top.lower).max())
+        f_star = _weighted_objective(
+            problem, _weighted_optimum(problem, weights, damping, top), weights, damping
+        )
+        gap = _weighted_objective(problem, sol.x, weights, damping) - f_star
+        assert gap <= WEIGHTED_OBJECTIVE_GAP * (1 + f_star), f"objective gap {gap:.2e}"
+
+    check_all(SEEDS, check)
+    assert len(checked) >= 20
+
+
+def test_weighted_hard_first_holds_the_limits():
+    """``x <= 1`` hard above ``x = 3``: exactly ``x = 1``; soft, the limit gives way."""
+    p = HierarchicalProblem([L([[1]], [-INF], [1]), L([[1]], [3], [3])])
+    hard = get_solver("weighted", hard_first=True).solve(p)
+    soft = get_solver("weighted", hard_first=False).solve(p)
+    assert hard.extras["hard_first_relaxed"] == 0
+    assert hard.x[0] == pytest.approx(1.0, abs=1e-8)
+    assert soft.x[0] > 1.0 + 1e-4
+
+
+def test_weighted_hard_first_holds_robot_limits():
+    def check(seed: int) -> None:
+        problem, sol = make("robot_like", seed), solved("weighted", "robot_like", seed)
+        assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+        assert sol.extras["hard_first_relaxed"] == 0
+        assert problem.residuals(sol.x)[0] <= 1e-8
+
+    check_all(SEEDS, check)
+
+
+@pytest.mark.parametrize("ratio", [1e2, 1e3, 1e5])
+def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
+    """``x <= -1`` and ``x >= 1`` cannot be held hard: solved soft instead. On ``[-1, 1]``
+    the objective is ``½((x+1)² + (1-x)²) + ½(x-3)²/r + ½ d x²``, least at
+    ``x = (3/r) / (2 + 1/r + d)``."""
+    damping = 1e-6
+    p = HierarchicalProblem([L([[1], [1]], [-INF, 1], [-1, INF]), L([[1]], [3], [3])])
+    sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=True).solve(p)
+    assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+    assert sol.extras["hard_first_relaxed"] == 1
+    assert sol.x[0] == pytest.approx((3.0 / ratio) / (2.0 + 1.0 / ratio + damping), abs=1e-8)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="product bug: weighted counts empty levels in the weights ratio^-k, so a level "
+    "below an empty one is traded against the damping, yet the status says OPTIMAL",
+)
+def test_weighted_optimal_status_means_the_level_is_solved():
+    """One non-empty level ``x = 1`` below an empty one: OPTIMAL must mean solved."""
+    p = HierarchicalProblem([empty(1), L([[1]], [1], [1])])
+    sol = get_solver("weighted", ratio=1e6).solve(p)
+    assert sol.status is SolveStatus.OPTIMAL
+    assert sol.x[0] == pytest.approx(1.0, abs=1e-4)
+
+
+# --- 3. edge cases: unsatisfiable, rank-deficient, empty, infinite bounds ----------------------
+
+EDGE_CASES: dict[str, HierarchicalProblem] = {
+    "empty-first": HierarchicalProblem(
+        [empty(3), L([[1, 1, 0]], [1], [1]), L([[0, 0, 1]], [2], [2])]
+    ),
+    "empty-last": HierarchicalProblem(
+        [L([[1, 1, 0]], [1], [1]), L([[0, 0, 1]], [2], [INF]), empty(3)]
+    ),
+    "empty-between": HierarchicalProblem(
+        [L(np.eye(3), [-1] * 3, [1] * 3), empty(3), L(np.eye(3), [2, 0, -2], [2, 0, -2])]
+    ),
+    "single-empty": HierarchicalProblem([empty(3)]),
+    "all-empty": HierarchicalProblem([empty(3), empty(3), empty(3)]),
+    "rank-deficient-met": HierarchicalProblem(
+        [
+            L([[1, 1, 0], [2, 2, 0]], [1, 2], [1, 2]),
+            L([[1, -1, 0]], [3], [3]),
+            L([[0, 0, 1]], [1], [1]),
+        ]
+    ),
+    "rank-deficient-unmet": HierarchicalProblem(
+        [L([[1, 1, 0], [2, 2, 0]], [1, 4], [1, 4]), L([[0, 0, 1]], [1], [1])]
+    ),
+    "rank-deficient-band": HierarchicalProblem(
+        [L([[1, 0, 1], [2, 0, 2]], [-INF, 3], [0.5, INF]), L([[0, 1, 0]], [1], [1])]
+    ),
+    "one-sided": HierarchicalProblem(
+        [L([[1, 0, 0]], [1], [INF]), L([[0, 1, 0]], [-INF], [-1]), L(np.eye(3), [0] * 3, [0] * 3)]
+    ),
+    "free-rows": HierarchicalProblem(
+        [
+            L([[1, 2, 3]], [-INF], [INF]),
+            L([[1, 0, 0], [0, 1, 1]], [1, -INF], [1, INF]),
+            L([[1, 1, 1], [0, 1, 0]], [-INF, -INF], [INF, INF]),
+        ]
+    ),
+    "zero-row-met": HierarchicalProblem(
+        [L([[0, 0, 0], [1, 0, 0]], [-1, 1], [1, 1]), L([[0, 1, 0]], [2], [2])]
+    ),
+    "zero-row-unmet": HierarchicalProblem(
+        [L([[0, 0, 0], [1, 0, 0]], [1, 1], [1, 1]), L([[0, 1, 0]], [2], [2])]
+    ),
+}
+"""Small problems at the edges; the expected answers come from the reference."""
+
+KNOWN_BUGS: dict[tuple[str, str], str] = {
+    ("hqp-daqp", "zero-row-unmet"): "product bug: hqp-daqp FAILS (DAQP exit flag -1) on a level "
+    "with an all-zero row whose band excludes 0, instead of leaving that row's residual",
+}
+
+
+def _edge_params(names: Iterable[str]) -> list[object]:
+    params = []
+    for name in names:
+        for case in EDGE_CASES:
+            reason = KNOWN_BUGS.get((name, case))
+            marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+            params.append(pytest.param(name, case, marks=marks, id=f"{name}-{case}"))
+    return params
+
+
+@pytest.mark.parametrize(("name", "case"), _edge_params(BACKENDS))
+def test_edge_cases_keep_the_contract(name, case):
+    """Finite ``x``, residuals of that ``x``; the dedicated HQPs never fail on these."""
+    problem = EDGE_CASES[case]
+    sol = get_solver(name).solve(problem)
+    assert_contract(problem, sol)
+    if name in ("hqp-proxsuite", "hqp-daqp"):
+        assert sol.status is SolveStatus.OPTIMAL
+
+
+@pytest.mark.parametrize(("name", "case"), _edge_params(STRICT))
+def test_edge_cases_match_reference(name, case):
+    problem = EDGE_CASES[case]
+    sol = get_solver(name).solve(problem)
+    assert sol.status is SolveStatus.OPTIMAL
+    expected = expected_problem(name, problem)
+    assert_matches(expected, sol.x, reference_solve(expected), TOLERANCES[name], f"{name}: ")
+
+
+@pytest.mark.parametrize("case", ["single-empty", "all-empty"])
+def test_nothing_to_solve_gives_zero(backend_name, case):
+    """No rows at all: the least-norm point of everything is ``x = 0``."""
+    problem = EDGE_CASES[case]
+    sol = get_solver(backend_name).solve(problem)
+    assert sol.status is SolveStatus.OPTIMAL
+    np.testing.assert_array_equal(sol.x, np.zeros(problem.n_variables))
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(
+            n,
+            marks=[
+                pytest.mark.xfail(
+                    strict=True,
+                    reason="product bug: weighted weighs levels by "
+                    "their index counting empty levels, and an empty level 0 "
+                    "turns hard_first off",
+                )
+            ]
+            if n == "weighted"
+            else [],
+        )
+        for n in BACKENDS
+    ],
+)
+@pytest.mark.parametrize("seed", range(3))
+def test_empty_and_free_levels_change_nothing(name, seed):
+    """Empty levels first, in between and last, and a level of free rows, leave ``x`` as it was."""
+    base = make("robot_like", seed)
+    n = base.n_variables
+    free = Level(np.ones((2, n)), np.full(2, -INF), np.full(2, INF), name="free")
+    padded = HierarchicalProblem([empty(n), *base.levels[:2], free, *base.levels[2:], empty(n)])
+    x_base = get_solver(name).solve(base).x
+    x_padded = get_solver(name).solve(padded).x
+    assert relative_error(x_padded, x_base) <= TOLERANCES[name].closed_form
+
+
+# --- 4. the Solution contract on every generator ------------------------------------------------
+
+
+@pytest.mark.parametrize("family", list(FAMILIES))
+def test_solution_contract_on_generated_problems(backend_name, family):
+    def check(seed: int) -> None:
+        assert_contract(make(family, seed), solved(backend_name, family, seed))
+
+    check_all(CONTRACT_SEEDS, check)
+
+
+@pytest.mark.parametrize(
+    ("name", "options"),
+    [("weighted", {"max_iter": 1}), ("cascade-osqp", {"max_iter": 1})],
+)
+def test_a_failed_solve_returns_zeros(name, options):
+    """One iteration cannot solve these QPs: FAILED, with ``x = 0`` and its residuals."""
+    if name not in BACKENDS:
+        pytest.skip(f"{name} is not installed")
+    problem = make("robot_like", 0)
+    sol = get_solver(name, **options).solve(problem)
+    assert sol.status is SolveStatus.FAILED
+    assert not sol.ok
+    assert_contract(problem, sol)

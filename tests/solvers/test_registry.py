@@ -1,0 +1,101 @@
+"""The backend registry: names, availability, and the errors for unknown or missing backends."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from forcectl.errors import ForcectlError, SolverUnavailable
+from forcectl.solvers import registry
+from forcectl.solvers.registry import (
+    STRICT_BACKENDS,
+    available_solvers,
+    get_solver,
+    known_solvers,
+)
+
+FIVE = ["cascade-osqp", "hqp-daqp", "hqp-proxsuite", "nullspace", "weighted"]
+MISSING = "forcectl_no_such_pkg"
+"""A package name that no machine has."""
+
+
+@pytest.fixture
+def ghost(monkeypatch: pytest.MonkeyPatch) -> str:
+    """A registered backend whose solver package is not installed."""
+    entry = registry._Entry(
+        "forcectl.solvers.ghost", "GhostQP", MISSING, "pip install forcectl-ghost-solver"
+    )
+    monkeypatch.setitem(registry._BACKENDS, "ghost", entry)
+    return "ghost"
+
+
+def test_known_solvers_lists_all_five_sorted():
+    assert known_solvers() == FIVE
+
+
+def test_available_solvers_are_known():
+    assert set(available_solvers()) <= set(known_solvers())
+
+
+def test_strict_backends_are_known_and_exclude_the_approximations():
+    assert set(STRICT_BACKENDS) <= set(known_solvers())
+    assert "nullspace" not in STRICT_BACKENDS
+    assert "weighted" not in STRICT_BACKENDS
+
+
+def test_unknown_solver_names_the_known_ones():
+    with pytest.raises(SolverUnavailable) as info:
+        get_solver("nope")
+    message = str(info.value)
+    assert "'nope'" in message
+    for name in FIVE:
+        assert name in message
+
+
+def test_solver_unavailable_is_a_forcectl_error():
+    assert issubclass(SolverUnavailable, ForcectlError)
+
+
+def test_missing_package_is_not_available(ghost):
+    assert ghost in known_solvers()
+    assert ghost not in available_solvers()
+
+
+def test_missing_package_raises_with_an_install_hint(ghost):
+    with pytest.raises(SolverUnavailable) as info:
+        get_solver(ghost)
+    message = str(info.value)
+    assert "pip install forcectl-ghost-solver" in message
+    assert MISSING in message
+    assert "'ghost'" in message
+
+
+def test_installed_backend_whose_package_goes_missing(monkeypatch):
+    """Availability follows the package, not the backend module: point ``nullspace`` (numpy,
+    always there) at a missing package and it is reported unavailable, with its own hint."""
+    entry = dataclasses.replace(registry._BACKENDS["nullspace"], package=MISSING)
+    monkeypatch.setitem(registry._BACKENDS, "nullspace", entry)
+    assert "nullspace" not in available_solvers()
+    with pytest.raises(SolverUnavailable, match="pip install numpy"):
+        get_solver("nullspace")
+
+
+def test_monkeypatched_registry_is_restored():
+    """The fixtures above patch the registry for one test only."""
+    assert "ghost" not in known_solvers()
+    assert "nullspace" in available_solvers()
+
+
+@pytest.mark.parametrize("name", available_solvers())
+def test_get_solver_gives_a_fresh_backend_of_that_name(name):
+    first, second = get_solver(name), get_solver(name)
+    assert first is not second
+    assert first.name == name
+
+
+def test_get_solver_passes_options_to_the_backend():
+    if "weighted" not in available_solvers():
+        pytest.skip("weighted needs proxsuite")
+    with pytest.raises(ValueError, match="WeightedQP: ratio must be > 0, got -1"):
+        get_solver("weighted", ratio=-1.0)
