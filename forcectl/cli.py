@@ -240,5 +240,67 @@ def compare_solvers(
     _print_table(title, header, rows, result.out_dir)
 
 
+SHIPPED_TASKS = ("wipe_circle", "force_bounds_circle", "wipe_circle_panda")
+
+
+@app.command()
+def bench(
+    tasks: Annotated[
+        list[Path] | None,
+        typer.Argument(
+            help="Task files to record (default: the shipped tasks).", show_default=False
+        ),
+    ] = None,
+    backends: BackendsOpt = None,
+    results: ResultsOpt = Path("results"),
+    max_problems: Annotated[
+        int, typer.Option(help="Recorded problems replayed per task (evenly spaced).")
+    ] = 300,
+    repeats: Annotated[
+        int, typer.Option(help="Generated stacks per point of a scaling study.")
+    ] = 20,
+    scaling_only: Annotated[bool, typer.Option(help="Skip the recorded tasks.")] = False,
+    quiet: QuietOpt = False,
+) -> None:
+    """Time every backend side by side on recorded and generated stacks (prints figures,
+    asserts nothing); writes results/bench-<UTC time>/ with bench.json, report.md, plots."""
+    from forcectl import api
+    from forcectl.bench import document, study
+    from forcectl.compare.solvers import resolve_backends
+    from forcectl.errors import ForcectlError
+
+    if max_problems < 1 or repeats < 1:
+        _fail("--max-problems and --repeats must be >= 1")
+    paths = list(tasks or [Path("tasks") / f"{name}.yaml" for name in SHIPPED_TASKS])
+    try:
+        names = resolve_backends(_names(backends))
+        for path in [] if scaling_only else paths:
+            api.load(path)  # every task file is checked before the first one runs
+    except ForcectlError as exc:
+        _fail(str(exc))
+    out_dir = api.new_run_dir(results, "bench")
+    with _progress_bar(quiet) as bar:
+        job = bar.add_task("bench", total=None, detail="")
+
+        def progress(what: str, value: float) -> None:
+            detail = f"t = {value:6.2f} s" if what.startswith("record") else f"{value:.0%}"
+            bar.update(job, description=what, detail=detail)
+
+        runs = [] if scaling_only else study.recorded(paths, names, out_dir, max_problems, progress)
+        levels = study.scaling_levels(names, repeats, progress=progress)
+        variables = study.scaling_variables(names, repeats, progress=progress)
+    tables = document.write_bench(out_dir, runs, levels, study.LEVELS, variables, study.VARIABLES)
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    for title, (header, rows) in tables.items():
+        table = Table(*header, title=title)
+        for row in rows:
+            table.add_row(*row)
+        console.print(table)
+    console.print(f"results: {out_dir}")
+
+
 def main() -> None:  # pragma: no cover
     sys.exit(app())

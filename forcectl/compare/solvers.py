@@ -37,12 +37,12 @@ OPEN_HEADER = [
 CLOSED_HEADER = [
     "backend",
     "outcome",
-    "|f − f_ref| steady N",
-    "path error max mm",
+    "force err N",
+    "path err mm",
     "q margin rad",
-    "|q̈|/q̈max",
-    "solve median/p99 µs",
-    "cycle median/p99 µs",
+    "max q̈/q̈max",
+    "solve µs med/p99",
+    "cycle µs med/p99",
 ]
 
 
@@ -227,10 +227,10 @@ def _closed_rows(summary: dict[str, Any]) -> list[list[str]]:
             [
                 name,
                 b["outcome"],
-                fmt(_worst(b["phases"], "force_steady_mean_abs_error")),
-                fmt(_worst(b["phases"], "path_error_max"), 1e3),
-                fmt(lim.get("position_min_margin")),
-                fmt(lim.get("acceleration_max_ratio")),
+                fmt(_worst(b["phases"], "force_steady_mean_abs_error"), digits=2),
+                fmt(_worst(b["phases"], "path_error_max"), 1e3, digits=2),
+                fmt(lim.get("position_min_margin"), digits=2),
+                fmt(lim.get("acceleration_max_ratio"), digits=3),
                 f"{_us(b['solve_time']['median'])}/{_us(b['solve_time']['p99'])}",
                 f"{_us(b['cycle_time']['median'])}/{_us(b['cycle_time']['p99'])}",
             ]
@@ -256,8 +256,10 @@ def _closed_loop_document(task_path: Path, runs: list[BackendRun], out_dir: Path
         "",
         *_markdown_table(CLOSED_HEADER, rows),
         "",
-        "Force error: the largest steady mean |f − f_ref| over the phases with a force "
-        "reference; path error: the largest over the path phases.",
+        "*force err*: the largest steady mean |f − f_ref| over the phases with a force "
+        "reference; *path err*: the largest path error over the path phases; *q margin*: the "
+        "smallest distance to a joint limit; *max q̈/q̈max*: above 1, an acceleration limit "
+        "was broken.",
         "",
     ]
     for name, b in summary["backends"].items():

@@ -18,7 +18,10 @@ what it costs (force error, path error) against the strict backends. If ``hard_f
 makes the QP infeasible (the top level cannot be met), the top level is solved as a soft
 level instead and ``extras["hard_first_relaxed"]`` is 1.
 
-Solved by ProxSuite's dense QP (the product's QP engine), with its slack variables.
+Solved by ProxSuite's dense QP (the product's QP engine), with its slack variables. The
+weights span ``ratio^(p-1)``; past about 1e12 (five soft levels at the default ratio) the
+QP is too ill-conditioned to converge and the solve fails — the numerical face of the
+method's lack of a strict hierarchy (``forcectl bench`` shows where).
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ class WeightedQP:
         damping: float = 1e-6,
         hard_first: bool = True,
         eps_abs: float = 1e-9,
-        max_iter: int = 1000,
+        max_iter: int = 200,
     ) -> None:
         if not ratio > 0:
             raise ValueError(f"WeightedQP: ratio must be > 0, got {ratio}")

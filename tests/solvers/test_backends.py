@@ -85,7 +85,7 @@ damping makes it non-zero: measured 1.1e-6 worst (a single 3-row level, seed 21)
 
 WEIGHTED_OBJECTIVE_GAP = 1e-9
 """``weighted``'s objective (3.16) above the closed-form optimum, relative to ``1 + f*``;
-measured 7.3e-11 worst (ProxSuite at eps_abs 1e-9)."""
+measured 5.7e-11 worst (ProxSuite at eps_abs 1e-9)."""
 
 WEIGHTED_DAMPING_FLOOR = 1e-6
 """How much the damping 1e-6 can move level 0 of ``weighted`` off its strict optimum
@@ -616,34 +616,40 @@ def test_weighted_objective_is_optimal_with_every_level_soft():
 
 
 def test_weighted_objective_is_optimal_with_the_first_level_hard():
-    """``hard_first=True`` and a level 0 that can be met: level 0 holds, and the soft levels
-    weigh ``ratio^-k`` relative to the top soft level (level 1 weighs 1).
+    """``hard_first=True`` (the default) on stacks with a non-empty level 0 and another level.
 
-    Stacks whose level 0 is empty or cannot be met, or with one non-empty level, are left
-    to the tests of the relaxed case.
+    Level 0 met strictly: it holds, and the soft levels weigh ``ratio^-k`` relative to the
+    top soft level (level 1 weighs 1; the docstring's formula writes ``ratio^(-k)`` for soft
+    level ``k``, its prose "times the top soft level"; the prose is what is checked).
+    Level 0 cannot be met: ``hard_first_relaxed`` is 1 and every level is soft, ``ratio^-k``.
     """
     ratio, damping = 1e3, 1e-6
-    checked = []
+    seen = {"hard": 0, "relaxed": 0}
 
     def check(seed: int) -> None:
         problem = make("equality_stack", seed)
         top = problem.levels[0]
-        non_empty = sum(1 for level in problem.levels if level.n_rows)
-        if top.n_rows == 0 or non_empty < 2 or _strict_residuals(problem)[0] > 1e-9:
+        if top.n_rows == 0 or sum(1 for level in problem.levels if level.n_rows) < 2:
             return
-        checked.append(seed)
-        weights = [0.0] + [ratio ** -(k - 1) for k in range(1, len(problem.levels))]
         sol = get_solver("weighted", ratio=ratio, damping=damping).solve(problem)
-        assert sol.extras["hard_first_relaxed"] == 0
-        assert problem.residuals(sol.x)[0] <= 1e-8 * (1 + np.abs(top.lower).max())
-        f_star = _weighted_objective(
-            problem, _weighted_optimum(problem, weights, damping, top), weights, damping
-        )
+        assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+        k = np.arange(len(problem.levels))
+        if _strict_residuals(problem)[0] <= 1e-9:
+            seen["hard"] += 1
+            assert sol.extras["hard_first_relaxed"] == 0
+            assert problem.residuals(sol.x)[0] <= 1e-8 * (1 + np.abs(top.lower).max())
+            weights, hard = list(np.where(k == 0, 0.0, ratio ** -(k - 1.0))), top
+        else:
+            seen["relaxed"] += 1
+            assert sol.extras["hard_first_relaxed"] == 1
+            weights, hard = list(ratio ** -k.astype(float)), None
+        optimum = _weighted_optimum(problem, weights, damping, hard)
+        f_star = _weighted_objective(problem, optimum, weights, damping)
         gap = _weighted_objective(problem, sol.x, weights, damping) - f_star
         assert gap <= WEIGHTED_OBJECTIVE_GAP * (1 + f_star), f"objective gap {gap:.2e}"
 
     check_all(SEEDS, check)
-    assert len(checked) >= 20
+    assert seen["hard"] >= 20 and seen["relaxed"] >= 3, seen
 
 
 def test_weighted_hard_first_holds_the_limits():
@@ -679,11 +685,14 @@ def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
     assert sol.x[0] == pytest.approx((3.0 / ratio) / (2.0 + 1.0 / ratio + damping), abs=1e-8)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="product bug: weighted counts empty levels in the weights ratio^-k, so a level "
-    "below an empty one is traded against the damping, yet the status says OPTIMAL",
+WEIGHTED_EMPTY_LEVEL_BUG = (
+    "product bug: weighted weighs level k by ratio^-k counting empty levels, and an empty "
+    "level 0 turns hard_first off, so empty levels change the answer (and a lone level below "
+    "an empty one is traded against the damping while the status says OPTIMAL)"
 )
+
+
+@pytest.mark.xfail(strict=True, reason=WEIGHTED_EMPTY_LEVEL_BUG)
 def test_weighted_optimal_status_means_the_level_is_solved():
     """One non-empty level ``x = 1`` below an empty one: OPTIMAL must mean solved."""
     p = HierarchicalProblem([empty(1), L([[1]], [1], [1])])
@@ -785,19 +794,9 @@ def test_nothing_to_solve_gives_zero(backend_name, case):
 @pytest.mark.parametrize(
     "name",
     [
-        pytest.param(
-            n,
-            marks=[
-                pytest.mark.xfail(
-                    strict=True,
-                    reason="product bug: weighted weighs levels by "
-                    "their index counting empty levels, and an empty level 0 "
-                    "turns hard_first off",
-                )
-            ]
-            if n == "weighted"
-            else [],
-        )
+        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=WEIGHTED_EMPTY_LEVEL_BUG))
+        if n == "weighted"
+        else n
         for n in BACKENDS
     ],
 )
@@ -824,16 +823,15 @@ def test_solution_contract_on_generated_problems(backend_name, family):
     check_all(CONTRACT_SEEDS, check)
 
 
-@pytest.mark.parametrize(
-    ("name", "options"),
-    [("weighted", {"max_iter": 1}), ("cascade-osqp", {"max_iter": 1})],
-)
-def test_a_failed_solve_returns_zeros(name, options):
-    """One iteration cannot solve these QPs: FAILED, with ``x = 0`` and its residuals."""
-    if name not in BACKENDS:
-        pytest.skip(f"{name} is not installed")
+FORCED_FAILURES = {"weighted": {"max_iter": 1}, "cascade-osqp": {"max_iter": 1}}
+"""Options under which a backend cannot solve robot_like_problem(seed 0): one iteration."""
+
+
+@pytest.mark.parametrize("name", [n for n in FORCED_FAILURES if n in BACKENDS])
+def test_a_failed_solve_returns_zeros(name):
+    """FAILED comes with ``x = 0`` and the residuals of ``x = 0``."""
     problem = make("robot_like", 0)
-    sol = get_solver(name, **options).solve(problem)
+    sol = get_solver(name, **FORCED_FAILURES[name]).solve(problem)
     assert sol.status is SolveStatus.FAILED
     assert not sol.ok
     assert_contract(problem, sol)

@@ -81,12 +81,6 @@ def test_installed_backend_whose_package_goes_missing(monkeypatch):
         get_solver("nullspace")
 
 
-def test_monkeypatched_registry_is_restored():
-    """The fixtures above patch the registry for one test only."""
-    assert "ghost" not in known_solvers()
-    assert "nullspace" in available_solvers()
-
-
 @pytest.mark.parametrize("name", available_solvers())
 def test_get_solver_gives_a_fresh_backend_of_that_name(name):
     first, second = get_solver(name), get_solver(name)

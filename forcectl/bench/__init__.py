@@ -1,0 +1,1 @@
+"""Benchmarks that print figures: backends on recorded and on generated stacks."""
