@@ -6,24 +6,12 @@ which also catches what C/C++ libraries (urdfdom, pinocchio) print behind Python
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from clirun import forcectl
 
 CORPUS = Path(__file__).resolve().parent.parent / "corpus"
-FORCECTL = Path(sys.executable).parent / "forcectl"
-if not FORCECTL.exists():  # pragma: no cover - tests run from the project venv
-    FORCECTL = Path("/work/venv/bin/forcectl")
-
-
-def forcectl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "NO_COLOR": "1", "COLUMNS": "200"}
-    return subprocess.run(
-        [str(FORCECTL), *args], capture_output=True, text=True, timeout=60, cwd=cwd, env=env
-    )
 
 
 # (file, where the error is, line, tokens): the same expectations as the file's header

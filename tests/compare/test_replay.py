@@ -1,0 +1,56 @@
+"""Open-loop replay: lexicographic agreement with the reference, computed by hand."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from forcectl.compare.replay import NOT_COMPARED, REFERENCE, replay, summarise
+from forcectl.solvers import HierarchicalProblem, Level
+
+
+def _trade_off() -> HierarchicalProblem:
+    """Level 1 wants x = 1, level 2 wants x = 0, on one variable.
+
+    Strict priority: x = 1, residuals (0, 0, 1). A weighted QP with weights (ratio, 1) on
+    levels 1 and 2 minimises ratio·(x − 1)² + x²: x = ratio / (ratio + 1), so level 1 is
+    left with 1 / (ratio + 1) — the first level where it leaves the hierarchy.
+    """
+    free = Level(np.ones((1, 1)), [-10.0], [10.0], "bounds")
+    one = Level(np.ones((1, 1)), [1.0], [1.0], "x=1")
+    zero = Level(np.ones((1, 1)), [0.0], [0.0], "x=0")
+    return HierarchicalProblem([free, one, zero])
+
+
+def test_the_reference_agrees_with_itself_and_weighted_deviates_at_level_one():
+    stacks = replay([("p", _trade_off())] * 3, [REFERENCE, "weighted"])
+    assert len(stacks) == 1 and stacks[0].problems == 3
+    ref = stacks[0].backends[REFERENCE]
+    assert ref.first_deviation == [-1, -1, -1]
+    weighted = stacks[0].backends["weighted"]
+    assert weighted.first_deviation == [1, 1, 1]
+    ratio = 1e3  # the weighted backend's default
+    expected = 1.0 / (ratio + 1.0)
+    for excess in weighted.excess:
+        assert excess[0] == pytest.approx(0.0, abs=1e-9)
+        assert excess[1] == pytest.approx(expected, rel=1e-3)
+        assert np.isnan(excess[2])  # below the first deviation: not comparable
+    assert max(weighted.u_diff) == pytest.approx(expected, rel=1e-3)
+    summary = summarise(stacks)
+    assert summary["backends"][REFERENCE]["agree"] == 3
+    assert summary["backends"]["weighted"]["agree"] == 0
+    level = summary["phases"][0]["backends"]["weighted"]["levels"][1]
+    assert level["level"] == "x=1" and level["first_deviation"] == 3
+
+
+def test_phases_are_kept_apart_and_times_recorded():
+    p = _trade_off()
+    q = HierarchicalProblem([Level(np.eye(2), [1.0, 2.0], [1.0, 2.0], "eq")])
+    stacks = replay([("a", p), ("b", q), ("a", p)], [REFERENCE, "hqp-daqp"])
+    assert [(s.phase, s.problems) for s in stacks] == [("a", 2), ("b", 1)]
+    assert stacks[1].level_names == ["eq"]
+    for s in stacks:
+        for r in s.backends.values():
+            assert all(t > 0 for t in r.times)
+            assert NOT_COMPARED not in r.first_deviation
+    assert summarise(stacks)["problems"] == 3
