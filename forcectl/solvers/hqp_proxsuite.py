@@ -90,10 +90,8 @@ class _Kept:
         if not self.C.shape[0]:
             return True
         y = self.C @ x
-        scale = 1.0 + np.abs(y)
-        return bool((y >= self.lower - _FEAS_TOL * scale).all()) and bool(
-            (y <= self.upper + _FEAS_TOL * scale).all()
-        )
+        excess = np.maximum(self.lower - y, y - self.upper)  # > 0 only where a row is broken
+        return bool((excess <= _FEAS_TOL * (1.0 + np.abs(y))).all())
 
 
 class _QPFailure(Exception):
@@ -154,10 +152,13 @@ class ProxsuiteHQP:
             if kept.holds(x_try):
                 return x_try, Z @ null_AZ, 0
         else:
-            x_ok = self._satisfying_point(level, x, Z, AZ, kept)
-            if x_ok is not None:
+            found = self._satisfying_point(level, x, Z, AZ, kept)
+            if found is not None:
                 # every row holds: zero slack is optimal; equalities freeze, inequalities stay
-                Z_new = Z @ null_space(AZ[eq]) if eq.any() else Z
+                x_ok, null_eq = found
+                if null_eq is None:
+                    null_eq = null_space(AZ[eq]) if eq.any() else None
+                Z_new = Z @ null_eq if null_eq is not None else Z
                 kept.add(A[~eq], lower[~eq], upper[~eq])
                 return x_ok, Z_new, 0
         dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
@@ -169,11 +170,13 @@ class ProxsuiteHQP:
 
     def _satisfying_point(
         self, level: Level, x: Vector, Z: Matrix, AZ: Matrix, kept: _Kept
-    ) -> Vector | None:
+    ) -> tuple[Vector, Matrix | None] | None:
         """A point in ``x + range Z`` where every row of the level and every kept row holds.
 
         Guess the active set: the equality rows plus the inequality rows violated so far,
         pinned to their nearest bound; solve that least-norm system (three guesses at most).
+        Returns the point and, when the pinned rows were exactly the equality rows, the
+        null space of ``AZ[eq]`` that came with it (else ``None``: to be computed).
         ``None`` when no guess works: the QP decides.
         """
         A, lower, upper = level.A, level.lower, level.upper
@@ -181,19 +184,21 @@ class ProxsuiteHQP:
         pinned = eq.copy()
         target = np.where(eq, lower, 0.0)
         x_try = x
+        null_eq: Matrix | None = None
         for _ in range(3):
             y = A @ x_try
             tol = _FEAS_TOL * (1.0 + np.abs(y))
             low = y < lower - tol
             high = y > upper + tol
             if not (low | high).any():
-                return x_try if kept.holds(x_try) else None
+                return (x_try, null_eq) if kept.holds(x_try) else None
             new = (low | high) & ~pinned
             if not new.any() and (pinned & ~eq & (low | high)).any():
                 return None  # the pinned system itself cannot be met
             pinned |= low | high
             target = np.where(low & ~eq, lower, np.where(high & ~eq, upper, target))
-            dz, _ = min_norm_lstsq(AZ[pinned], target[pinned] - A[pinned] @ x)
+            dz, null_pinned = min_norm_lstsq(AZ[pinned], target[pinned] - A[pinned] @ x)
+            null_eq = null_pinned if (pinned == eq).all() else None
             x_try = x + Z @ dz
         return None
 

@@ -95,20 +95,26 @@ class HierarchicalProblem:
         return int(self.levels[0].A.shape[1])
 
     def stacked(self) -> tuple[Matrix, Vector, Vector, NDArray[np.intp]]:
-        """Every level's rows in one block: ``(A, lower, upper, level index of each row)``."""
-        A = np.vstack([level.A for level in self.levels])
-        lower = np.concatenate([level.lower for level in self.levels])
-        upper = np.concatenate([level.upper for level in self.levels])
-        index = np.repeat(np.arange(len(self.levels)), [lv.n_rows for lv in self.levels])
-        return A, lower, upper, index
+        """Every level's rows in one block: ``(A, lower, upper, level index of each row)``.
+
+        Computed once per problem (the problem is immutable).
+        """
+        cached = self.__dict__.get("_stacked")
+        if cached is None:
+            A = np.vstack([level.A for level in self.levels])
+            lower = np.concatenate([level.lower for level in self.levels])
+            upper = np.concatenate([level.upper for level in self.levels])
+            index = np.repeat(np.arange(len(self.levels)), [lv.n_rows for lv in self.levels])
+            cached = (A, lower, upper, index)
+            object.__setattr__(self, "_stacked", cached)
+        return cached
 
     def residuals(self, x: Vector) -> Vector:
         """Norm of each level's violation at ``x``, in row units."""
-        out = np.empty(len(self.levels))
-        for i, level in enumerate(self.levels):
-            v = level.violation(x)
-            out[i] = np.sqrt(v @ v)
-        return out
+        A, lower, upper, index = self.stacked()
+        y = A @ x
+        v = np.maximum(lower - y, 0.0) + np.maximum(y - upper, 0.0)
+        return np.sqrt(np.bincount(index, weights=v * v, minlength=len(self.levels)))
 
 
 class SolveStatus(enum.Enum):
