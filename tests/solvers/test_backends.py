@@ -12,6 +12,7 @@ that fails is listed in the one assertion message.
 from __future__ import annotations
 
 import functools
+import itertools
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
@@ -74,23 +75,28 @@ TOLERANCES: dict[str, Tolerance] = {
     "cascade-osqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-5, min_optimal=0.9),
     # closed forms 2.1e-14; compared with the reference only when OPTIMAL (no saturation).
     "nullspace": Tolerance(closed_form=1e-9, x=1e-5, residual=1e-6, min_optimal=0.0),
-    # not strict: used only where one point meets every level; the damping (1e-6) moves it by
-    # 1.2e-5 on the hand-made satisfiable stack. Never OPTIMAL with > 1 non-empty level.
-    "weighted": Tolerance(closed_form=1e-4, x=1e-4, residual=1e-4, min_optimal=0.0),
+    # not strict, never compared with the reference (x, residual unused): closed forms only
+    # where one point meets every level, 1.2e-8 off it (the damping) on the hand-made stack.
+    "weighted": Tolerance(closed_form=1e-6, x=1e-6, residual=1e-6, min_optimal=0.0),
 }
 
 WEIGHTED_TOP_LEVEL_EXCESS = 1e-5
 """Level-0 residual of ``weighted`` (defaults) above the strict one on equality stacks; the
 damping makes it non-zero: measured 1.1e-6 worst (a single 3-row level, seed 21)."""
 
-WEIGHTED_OBJECTIVE_GAP = 1e-9
+WEIGHTED_OBJECTIVE_GAP = 1e-10
 """``weighted``'s objective (3.16) above the closed-form optimum, relative to ``1 + f*``;
-measured 5.7e-11 worst (ProxSuite at eps_abs 1e-9)."""
+measured 1.0e-12 worst at ratio 10 (ProxSuite at eps_abs 1e-9)."""
 
-WEIGHTED_DAMPING_FLOOR = 1e-6
-"""How much the damping 1e-6 can move level 0 of ``weighted`` off its strict optimum
-whatever the ratio: at ratio 1e6 the level-0 excess is measured at 5.6e-6 worst, and it grows
-by at most 9e-8 from ratio 1e2 to 1e6 on stacks where level 0 is not traded at all."""
+WEIGHTED_SPAN_LIMIT = 1e6
+"""Up to this span of the soft weights the tests require ``weighted`` to solve (the docstring:
+it fails "past about 1e12"). Measured on the generators (~3000 solves): no failure up to 1e3,
+1-2 % at 1e4-1e6, 23 % at 1e8, 80 % at 1e9; the equality stacks at the default ratio all
+solve up to 1e6. The failures below 1e12 are a reported product issue (one pinned below)."""
+
+WEIGHTED_RATIO_NOISE = 1e-9
+"""ProxSuite's noise on a level-0 residual of ``weighted`` that is already at its strict
+optimum (measured: it grows by 4.4e-16 at most from ratio 1e2 to 1e4)."""
 
 
 # --- shared problems and cached solves ---------------------------------------------------------
@@ -494,162 +500,202 @@ def test_nullspace_inactive_inequalities_give_an_optimal_answer():
 
 
 # --- 2c. weighted: one QP with a weight per level (3.16) ----------------------------------------
+#
+# Documented weights: of the soft levels, the lowest weighs 1 and each level above it ``ratio``
+# times more; ``damping`` is relative to the lowest level. Level 0 is hard if ``hard_first``.
+
+WEIGHTED_DAMPING = 1e-6
+"""``WeightedQP``'s default damping, passed explicitly where a closed form uses it."""
 
 
-def _weighted_objective(
-    problem: HierarchicalProblem, x: Vector, weights: list[float], damping: float
-) -> float:
-    """``½ Σ_k weight_k ||A_k x - b_k||² + ½ damping ||x||²`` (weight 0 drops a level)."""
-    f = 0.5 * damping * float(x @ x)
+def soft_weights(problem: HierarchicalProblem, ratio: float, hard_first: bool) -> list[float]:
+    """Per level: 0 for the hard level 0 and empty levels, ``ratio^(K - k)`` for soft level
+    ``k``, ``K`` the lowest non-empty soft level (levels counted by their index)."""
+    soft = [k for k, lv in enumerate(problem.levels) if lv.n_rows and not (hard_first and k == 0)]
+    lowest = max(soft, default=0)
+    return [ratio ** (lowest - k) if k in soft else 0.0 for k in range(len(problem.levels))]
+
+
+def weighted_objective(problem: HierarchicalProblem, x: Vector, weights: list[float]) -> float:
+    """``½ Σ_k weight_k ||A_k x - b_k||² + ½ damping ||x||²`` for equality levels."""
+    f = 0.5 * WEIGHTED_DAMPING * float(x @ x)
     for w, level in zip(weights, problem.levels, strict=True):
         r = level.A @ x - level.lower
         f += 0.5 * w * float(r @ r)
     return f
 
 
-def _weighted_optimum(
-    problem: HierarchicalProblem, weights: list[float], damping: float, hard: Level | None
+def weighted_optimum(
+    problem: HierarchicalProblem, weights: list[float], hard: Level | None
 ) -> Vector:
-    """Closed form of (3.16) for equality levels, with ``hard`` (if any) as a constraint."""
+    """Closed form of (3.16) for equality levels, ``hard`` (consistent) as a constraint.
+
+    Least squares on the stacked ``sqrt(w_k) A_k`` and ``sqrt(damping) I`` (square roots keep
+    the weights' spread out of the conditioning), in the null space of ``hard``.
+    """
     n = problem.n_variables
-    H, g = damping * np.eye(n), np.zeros(n)
-    for w, level in zip(weights, problem.levels, strict=True):
-        H += w * level.A.T @ level.A
-        g += w * level.A.T @ level.lower
+    M = np.vstack(
+        [np.sqrt(w) * lv.A for w, lv in zip(weights, problem.levels, strict=True)]
+        + [np.sqrt(WEIGHTED_DAMPING) * np.eye(n)]
+    )
+    y = np.concatenate(
+        [np.sqrt(w) * lv.lower for w, lv in zip(weights, problem.levels, strict=True)]
+        + [np.zeros(n)]
+    )
     if hard is None:
-        return np.linalg.solve(H, g)
-    m = hard.n_rows
-    K = np.block([[H, hard.A.T], [hard.A, np.zeros((m, m))]])
-    # consistent but possibly singular (dependent hard rows): the x part is still unique
-    return np.linalg.lstsq(K, np.concatenate([g, hard.lower]), rcond=None)[0][:n]
+        return np.linalg.lstsq(M, y, rcond=None)[0]
+    x0 = np.linalg.lstsq(hard.A, hard.lower, rcond=None)[0]
+    _, sv, Vt = np.linalg.svd(hard.A)
+    Z = Vt[int(np.count_nonzero(sv > 1e-9 * sv[0])) :].T
+    return x0 + Z @ np.linalg.lstsq(M @ Z, y - M @ x0, rcond=None)[0]
 
 
-def _strict_residuals(problem: HierarchicalProblem) -> Vector:
+def strict_residuals(problem: HierarchicalProblem) -> Vector:
     x = nested_pinv_solution(equality_stack_as_pairs(problem), problem.n_variables)
     return problem.residuals(x)
 
 
+def non_empty(problem: HierarchicalProblem) -> list[Level]:
+    return [level for level in problem.levels if level.n_rows]
+
+
+def weight_span(problem: HierarchicalProblem, ratio: float, hard_first: bool) -> float:
+    """Largest over smallest soft weight: what the docstring says decides convergence."""
+    weights = [w for w in soft_weights(problem, ratio, hard_first) if w > 0.0]
+    return max(weights) / min(weights) if weights else 1.0
+
+
+def holds_level_0_hard(problem: HierarchicalProblem) -> bool:
+    """Whether ``hard_first`` applies and level 0 can be met (equality stacks)."""
+    return (
+        problem.levels[0].n_rows > 0
+        and len(non_empty(problem)) >= 2
+        and strict_residuals(problem)[0] <= 1e-9
+    )
+
+
 def test_weighted_equality_stacks_keep_the_top_level():
-    """Not strict, but the top level comes out (nearly) at its strict optimum, and the status
-    never claims strict priority once two levels are non-empty."""
+    """Defaults: an equality stack whose weights span at most ``WEIGHTED_SPAN_LIMIT`` is
+    solved, the top level comes out (nearly) at its strict optimum, and the status never
+    claims priority for > 1 non-empty level. Wider spans may fail (documented); for them
+    only the ``Solution`` contract holds, checked elsewhere."""
+    checked = []
 
     def check(seed: int) -> None:
         problem, sol = make("equality_stack", seed), solved("weighted", "equality_stack", seed)
-        strict = _strict_residuals(problem)
-        excess = problem.residuals(sol.x)[0] - strict[0]
+        if weight_span(problem, 1e3, holds_level_0_hard(problem)) > WEIGHTED_SPAN_LIMIT:
+            return
+        checked.append(seed)
+        assert sol.ok, f"FAILED on an equality stack of {[lv.n_rows for lv in problem.levels]}"
+        excess = problem.residuals(sol.x)[0] - strict_residuals(problem)[0]
         assert excess <= WEIGHTED_TOP_LEVEL_EXCESS, f"level-0 excess {excess:.2e}"
-        non_empty = sum(1 for level in problem.levels if level.n_rows)
-        expected = SolveStatus.OPTIMAL if non_empty <= 1 else SolveStatus.HIERARCHY_NOT_HONOURED
+        several = len(non_empty(problem)) > 1
+        expected = SolveStatus.HIERARCHY_NOT_HONOURED if several else SolveStatus.OPTIMAL
         assert sol.status is expected
 
     check_all(SEEDS, check)
+    assert len(checked) >= 25, f"only {len(checked)} stacks within the span limit"
 
 
 def test_weighted_top_level_approaches_strict_as_ratio_grows():
-    """With every level soft, level 0 trades less with the levels below at ratio 1e6 than at
-    1e2, down to what the damping costs it (``WEIGHTED_DAMPING_FLOOR``)."""
-    traded = []
+    """The first two levels of each equality stack, both soft: at ratio 1e4 the top level
+    trades less with the other than at 1e2 (within ``WEIGHTED_RATIO_NOISE``)."""
+    closer = []
 
     def check(seed: int) -> None:
-        problem = make("equality_stack", seed)
-        strict = _strict_residuals(problem)[0]
+        problem = HierarchicalProblem(non_empty(make("equality_stack", seed))[:2])
+        strict = strict_residuals(problem)[0]
         excess = []
-        for ratio in (1e2, 1e6):
+        for ratio in (1e2, 1e4):
             sol = get_solver("weighted", ratio=ratio, hard_first=False).solve(problem)
-            assert sol.ok
+            assert sol.ok, f"FAILED at ratio {ratio:g}"
             excess.append(problem.residuals(sol.x)[0] - strict)
-        assert excess[1] <= excess[0] + WEIGHTED_DAMPING_FLOOR, f"level-0 excess {excess}"
-        traded.append(excess[0] > 10 * WEIGHTED_DAMPING_FLOOR)
+        assert excess[1] <= excess[0] + WEIGHTED_RATIO_NOISE, f"level-0 excess {excess}"
+        closer.append(excess[1] < excess[0] / 10)
 
-    check_all(SEEDS, check)
-    assert sum(traded) >= 3, "too few stacks where ratio 1e2 trades level 0 at all"
+    check_all([s for s in SEEDS if len(non_empty(make("equality_stack", s))) >= 2], check)
+    assert sum(closer) >= len(closer) // 2, f"only {sum(closer)} of {len(closer)} got closer"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="product bug: weighted fails well below the documented span of about 1e12 "
+    "(here two levels, span 1e6)",
+)
+def test_weighted_solves_two_levels_at_ratio_1e6():
+    """The first two levels of equality_stack(seed 17): 4 rows that cannot all hold, then 2
+    rows; soft, at ratio 1e6 the weights span 1e6."""
+    problem = HierarchicalProblem(non_empty(make("equality_stack", 17))[:2])
+    assert weight_span(problem, 1e6, hard_first=False) == 1e6
+    assert get_solver("weighted", ratio=1e6, hard_first=False).solve(problem).ok
 
 
 @pytest.mark.parametrize("seed", range(6))
 def test_weighted_approaches_the_strict_answer_as_ratio_grows(seed):
     """Two soft levels: 2 equalities over 8 variables, then 10 rows that cannot all hold.
 
-    The strict answer is the least-squares fit of level 1 under level 0. The weighted answer
-    is off by O(1/ratio) while ``1/ratio`` is well above the damping (1e-6); from ~1e4 on, the
-    damping and ProxSuite's accuracy dominate, so the ratios stop at 1e3."""
+    The strict answer is the least-squares fit of level 1 under level 0; the weighted one is
+    off by O(1/ratio) (level 1 weighs 1, the damping 1e-6 is far below it)."""
     rng = np.random.default_rng(700 + seed)
     C, d = rng.standard_normal((2, 8)), rng.standard_normal(2)
     A, b = rng.standard_normal((10, 8)), rng.normal(0.0, 2.0, 10)
     p = HierarchicalProblem([Level(C, d, d), Level(A, b, b)])
     strict = weighted_lstsq_under_equalities(C, d, A, b, np.ones(10))
-    errors = [
-        np.linalg.norm(get_solver("weighted", ratio=r, hard_first=False).solve(p).x - strict)
-        for r in (1e1, 1e2, 1e3)
-    ]
-    # 10x per decade in theory; measured 6.3x at least
-    assert errors[1] < errors[0] / 3 and errors[2] < errors[1] / 3, errors
+    errors = []
+    for ratio in (1e1, 1e2, 1e4, 1e6):
+        sol = get_solver("weighted", ratio=ratio, hard_first=False).solve(p)
+        assert sol.ok
+        errors.append(float(np.linalg.norm(sol.x - strict)))
+    # 10x per decade in theory; measured 8.3x at least per step
+    for coarse, fine in itertools.pairwise(errors):
+        assert fine < coarse / 3, errors
 
 
 @pytest.mark.parametrize("ratio", [1e1, 1e2, 1e4, 1e6])
 def test_weighted_two_soft_levels_1d(ratio):
-    """``x = 1`` over ``x = 3``, both soft: minimise ``½(x-1)² + ½(x-3)²/r + ½ d x²``, so
-    ``x = (1 + 3/r) / (1 + 1/r + d)``, which tends to the strict ``x = 1`` as ``r`` grows."""
-    damping = 1e-6
+    """``x = 1`` over ``x = 3``, both soft: minimise ``½ r (x-1)² + ½ (x-3)² + ½ d x²``, so
+    ``x = (r + 3) / (r + 1 + d)``, which tends to the strict ``x = 1`` as ``r`` grows."""
     p = HierarchicalProblem([L([[1]], [1], [1]), L([[1]], [3], [3])])
-    sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=False).solve(p)
-    expected = (1.0 + 3.0 / ratio) / (1.0 + 1.0 / ratio + damping)
-    assert sol.x[0] == pytest.approx(expected, abs=1e-8)
+    sol = get_solver("weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=False).solve(p)
+    assert sol.x[0] == pytest.approx((ratio + 3.0) / (ratio + 1.0 + WEIGHTED_DAMPING), abs=1e-8)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
 
 
-def test_weighted_objective_is_optimal_with_every_level_soft():
-    """(3.16) with ``hard_first=False``: level ``k`` weighs ``ratio^-k``; the answer's
-    objective equals the closed-form optimum's."""
-    ratio, damping = 1e3, 1e-6
-
-    def check(seed: int) -> None:
-        problem = make("equality_stack", seed)
-        weights = [ratio**-k for k in range(len(problem.levels))]
-        sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=False).solve(problem)
-        f_star = _weighted_objective(
-            problem, _weighted_optimum(problem, weights, damping, None), weights, damping
-        )
-        gap = _weighted_objective(problem, sol.x, weights, damping) - f_star
-        assert gap <= WEIGHTED_OBJECTIVE_GAP * (1 + f_star), f"objective gap {gap:.2e}"
-
-    check_all(SEEDS, check)
-
-
-def test_weighted_objective_is_optimal_with_the_first_level_hard():
-    """``hard_first=True`` (the default) on stacks with a non-empty level 0 and another level.
-
-    Level 0 met strictly: it holds, and the soft levels weigh ``ratio^-k`` relative to the
-    top soft level (level 1 weighs 1; the docstring's formula writes ``ratio^(-k)`` for soft
-    level ``k``, its prose "times the top soft level"; the prose is what is checked).
-    Level 0 cannot be met: ``hard_first_relaxed`` is 1 and every level is soft, ``ratio^-k``.
-    """
-    ratio, damping = 1e3, 1e-6
+@pytest.mark.parametrize("hard_first", [False, True])
+def test_weighted_objective_is_the_documented_one(hard_first):
+    """The answer minimises (3.16) with the documented weights: its objective is the closed
+    form's. Level 0 hard when ``hard_first`` and it can be met (and then it holds); if it
+    cannot, ``hard_first_relaxed`` is 1 and every level is soft. Ratio 10 keeps every stack's
+    span within ``WEIGHTED_SPAN_LIMIT`` (the default ratio: the top-level test above)."""
+    ratio = 10.0
     seen = {"hard": 0, "relaxed": 0}
 
     def check(seed: int) -> None:
         problem = make("equality_stack", seed)
         top = problem.levels[0]
-        if top.n_rows == 0 or sum(1 for level in problem.levels if level.n_rows) < 2:
-            return
-        sol = get_solver("weighted", ratio=ratio, damping=damping).solve(problem)
-        assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-        k = np.arange(len(problem.levels))
-        if _strict_residuals(problem)[0] <= 1e-9:
+        solver = get_solver(
+            "weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=hard_first
+        )
+        sol = solver.solve(problem)
+        assert sol.ok
+        applies = hard_first and top.n_rows > 0 and len(non_empty(problem)) >= 2
+        hard = applies and holds_level_0_hard(problem)
+        if hard:
             seen["hard"] += 1
             assert sol.extras["hard_first_relaxed"] == 0
             assert problem.residuals(sol.x)[0] <= 1e-8 * (1 + np.abs(top.lower).max())
-            weights, hard = list(np.where(k == 0, 0.0, ratio ** -(k - 1.0))), top
-        else:
+        elif applies:
             seen["relaxed"] += 1
             assert sol.extras["hard_first_relaxed"] == 1
-            weights, hard = list(ratio ** -k.astype(float)), None
-        optimum = _weighted_optimum(problem, weights, damping, hard)
-        f_star = _weighted_objective(problem, optimum, weights, damping)
-        gap = _weighted_objective(problem, sol.x, weights, damping) - f_star
+        weights = soft_weights(problem, ratio, hard)
+        optimum = weighted_optimum(problem, weights, top if hard else None)
+        f_star = weighted_objective(problem, optimum, weights)
+        gap = weighted_objective(problem, sol.x, weights) - f_star
         assert gap <= WEIGHTED_OBJECTIVE_GAP * (1 + f_star), f"objective gap {gap:.2e}"
 
     check_all(SEEDS, check)
-    assert seen["hard"] >= 20 and seen["relaxed"] >= 3, seen
+    if hard_first:
+        assert seen["hard"] >= 20 and seen["relaxed"] >= 3, seen
 
 
 def test_weighted_hard_first_holds_the_limits():
@@ -663,42 +709,50 @@ def test_weighted_hard_first_holds_the_limits():
 
 
 def test_weighted_hard_first_holds_robot_limits():
+    """Level 0 of robot_like_problem (a box and ``sdd >= 0``, met by ``x = 0``) is held hard,
+    never relaxed, and the solve succeeds. Ratio 10: its 5 soft levels (the empty one counts)
+    span 1e4, within ``WEIGHTED_SPAN_LIMIT``; at the default ratio they span 1e12."""
+
     def check(seed: int) -> None:
-        problem, sol = make("robot_like", seed), solved("weighted", "robot_like", seed)
+        problem = make("robot_like", seed)
+        sol = get_solver("weighted", ratio=10.0).solve(problem)
+        assert sol.extras["hard_first_relaxed"] == 0, "relaxed a level 0 that can be met"
         assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-        assert sol.extras["hard_first_relaxed"] == 0
         assert problem.residuals(sol.x)[0] <= 1e-8
 
     check_all(SEEDS, check)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="product bug: weighted reports hard_first_relaxed = 1 whenever the hard QP does "
+    "not converge, also when level 0 can be met (documented: only when it cannot)",
+)
+def test_weighted_relaxes_only_a_level_0_that_cannot_be_met():
+    """At the default ratio robot_like_problem's weights span 1e12 and the solve may fail
+    (documented), but ``x = 0`` meets level 0, so it must not be reported as relaxed."""
+    problem = make("robot_like", 0)
+    assert problem.residuals(np.zeros(problem.n_variables))[0] == 0.0
+    sol = get_solver("weighted").solve(problem)
+    assert sol.extras["hard_first_relaxed"] == 0
+
+
 @pytest.mark.parametrize("ratio", [1e2, 1e3, 1e5])
 def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
     """``x <= -1`` and ``x >= 1`` cannot be held hard: solved soft instead. On ``[-1, 1]``
-    the objective is ``½((x+1)² + (1-x)²) + ½(x-3)²/r + ½ d x²``, least at
-    ``x = (3/r) / (2 + 1/r + d)``."""
-    damping = 1e-6
+    the objective is ``½ r ((x+1)² + (1-x)²) + ½ (x-3)² + ½ d x²``, least at
+    ``x = 3 / (2 r + 1 + d)``."""
     p = HierarchicalProblem([L([[1], [1]], [-INF, 1], [-1, INF]), L([[1]], [3], [3])])
-    sol = get_solver("weighted", ratio=ratio, damping=damping, hard_first=True).solve(p)
+    sol = get_solver("weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=True).solve(p)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
     assert sol.extras["hard_first_relaxed"] == 1
-    assert sol.x[0] == pytest.approx((3.0 / ratio) / (2.0 + 1.0 / ratio + damping), abs=1e-8)
+    assert sol.x[0] == pytest.approx(3.0 / (2.0 * ratio + 1.0 + WEIGHTED_DAMPING), abs=1e-8)
 
 
 WEIGHTED_EMPTY_LEVEL_BUG = (
-    "product bug: weighted weighs level k by ratio^-k counting empty levels, and an empty "
-    "level 0 turns hard_first off, so empty levels change the answer (and a lone level below "
-    "an empty one is traded against the damping while the status says OPTIMAL)"
+    "product bug: weighted counts empty levels in the weights' exponents, and an empty level 0 "
+    "turns hard_first off, so empty levels change its answer"
 )
-
-
-@pytest.mark.xfail(strict=True, reason=WEIGHTED_EMPTY_LEVEL_BUG)
-def test_weighted_optimal_status_means_the_level_is_solved():
-    """One non-empty level ``x = 1`` below an empty one: OPTIMAL must mean solved."""
-    p = HierarchicalProblem([empty(1), L([[1]], [1], [1])])
-    sol = get_solver("weighted", ratio=1e6).solve(p)
-    assert sol.status is SolveStatus.OPTIMAL
-    assert sol.x[0] == pytest.approx(1.0, abs=1e-4)
 
 
 # --- 3. edge cases: unsatisfiable, rank-deficient, empty, infinite bounds ----------------------
@@ -802,14 +856,16 @@ def test_nothing_to_solve_gives_zero(backend_name, case):
 )
 @pytest.mark.parametrize("seed", range(3))
 def test_empty_and_free_levels_change_nothing(name, seed):
-    """Empty levels first, in between and last, and a level of free rows, leave ``x`` as it was."""
-    base = make("robot_like", seed)
+    """Empty levels first, in between and last, and a level of free rows, leave ``x`` as it was.
+
+    The base is robot_like_problem's limits, force and task levels (every backend solves it)."""
+    base = HierarchicalProblem(make("robot_like", seed).levels[:3])
     n = base.n_variables
     free = Level(np.ones((2, n)), np.full(2, -INF), np.full(2, INF), name="free")
     padded = HierarchicalProblem([empty(n), *base.levels[:2], free, *base.levels[2:], empty(n)])
-    x_base = get_solver(name).solve(base).x
-    x_padded = get_solver(name).solve(padded).x
-    assert relative_error(x_padded, x_base) <= TOLERANCES[name].closed_form
+    sol_base, sol_padded = get_solver(name).solve(base), get_solver(name).solve(padded)
+    assert sol_base.ok and sol_padded.ok
+    assert relative_error(sol_padded.x, sol_base.x) <= TOLERANCES[name].closed_form
 
 
 # --- 4. the Solution contract on every generator ------------------------------------------------
