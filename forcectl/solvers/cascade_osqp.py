@@ -56,6 +56,9 @@ from forcectl.solvers.problem import (
     Vector,
 )
 
+_OSQP_INF = 1e30
+"""OSQP's "no bound"; a finite bound beyond it is one in effect."""
+
 _SLACK_TOL = 1e-6
 """Slack above this (row units) freezes a row as an equality (3.14)."""
 
@@ -183,8 +186,8 @@ class CascadeOSQP:
             sp.triu(P, format="csc"),
             q,
             C,
-            np.where(np.isfinite(lo), lo, -np.inf),
-            np.where(np.isfinite(hi), hi, np.inf),
+            np.where(lo > -_OSQP_INF, lo, -np.inf),  # OSQP rejects finite bounds past 1e30
+            np.where(hi < _OSQP_INF, hi, np.inf),
             verbose=False,
             eps_abs=self.eps_abs,
             eps_rel=0.0,
@@ -195,7 +198,7 @@ class CascadeOSQP:
         )
         solver.warm_start(x=x0)
         with _quiet_stdout():
-            result = solver.solve()
+            result = solver.solve(raise_error=False)
         status = result.info.status_val
         z = np.asarray(result.x, dtype=float)
         if not np.isfinite(z).all():

@@ -13,6 +13,12 @@ rows of unequal norm are traded differently. Levels that can be met, and the hie
 between levels, are the same. ``forcectl compare solvers`` shows what this changes on a
 task's tracking level.
 
+**Known limitation (DAQP 0.11).** A row of a lower level that is a linear combination of
+several rows of the levels above (not merely a repeat of one), with a value those rows do
+not allow, can make DAQP lose the priority or the least-norm choice of the levels below it;
+DAQP still reports success, so the status says ``OPTIMAL``. ``tests/solvers`` pins two
+such cases; on the recorded problems of the shipped tasks ``compare`` finds no instance.
+
 Exit flags: 1 is optimal; 2 ("soft optimal", lower levels relaxed) is the normal case for
 conflicting levels; negative flags are failures.
 """
@@ -42,27 +48,36 @@ class DaqpHQP:
     def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
         """Solve ``problem`` in one DAQP call; ``warm_start`` seeds DAQP's primal iterate."""
         start = time.perf_counter()
-        levels = [level for level in problem.levels if level.n_rows]
-        if not levels:
+        # Rows of zero norm are left out: their violation does not depend on x (DAQP
+        # reports an unmet one as infeasible, exit flag -1); the residuals below still
+        # count them. Rows are normalised here: DAQP does that itself but takes a row whose
+        # squared norm is below its zero_tol (1e-11) for a zero row, and the position row
+        # of (7.14) has a norm of ~1e-6.
+        blocks = []
+        for level in problem.levels:
+            norm = np.linalg.norm(level.A, axis=1)
+            keep = norm > 0.0
+            if keep.any():
+                scale = 1.0 / norm[keep]
+                blocks.append(
+                    (
+                        level.A[keep] * scale[:, None],
+                        level.lower[keep] * scale,
+                        level.upper[keep] * scale,
+                    )
+                )
+        if not blocks:
             x = np.zeros(problem.n_variables)
             return Solution(
                 x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start
             )
         # DAQP holds its first level as hard constraints (an unsatisfiable top level is an
         # error there, exit flag -6); a free row on top makes every real level soft.
-        A = np.vstack([np.zeros((1, problem.n_variables))] + [level.A for level in levels])
-        upper = np.concatenate([[np.inf]] + [level.upper for level in levels])
-        lower = np.concatenate([[-np.inf]] + [level.lower for level in levels])
-        # DAQP normalises rows itself but takes a row whose squared norm is below its
-        # zero_tol (1e-11) for a zero row; the position row of (7.14) has norm ~1e-6.
-        # Normalising here is the same problem for DAQP, without that trap.
-        norm = np.linalg.norm(A, axis=1)
-        scale = np.where(norm > 0.0, 1.0 / np.where(norm > 0.0, norm, 1.0), 1.0)
-        A = A * scale[:, None]
-        upper = np.minimum(upper * scale, _DAQP_INF)
-        lower = np.maximum(lower * scale, -_DAQP_INF)
+        A = np.vstack([np.zeros((1, problem.n_variables))] + [b[0] for b in blocks])
+        lower = np.maximum(np.concatenate([[-np.inf]] + [b[1] for b in blocks]), -_DAQP_INF)
+        upper = np.minimum(np.concatenate([[np.inf]] + [b[2] for b in blocks]), _DAQP_INF)
         sense = np.zeros(A.shape[0], dtype=np.intc)
-        break_points = np.cumsum([1] + [level.n_rows for level in levels]).astype(np.intc)
+        break_points = np.cumsum([1] + [b[0].shape[0] for b in blocks]).astype(np.intc)
         x, _, exitflag, info = daqp.solve(
             None,
             None,

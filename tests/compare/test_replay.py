@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from forcectl.compare.replay import NOT_COMPARED, REFERENCE, replay, summarise
-from forcectl.solvers import HierarchicalProblem, Level
+from forcectl.solvers import HierarchicalProblem, Level, get_solver
 
 
 def _trade_off() -> HierarchicalProblem:
@@ -29,7 +29,7 @@ def test_the_reference_agrees_with_itself_and_weighted_deviates_at_level_one():
     assert ref.first_deviation == [-1, -1, -1]
     weighted = stacks[0].backends["weighted"]
     assert weighted.first_deviation == [1, 1, 1]
-    ratio = 1e3  # the weighted backend's default
+    ratio = get_solver("weighted").ratio  # the weighted backend's default
     expected = 1.0 / (ratio + 1.0)
     for excess in weighted.excess:
         assert excess[0] == pytest.approx(0.0, abs=1e-9)

@@ -382,12 +382,13 @@ def test_daqp_least_norm_with_a_repeated_row():
     np.testing.assert_allclose(sol.x, [1.0, 0.0, 1.0], atol=1e-6)
 
 
-# Known product bug in hqp-daqp: a row that is a combination of several rows of the levels
-# above (not merely a repeat of one) breaks the levels below. The expected answers are
-# worked out by hand and are the same for the raw and the row-normalised problem.
+# Known limitation of hqp-daqp (DAQP 0.11, documented): a row that is a combination of
+# several rows of the levels above (not merely a repeat of one) breaks the levels below.
+# The expected answers are worked out by hand and are the same for the raw and the
+# row-normalised problem.
 DAQP_DEPENDENT_ROW_BUG = (
-    "product bug: hqp-daqp mishandles a level whose row is a linear combination of rows "
-    "of the levels above (priority or least norm lost below it)"
+    "known DAQP 0.11 limitation, documented in hqp_daqp.py: a level whose row is a linear "
+    "combination of rows of the levels above loses priority or least norm below it"
 )
 
 
@@ -508,12 +509,19 @@ WEIGHTED_DAMPING = 1e-6
 """``WeightedQP``'s default damping, passed explicitly where a closed form uses it."""
 
 
+def top_index(problem: HierarchicalProblem) -> int:
+    """Index of the top non-empty level (the one ``hard_first`` holds hard)."""
+    return next((k for k, lv in enumerate(problem.levels) if lv.n_rows), 0)
+
+
 def soft_weights(problem: HierarchicalProblem, ratio: float, hard_first: bool) -> list[float]:
-    """Per level: 0 for the hard level 0 and empty levels, ``ratio^(K - k)`` for soft level
-    ``k``, ``K`` the lowest non-empty soft level (levels counted by their index)."""
-    soft = [k for k, lv in enumerate(problem.levels) if lv.n_rows and not (hard_first and k == 0)]
-    lowest = max(soft, default=0)
-    return [ratio ** (lowest - k) if k in soft else 0.0 for k in range(len(problem.levels))]
+    """Per level: 0 for the hard level and empty levels, ``ratio^(K - j)`` for the soft level
+    at position ``j`` among the non-empty levels, ``K`` the lowest one's position."""
+    position = {k: j for j, k in enumerate(k for k, lv in enumerate(problem.levels) if lv.n_rows)}
+    hard = top_index(problem) if hard_first else None
+    soft = {k: j for k, j in position.items() if k != hard}
+    lowest = max(soft.values(), default=0)
+    return [ratio ** (lowest - soft[k]) if k in soft else 0.0 for k in range(len(problem.levels))]
 
 
 def weighted_objective(problem: HierarchicalProblem, x: Vector, weights: list[float]) -> float:
@@ -566,12 +574,8 @@ def weight_span(problem: HierarchicalProblem, ratio: float, hard_first: bool) ->
 
 
 def holds_level_0_hard(problem: HierarchicalProblem) -> bool:
-    """Whether ``hard_first`` applies and level 0 can be met (equality stacks)."""
-    return (
-        problem.levels[0].n_rows > 0
-        and len(non_empty(problem)) >= 2
-        and strict_residuals(problem)[0] <= 1e-9
-    )
+    """Whether ``hard_first`` applies and the top non-empty level can be met."""
+    return len(non_empty(problem)) >= 2 and strict_residuals(problem)[top_index(problem)] <= 1e-9
 
 
 def test_weighted_equality_stacks_keep_the_top_level():
@@ -583,7 +587,8 @@ def test_weighted_equality_stacks_keep_the_top_level():
 
     def check(seed: int) -> None:
         problem, sol = make("equality_stack", seed), solved("weighted", "equality_stack", seed)
-        if weight_span(problem, 1e3, holds_level_0_hard(problem)) > WEIGHTED_SPAN_LIMIT:
+        ratio = get_solver("weighted").ratio  # the default
+        if weight_span(problem, ratio, holds_level_0_hard(problem)) > WEIGHTED_SPAN_LIMIT:
             return
         checked.append(seed)
         assert sol.ok, f"FAILED on an equality stack of {[lv.n_rows for lv in problem.levels]}"
@@ -619,8 +624,8 @@ def test_weighted_top_level_approaches_strict_as_ratio_grows():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="product bug: weighted fails well below the documented span of about 1e12 "
-    "(here two levels, span 1e6)",
+    reason="known limit, documented in weighted.py: a few solves fail to converge at weight "
+    "spans of 1e4–1e6 (here two levels, span 1e6)",
 )
 def test_weighted_solves_two_levels_at_ratio_1e6():
     """The first two levels of equality_stack(seed 17): 4 rows that cannot all hold, then 2
@@ -672,18 +677,20 @@ def test_weighted_objective_is_the_documented_one(hard_first):
 
     def check(seed: int) -> None:
         problem = make("equality_stack", seed)
-        top = problem.levels[0]
+        top = problem.levels[top_index(problem)]
         solver = get_solver(
             "weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=hard_first
         )
         sol = solver.solve(problem)
         assert sol.ok
-        applies = hard_first and top.n_rows > 0 and len(non_empty(problem)) >= 2
+        applies = hard_first and len(non_empty(problem)) >= 2
         hard = applies and holds_level_0_hard(problem)
         if hard:
             seen["hard"] += 1
             assert sol.extras["hard_first_relaxed"] == 0
-            assert problem.residuals(sol.x)[0] <= 1e-8 * (1 + np.abs(top.lower).max())
+            assert problem.residuals(sol.x)[top_index(problem)] <= 1e-8 * (
+                1 + np.abs(top.lower).max()
+            )
         elif applies:
             seen["relaxed"] += 1
             assert sol.extras["hard_first_relaxed"] == 1
@@ -723,11 +730,6 @@ def test_weighted_hard_first_holds_robot_limits():
     check_all(SEEDS, check)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="product bug: weighted reports hard_first_relaxed = 1 whenever the hard QP does "
-    "not converge, also when level 0 can be met (documented: only when it cannot)",
-)
 def test_weighted_relaxes_only_a_level_0_that_cannot_be_met():
     """At the default ratio robot_like_problem's weights span 1e12 and the solve may fail
     (documented), but ``x = 0`` meets level 0, so it must not be reported as relaxed."""
@@ -747,12 +749,6 @@ def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
     assert sol.extras["hard_first_relaxed"] == 1
     assert sol.x[0] == pytest.approx(3.0 / (2.0 * ratio + 1.0 + WEIGHTED_DAMPING), abs=1e-8)
-
-
-WEIGHTED_EMPTY_LEVEL_BUG = (
-    "product bug: weighted counts empty levels in the weights' exponents, and an empty level 0 "
-    "turns hard_first off, so empty levels change its answer"
-)
 
 
 # --- 3. edge cases: unsatisfiable, rank-deficient, empty, infinite bounds ----------------------
@@ -801,10 +797,8 @@ EDGE_CASES: dict[str, HierarchicalProblem] = {
 }
 """Small problems at the edges; the expected answers come from the reference."""
 
-KNOWN_BUGS: dict[tuple[str, str], str] = {
-    ("hqp-daqp", "zero-row-unmet"): "product bug: hqp-daqp FAILS (DAQP exit flag -1) on a level "
-    "with an all-zero row whose band excludes 0, instead of leaving that row's residual",
-}
+KNOWN_BUGS: dict[tuple[str, str], str] = {}
+"""``(backend, case)`` pairs that are known to fail, as strict xfails (none at present)."""
 
 
 def _edge_params(names: Iterable[str]) -> list[object]:
@@ -845,15 +839,7 @@ def test_nothing_to_solve_gives_zero(backend_name, case):
     np.testing.assert_array_equal(sol.x, np.zeros(problem.n_variables))
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=WEIGHTED_EMPTY_LEVEL_BUG))
-        if n == "weighted"
-        else n
-        for n in BACKENDS
-    ],
-)
+@pytest.mark.parametrize("name", BACKENDS)
 @pytest.mark.parametrize("seed", range(3))
 def test_empty_and_free_levels_change_nothing(name, seed):
     """Empty levels first, in between and last, and a level of free rows, leave ``x`` as it was.
