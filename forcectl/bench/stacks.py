@@ -8,6 +8,10 @@ A stack over ``n`` variables with ``p`` task levels and ``m`` task rows in all:
   points, so the levels conflict with each other and with the bounds, as tasks on a real
   arm do.
 
+Rows have unit norm, so that slack in row units (``hqp-proxsuite``) and slack of the
+normalised row (``hqp-daqp``) are the same measure and agreement with the reference says
+whether a backend is right, not whether it weighs rows the same way.
+
 Nothing here knows an answer; the bench only times the backends on these problems.
 """
 
@@ -34,6 +38,7 @@ def generated_stack(
     sizes[: total_rows % task_levels] += 1
     for k, rows in enumerate(sizes, start=1):
         A = rng.standard_normal((int(rows), n))
+        A /= np.linalg.norm(A, axis=1, keepdims=True)  # unit rows: see the module docstring
         target = A @ (3.0 * rng.standard_normal(n))  # mostly beyond the bounds: conflicts
         equality = rng.random(int(rows)) < 0.5
         lower = np.where(equality, target, -np.inf)

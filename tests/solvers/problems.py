@@ -214,3 +214,24 @@ def equality_stack_as_pairs(problem: HierarchicalProblem) -> list[tuple[Matrix, 
     """``(A, b)`` per level of an equality-only problem, for the closed form."""
     assert all(np.all(lv.is_equality) for lv in problem.levels)
     return [(lv.A, lv.lower) for lv in problem.levels]
+
+
+# --- the problem a backend with other row semantics answers ---------------------------------
+
+
+def row_normalised(problem: HierarchicalProblem) -> HierarchicalProblem:
+    """``hqp-daqp``'s view of ``problem``: every row and its bounds divided by the row's norm.
+
+    All-zero rows are left as they are (there is nothing to normalise).
+    """
+    levels = []
+    for level in problem.levels:
+        norm = np.linalg.norm(level.A, axis=1)
+        s = np.where(norm > 0.0, norm, 1.0)
+        levels.append(Level(level.A / s[:, None], level.lower / s, level.upper / s, level.name))
+    return HierarchicalProblem(levels)
+
+
+def expected_problem(name: str, problem: HierarchicalProblem) -> HierarchicalProblem:
+    """The problem whose strict answer ``name`` promises: row-normalised for ``hqp-daqp``."""
+    return row_normalised(problem) if name == "hqp-daqp" else problem

@@ -21,8 +21,10 @@ import pytest
 from problems import (
     equality_stack,
     equality_stack_as_pairs,
+    expected_problem,
     random_mixed_problem,
     robot_like_problem,
+    row_normalised,
     unsatisfiable_problem,
 )
 from reference import (
@@ -137,24 +139,6 @@ def L(A, lower, upper, name: str = "") -> Level:
 
 def empty(n: int) -> Level:
     return Level(np.zeros((0, n)), np.zeros(0), np.zeros(0), name="empty")
-
-
-def row_normalised(problem: HierarchicalProblem) -> HierarchicalProblem:
-    """``hqp-daqp``'s view of ``problem``: every row and its bounds divided by the row's norm.
-
-    All-zero rows are left as they are (there is nothing to normalise).
-    """
-    levels = []
-    for level in problem.levels:
-        norm = np.linalg.norm(level.A, axis=1)
-        s = np.where(norm > 0.0, norm, 1.0)
-        levels.append(Level(level.A / s[:, None], level.lower / s, level.upper / s, level.name))
-    return HierarchicalProblem(levels)
-
-
-def expected_problem(name: str, problem: HierarchicalProblem) -> HierarchicalProblem:
-    """The problem whose strict answer ``name`` promises: row-normalised for ``hqp-daqp``."""
-    return row_normalised(problem) if name == "hqp-daqp" else problem
 
 
 def relative_error(x: Vector, expected: Vector) -> float:
