@@ -53,31 +53,25 @@ class DaqpHQP:
         # count them. Rows are normalised here: DAQP does that itself but takes a row whose
         # squared norm is below its zero_tol (1e-11) for a zero row, and the position row
         # of (7.14) has a norm of ~1e-6.
-        blocks = []
-        for level in problem.levels:
-            norm = np.linalg.norm(level.A, axis=1)
-            keep = norm > 0.0
-            if keep.any():
-                scale = 1.0 / norm[keep]
-                blocks.append(
-                    (
-                        level.A[keep] * scale[:, None],
-                        level.lower[keep] * scale,
-                        level.upper[keep] * scale,
-                    )
-                )
-        if not blocks:
+        A_all, lower_all, upper_all, index = problem.stacked()
+        norm = np.sqrt(np.einsum("ij,ij->i", A_all, A_all))
+        keep = norm > 0.0
+        if not keep.any():
             x = np.zeros(problem.n_variables)
             return Solution(
                 x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start
             )
+        scale = 1.0 / norm[keep]
+        counts = np.bincount(index[keep], minlength=len(problem.levels))
         # DAQP holds its first level as hard constraints (an unsatisfiable top level is an
         # error there, exit flag -6); a free row on top makes every real level soft.
-        A = np.vstack([np.zeros((1, problem.n_variables))] + [b[0] for b in blocks])
-        lower = np.maximum(np.concatenate([[-np.inf]] + [b[1] for b in blocks]), -_DAQP_INF)
-        upper = np.minimum(np.concatenate([[np.inf]] + [b[2] for b in blocks]), _DAQP_INF)
+        n = problem.n_variables
+        A = np.concatenate([np.zeros((1, n)), A_all[keep] * scale[:, None]])
+        lower = np.concatenate([[-_DAQP_INF], np.maximum(lower_all[keep] * scale, -_DAQP_INF)])
+        upper = np.concatenate([[_DAQP_INF], np.minimum(upper_all[keep] * scale, _DAQP_INF)])
         sense = np.zeros(A.shape[0], dtype=np.intc)
-        break_points = np.cumsum([1] + [b[0].shape[0] for b in blocks]).astype(np.intc)
+        break_points = (1 + np.cumsum(counts[counts > 0])).astype(np.intc)
+        break_points = np.concatenate([[1], break_points]).astype(np.intc)
         x, _, exitflag, info = daqp.solve(
             None,
             None,
