@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, NoReturn
 
 import typer
 
@@ -35,7 +35,7 @@ BackendsOpt = Annotated[
 EXIT_USAGE = 2
 
 
-def _fail(message: str, code: int = EXIT_USAGE) -> None:
+def _fail(message: str, code: int = EXIT_USAGE) -> NoReturn:
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
 
@@ -179,15 +179,20 @@ def _progress_bar(quiet: bool) -> Any:
     )
 
 
-def _print_table(title: str, header: list[str], rows: list[list[str]], out_dir: Path) -> None:
+def _print_tables(
+    tables: list[tuple[str, list[str], list[list[str]]]], notes: list[str], out_dir: Path
+) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(*header, title=title)
-    for row in rows:
-        table.add_row(*row)
     console = Console()
-    console.print(table)
+    for title, header, rows in tables:
+        table = Table(*header, title=title)
+        for row in rows:
+            table.add_row(*row)
+        console.print(table)
+    for note in notes:
+        console.print(note)
     console.print(f"results: {out_dir}")
 
 
@@ -208,7 +213,12 @@ def compare_solvers(
     backends: BackendsOpt = None,
     set_: SetOpt = None,
     results: ResultsOpt = Path("results"),
-    stride: Annotated[int, typer.Option(help="Replay every n-th recorded problem.")] = 1,
+    stride: Annotated[
+        int | None,
+        typer.Option(
+            help="Replay every n-th recorded problem (open loop; default 1).", show_default=False
+        ),
+    ] = None,
     quiet: QuietOpt = False,
 ) -> None:
     """Compare backends: solve time, failures, agreement with the reference, or closed-loop
@@ -233,14 +243,23 @@ def compare_solvers(
             bar.stop()
             _fail(str(exc))
     title = f"{result.out_dir.name}: {result.kind.replace('_', ' ')}"
-    # the terminal gets the figures; the per-level detail is in report.md
+    # the terminal gets the figures; where each backend first falls behind is in report.md
     header, rows = result.header, result.rows
     if result.kind == "open_loop":
         header, rows = header[:-1], [r[:-1] for r in rows]
-    _print_table(title, header, rows, result.out_dir)
+    _print_tables([(title, header, rows)], result.notes, result.out_dir)
+    if result.interrupted:
+        raise typer.Exit(130)
 
 
 SHIPPED_TASKS = ("wipe_circle", "force_bounds_circle", "wipe_circle_panda")
+
+
+def _shipped_task(name: str) -> Path:
+    """``tasks/<name>.yaml`` here, else in the checkout this forcectl was installed from."""
+    here = Path("tasks") / f"{name}.yaml"
+    checkout = Path(__file__).resolve().parents[1] / "tasks" / f"{name}.yaml"
+    return here if here.exists() or not checkout.exists() else checkout
 
 
 @app.command()
@@ -264,42 +283,46 @@ def bench(
 ) -> None:
     """Time every backend side by side on recorded and generated stacks (prints figures,
     asserts nothing); writes results/bench-<UTC time>/ with bench.json, report.md, plots."""
+    import shutil
+
     from forcectl import api
     from forcectl.bench import document, study
-    from forcectl.compare.solvers import resolve_backends
+    from forcectl.compare.solvers import resolve_backends, unavailable_notes
     from forcectl.errors import ForcectlError
 
     if max_problems < 1 or repeats < 1:
         _fail("--max-problems and --repeats must be >= 1")
-    paths = list(tasks or [Path("tasks") / f"{name}.yaml" for name in SHIPPED_TASKS])
+    if tasks and scaling_only:
+        _fail("--scaling-only records no task: drop the task files or the option")
+    paths = list(tasks or [_shipped_task(name) for name in SHIPPED_TASKS])
     try:
         names = resolve_backends(_names(backends))
-        for path in [] if scaling_only else paths:
-            api.load(path)  # every task file is checked before the first one runs
+        # every task file is checked before the first one runs, and loaded once
+        compiled = [] if scaling_only else [api.load(path) for path in paths]
     except ForcectlError as exc:
         _fail(str(exc))
+    notes = unavailable_notes(_names(backends))
     out_dir = api.new_run_dir(results, "bench")
-    with _progress_bar(quiet) as bar:
-        job = bar.add_task("bench", total=None, detail="")
+    try:
+        with _progress_bar(quiet) as bar:
+            job = bar.add_task("bench", total=None, detail="")
 
-        def progress(what: str, value: float) -> None:
-            detail = f"t = {value:6.2f} s" if what.startswith("record") else f"{value:.0%}"
-            bar.update(job, description=what, detail=detail)
+            def progress(what: str, value: float) -> None:
+                detail = f"t = {value:6.2f} s" if what.startswith("record") else f"{value:.0%}"
+                bar.update(job, description=what, detail=detail)
 
-        runs = [] if scaling_only else study.recorded(paths, names, out_dir, max_problems, progress)
-        levels = study.scaling_levels(names, repeats, progress=progress)
-        variables = study.scaling_variables(names, repeats, progress=progress)
-    tables = document.write_bench(out_dir, runs, levels, study.LEVELS, variables, study.VARIABLES)
-    from rich.console import Console
-    from rich.table import Table
-
-    console = Console()
-    for title, (header, rows) in tables.items():
-        table = Table(*header, title=title)
-        for row in rows:
-            table.add_row(*row)
-        console.print(table)
-    console.print(f"results: {out_dir}")
+            runs = study.recorded(compiled, names, out_dir, max_problems, progress)
+            levels = study.scaling_levels(names, repeats, progress=progress)
+            variables = study.scaling_variables(names, repeats, progress=progress)
+        tables = document.write_bench(
+            out_dir, runs, levels, study.LEVELS, variables, study.VARIABLES, notes
+        )
+    except (ForcectlError, KeyboardInterrupt) as exc:
+        shutil.rmtree(out_dir, ignore_errors=True)  # no half-written bench
+        if isinstance(exc, KeyboardInterrupt):
+            _fail("interrupted; nothing written", 130)
+        _fail(str(exc))
+    _print_tables([(t, h, r) for t, (h, r) in tables.items()], notes, out_dir)
 
 
 def main() -> None:  # pragma: no cover

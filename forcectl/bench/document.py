@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import platform
 from collections.abc import Sequence
 from pathlib import Path
@@ -11,18 +12,33 @@ from typing import Any
 import numpy as np
 
 from forcectl.bench.study import Recorded
-from forcectl.compare.figures import COLORS
 from forcectl.compare.replay import StackReplay, summarise
-from forcectl.report.document import clean_json
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.document import clean_json, markdown_table
+from forcectl.report.figures import BACKEND_COLORS, pyplot, save_figure
+
+RECORDED_HEADER = [
+    "task",
+    "backend",
+    "median µs",
+    "p99 µs",
+    "max µs",
+    "failed",
+    "not honoured",
+    "agree",
+]
+AGREEMENT_HEADER = ["backend", "failed", "not honoured", "agree", "worse", "better"]
+
+Table = tuple[list[str], list[list[str]]]
 
 
-def _times(stack: StackReplay, backend: str) -> np.ndarray:
-    return np.array(stack.backends[backend].times)
+def _us(seconds: float | None) -> str:
+    if seconds is None or not np.isfinite(seconds):
+        return "–"
+    return f"{seconds * 1e6:.0f}"
 
 
 def _median_us(stack: StackReplay, backend: str) -> float:
-    return float(np.median(_times(stack, backend))) * 1e6
+    return float(np.median(stack.backends[backend].times)) * 1e6
 
 
 def scaling_figure(
@@ -32,10 +48,9 @@ def scaling_figure(
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4))
     for backend in stacks[0].backends:
-        t = [_times(s, backend) * 1e6 for s in stacks]
-        median = [float(np.median(x)) for x in t]
-        color = COLORS.get(backend, "tab:gray")
-        ax.plot(values, median, "o-", color=color, label=backend)
+        t = [np.array(s.backends[backend].times) * 1e6 for s in stacks]
+        color = BACKEND_COLORS.get(backend, "tab:gray")
+        ax.plot(values, [float(np.median(x)) for x in t], "o-", color=color, label=backend)
         ax.fill_between(
             values,
             [float(np.percentile(x, 10)) for x in t],
@@ -52,9 +67,7 @@ def scaling_figure(
     save_figure(fig, path)
 
 
-def _scaling_table(
-    stacks: Sequence[StackReplay], values: Sequence[int], what: str
-) -> tuple[list[str], list[list[str]]]:
+def _scaling_table(stacks: Sequence[StackReplay], values: Sequence[int], what: str) -> Table:
     """One row per value of the parameter, one column per backend, and the growth."""
     backends = list(stacks[0].backends)
     rows = [
@@ -66,35 +79,41 @@ def _scaling_table(
     return [what, *backends], rows
 
 
-def _recorded_table(runs: Sequence[Recorded]) -> list[list[str]]:
+def _agreement_table(stacks: Sequence[StackReplay]) -> Table:
+    rows = []
+    for backend, b in summarise(stacks)["backends"].items():
+        rows.append(
+            [
+                backend,
+                str(b["failures"]),
+                str(b["statuses"].get("hierarchy_not_honoured", 0)),
+                f"{b['agree']}/{b['compared']}",
+                str(b["worse"]),
+                str(b["better"]),
+            ]
+        )
+    return AGREEMENT_HEADER, rows
+
+
+def _recorded_table(runs: Sequence[Recorded]) -> Table:
     rows = []
     for run in runs:
-        summary = summarise(run.stacks)
-        for backend, b in summary["backends"].items():
+        task = run.task if run.outcome == "completed" else f"{run.task} ({run.outcome})"
+        for backend, b in summarise(run.stacks)["backends"].items():
             t = b["time"]
             rows.append(
                 [
-                    run.task,
+                    task,
                     backend,
-                    f"{t['median'] * 1e6:.0f}",
-                    f"{t['p99'] * 1e6:.0f}",
-                    f"{t['max'] * 1e6:.0f}",
+                    _us(t["median"]),
+                    _us(t["p99"]),
+                    _us(t["max"]),
                     str(b["failures"]),
+                    str(b["statuses"].get("hierarchy_not_honoured", 0)),
                     f"{b['agree']}/{b['compared']}",
                 ]
             )
-    return rows
-
-
-RECORDED_HEADER = ["task", "backend", "median µs", "p99 µs", "max µs", "failed", "agree"]
-
-
-def _markdown(header: list[str], rows: list[list[str]]) -> list[str]:
-    return [
-        "| " + " | ".join(header) + " |",
-        "|" + "---|" * len(header),
-        *("| " + " | ".join(r) + " |" for r in rows),
-    ]
+    return RECORDED_HEADER, rows
 
 
 def write_bench(
@@ -104,50 +123,43 @@ def write_bench(
     level_values: Sequence[int],
     variables: Sequence[StackReplay],
     variable_values: Sequence[int],
-) -> dict[str, Any]:
+    notes: Sequence[str] = (),
+) -> dict[str, Table]:
     """Write the bench's outputs; returns the tables as ``{title: (header, rows)}``."""
-    tables: dict[str, Any] = {}
-    machine = (
-        f"{platform.machine()}, {platform.processor() or 'cpu'}, Python {platform.python_version()}"
-    )
-    lines = ["# forcectl bench", "", f"- machine: {machine}", ""]
-    data: dict[str, Any] = {"machine": machine}
+    tables: dict[str, Table] = {}
+    machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+    lines = ["# forcectl bench", "", f"- machine: {machine}", *(f"- {n}" for n in notes), ""]
+    data: dict[str, Any] = {"machine": machine, "notes": list(notes)}
     if runs:
-        rows = _recorded_table(runs)
-        tables["recorded problems"] = (RECORDED_HEADER, rows)
+        header, rows = _recorded_table(runs)
+        tables["recorded problems"] = (header, rows)
         data["recorded"] = {
-            run.task: {"run_dir": str(run.run_dir), **summarise(run.stacks)} for run in runs
+            run.task: {"run_dir": str(run.run_dir), "outcome": run.outcome, **summarise(run.stacks)}
+            for run in runs
         }
         lines += [
-            "## Recorded problems of the shipped tasks",
+            "## Recorded problems",
             "",
             "Every backend on the same problems, interleaved; *agree*: problems where every "
-            "level's residual equals the reference's (`hqp-proxsuite`).",
+            "level's residual equals the reference's (`hqp-proxsuite`). A task whose recording "
+            "run did not complete is marked.",
             "",
-            *_markdown(RECORDED_HEADER, rows),
+            *markdown_table(header, rows),
             "",
         ]
-    for title, stacks, values, name, xlabel in (
-        (
-            "levels",
-            levels,
-            level_values,
-            "scaling_levels.png",
-            "task levels (30 rows in all, 15 variables)",
-        ),
-        (
-            "variables",
-            variables,
-            variable_values,
-            "scaling_variables.png",
-            "variables (5 task levels, 2 rows a variable)",
-        ),
-    ):
+    studies = (
+        ("levels", levels, level_values, "task levels (30 rows in all, 15 variables)"),
+        ("variables", variables, variable_values, "variables (5 task levels, 2 rows a variable)"),
+    )
+    for title, stacks, values, xlabel in studies:
         if not stacks:
             continue
+        name = f"scaling_{title}.png"
         scaling_figure(stacks, values, xlabel, out_dir / name)
         header, rows = _scaling_table(stacks, values, title)
         tables[f"median solve time [µs] against {title}"] = (header, rows)
+        agreement = _agreement_table(stacks)
+        tables[f"agreement with the reference, {title} study"] = agreement
         data[f"scaling_{title}"] = {
             "values": list(values),
             "median_us": {b: [_median_us(s, b) for s in stacks] for b in stacks[0].backends},
@@ -156,9 +168,14 @@ def write_bench(
         lines += [
             f"## Scaling: median solve time [µs] against {xlabel}",
             "",
-            *_markdown(header, rows),
+            *markdown_table(header, rows),
             "",
             f"![scaling against {title}]({name})",
+            "",
+            "Agreement with the reference over this study (unit rows, so `hqp-daqp`'s row "
+            "normalisation changes nothing here):",
+            "",
+            *markdown_table(*agreement),
             "",
         ]
     (out_dir / "bench.json").write_text(json.dumps(clean_json(data), indent=2) + "\n")

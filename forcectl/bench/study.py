@@ -4,7 +4,7 @@ Both parts go through ``forcectl.compare.replay.replay``: every backend solves t
 problems in interleaved rounds in one process, and every answer is checked against the
 reference, so a fast backend that is wrong shows it next to its time.
 
-1. **Recorded**: the shipped tasks run once with ``record_problems``; up to
+1. **Recorded**: the tasks run once with ``record_problems``; up to
    ``max_problems`` of each log's problems, evenly spaced, are replayed.
 2. **Scaling**: generated stacks (``forcectl.bench.stacks``) with 1…10 task levels (below
    a level of bounds) at a fixed number of rows, and with 8, 15 and 29 variables (one arm,
@@ -25,6 +25,7 @@ from forcectl import api
 from forcectl.bench.stacks import generated_stack
 from forcectl.compare.replay import StackReplay, replay
 from forcectl.solvers import HierarchicalProblem
+from forcectl.stack import CompiledTask
 
 Progress = Callable[[str, float], None]
 
@@ -39,11 +40,13 @@ VARIABLE_STUDY_LEVELS = 5
 class Recorded:
     task: str
     run_dir: Path
+    outcome: str
+    """The recording run's outcome; a run that did not complete gave fewer problems."""
     stacks: list[StackReplay]
 
 
 def recorded(
-    task_paths: Sequence[Path],
+    tasks: Sequence[CompiledTask],
     backends: Sequence[str],
     out_dir: Path,
     max_problems: int,
@@ -51,23 +54,25 @@ def recorded(
 ) -> list[Recorded]:
     """Record each task's problems in ``out_dir/runs`` and replay a spread of them."""
     out = []
-    for path in task_paths:
+    for task in tasks:
+        name = task.task.path.stem
 
-        def step(t: float, index: int, phase: str, name: str = path.stem) -> None:
+        def step(t: float, index: int, phase: str, name: str = name) -> None:
             if progress is not None:
                 progress(f"record {name}", t)
 
-        result = api.run(api.load(path), out_dir / "runs", progress=step, record_problems=True)
+        result = api.run(task, out_dir / "runs", progress=step, record_problems=True)
         problems = [(phase, problem) for _, phase, problem in result.log.problems()]
         if len(problems) > max_problems:
             keep = np.unique(np.linspace(0, len(problems) - 1, max_problems).astype(int))
             problems = [problems[i] for i in keep]
 
-        def replayed(done: int, total: int, name: str = path.stem) -> None:
+        def replayed(done: int, total: int, name: str = name) -> None:
             if progress is not None:
                 progress(f"replay {name}", done / total)
 
-        out.append(Recorded(path.stem, result.out_dir, replay(problems, backends, replayed)))
+        stacks = replay(problems, backends, replayed)
+        out.append(Recorded(name, result.out_dir, result.outcome.status, stacks))
     return out
 
 

@@ -39,7 +39,8 @@ def run_each(
     out_dir: Path,
     progress: Callable[[str, float], None] | None = None,
 ) -> list[BackendRun]:
-    """Run ``task`` once per backend into ``out_dir/runs/``, the reference backend first.
+    """Run ``task`` once per backend into ``out_dir/runs/``, the reference backend first;
+    an interrupted run (Ctrl-C) ends the series.
 
     A backend that stalls (a non-strict one may never finish a path) would otherwise run
     to every phase's timeout: the others are stopped, as failed, at
@@ -56,10 +57,12 @@ def run_each(
 
         result = api.run(task, out_dir / "runs", solver=name, progress=step, time_limit=limit)
         runs[name] = BackendRun(name, result)
+        if result.outcome.status == "interrupted":  # Ctrl-C stops the comparison, not one run
+            break
         if name == REFERENCE and result.outcome.status == "completed":
             duration = float(result.log.column("/solver", "t")[-1])
             limit = TIME_LIMIT_FACTOR * duration + 5.0
-    return [runs[name] for name in backends]
+    return [runs[name] for name in backends if name in runs]
 
 
 def _solver_statuses(log: RunLog) -> dict[str, int]:

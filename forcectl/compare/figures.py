@@ -9,19 +9,11 @@ import numpy as np
 
 from forcectl.compare.closed_loop import BackendRun
 from forcectl.compare.replay import StackReplay
-from forcectl.report.figures import pyplot, save_figure
-
-COLORS = {
-    "hqp-proxsuite": "tab:blue",
-    "hqp-daqp": "tab:orange",
-    "cascade-osqp": "tab:green",
-    "nullspace": "tab:red",
-    "weighted": "tab:purple",
-}
+from forcectl.report.figures import BACKEND_COLORS, pyplot, save_figure
 
 
 def _color(name: str) -> str:
-    return COLORS.get(name, "tab:gray")
+    return BACKEND_COLORS.get(name, "tab:gray")
 
 
 def timing_histogram(times_us: dict[str, np.ndarray], path: Path, what: str) -> None:
@@ -44,8 +36,9 @@ def timing_histogram(times_us: dict[str, np.ndarray], path: Path, what: str) -> 
     save_figure(fig, path)
 
 
-def agreement_figure(stacks: Sequence[StackReplay], path: Path) -> None:
-    """Per phase and level, the largest excess of each backend's residual over the reference."""
+def agreement_figure(stacks: Sequence[StackReplay], path: Path, tol: float) -> None:
+    """Per phase and level, the largest excess of each backend's residual over the
+    reference's; levels never above the reference get no bar."""
     plt = pyplot()
     fig, axes = plt.subplots(len(stacks), 1, figsize=(9, 2.4 * len(stacks)), squeeze=False)
     for ax, stack in zip(axes[:, 0], stacks, strict=True):
@@ -55,10 +48,11 @@ def agreement_figure(stacks: Sequence[StackReplay], path: Path) -> None:
         for j, name in enumerate(names):
             excess = np.array(stack.backends[name].excess).reshape(-1, len(stack.level_names))
             worst = np.array([np.nanmax(c) if np.isfinite(c).any() else np.nan for c in excess.T])
-            shown = np.clip(np.nan_to_num(worst, nan=0.0), 1e-12, None)
+            shown = np.where(np.isfinite(worst) & (worst > 0), worst, np.nan)
             ax.bar(levels + j * width, shown, width, color=_color(name), label=name)
-        ax.axhline(1e-6, color="k", lw=0.8, ls=":")
+        ax.axhline(tol, color="k", lw=0.8, ls=":")
         ax.set_yscale("log")
+        ax.set_ylim(bottom=1e-12)
         ax.set_xticks(levels + 0.4 - width / 2, stack.level_names, fontsize=7)
         ax.set_title(
             f"phase '{stack.phase}': largest residual excess over the reference", fontsize=9
@@ -82,12 +76,26 @@ def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
             color=_color(run.backend),
             label=run.backend,
         )
-    if runs:
-        log = runs[0].log
-        t = log.column("/force", "t")
-        ax.plot(t, log.column("/force", "reference"), color="k", lw=0.8, ls="--", label="reference")
-        ax.plot(t, log.column("/force", "lower"), color="k", lw=0.6, ls=":", label="bounds")
-        ax.plot(t, log.column("/force", "upper"), color="k", lw=0.6, ls=":")
+    for k, run in enumerate(runs):  # phases start at different times for each backend
+        t = run.log.column("/force", "t")
+        first = k == 0
+        ax.plot(
+            t,
+            run.log.column("/force", "reference"),
+            color="k",
+            lw=0.7,
+            ls="--",
+            label="reference" if first else None,
+        )
+        ax.plot(
+            t,
+            run.log.column("/force", "lower"),
+            color="k",
+            lw=0.5,
+            ls=":",
+            label="bounds" if first else None,
+        )
+        ax.plot(t, run.log.column("/force", "upper"), color="k", lw=0.5, ls=":")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("true normal force [N]")
     ax.legend(fontsize=8)

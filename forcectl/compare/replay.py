@@ -48,6 +48,10 @@ class BackendReplay:
     u_diff: list[float] = field(default_factory=list)
     first_deviation: list[int] = field(default_factory=list)
     """Per problem, the first level that differs from the reference; -1: none."""
+    worse: list[bool] = field(default_factory=list)
+    """Per problem, whether the backend's residual at ``first_deviation`` is the larger
+    (it left the hierarchy); False there means better than the reference (a reference
+    problem, worth a look) or no deviation."""
 
     def record(self, solution: Solution, reference: Solution | None) -> None:
         self.times.append(solution.solve_time)
@@ -56,6 +60,7 @@ class BackendReplay:
             self.excess.append(np.full(solution.residuals.shape, np.nan))
             self.u_diff.append(np.nan)
             self.first_deviation.append(NOT_COMPARED)
+            self.worse.append(False)
             return
         diff = solution.residuals - reference.residuals
         far = np.abs(diff) > AGREE_TOL * (1.0 + reference.residuals)
@@ -65,6 +70,7 @@ class BackendReplay:
         self.excess.append(diff)
         self.u_diff.append(float(np.max(np.abs(solution.x - reference.x), initial=0.0)))
         self.first_deviation.append(first)
+        self.worse.append(first >= 0 and bool(diff[first] > 0))
 
 
 @dataclass
@@ -119,29 +125,46 @@ def replay(
 
 def summarise_backend(r: BackendReplay, level_names: Sequence[str]) -> dict[str, Any]:
     """Time median / p99 / max [s], status counts and agreement figures of one backend."""
-    statuses = {s: r.statuses.count(s) for s in sorted(set(r.statuses))}
     first = np.array(r.first_deviation, dtype=int)
+    worse = np.array(r.worse, dtype=bool)
     excess = np.array(r.excess).reshape(len(r.excess), len(level_names))
     levels = []
     for k, level in enumerate(level_names):
         column = excess[:, k]
         finite = column[np.isfinite(column)]
+        here = first == k
         levels.append(
             {
                 "level": level,
                 "max_excess": float(finite.max()) if finite.size else None,
-                "first_deviation": int(np.count_nonzero(first == k)),
+                "first_deviation": int(np.count_nonzero(here)),
+                "first_worse": int(np.count_nonzero(here & worse)),
+                "first_better": int(np.count_nonzero(here & ~worse)),
             }
         )
-    u = np.array(r.u_diff)
+    return {**_figures([r]), "levels": levels}
+
+
+def _figures(replays: Sequence[BackendReplay]) -> dict[str, Any]:
+    """Time, statuses and agreement counts of one backend over some replays, pooled."""
+    times = np.concatenate([np.array(r.times, dtype=float) for r in replays])
+    statuses: dict[str, int] = {}
+    for r in replays:
+        for status in r.statuses:
+            statuses[status] = statuses.get(status, 0) + 1
+    first = np.concatenate([np.array(r.first_deviation, dtype=int) for r in replays])
+    worse = np.concatenate([np.array(r.worse, dtype=bool) for r in replays])
+    u = np.concatenate([np.array(r.u_diff, dtype=float) for r in replays])
     u = u[np.isfinite(u)]
+    deviated = first >= 0
     return {
-        "time": summary_stats(np.array(r.times)),
-        "statuses": statuses,
+        "time": summary_stats(times),
+        "statuses": dict(sorted(statuses.items())),
         "failures": statuses.get(SolveStatus.FAILED.value, 0),
         "compared": int(np.count_nonzero(first != NOT_COMPARED)),
         "agree": int(np.count_nonzero(first == -1)),
-        "levels": levels,
+        "worse": int(np.count_nonzero(deviated & worse)),
+        "better": int(np.count_nonzero(deviated & ~worse)),
         "max_u_diff": float(u.max()) if u.size else None,
     }
 
@@ -149,28 +172,12 @@ def summarise_backend(r: BackendReplay, level_names: Sequence[str]) -> dict[str,
 def summarise(stacks: Sequence[StackReplay]) -> dict[str, Any]:
     """``compare.json``'s open-loop part: per phase and backend, and all phases pooled."""
     names = list(stacks[0].backends) if stacks else []
-    pooled = {}
-    for name in names:
-        times = np.concatenate([np.array(s.backends[name].times) for s in stacks])
-        statuses: dict[str, int] = {}
-        for s in stacks:
-            for status in s.backends[name].statuses:
-                statuses[status] = statuses.get(status, 0) + 1
-        first = np.concatenate([np.array(s.backends[name].first_deviation) for s in stacks])
-        u = np.concatenate([np.array(s.backends[name].u_diff) for s in stacks])
-        u = u[np.isfinite(u)]
-        pooled[name] = {
-            "time": summary_stats(times),
-            "statuses": statuses,
-            "failures": statuses.get(SolveStatus.FAILED.value, 0),
-            "compared": int(np.count_nonzero(first != NOT_COMPARED)),
-            "agree": int(np.count_nonzero(first == -1)),
-            "max_u_diff": float(u.max()) if u.size else None,
-        }
+    pooled = {name: _figures([s.backends[name] for s in stacks]) for name in names}
     return {
         "reference": REFERENCE,
         "agree_tol": AGREE_TOL,
         "problems": int(sum(s.problems for s in stacks)),
+        "reference_failures": int(sum(s.reference_failures for s in stacks)),
         "backends": pooled,
         "phases": [
             {

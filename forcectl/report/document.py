@@ -29,6 +29,15 @@ def clean_json(obj: Any) -> Any:
     return obj
 
 
+def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """The lines of a Markdown table."""
+    return [
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+        *("| " + " | ".join(r) + " |" for r in rows),
+    ]
+
+
 def _target(force: dict[str, Any]) -> str:
     bounds = f"{fmt(force['lower'])}–{fmt(force['upper'])}" if "lower" in force else ""
     if "reference" in force:
@@ -93,13 +102,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
         lines += [f"> **The run did not complete: {outcome.get('message')}**", ""]
     if metrics["warnings"]:
         lines += ["## Warnings", ""] + [f"- {w}" for w in metrics["warnings"]] + [""]
-    lines += [
-        "## Phases",
-        "",
-        "| " + " | ".join(PHASE_HEADER) + " |",
-        "|" + "---|" * len(PHASE_HEADER),
-    ]
-    lines += ["| " + " | ".join(r) + " |" for r in phase_rows(metrics)]
+    lines += ["## Phases", "", *markdown_table(PHASE_HEADER, phase_rows(metrics))]
     lines += ["", f"Steady values are taken {metrics['transient']:g} s after a phase starts.", ""]
     lim = metrics["limits"]
     if lim:

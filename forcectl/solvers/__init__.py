@@ -1,7 +1,7 @@
 """Public solver API: ``get_solver(name).solve(HierarchicalProblem([...]))``."""
 
 from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus
-from forcectl.solvers.registry import Backend, available_solvers, get_solver
+from forcectl.solvers.registry import Backend, available_solvers, get_solver, unavailable_solvers
 
 __all__ = [
     "Backend",
@@ -11,4 +11,5 @@ __all__ = [
     "SolveStatus",
     "available_solvers",
     "get_solver",
+    "unavailable_solvers",
 ]

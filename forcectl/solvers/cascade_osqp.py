@@ -16,9 +16,12 @@ variable under every constraint of the levels above, so the cost grows with ``p`
 Numerics (documented, not hidden):
 
 * OSQP is a first-order method (ADMM); its answers are *polished* (OSQP's own active-set
-  refinement), so a converged QP is exact to a few 1e-8 rather than to ``eps_abs``.
-  OSQP's C code reports polishing on the terminal even with ``verbose`` off, so its
-  solve runs with the process' standard output silenced.
+  refinement), so a converged QP is usually exact to a few 1e-8. Where the polish fails
+  (about half of the QPs of the test stacks: their active sets are degenerate) the ADMM
+  answer stays, accurate to ``eps_abs`` (1e-6), a tenth of the slack that freezes a row
+  (``_SLACK_TOL``; a tighter ``eps_abs`` makes ADMM hit its iteration limit more often).
+  OSQP's C code reports polishing on the terminal even with ``verbose`` off, so its solve
+  runs with the process' standard output silenced.
 * Only frozen rows that are linearly independent of the rows frozen so far are added
   (3.14 for the others is implied); two dependent equalities whose values differ in the
   last digits would make the next QP infeasible.
@@ -27,10 +30,10 @@ Numerics (documented, not hidden):
   level), and OSQP's certificate test misfires on nearly degenerate frozen sets.
 * ``ε`` (``regularization``, default 1e-9) keeps the free directions of ``x`` bounded.
 
-Status: ``OPTIMAL`` when every QP reached ``solved``. A QP that stopped at ``solved
-inaccurate``, or at the iteration limit with a primal residual below ``1e3·eps_abs``,
-gives ``HIERARCHY_NOT_HONOURED`` (the frozen values may be off by more than the
-tolerance); any other outcome is a failure. On hard random stacks ADMM does hit the
+Status: ``OPTIMAL`` when every QP reached ``solved`` (strict to the accuracy above). A QP
+that stopped at ``solved inaccurate``, or at the iteration limit with a primal residual
+below ``1e3·eps_abs``, gives ``HIERARCHY_NOT_HONOURED`` (the frozen values may be off by
+more than the tolerance); any other outcome is a failure. On hard random stacks ADMM does hit the
 iteration limit now and then (about 3 in 40 of the test generators' problems).
 """
 
@@ -47,6 +50,7 @@ import osqp
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from forcectl.solvers.linalg import rank_split
 from forcectl.solvers.problem import (
     HierarchicalProblem,
     Level,
@@ -59,8 +63,9 @@ from forcectl.solvers.problem import (
 _OSQP_INF = 1e30
 """OSQP's "no bound"; a finite bound beyond it is one in effect."""
 
-_SLACK_TOL = 1e-6
-"""Slack above this (row units) freezes a row as an equality (3.14)."""
+_SLACK_TOL = 1e-5
+"""Slack above this (row units) freezes a row as an equality (3.14): ten times the default
+``eps_abs``, so that an unpolished answer does not freeze a row by its noise."""
 
 
 @contextlib.contextmanager
@@ -208,7 +213,10 @@ class CascadeOSQP:
         close = status == osqp.SolverStatus.OSQP_MAX_ITER_REACHED and (
             result.info.prim_res <= 1e3 * self.eps_abs
         )
-        if status == osqp.SolverStatus.OSQP_SOLVED_INACCURATE or close:
+        if (
+            status in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
+            or close
+        ):
             self._inaccurate += 1
             return z
         raise _QPFailure(result.info.status)
@@ -218,14 +226,16 @@ def _independent(new: Matrix, frozen: Matrix) -> NDArray[np.intp]:
     """Indices of rows of ``new`` that are independent of ``frozen`` and of each other.
 
     A frozen row that depends on others is implied by them; freezing it too would give
-    OSQP a pair of equalities that differ in the last digits, i.e. an infeasible QP.
+    OSQP a pair of equalities that differ in the last digits, i.e. an infeasible QP. Rows
+    are taken in order, each kept if it raises the numerical rank (``RANK_RTOL``).
     """
     keep: list[int] = []
     basis = frozen
+    rank = rank_split(basis)[0] if basis.shape[0] else 0
     for i, row in enumerate(new):
-        rank = np.linalg.matrix_rank(basis) if basis.shape[0] else 0
         trial = np.vstack([basis, row])
-        if np.linalg.matrix_rank(trial, tol=1e-9 * max(1.0, np.abs(trial).max())) > rank:
+        trial_rank = rank_split(trial)[0]
+        if trial_rank > rank:
             keep.append(i)
-            basis = trial
+            basis, rank = trial, trial_rank
     return np.array(keep, dtype=np.intp)

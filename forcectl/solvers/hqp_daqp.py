@@ -16,11 +16,16 @@ task's tracking level.
 **Known limitation (DAQP 0.11).** A row of a lower level that is a linear combination of
 several rows of the levels above (not merely a repeat of one), with a value those rows do
 not allow, can make DAQP lose the priority or the least-norm choice of the levels below it;
-DAQP still reports success, so the status says ``OPTIMAL``. ``tests/solvers`` pins two
-such cases; on the recorded problems of the shipped tasks ``compare`` finds no instance.
+DAQP still reports success. ``tests/solvers`` pins two such cases; on the recorded problems
+of the shipped tasks ``compare`` finds no instance.
 
-Exit flags: 1 is optimal; 2 ("soft optimal", lower levels relaxed) is the normal case for
-conflicting levels; negative flags are failures.
+Status. When every row is met (within ``_MET_TOL`` of the normalised row), the status is
+``OPTIMAL``: the hierarchy then holds trivially (the least-norm choice can still differ in
+the degenerate case above). When a level had to be relaxed (the normal case for
+conflicting levels; DAQP's exit flag 2, "soft optimal", which it also reports for slacks
+of 1e-11) the status is ``HIERARCHY_NOT_HONOURED``: the compromise is DAQP's, with rows
+normalised, and cannot be guaranteed to be the strict one of ``hqp-proxsuite``. Negative
+exit flags are failures.
 """
 
 from __future__ import annotations
@@ -34,6 +39,9 @@ from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStatus,
 
 _DAQP_INF = 1e30
 """DAQP's own bound for "no bound"."""
+
+_MET_TOL = 1e-7
+"""A normalised row violated by less than this [row units] counts as met."""
 
 
 class DaqpHQP:
@@ -88,6 +96,10 @@ class DaqpHQP:
         extras = {"exitflag": float(exitflag), "iterations": float(info.get("iterations", 0))}
         if exitflag < 1 or not np.isfinite(x).all():
             return Solution.failed(problem, time.perf_counter() - start, extras)
-        return Solution(
-            x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start, extras
-        )
+        # every (normalised) row met: the hierarchy holds trivially; otherwise levels were
+        # relaxed, and DAQP's compromise (normalised rows, the limitation above) is not
+        # the product's strict one in general
+        y = A @ x
+        met = bool((np.maximum(lower - y, y - upper) <= _MET_TOL).all())
+        status = SolveStatus.OPTIMAL if met else SolveStatus.HIERARCHY_NOT_HONOURED
+        return Solution(x, status, problem.residuals(x), time.perf_counter() - start, extras)

@@ -1,4 +1,9 @@
-"""Backends by name. Each module registers itself if its package imports."""
+"""Backends by name: a static table of where each lives and which packages it needs.
+
+A backend is available when every package it needs imports; ``get_solver`` on one that
+is not raises ``SolverUnavailable`` with the install command, never an ``ImportError``
+from somewhere else.
+"""
 
 from __future__ import annotations
 
@@ -20,29 +25,47 @@ class Backend(Protocol):
 class _Entry:
     module: str
     cls: str
-    package: str
+    packages: tuple[str, ...]
     install: str
 
 
 _BACKENDS: dict[str, _Entry] = {
     "hqp-proxsuite": _Entry(
-        "forcectl.solvers.hqp_proxsuite", "ProxsuiteHQP", "proxsuite", "pip install proxsuite"
+        "forcectl.solvers.hqp_proxsuite",
+        "ProxsuiteHQP",
+        ("proxsuite", "scipy"),
+        "pip install proxsuite scipy",
     ),
-    "hqp-daqp": _Entry("forcectl.solvers.hqp_daqp", "DaqpHQP", "daqp", "pip install daqp"),
+    "hqp-daqp": _Entry("forcectl.solvers.hqp_daqp", "DaqpHQP", ("daqp",), "pip install daqp"),
     "cascade-osqp": _Entry(
-        "forcectl.solvers.cascade_osqp", "CascadeOSQP", "osqp", "pip install osqp"
+        "forcectl.solvers.cascade_osqp",
+        "CascadeOSQP",
+        ("osqp", "scipy"),
+        "pip install osqp scipy",
     ),
     "nullspace": _Entry(
-        "forcectl.solvers.nullspace", "NullSpaceProjection", "numpy", "pip install numpy"
+        "forcectl.solvers.nullspace", "NullSpaceProjection", ("scipy",), "pip install scipy"
     ),
     "weighted": _Entry(
-        "forcectl.solvers.weighted", "WeightedQP", "proxsuite", "pip install proxsuite"
+        "forcectl.solvers.weighted", "WeightedQP", ("proxsuite",), "pip install proxsuite"
     ),
 }
 
 STRICT_BACKENDS = ("hqp-proxsuite", "cascade-osqp", "hqp-daqp")
-"""Backends whose answer honours strict priority (``hqp-daqp`` with its rows normalised
-inside each level); ``nullspace`` and ``weighted`` say per solve whether they could."""
+"""Backends built for strict priority: ``hqp-daqp`` with its rows normalised inside each
+level and the limitation its module documents, ``cascade-osqp`` to OSQP's accuracy.
+``nullspace`` and ``weighted`` are not; every backend says per solve, in its status,
+whether it could guarantee the hierarchy."""
+
+
+def _missing(entry: _Entry) -> str | None:
+    """The first package of ``entry`` that does not import, with the reason; else None."""
+    for package in entry.packages:
+        try:
+            importlib.import_module(package)
+        except ImportError as exc:
+            return f"{package!r} ({exc})"
+    return None
 
 
 def known_solvers() -> list[str]:
@@ -51,15 +74,18 @@ def known_solvers() -> list[str]:
 
 
 def available_solvers() -> list[str]:
-    """Names of the backends whose solver package imports on this machine."""
-    names = []
+    """Names of the backends whose packages import on this machine (table order)."""
+    return [name for name, entry in _BACKENDS.items() if _missing(entry) is None]
+
+
+def unavailable_solvers() -> dict[str, str]:
+    """Backends that cannot run here, each with what is missing and how to install it."""
+    out = {}
     for name, entry in _BACKENDS.items():
-        try:
-            importlib.import_module(entry.package)
-        except ImportError:
-            continue
-        names.append(name)
-    return names
+        missing = _missing(entry)
+        if missing is not None:
+            out[name] = f"needs {missing}; install with: {entry.install}"
+    return out
 
 
 def get_solver(name: str, **options: float | bool) -> Backend:
@@ -67,13 +93,15 @@ def get_solver(name: str, **options: float | bool) -> Backend:
     entry = _BACKENDS.get(name)
     if entry is None:
         raise SolverUnavailable(f"unknown solver {name!r}; known: {', '.join(sorted(_BACKENDS))}")
-    try:
-        importlib.import_module(entry.package)
-    except ImportError as exc:
+    missing = _missing(entry)
+    if missing is None:
+        try:
+            module = importlib.import_module(entry.module)
+        except ImportError as exc:  # a package the backend imports beyond its declared ones
+            missing = f"a package of {entry.module} ({exc})"
+    if missing is not None:
         raise SolverUnavailable(
-            f"solver {name!r} needs the package {entry.package!r} ({exc}); "
-            f"install it with: {entry.install}"
-        ) from exc
-    module = importlib.import_module(entry.module)
+            f"solver {name!r} needs {missing}; install it with: {entry.install}"
+        )
     backend: Backend = getattr(module, entry.cls)(**options)
     return backend

@@ -18,7 +18,8 @@ relative to the lowest level.
 There is no strict hierarchy: a lower level can buy a large gain with a small loss at a
 higher one, and the damping trades a little of every level for a smaller ``x``. So the
 status of a solve with more than one non-empty level is ``HIERARCHY_NOT_HONOURED`` by
-construction; ``compare`` shows what it costs (force error, path error) against the strict
+construction (with one level too: the damping biases its slack); ``compare`` shows what
+it costs (force error, path error) against the strict
 backends. If the hard level cannot be met (the QP is infeasible, or it does not converge
 and the hard level alone has a non-zero least slack), it is solved as a soft level instead
 and ``extras["hard_first_relaxed"]`` is 1; a QP that does not converge otherwise is a
@@ -40,12 +41,17 @@ import time
 import numpy as np
 import proxsuite
 
-from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStatus, Vector
+from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
 
 _FREE = 1e20
 """ProxSuite treats ±1e20 as no bound."""
 
 _SOLVED, _INFEASIBLE, _FAILED = "solved", "infeasible", "failed"
+
+
+def _bounded(level: Level) -> bool:
+    """Whether the level has a row with a finite bound (free rows constrain nothing)."""
+    return bool((np.isfinite(level.lower) | np.isfinite(level.upper)).any())
 
 
 class WeightedQP:
@@ -74,11 +80,7 @@ class WeightedQP:
     def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
         """Solve ``problem``; ``warm_start`` is part of the common signature and not used."""
         start = time.perf_counter()
-        non_empty = sum(
-            1
-            for level in problem.levels
-            if (np.isfinite(level.lower) | np.isfinite(level.upper)).any()
-        )
+        non_empty = sum(1 for level in problem.levels if _bounded(level))
         hard = self.hard_first and non_empty > 1
         outcome, x = self._qp(problem, hard)
         relaxed = 0.0
@@ -90,16 +92,14 @@ class WeightedQP:
         extras = {"hard_first_relaxed": relaxed}
         if outcome != _SOLVED:
             return Solution.failed(problem, time.perf_counter() - start, extras)
-        status = SolveStatus.OPTIMAL if non_empty <= 1 else SolveStatus.HIERARCHY_NOT_HONOURED
+        # the damping biases even a single level's slack: never claimed exact, except when
+        # there was nothing to solve
+        status = SolveStatus.OPTIMAL if non_empty == 0 else SolveStatus.HIERARCHY_NOT_HONOURED
         return Solution(x, status, problem.residuals(x), time.perf_counter() - start, extras)
 
     def _top_level_feasible(self, problem: HierarchicalProblem) -> bool:
         """Whether the top non-empty level can be met on its own (its least slack is 0)."""
-        top = next(
-            level
-            for level in problem.levels
-            if (np.isfinite(level.lower) | np.isfinite(level.upper)).any()
-        )
+        top = next(level for level in problem.levels if _bounded(level))
         outcome, x = self._qp(HierarchicalProblem([top]), False)
         if outcome != _SOLVED:
             return True  # undecided: report the failure rather than relax the limits

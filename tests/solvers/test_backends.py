@@ -70,7 +70,9 @@ TOLERANCES: dict[str, Tolerance] = {
     # closed forms 2.4e-8 (a fully determined satisfiable stack, seed 29), normalised equality
     # stacks 5.1e-10; normalised reference: residual and x 4.8e-6 on robot_like seed 14, whose
     # reference uncertainty is 1e-4 (covered by the allowance), 2.5e-9 elsewhere.
-    "hqp-daqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-6),
+    # Its status is OPTIMAL only where every row is met (checked on its own), so no
+    # minimum share of OPTIMAL answers applies.
+    "hqp-daqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-6, min_optimal=0.0),
     # ADMM with polishing ("exact to a few 1e-8"): closed forms 4.1e-8; reference: residual
     # 8.2e-7, x 2.9e-7 on OPTIMAL answers. HIERARCHY_NOT_HONOURED on 2/40 equality stacks,
     # 2/40 mixed, 1/40 robot-like problems (the docstring says ~3 in 40): at least 90 % OPTIMAL.
@@ -141,6 +143,20 @@ def empty(n: int) -> Level:
     return Level(np.zeros((0, n)), np.zeros(0), np.zeros(0), name="empty")
 
 
+def promised(name: str, sol: Solution) -> bool:
+    """Whether ``sol`` carries the backend's documented answer: an OPTIMAL one, or any
+    answer of ``hqp-daqp`` (its status only says whether a level had to be relaxed, where
+    its normalised compromise may differ from the product's)."""
+    if sol.status is SolveStatus.OPTIMAL:
+        return True
+    return name == "hqp-daqp" and sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
+
+
+def every_row_met(problem: HierarchicalProblem, x: Vector, tol: float = 1e-7) -> bool:
+    """Whether every level of ``problem`` is met at ``x`` (per-level residual <= tol)."""
+    return bool((problem.residuals(x) <= tol).all())
+
+
 def relative_error(x: Vector, expected: Vector) -> float:
     return float(np.linalg.norm(x - expected) / (1.0 + np.linalg.norm(expected)))
 
@@ -201,7 +217,7 @@ def test_equality_stacks_match_nested_pseudo_inverse(name):
         assert sol.status is not SolveStatus.FAILED
         if name == "nullspace":
             assert sol.status is SolveStatus.OPTIMAL, "no inequality, so no saturation"
-        if sol.status is SolveStatus.OPTIMAL:
+        if promised(name, sol):
             err = relative_error(sol.x, x_star)
             assert err <= tol.closed_form, f"relative x error {err:.2e} > {tol.closed_form:.0e}"
 
@@ -257,7 +273,11 @@ def test_rows_of_unequal_norm_in_a_conflicting_level(name):
     """Every strict backend and ``nullspace`` weigh rows in row units; ``hqp-daqp`` does not
     (its documented difference), so it gives the normalised answer and misses the strict one."""
     sol = get_solver(name).solve(NORMALISATION_CASE)
-    assert sol.status is SolveStatus.OPTIMAL
+    # level 1 conflicts: DAQP relaxes it and says so
+    expected_status = (
+        SolveStatus.HIERARCHY_NOT_HONOURED if name == "hqp-daqp" else SolveStatus.OPTIMAL
+    )
+    assert sol.status is expected_status
     expected = (
         NORMALISED_NORMALISATION_ANSWER if name == "hqp-daqp" else STRICT_NORMALISATION_ANSWER
     )
@@ -325,8 +345,10 @@ def test_strict_backends_match_reference(name, family):
 def test_daqp_matches_reference_on_the_row_normalised_problem(family):
     def check(seed: int) -> None:
         problem, sol = make(family, seed), solved("hqp-daqp", family, seed)
-        assert sol.status is SolveStatus.OPTIMAL, f"{sol.status.name}, extras {sol.extras}"
         ref = reference(family, seed, normalised=True)
+        met = every_row_met(row_normalised(problem), ref.x, 1e-8)
+        expected = SolveStatus.OPTIMAL if met else SolveStatus.HIERARCHY_NOT_HONOURED
+        assert sol.status is expected, f"{sol.status.name}, extras {sol.extras}"
         assert_matches(row_normalised(problem), sol.x, ref, TOLERANCES["hqp-daqp"], "hqp-daqp: ")
 
     check_all(SEEDS, check)
@@ -341,7 +363,7 @@ def test_warm_start_does_not_change_the_strict_answer(name, seed):
     cold = solved(name, "robot_like", seed)
     warm = get_solver(name).solve(problem, warm_start=x0)
     assert_contract(problem, warm)
-    if cold.status is SolveStatus.OPTIMAL and warm.status is SolveStatus.OPTIMAL:
+    if promised(name, cold) and promised(name, warm):
         assert relative_error(warm.x, cold.x) <= TOLERANCES[name].closed_form
     else:
         assert name == "cascade-osqp", "only cascade-osqp may be inaccurate"
@@ -578,8 +600,12 @@ def test_weighted_equality_stacks_keep_the_top_level():
         assert sol.ok, f"FAILED on an equality stack of {[lv.n_rows for lv in problem.levels]}"
         excess = problem.residuals(sol.x)[0] - strict_residuals(problem)[0]
         assert excess <= WEIGHTED_TOP_LEVEL_EXCESS, f"level-0 excess {excess:.2e}"
-        several = len(non_empty(problem)) > 1
-        expected = SolveStatus.HIERARCHY_NOT_HONOURED if several else SolveStatus.OPTIMAL
+        # the damping biases even a single level: never claimed exact, unless nothing was
+        # left to solve (every level empty or free)
+        bounded = [
+            lv for lv in problem.levels if (np.isfinite(lv.lower) | np.isfinite(lv.upper)).any()
+        ]
+        expected = SolveStatus.HIERARCHY_NOT_HONOURED if bounded else SolveStatus.OPTIMAL
         assert sol.status is expected
 
     check_all(SEEDS, check)
@@ -801,15 +827,17 @@ def test_edge_cases_keep_the_contract(name, case):
     problem = EDGE_CASES[case]
     sol = get_solver(name).solve(problem)
     assert_contract(problem, sol)
-    if name in ("hqp-proxsuite", "hqp-daqp"):
+    if name == "hqp-proxsuite":
         assert sol.status is SolveStatus.OPTIMAL
+    if name == "hqp-daqp":
+        assert promised(name, sol)
 
 
 @pytest.mark.parametrize(("name", "case"), _edge_params(STRICT))
 def test_edge_cases_match_reference(name, case):
     problem = EDGE_CASES[case]
     sol = get_solver(name).solve(problem)
-    assert sol.status is SolveStatus.OPTIMAL
+    assert promised(name, sol)
     expected = expected_problem(name, problem)
     assert_matches(expected, sol.x, reference_solve(expected), TOLERANCES[name], f"{name}: ")
 

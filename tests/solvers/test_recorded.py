@@ -41,8 +41,12 @@ def test_dedicated_hqps_match_the_reference(name: str, recorded):
     solver = get_solver(name)
     for k, (phase, problem) in enumerate(recorded):
         sol = solver.solve(problem)
-        assert sol.status is SolveStatus.OPTIMAL, f"{phase} #{k}"
         expected = expected_problem(name, problem)
+        if name == "hqp-proxsuite":
+            assert sol.status is SolveStatus.OPTIMAL, f"{phase} #{k}"
+        else:  # DAQP says OPTIMAL exactly where every level is met
+            met = bool((expected.residuals(reference_solve(expected).x) <= 1e-8).all())
+            assert (sol.status is SolveStatus.OPTIMAL) == met, f"{phase} #{k}: {sol.status}"
         assert_matches_reference(
             expected, sol.x, reference_solve(expected), f"{name} {phase} #{k}: "
         )

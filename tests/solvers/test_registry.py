@@ -13,6 +13,7 @@ from forcectl.solvers.registry import (
     available_solvers,
     get_solver,
     known_solvers,
+    unavailable_solvers,
 )
 
 FIVE = ["cascade-osqp", "hqp-daqp", "hqp-proxsuite", "nullspace", "weighted"]
@@ -24,7 +25,7 @@ MISSING = "forcectl_no_such_pkg"
 def ghost(monkeypatch: pytest.MonkeyPatch) -> str:
     """A registered backend whose solver package is not installed."""
     entry = registry._Entry(
-        "forcectl.solvers.ghost", "GhostQP", MISSING, "pip install forcectl-ghost-solver"
+        "forcectl.solvers.ghost", "GhostQP", (MISSING,), "pip install forcectl-ghost-solver"
     )
     monkeypatch.setitem(registry._BACKENDS, "ghost", entry)
     return "ghost"
@@ -72,13 +73,28 @@ def test_missing_package_raises_with_an_install_hint(ghost):
 
 
 def test_installed_backend_whose_package_goes_missing(monkeypatch):
-    """Availability follows the package, not the backend module: point ``nullspace`` (numpy,
-    always there) at a missing package and it is reported unavailable, with its own hint."""
-    entry = dataclasses.replace(registry._BACKENDS["nullspace"], package=MISSING)
+    """Availability follows the packages, not the backend module: give ``nullspace`` a
+    missing second package and it is reported unavailable, with its own hint."""
+    entry = dataclasses.replace(registry._BACKENDS["nullspace"], packages=("scipy", MISSING))
     monkeypatch.setitem(registry._BACKENDS, "nullspace", entry)
     assert "nullspace" not in available_solvers()
-    with pytest.raises(SolverUnavailable, match="pip install numpy"):
+    assert MISSING in unavailable_solvers()["nullspace"]
+    with pytest.raises(SolverUnavailable, match="pip install scipy"):
         get_solver("nullspace")
+
+
+def test_a_backend_module_that_fails_to_import_is_unavailable_not_a_traceback(monkeypatch):
+    """The declared packages import, but the backend module itself does not."""
+    entry = dataclasses.replace(registry._BACKENDS["nullspace"], module="forcectl.solvers.nope")
+    monkeypatch.setitem(registry._BACKENDS, "nullspace", entry)
+    with pytest.raises(SolverUnavailable, match=r"forcectl\.solvers\.nope"):
+        get_solver("nullspace")
+
+
+def test_unavailable_solvers_say_what_is_missing_and_how_to_install(ghost):
+    hints = unavailable_solvers()
+    assert set(hints) == {ghost} | (set(known_solvers()) - set(available_solvers()) - {ghost})
+    assert MISSING in hints[ghost] and "pip install forcectl-ghost-solver" in hints[ghost]
 
 
 @pytest.mark.parametrize("name", available_solvers())
