@@ -120,6 +120,7 @@ def test_compare_on_a_run_without_problems_says_how_to_record_them(tmp_path: Pat
     [
         (["no/such/run"], "no such run folder"),
         ([str(TASK), "--backends", "hqp-nope"], "known:"),
+        ([str(TASK), "--stride", "2"], "--stride applies to a recorded run"),
     ],
 )
 def test_compare_bad_input_is_one_line_exit_2(args: list[str], token: str, tmp_path: Path):
@@ -150,3 +151,20 @@ def test_bench_scaling_prints_figures_and_writes_plots(tmp_path: Path):
     assert data["scaling_variables"]["values"] == [8, 15, 29]
     assert len(data["scaling_levels"]["median_us"]["hqp-daqp"]) == 10
     assert (out / "scaling_levels.png").stat().st_size > 0
+
+
+def test_bench_refuses_task_files_with_scaling_only(tmp_path: Path):
+    proc = forcectl("bench", str(TASK), "--scaling-only", "--results", str(tmp_path / "out"))
+    assert proc.returncode == 2 and "--scaling-only" in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_unavailable_backends_are_named_with_their_install_hint(monkeypatch):
+    from forcectl.compare.solvers import unavailable_notes
+    from forcectl.solvers import registry
+
+    ghost = registry._Entry("forcectl.solvers.ghost", "Ghost", ("no_such_pkg_x",), "pip install g")
+    monkeypatch.setitem(registry._BACKENDS, "ghost", ghost)
+    (note,) = [n for n in unavailable_notes(None) if "ghost" in n]
+    assert "no_such_pkg_x" in note and "pip install g" in note
+    assert unavailable_notes(["hqp-proxsuite"]) == []  # only when every backend was asked for

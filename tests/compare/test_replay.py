@@ -29,6 +29,7 @@ def test_the_reference_agrees_with_itself_and_weighted_deviates_at_level_one():
     assert ref.first_deviation == [-1, -1, -1]
     weighted = stacks[0].backends["weighted"]
     assert weighted.first_deviation == [1, 1, 1]
+    assert weighted.worse == [True, True, True]  # its level-1 residual is the larger
     ratio = get_solver("weighted").ratio  # the weighted backend's default
     expected = 1.0 / (ratio + 1.0)
     for excess in weighted.excess:
@@ -39,8 +40,35 @@ def test_the_reference_agrees_with_itself_and_weighted_deviates_at_level_one():
     summary = summarise(stacks)
     assert summary["backends"][REFERENCE]["agree"] == 3
     assert summary["backends"]["weighted"]["agree"] == 0
+    assert summary["backends"]["weighted"]["worse"] == 3
+    assert summary["backends"]["weighted"]["better"] == 0
     level = summary["phases"][0]["backends"]["weighted"]["levels"][1]
     assert level["level"] == "x=1" and level["first_deviation"] == 3
+    assert level["first_worse"] == 3 and level["first_better"] == 0
+
+
+def test_a_backend_better_than_the_reference_is_counted_as_better(monkeypatch):
+    """Fault injection: a reference that answers x = 0.5 (not optimal for level 1) makes
+    the strict DAQP answer x = 1 *better* at level 1 — the sign the comparison must keep."""
+    import forcectl.compare.replay as replay_module
+
+    real = replay_module.get_solver
+
+    class HalfWay:
+        name = REFERENCE
+
+        def solve(self, problem, warm_start=None):
+            sol = real(REFERENCE).solve(problem)
+            x = np.full(problem.n_variables, 0.5)
+            return type(sol)(x, sol.status, problem.residuals(x), sol.solve_time)
+
+    monkeypatch.setattr(
+        replay_module, "get_solver", lambda name: HalfWay() if name == REFERENCE else real(name)
+    )
+    stacks = replay([("p", _trade_off())], [REFERENCE, "hqp-daqp"])
+    daqp = stacks[0].backends["hqp-daqp"]
+    assert daqp.first_deviation == [1] and daqp.worse == [False]
+    assert summarise(stacks)["backends"]["hqp-daqp"]["better"] == 1
 
 
 def test_phases_are_kept_apart_and_times_recorded():
