@@ -1,0 +1,1 @@
+"""Sensorless force: friction model, momentum observer, conditioning of the estimate (ch. 6)."""

@@ -1,0 +1,52 @@
+"""Rigid-body dynamics of the robot model (6.1): B(q), C(q, q̇), g(q), inverse dynamics.
+
+Everything in the robot file's joint order, like the rest of ``RobotModel``. Pinocchio
+computes the terms on the reduced model (locked joints held at their reference values).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from forcectl.model.robot import RobotModel
+from forcectl.solvers.problem import Matrix, Vector
+
+
+class RobotDynamics:
+    """B q̈ + C q̇ + g of (6.1) for one ``RobotModel`` (its own Pinocchio data)."""
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.robot = robot
+        self.data = robot.model.createData()
+        perm = robot.from_pin(np.arange(robot.n))
+        self._perm = perm.astype(int)
+        self.effort_max = np.asarray(robot.model.effortLimit, dtype=float)[self._perm].copy()
+        """Joint torque limits from the URDF [N·m] (τ_i,max of 6.13, 6.15)."""
+
+    def _pin(self, x: Vector) -> Vector:
+        return self.robot.to_pin(np.asarray(x, dtype=float))
+
+    def inverse_dynamics(self, q: Vector, qd: Vector, qdd: Vector) -> Vector:
+        """τ = B(q) q̈ + C(q, q̇) q̇ + g(q) [N·m] (6.1 without friction and contact)."""
+        tau = pin.rnea(self.robot.model, self.data, self._pin(q), self._pin(qd), self._pin(qdd))
+        return np.asarray(tau)[self._perm]
+
+    def mass_matrix(self, q: Vector) -> Matrix:
+        """B(q), symmetric (pin 4.1 fills both triangles)."""
+        B = pin.crba(self.robot.model, self.data, self._pin(q))
+        return np.asarray(B)[np.ix_(self._perm, self._perm)]
+
+    def coriolis_matrix(self, q: Vector, qd: Vector) -> Matrix:
+        """C(q, q̇) with Ḃ − 2C skew-symmetric (6.4), as the observer's Cᵀ q̇ needs."""
+        C = pin.computeCoriolisMatrix(self.robot.model, self.data, self._pin(q), self._pin(qd))
+        return np.asarray(C)[np.ix_(self._perm, self._perm)]
+
+    def gravity(self, q: Vector) -> Vector:
+        """g(q) [N·m]."""
+        g = pin.computeGeneralizedGravity(self.robot.model, self.data, self._pin(q))
+        return np.asarray(g)[self._perm]
+
+    def momentum(self, q: Vector, qd: Vector) -> Vector:
+        """p = B(q) q̇ (6.2)."""
+        return self.mass_matrix(q) @ np.asarray(qd, dtype=float)

@@ -1,0 +1,65 @@
+"""Measured joint torques of a simulated robot (6.1), as a torque-sensing arm reports them.
+
+``τ = B(q) q̈ + C(q, q̇) q̇ + g(q) + fr(q̇) − Jᵀ f_contact``: the plant still follows the
+commanded accelerations; this is what the joint torque sensors (or motor currents) would
+read while it does, with the "true" friction, Gaussian noise and a constant bias, seeded.
+``f_contact`` is the wrench the environment exerts on the tool (world frame, at the tool
+point), so that ``τ_ext = Jᵀ f_contact`` of (6.9) is what the observer should find.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.estimation.friction import FrictionModel
+from forcectl.model.dynamics import RobotDynamics
+from forcectl.solvers.problem import Matrix, Vector
+
+
+class JointTorqueSensor:
+    """Joint torques from the rigid-body model, the true friction, noise and bias."""
+
+    def __init__(
+        self,
+        dynamics: RobotDynamics,
+        friction: FrictionModel | None = None,
+        noise_std: float | Vector = 0.0,
+        bias: float | Vector = 0.0,
+        seed: int = 0,
+    ) -> None:
+        n = dynamics.robot.n
+        self.dynamics = dynamics
+        self.friction = friction.for_joints(dynamics.robot.names) if friction else None
+        self.noise_std = np.broadcast_to(np.asarray(noise_std, dtype=float), (n,)).copy()
+        self.bias = np.broadcast_to(np.asarray(bias, dtype=float), (n,)).copy()
+        if (self.noise_std < 0).any():
+            raise ValueError(f"JointTorqueSensor: noise_std must be >= 0, got {self.noise_std}")
+        self.rng = np.random.default_rng(seed)
+
+    def true_torque(
+        self,
+        q: Vector,
+        qd: Vector,
+        qdd: Vector,
+        jacobian: Matrix | None = None,
+        wrench: Vector | None = None,
+    ) -> Vector:
+        """τ of (6.1) without noise or bias [N·m]."""
+        tau = self.dynamics.inverse_dynamics(q, qd, qdd)
+        if self.friction is not None:
+            tau = tau + self.friction.torque(qd)
+        if jacobian is not None and wrench is not None:
+            tau = tau - jacobian.T @ wrench  # τ_ext = Jᵀ f (6.9)
+        return tau
+
+    def measure(
+        self,
+        q: Vector,
+        qd: Vector,
+        qdd: Vector,
+        jacobian: Matrix | None = None,
+        wrench: Vector | None = None,
+    ) -> Vector:
+        """What the sensors read: the true torque plus bias and noise."""
+        tau = self.true_torque(q, qd, qdd, jacobian, wrench)
+        return tau + self.bias + self.noise_std * self.rng.standard_normal(tau.shape)
