@@ -50,8 +50,9 @@ class BackendReplay:
     """Per problem, the first level that differs from the reference; -1: none."""
     worse: list[bool] = field(default_factory=list)
     """Per problem, whether the backend's residual at ``first_deviation`` is the larger
-    (it left the hierarchy); False there means better than the reference (a reference
-    problem, worth a look) or no deviation."""
+    (it left the hierarchy). False there means smaller: the reference was not optimal, or
+    the backend gave up less than ``AGREE_TOL`` at a higher level to gain it (a non-strict
+    backend can); False also when there is no deviation."""
 
     def record(self, solution: Solution, reference: Solution | None) -> None:
         self.times.append(solution.solve_time)

@@ -222,7 +222,9 @@ def _open_loop_document(
         "",
         "*agree*: problems where every level's residual equals the reference's. At the first "
         "level that differs, the backend is *worse* (it left the reference's hierarchy there) "
-        "or *better* (the reference was not optimal: worth a report). *first worse at*: the "
+        "or *better*: the reference was not optimal there (worth a report), or the backend "
+        "gave up less than the tolerance at a higher level to gain it (a non-strict backend "
+        "can). *first worse at*: the "
         "phase/level where that happens most often; the levels below it are then not "
         "comparable.",
         "",

@@ -1,0 +1,23 @@
+"""Makes the sibling test modules (``test_friction``'s table) importable."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import pytest
+
+from forcectl.model.dynamics import RobotDynamics
+from forcectl.model.robot import RobotModel
+from forcectl.spec.load import load_robot
+
+ROBOTS = Path(__file__).resolve().parents[2] / "robots"
+
+
+@pytest.fixture(scope="session")
+def baxter_dynamics() -> RobotDynamics:
+    path = ROBOTS / "baxter.yaml"
+    spec, _ = load_robot(path)
+    return RobotDynamics(RobotModel(spec, path.resolve()))
