@@ -29,6 +29,7 @@ from forcectl.monitor import PathWatch
 from forcectl.paths import Circle, Path, path_from_spec
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
+from forcectl.sensing import ForceReading, make_sensing
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
@@ -108,6 +109,16 @@ class Runner:
         self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
         self.warnings: list[str] = []
         self.rec = CycleRecorder(log, self.model.names)
+        loaded = task.task
+        self.sensing = make_sensing(
+            self.spec.sensing,
+            self.model,
+            self.arm,
+            self.Ts,
+            loaded.path.parent,
+            loaded.robot_path,
+        )
+        self.reading = ForceReading(0.0)
 
     # --- events ------------------------------------------------------------------------
 
@@ -225,7 +236,9 @@ class Runner:
         normal = normal_kinematics(model, self.arm, self.task_joints, surface)
         p_tool, _ = model.tool_pose(self.arm)
         f_true = self.contact.force(surface.to_local(p_tool), plant.s, run.on_surface)
-        f_meas = f_true  # sensing: ideal
+        # the torques read now reflect the acceleration of the cycle just ended
+        self.reading = self.sensing.read(plant.q, plant.qd, plant.qdd, f_true, surface)
+        f_meas = self.reading.normal
         t_model = time.perf_counter() - c0
 
         # planner
@@ -347,7 +360,7 @@ class Runner:
         n = len(phase.active)
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
-        rec.joint_state(t, name, plant.q, plant.qd, qdd)
+        rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques)
         p_tool, R_tool = self.model.tool_pose(self.arm)
         ref_s = None
         path_error = None
@@ -388,6 +401,7 @@ class Runner:
             phase.force_lower,
             phase.force_upper,
             depth,
+            self.reading.tangential,
         )
         rec.solver(t, name, solution, phase.stack.names, times)
 

@@ -29,6 +29,7 @@ from forcectl.constraints import (
 from forcectl.errors import SpecError
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
+from forcectl.sensing import make_sensing
 from forcectl.solvers import HierarchicalProblem, Level
 from forcectl.solvers.registry import known_solvers
 from forcectl.spec import LoadedTask
@@ -232,6 +233,12 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         raise task.error(
             ("solver",), f"unknown solver {spec.solver!r}; known: {', '.join(known_solvers())}"
         )
+    try:  # friction files and the sensing options, checked before any run
+        make_sensing(
+            spec.sensing, model, spec.task_arm, spec.cycle_time, task.path.parent, task.robot_path
+        )
+    except SpecError as exc:
+        raise task.error(exc.loc or ("sensing",), str(exc)) from None
     K_amb = surface_spec.stiffness
     phases: list[Phase] = []
     task_joints = np.array(model.arms[spec.task_arm].joint_indices)

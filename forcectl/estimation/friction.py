@@ -57,10 +57,15 @@ class FrictionModel:
     joints: tuple[str, ...]
     theta: Matrix
     band: float = BAND
+    two_sigma: Vector | None = None
+    """Per joint, 2σ of the identification error (6.13) [fraction of τ_max], if known."""
 
     def __post_init__(self) -> None:
         theta = np.asarray(self.theta, dtype=float).reshape(len(self.joints), 4)
         object.__setattr__(self, "theta", theta)
+        if self.two_sigma is not None:
+            two_sigma = np.asarray(self.two_sigma, dtype=float).reshape(len(self.joints))
+            object.__setattr__(self, "two_sigma", two_sigma)
         if not self.band > 0:
             raise ValueError(f"FrictionModel: band must be > 0, got {self.band}")
 
@@ -73,11 +78,16 @@ class FrictionModel:
         """The same model in another joint order; joints it does not name get no friction."""
         index = {name: i for i, name in enumerate(self.joints)}
         theta = np.array([self.theta[index[n]] if n in index else np.zeros(4) for n in names])
-        return FrictionModel(tuple(names), theta, self.band)
+        two_sigma = None
+        if self.two_sigma is not None:
+            two_sigma = np.array([self.two_sigma[index[n]] if n in index else 0.0 for n in names])
+        return FrictionModel(tuple(names), theta, self.band, two_sigma)
 
 
 def load_friction(path: Path) -> FrictionModel:
-    """Read a friction file: ``band`` and ``joints: {name: {d_p, tc_p, d_n, tc_n}}``."""
+    """Read a friction file: ``band`` and ``joints: {name: {d_p, tc_p, d_n, tc_n}}``, each
+    joint optionally with ``two_sigma`` (6.13, as a fraction), which the observer's
+    deadzone (6.16) uses."""
     try:
         data = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as exc:
@@ -86,27 +96,40 @@ def load_friction(path: Path) -> FrictionModel:
         raise SpecError(
             f"{path}: a friction file needs 'joints: {{name: {{d_p, tc_p, d_n, tc_n}}}}'"
         )
-    names, rows = [], []
+    names, rows, sigmas = [], [], []
     for name, entry in data["joints"].items():
-        if not isinstance(entry, dict) or set(entry) != set(PARAMETERS):
-            raise SpecError(f"{path}: joints.{name}: expected exactly {', '.join(PARAMETERS)}")
-        values = [entry[p] for p in PARAMETERS]
+        keys = set(entry) if isinstance(entry, dict) else set()
+        if not isinstance(entry, dict) or not set(PARAMETERS) <= keys <= {*PARAMETERS, "two_sigma"}:
+            raise SpecError(
+                f"{path}: joints.{name}: expected exactly {', '.join(PARAMETERS)} "
+                f"(and optionally two_sigma)"
+            )
+        values = [entry[p] for p in PARAMETERS] + [entry.get("two_sigma", 0.0)]
         if not all(isinstance(v, int | float) and np.isfinite(v) for v in values):
             raise SpecError(f"{path}: joints.{name}: parameters must be finite numbers")
         names.append(str(name))
-        rows.append([float(v) for v in values])
+        rows.append([float(v) for v in values[:4]])
+        sigmas.append(entry.get("two_sigma"))
     band = data.get("band", BAND)
     if not isinstance(band, int | float) or not band > 0:
         raise SpecError(f"{path}: band must be a positive number [rad/s], got {band!r}")
-    return FrictionModel(tuple(names), np.array(rows), float(band))
+    two_sigma = None
+    if any(v is not None for v in sigmas):
+        if any(v is None for v in sigmas):
+            raise SpecError(f"{path}: two_sigma must be given for every joint or for none")
+        two_sigma = np.array(sigmas, dtype=float)
+    return FrictionModel(tuple(names), np.array(rows), float(band), two_sigma)
 
 
 def save_friction(model: FrictionModel, path: Path, header: str = "") -> None:
     """Write ``model`` as a friction file (the format ``load_friction`` reads)."""
-    joints = {
+    joints: dict[str, dict[str, float]] = {
         name: {p: float(v) for p, v in zip(PARAMETERS, row, strict=True)}
         for name, row in zip(model.joints, model.theta, strict=True)
     }
+    if model.two_sigma is not None:
+        for name, value in zip(model.joints, model.two_sigma, strict=True):
+            joints[name]["two_sigma"] = float(value)
     text = "".join(f"# {line}\n" for line in header.splitlines())
     text += yaml.safe_dump({"band": model.band, "joints": joints}, sort_keys=False)
     path.write_text(text)

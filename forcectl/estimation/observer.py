@@ -9,8 +9,11 @@ Discretisation (cycle ``Ts``; state and torque sampled at the start of each cycl
 
 * ``p − p(0)`` is taken as is (no integration error in the momentum itself), with ``p(0)``
   the momentum at the first sample, where ``r = 0``;
-* the integral advances by the rectangle rule on the previous sample,
-  ``I_k = I_{k−1} + Ts (α_{k−1} + r_{k−1})`` (the torque of cycle k−1 acts over it);
+* the integral advances by the rectangle rule on the *current* torque sample,
+  ``I_k = I_{k−1} + Ts (α_k + r_{k−1})``: a torque read at the start of cycle k reflects
+  the acceleration applied over the cycle just ended, the one that changed ``p`` from
+  ``p_{k−1}`` to ``p_k`` (with the previous sample's torque instead, every step in the
+  acceleration would leave a transient of ``0.18 B Δq̈`` in ``r``);
 * the gain is ``K_d = (1 − exp(−K_o Ts)) / Ts`` rather than ``K_o``, so that for a
   constant external torque the samples of ``r`` are exactly the continuous step response
   ``τ_ext (1 − exp(−K_o t))`` of (6.8): ``r_k − r_{k−1} = K_d Ts (τ_ext − r_{k−1})``. With
@@ -53,7 +56,6 @@ class MomentumObserver:
         self.r = np.zeros(n)
         self._p0: Vector | None = None
         self._integral = np.zeros(n)
-        self._last: Vector | None = None  # α + r of the previous sample
 
     def alpha(self, q: Vector, qd: Vector, tau: Vector) -> Vector:
         """α = Cᵀ(q, q̇) q̇ − g(q) − fr(q̇) + τ of (6.5) [N·m]."""
@@ -67,10 +69,9 @@ class MomentumObserver:
         """Advance one sample with the measured state and joint torques; returns ``r``."""
         q, qd, tau = (np.asarray(v, dtype=float) for v in (q, qd, tau))
         p = self.dynamics.momentum(q, qd)
-        if self._p0 is None:
+        if self._p0 is None:  # the first sample: the reference momentum, r = 0
             self._p0 = p
-        if self._last is not None:
-            self._integral = self._integral + self.Ts * self._last
+            return self.r
+        self._integral = self._integral + self.Ts * (self.alpha(q, qd, tau) + self.r)
         self.r = self.k_d * (p - self._p0 - self._integral)  # (6.6)
-        self._last = self.alpha(q, qd, tau) + self.r
         return self.r

@@ -22,7 +22,15 @@ class CycleRecorder:
     def event(self, t: float, phase: str, kind: str, message: str) -> None:
         self.log.write("/events", t, {"t": t, "phase": phase, "kind": kind, "message": message})
 
-    def joint_state(self, t: float, phase: str, q: Vector, qd: Vector, qdd: Vector) -> None:
+    def joint_state(
+        self,
+        t: float,
+        phase: str,
+        q: Vector,
+        qd: Vector,
+        qdd: Vector,
+        effort: Vector | None = None,
+    ) -> None:
         self.log.write(
             "/joint_state",
             t,
@@ -33,6 +41,7 @@ class CycleRecorder:
                 "position": q.tolist(),
                 "velocity": qd.tolist(),
                 "acceleration": qdd.tolist(),
+                "effort": None if effort is None else effort.tolist(),
             },
         )
 
@@ -96,6 +105,7 @@ class CycleRecorder:
         lower: float | None,
         upper: float | None,
         depth: float,
+        tangential: Vector | None = None,
     ) -> None:
         self.log.write(
             "/force",
@@ -109,6 +119,7 @@ class CycleRecorder:
                 "lower": lower,
                 "upper": upper,
                 "depth": depth,
+                "tangential": None if tangential is None else tangential.tolist(),
             },
         )
 

@@ -28,6 +28,12 @@ TOPICS: dict[str, dict[str, Any]] = {
             "position": {**_ARR, "description": "[rad]"},
             "velocity": {**_ARR, "description": "[rad/s]"},
             "acceleration": {**_ARR, "description": "applied qdd over the cycle [rad/s²]"},
+            "effort": {
+                "type": ["array", "null"],
+                "items": _NUM,
+                "description": "measured joint torques [N·m] (sensing: observer), which "
+                "reflect the previous cycle's acceleration; null otherwise",
+            },
         },
     ),
     "/path": _obj(
@@ -67,6 +73,12 @@ TOPICS: dict[str, dict[str, Any]] = {
             "lower": _NUM_OR_NULL,
             "upper": _NUM_OR_NULL,
             "depth": {**_NUM, "description": "tool position along the normal, > 0 inside [m]"},
+            "tangential": {
+                "type": ["array", "null"],
+                "items": _NUM,
+                "description": "estimated force along the surface's y and z [N] "
+                "(sensing: observer); null otherwise",
+            },
         },
     ),
     "/solver": _obj(

@@ -308,11 +308,55 @@ class SceneSpec(Strict):
     waviness: WavinessSpec | None = None
 
 
+class CorrectionSpec(Strict):
+    """Rotation of the estimate onto the surface normal (7.16–7.20)."""
+
+    alpha_y: float = 0.3774
+    """Tangential offset along y per newton of normal force (7.16); FRIDA's value."""
+    alpha_z: float = 0.3120
+    """Tangential offset along z per newton of normal force (7.16); FRIDA's value."""
+
+
 class SensingSpec(Strict):
-    mode: Literal["ideal"] = "ideal"
-    """``ideal``: the measured force is the true contact force."""
+    mode: Literal["ideal", "observer"] = "ideal"
+    """``ideal``: the measured force is the true contact force. ``observer``: it is
+    estimated from simulated joint torques by the momentum observer (6.6–6.10)."""
     contact_threshold: NonNegative = 0.0
     """Contact is detected when the measured force first exceeds this [N]."""
+    true_friction: str | None = None
+    """The simulator's joint friction (a friction file, relative to this task file);
+    default ``<robot file's folder>/<robot name>_friction.yaml``."""
+    friction: str | None = None
+    """The friction the observer assumes (e.g. an identified file); default: the true one."""
+    torque_noise: NonNegative = 0.0
+    """Std of the measured joint torques' noise, as a fraction of each joint's τ_max."""
+    torque_bias: float = 0.0
+    """Constant bias of the measured joint torques, as a fraction of each joint's τ_max."""
+    seed: int = 0
+    observer_gain: Positive = 50.0
+    """K_o [1/s] (7.1)."""
+    deadzone: Literal["weighted", "component", "none"] = "weighted"
+    """Residual conditioning: one deadzone on the weighted norm, keeping the direction
+    (6.15–6.16), one per component (6.14), or none."""
+    two_sigma: NonNegative | list[NonNegative] | None = None
+    """The 2σ of (6.13) per joint (or one for all), as fractions; default: the observer's
+    friction file's ``two_sigma``, else no deadzone."""
+    correction: CorrectionSpec | None = None
+    """Rotate the estimate onto the surface normal (7.16–7.20)."""
+    filter: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] | None = None
+    """λ of a first-order filter on the measured force (8.8), ``f ← (1 − λ) f + λ f_new``."""
+
+    @model_validator(mode="after")
+    def _observer_only(self) -> SensingSpec:
+        if self.mode == "ideal":
+            extra = [
+                name
+                for name in ("true_friction", "friction", "two_sigma", "correction")
+                if getattr(self, name) is not None
+            ] + [name for name in ("torque_noise", "torque_bias") if getattr(self, name) != 0]
+            if extra:
+                raise ValueError(f"{', '.join(extra)} apply to mode: observer only")
+        return self
 
 
 class TaskSpec(Strict):

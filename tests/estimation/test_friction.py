@@ -94,7 +94,10 @@ def test_save_and_load_round_trip_and_reordering(tmp_path: Path):
 @pytest.mark.parametrize(
     ("text", "token"),
     [
-        ("joints: {a: {d_p: 1, tc_p: 1, d_n: 1}}", "expected exactly d_p, tc_p, d_n, tc_n"),
+        (
+            "joints: {a: {d_p: 1, tc_p: 1, d_n: 1}}",
+            "expected exactly d_p, tc_p, d_n, tc_n (and optionally two_sigma)",
+        ),
         ("joints: {a: {d_p: .nan, tc_p: 1, d_n: 1, tc_n: 1}}", "finite numbers"),
         ("band: -1\njoints: {a: {d_p: 1, tc_p: 1, d_n: 1, tc_n: 1}}", "band must be"),
         ("[1, 2]", "needs 'joints"),

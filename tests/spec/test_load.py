@@ -32,11 +32,12 @@ runner = CliRunner()
 # --- load_task --------------------------------------------------------------------------
 
 
-def test_three_tasks_are_shipped():
+def test_the_shipped_tasks_are_these():
     assert [p.name for p in SHIPPED] == [
         "force_bounds_circle.yaml",
         "wipe_circle.yaml",
         "wipe_circle_panda.yaml",
+        "wipe_circle_sensorless.yaml",
     ]
 
 

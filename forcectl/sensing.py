@@ -1,0 +1,196 @@
+"""The force the controller sees: the true contact force, or its sensorless estimate.
+
+``ideal``: the measured normal force is the contact model's.
+
+``observer`` (ch. 6, 7.2–7.3): the simulator produces the joint torques a torque-sensing
+arm would report (6.1, ``forcectl.sim.torques``) with the "true" friction, noise and bias;
+the momentum observer (6.6) turns them into residuals ``r ≈ τ_ext``; the residuals are
+conditioned (deadzone 6.14–6.16); the task arm's residuals give the tool wrench by the
+damped ``pinv(Jᵀ)`` of (6.10); its force, in the surface frame, pressing into the surface,
+is the measurement, optionally corrected (7.16–7.20) and filtered (8.8). The true force
+stays in the log next to it.
+
+Timing: the torque read at the start of cycle k reflects the acceleration applied over
+the cycle just ended (the previous command), as a real sensor's reading does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from forcectl.errors import SpecError
+from forcectl.estimation.conditioning import (
+    apply_component_deadzones,
+    apply_weighted_deadzone,
+    external_wrench,
+    weighted_deadzone,
+)
+from forcectl.estimation.friction import FrictionModel, load_friction
+from forcectl.estimation.observer import MomentumObserver
+from forcectl.model.dynamics import RobotDynamics
+from forcectl.model.frames import FramePose
+from forcectl.model.robot import RobotModel
+from forcectl.sim.torques import JointTorqueSensor
+from forcectl.solvers.problem import Vector
+from forcectl.spec.task import CorrectionSpec, SensingSpec
+
+
+@dataclass(frozen=True)
+class ForceReading:
+    """One cycle's measurement, in the surface frame (x: the normal, into the surface)."""
+
+    normal: float
+    """The normal force pressing into the surface [N], what the force constraints use."""
+    tangential: Vector | None = None
+    """The estimated (y, z) components [N]; ``None`` when measured ideally."""
+    torques: Vector | None = None
+    """The measured joint torques [N·m], robot-file order; ``None`` when not simulated."""
+
+
+class ForceSensing(Protocol):
+    def read(
+        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
+    ) -> ForceReading: ...
+
+
+class IdealSensing:
+    """The contact model's force, as is."""
+
+    def read(
+        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
+    ) -> ForceReading:
+        return ForceReading(f_true)
+
+
+def correct_onto_normal(f: Vector, correction: CorrectionSpec) -> Vector:
+    """(7.16–7.20): rotate ``f_old = [f_x, α_y f_x, α_z f_x]`` onto the normal (Rodrigues,
+    7.19) for the corrected ``f_x``, and take the offsets out of the tangential parts."""
+    fx = float(f[0])
+    f_old = np.array([fx, correction.alpha_y * fx, correction.alpha_z * fx])  # (7.18)
+    x = np.array([1.0, 0.0, 0.0]) * (1.0 if fx >= 0 else -1.0)
+    axis = np.cross(f_old, x)
+    s, c = np.linalg.norm(axis), float(f_old @ x)
+    if s > 0:
+        w = axis / s
+        theta = np.arctan2(s, c)
+        # (7.19) with the rotation taking f_old onto x (the sign convention of the thesis'
+        # −sin θ (ω × f) is that of a rotation by −θ about −ω, the same rotation)
+        f_new = (
+            np.cos(theta) * f_old
+            + np.sin(theta) * np.cross(w, f_old)
+            + (1 - np.cos(theta)) * (w @ f_old) * w
+        )
+    else:
+        f_new = f_old
+    return np.array(
+        [f_new[0], f[1] - correction.alpha_y * fx, f[2] - correction.alpha_z * fx]
+    )  # (7.20)
+
+
+class ObserverSensing:
+    """Joint torques -> momentum observer -> conditioned residual -> tool force (ch. 6)."""
+
+    def __init__(
+        self,
+        model: RobotModel,
+        arm: str,
+        Ts: float,
+        spec: SensingSpec,
+        true_friction: FrictionModel,
+        assumed_friction: FrictionModel,
+        two_sigma: Vector | None,
+    ) -> None:
+        self.model = model
+        self.arm = arm
+        self.spec = spec
+        dynamics = RobotDynamics(model)
+        tau_max = dynamics.effort_max
+        self.tau_max = tau_max
+        self.sensor = JointTorqueSensor(
+            dynamics,
+            true_friction,
+            noise_std=spec.torque_noise * tau_max,
+            bias=spec.torque_bias * tau_max,
+            seed=spec.seed,
+        )
+        self.observer = MomentumObserver(dynamics, Ts, assumed_friction, spec.observer_gain)
+        self.columns = np.array(model.arms[arm].joint_indices)
+        self.two_sigma = two_sigma
+        self.deadzone_w = weighted_deadzone(two_sigma) if two_sigma is not None else 0.0
+        self._filtered: float | None = None
+
+    def _condition(self, r: Vector) -> Vector:
+        if self.two_sigma is None or self.spec.deadzone == "none":
+            return r
+        if self.spec.deadzone == "component":
+            return apply_component_deadzones(r, self.tau_max, self.two_sigma)  # (6.14)
+        return apply_weighted_deadzone(r, self.tau_max, self.deadzone_w)  # (6.15–6.16)
+
+    def read(
+        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
+    ) -> ForceReading:
+        """Call after ``model.update(q, qd)``: it uses the tool Jacobian at this state."""
+        J = self.model.tool_jacobian(self.arm)
+        normal = surface.rotation[:, 0]  # into the surface, world frame
+        wrench = np.concatenate([-f_true * normal, np.zeros(3)])  # the surface on the tool
+        tau = self.sensor.measure(q, qd, qdd_last, J, wrench)
+        r = self._condition(self.observer.update(q, qd, tau))
+        cols = self.columns
+        f_tool = external_wrench(J[:, cols], r[cols])  # (6.10), damped near singularities
+        f = -(surface.rotation.T @ f_tool[:3])  # the tool on the surface, surface frame
+        if self.spec.correction is not None:
+            f = correct_onto_normal(f, self.spec.correction)
+        fn = float(f[0])
+        lam = self.spec.filter
+        if lam is not None:
+            self._filtered = fn if self._filtered is None else (1 - lam) * self._filtered + lam * fn
+            fn = self._filtered  # (8.8)
+        return ForceReading(fn, f[1:3].copy(), tau)
+
+
+def _load(path: Path, key: str) -> FrictionModel:
+    try:
+        return load_friction(path)
+    except SpecError as exc:
+        raise SpecError(str(exc), ("sensing", key)) from None
+
+
+def _friction_path(spec_path: str | None, default: Path, task_dir: Path) -> Path:
+    return (task_dir / spec_path).resolve() if spec_path is not None else default
+
+
+def make_sensing(
+    spec: SensingSpec, model: RobotModel, arm: str, Ts: float, task_dir: Path, robot_path: Path
+) -> ForceSensing:
+    """The sensing a task asks for; friction files are read here (``SpecError`` if bad)."""
+    if spec.mode == "ideal":
+        return IdealSensing()
+    default = robot_path.parent / f"{model.name}_friction.yaml"
+    true_path = _friction_path(spec.true_friction, default, task_dir)
+    if not true_path.is_file():
+        raise SpecError(
+            f"sensing: observer needs the true friction file {true_path} (set true_friction)",
+            ("sensing", "true_friction"),
+        )
+    true_friction = _load(true_path, "true_friction")
+    assumed_path = _friction_path(spec.friction, true_path, task_dir)
+    if not assumed_path.is_file():
+        raise SpecError(f"no friction file {assumed_path}", ("sensing", "friction"))
+    assumed = _load(assumed_path, "friction")
+    two_sigma: Vector | None
+    if spec.two_sigma is not None:
+        if np.size(spec.two_sigma) not in (1, model.n):
+            raise SpecError(
+                f"two_sigma has {np.size(spec.two_sigma)} values; the robot has {model.n} joints",
+                ("sensing", "two_sigma"),
+            )
+        two_sigma = np.broadcast_to(np.asarray(spec.two_sigma, dtype=float), (model.n,)).copy()
+    elif assumed.two_sigma is not None:
+        two_sigma = assumed.for_joints(model.names).two_sigma
+    else:
+        two_sigma = None
+    return ObserverSensing(model, arm, Ts, spec, true_friction, assumed, two_sigma)

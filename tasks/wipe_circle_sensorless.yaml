@@ -1,0 +1,63 @@
+# Sensorless SOTH2 (ch. 6, 7.2): wipe_circle.yaml with the force estimated by the momentum
+# observer from simulated joint torques (Baxter's true friction after Table 7.1, known to the
+# observer), instead of measured. SOTH2 (5.26), surface held by the right arm, 3 N, with the
+# parameters of wipe_circle.yaml. With noisy torques (torque_noise), a deadzone (6.16) keeps
+# phantom forces out of free motion but lowers the estimate by a constant (the thesis says
+# so): set two_sigma and raise contact_threshold together.
+robot: ../robots/baxter.yaml
+task_arm: left
+cycle_time: 0.004
+solver: hqp-proxsuite
+sensing:
+  mode: observer                 # force estimated from joint torques (ch. 6)
+  contact_threshold: 0.5         # [N]: above the estimate's noise
+  torque_noise: 0.0              # std, fraction of each joint's max torque
+  observer_gain: 50              # K_o (7.1)
+scene:
+  # The surface frame is the right tool frame: its x axis is the normal (into the surface),
+  # the path lies in its y–z plane (§5.1.1).
+  surface: {held_by: right, stiffness: 1000}   # K_amb [N/m]
+  waviness: null                               # or {amplitude: 0.005, k: 2}, eq. 5.24
+phases:
+  # 1. joint move of both arms, time-synchronised (§5.1.2): the right arm presents the
+  #    surface 0.7 m ahead, the left tool stops 5 cm before it, perpendicular to it.
+  - name: home
+    joint_move:
+      left:  [0.012, 0.1923, -1.0409, 1.0827, -0.2463, 1.3036, 0.6746]
+      right: [0.5724, -0.4235, 1.206, 1.7253, -1.6928, 1.1226, -0.002]
+
+  # 2. approach along a segment aimed 1 cm past the surface, so contact happens while
+  #    moving (§5.1.3); stack (5.9).
+  - name: approach
+    path: {frame: surface, segment: {to: surface, overshoot: 0.01}}
+    stack:
+      - [joint_limits]
+      - [clik]
+      - [path_limits: {sd_max: 0.02, sdd_max: 0.1}]
+      - [path_tracking: {qp: 0.01, qv: 1}]
+      - [min_joint_velocity]
+    until: contact
+    timeout: 20
+
+  # 3. circle on the surface with force control, stack SOTH2 (5.26).
+  - name: wipe
+    path: {frame: surface, circle: {radius: 0.05, turns: 1}}
+    stack:
+      - [joint_limits]
+      - [force_bounds: {lower: 1, upper: 5, delta1: 0.03}, clik: {rows: [y, z, rx, ry, rz]}]
+      - [path_limits: {sd_max: 0.1, sdd_max: 0.5}]
+      - [force: {reference: 3, delta1: 0.03}]
+      - [path_tracking: {qp: 0.01, qv: 1}]
+      - [min_joint_velocity]
+    until: path_done
+
+  # 4. retract 5 cm along the normal, like the approach.
+  - name: retract
+    path: {frame: surface, segment: {by: [-0.05, 0, 0]}}
+    stack:
+      - [joint_limits]
+      - [clik]
+      - [path_limits: {sd_max: 0.02, sdd_max: 0.1}]
+      - [path_tracking: {qp: 0.01, qv: 1}]
+      - [min_joint_velocity]
+    until: path_done
