@@ -325,5 +325,42 @@ def bench(
     _print_tables([(t, h, r) for t, (h, r) in tables.items()], notes, out_dir)
 
 
+@app.command("identify-friction")
+def identify_friction(
+    log: Annotated[Path, typer.Argument(help="A forcectl log (log.mcap) or its run folder.")],
+    robot: Annotated[
+        Path | None,
+        typer.Option(
+            help="Robot file (default: the one the log's task names).", show_default=False
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            help="Also write the friction file here (e.g. robots/x_friction.yaml).",
+            show_default=False,
+        ),
+    ] = None,
+    results: ResultsOpt = Path("results"),
+) -> None:
+    """Fit the friction model (6.11–6.12) per joint to logged unloaded motions; writes a
+    friction file with the 2σ of (6.13), and results/identify-<UTC time>/ with a report."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+    from forcectl.identify import TABLE_HEADER, identify_log, write_identification
+
+    path = log / "log.mcap" if log.is_dir() else log
+    try:
+        ident = identify_log(path, robot)
+    except ForcectlError as exc:
+        _fail(str(exc))
+    out_dir = api.new_run_dir(results, "identify")
+    rows = write_identification(ident, out_dir, out)
+    notes = [f"weighted deadzone (6.16): {100 * ident.fit.deadzone:.4f} %"]
+    if out is not None:
+        notes.append(f"friction file: {out}")
+    _print_tables([("friction (6.11), Table 7.1 layout", TABLE_HEADER, rows)], notes, out_dir)
+
+
 def main() -> None:  # pragma: no cover
     sys.exit(app())

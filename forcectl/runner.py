@@ -136,7 +136,7 @@ class Runner:
             planner = Planner(
                 self.Ts,
                 phase.joint_target,
-                model.vel_max[phase.active],
+                phase.spec.speed * model.vel_max[phase.active],
                 model.acc_max[phase.active],
             )
             run = _PhaseRun(phase, self.t, planner)

@@ -28,6 +28,7 @@ class Planner:
     def __init__(self, Ts: float, target: Vector, v_max: Vector, a_max: Vector) -> None:
         target = np.atleast_1d(np.asarray(target, dtype=float))
         self.dofs = target.shape[0]
+        self.Ts = Ts
         self._otg = ruckig.Ruckig(self.dofs, Ts)
         self._inp = ruckig.InputParameter(self.dofs)
         self._out = ruckig.OutputParameter(self.dofs)
@@ -44,7 +45,17 @@ class Planner:
         """The next reference from the current state (position, velocity)."""
         self._inp.current_position = np.atleast_1d(position).tolist()
         self._inp.current_velocity = np.atleast_1d(velocity).tolist()
-        result = self._otg.update(self._inp, self._out)
+        try:
+            result = self._otg.update(self._inp, self._out)
+        except ruckig.RuckigError:
+            # With unlimited jerk Ruckig can fail on a state exactly on its braking curve
+            # (seen at 1e-5 rad from it). Retry once with a jerk that reaches the
+            # acceleration limit in a thousandth of a cycle: the same profile in effect.
+            self._inp.max_jerk = (np.asarray(self._inp.max_acceleration) * 1e3 / self.Ts).tolist()
+            try:
+                result = self._otg.update(self._inp, self._out)
+            finally:
+                self._inp.max_jerk = [float("inf")] * self.dofs
         if result not in (ruckig.Result.Working, ruckig.Result.Finished):
             raise RuntimeError(f"Ruckig could not plan ({result})")
         return PlannedStep(

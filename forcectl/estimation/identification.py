@@ -121,7 +121,7 @@ def identify_friction(
         std_error[i] = np.sqrt(variance * np.diag(np.linalg.pinv(phi.T @ phi)))
     error = (y - fitted) / dynamics.effort_max  # (6.13)
     two_sigma = 2.0 * error.std(axis=0, ddof=1)
-    model = FrictionModel(tuple(names), theta, band)
+    model = FrictionModel(tuple(names), theta, band, two_sigma)
     return FrictionFit(
         model, two_sigma, weighted_deadzone(two_sigma), error, tau_rb + fitted, samples, std_error
     )

@@ -227,6 +227,8 @@ class PhaseSpec(Strict):
     name: str = Field(min_length=1)
     joint_move: dict[str, list[float]] | None = None
     """Target posture [rad] per arm, in the robot file's joint order."""
+    speed: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 1.0
+    """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
     stack: list[list[ConstraintSpec]] | None = None
     until: Until | None = None
@@ -247,6 +249,11 @@ class PhaseSpec(Strict):
     def _motion(self) -> PhaseSpec:
         if (self.joint_move is None) == (self.path is None):
             raise ValueError(f"phase {self.name!r} needs exactly one of 'joint_move' or 'path'")
+        if self.path is not None and self.speed != 1.0:
+            raise ValueError(
+                f"phase {self.name!r}: speed applies to joint moves (a path's speed is "
+                "path_limits.sd_max)"
+            )
         if self.path is not None:
             if self.stack is None:
                 raise ValueError(f"phase {self.name!r} follows a path and needs a 'stack'")
