@@ -327,7 +327,10 @@ def bench(
 
 @app.command("identify-friction")
 def identify_friction(
-    log: Annotated[Path, typer.Argument(help="A forcectl log (log.mcap) or its run folder.")],
+    log: Annotated[
+        Path,
+        typer.Argument(help="A forcectl log (log.mcap, or its run folder), or a ROS 2 bag (MCAP)."),
+    ],
     robot: Annotated[
         Path | None,
         typer.Option(
@@ -341,6 +344,12 @@ def identify_friction(
             show_default=False,
         ),
     ] = None,
+    topic: Annotated[
+        str | None,
+        typer.Option(
+            help="The sensor_msgs/msg/JointState topic of a ROS 2 bag.", show_default=False
+        ),
+    ] = None,
     results: ResultsOpt = Path("results"),
 ) -> None:
     """Fit the friction model (6.11–6.12) per joint to logged unloaded motions; writes a
@@ -351,7 +360,7 @@ def identify_friction(
 
     path = log / "log.mcap" if log.is_dir() else log
     try:
-        ident = identify_log(path, robot)
+        ident = identify_log(path, robot, topic)
     except ForcectlError as exc:
         _fail(str(exc))
     out_dir = api.new_run_dir(results, "identify")

@@ -1,7 +1,8 @@
 """``forcectl identify-friction``: friction parameters and deadzones from a logged motion.
 
 Reads the ``/joint_state`` channel of a forcectl log (positions, velocities, accelerations
-and measured joint torques, ``effort``), fits (6.12) per joint
+and measured joint torques, ``effort``), or the ``sensor_msgs/msg/JointState`` channel of a
+ROS 2 bag recorded as MCAP (``forcectl.recording.ros2``), fits (6.12) per joint
 (``forcectl.estimation.identification``) and writes a friction file the task files can
 name (``sensing.friction``), with the 2σ of (6.13) that the deadzone (6.16) uses, and a
 report: the table in the shape of Table 7.1, the error histogram and error against
@@ -33,6 +34,7 @@ from forcectl.estimation.identification import (
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.robot import RobotModel
 from forcectl.recording.reader import read_log
+from forcectl.recording.ros2 import read_joint_states
 from forcectl.report.document import clean_json, fmt, markdown_table
 from forcectl.report.figures import pyplot, save_figure
 from forcectl.spec.load import load_robot
@@ -68,49 +70,74 @@ def _robot_file(log_meta: dict[str, dict[str, str]], log_path: Path) -> Path:
     return path
 
 
-def identify_log(log_path: Path, robot_path: Path | None = None) -> Identification:
-    """Fit the friction of every joint to a log's ``/joint_state``; nothing is written."""
+def _forcectl_joint_states(log_path: Path) -> tuple[dict[str, dict[str, str]], list[Any]]:
     log = read_log(log_path)
-    messages = log.messages.get("/joint_state", [])
-    if not messages:
-        raise IdentificationError(f"{log_path}: no /joint_state messages in this log")
-    efforts = [m.get("effort") for m in messages]
-    if all(e is None for e in efforts):
+    return log.metadata, log.messages.get("/joint_state", [])
+
+
+def identify_log(
+    log_path: Path, robot_path: Path | None = None, topic: str | None = None
+) -> Identification:
+    """Fit the friction of every joint to a log's joint states; nothing is written.
+
+    A forcectl log's JSON ``/joint_state`` is used unless ``topic`` names a ROS 2
+    ``JointState`` channel; a file without the JSON channel (a ROS 2 bag) is read through
+    its ``JointState`` channel, and needs ``robot_path``.
+    """
+    metadata, messages = _forcectl_joint_states(log_path)
+    if messages and topic is None:
+        names = list(messages[0].get("name", []))
+        t = np.array([m["t"] for m in messages], dtype=float)
+        position, velocity = _matrix(messages, "position"), _matrix(messages, "velocity")
+        effort, acc = _matrix(messages, "effort"), _matrix(messages, "acceleration")
+    else:
+        states = read_joint_states(log_path, topic)
+        names, t = states.names, states.t
+        position, velocity, effort = states.position, states.velocity, states.effort
+        acc = np.full_like(position, np.nan)
+    if not np.isfinite(effort).any():
         raise IdentificationError(
-            f"{log_path}: /joint_state has no measured torques ('effort'); record the motions "
-            f"with 'sensing: observer' (simulation) or log the robot's joint efforts"
+            f"{log_path}: the joint states have no measured torques ('effort'); record the "
+            f"motions with 'sensing: observer' (simulation) or log the robot's joint efforts"
         )
-    robot_path = robot_path or _robot_file(log.metadata, log_path)
+    if robot_path is None:
+        if not messages:
+            raise IdentificationError(f"{log_path}: not a forcectl log; give --robot FILE")
+        robot_path = _robot_file(metadata, log_path)
     spec, _ = load_robot(robot_path)
     model = RobotModel(spec, robot_path.resolve())
-    names = list(messages[0].get("name", []))
     missing = [n for n in model.names if n not in names]
     if missing:
         raise IdentificationError(
             f"{log_path}: the log's joints {names} lack the robot's {missing} ({robot_path})"
         )
     order = [names.index(n) for n in model.names]
-    t = log.column("/joint_state", "t")
-    q = log.matrix("/joint_state", "position")[:, order]
-    qd = log.matrix("/joint_state", "velocity")[:, order]
-    tau = log.matrix("/joint_state", "effort")
-    tau = tau[:, order] if tau.shape[1] == len(names) else np.full_like(q, np.nan)
     if not (np.diff(t) > 0).all():
         k = int(np.argmax(np.diff(t) <= 0))
         raise IdentificationError(
             f"{log_path}: time stamps must increase; message {k + 1} (t = {t[k + 1]:.6f} s) "
             f"follows t = {t[k]:.6f} s"
         )
-    acc = log.matrix("/joint_state", "acceleration")
-    if acc.shape[1] == len(names) and np.isfinite(acc).all():
+    q, qd, tau = position[:, order], velocity[:, order], effort[:, order]
+    if np.isfinite(acc).all():
         qdd = np.vstack([np.full((1, len(order)), np.nan), acc[:-1, order]])
         how = "logged"
     else:
         qdd = differentiate(t, qd)
         how = "differentiated"
-    keep = np.isfinite(tau).all(axis=1) & np.isfinite(qdd).all(axis=1)
+    keep = np.isfinite(tau).all(axis=1) & np.isfinite(qdd).all(axis=1) & np.isfinite(qd).all(axis=1)
     fit = identify_friction(RobotDynamics(model), q[keep], qd[keep], qdd[keep], tau[keep])
     return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how)
+
+
+def _matrix(messages: list[Any], key: str) -> np.ndarray:
+    rows = [m.get(key) for m in messages]
+    width = max((len(r) for r in rows if r is not None), default=0)
+    out = np.full((len(rows), width), np.nan)
+    for i, r in enumerate(rows):
+        if r is not None and len(r) == width:
+            out[i] = r
+    return out
 
 
 def _table(fit: FrictionFit) -> list[list[str]]:

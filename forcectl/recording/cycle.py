@@ -7,7 +7,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from forcectl.recording.problems import encode_problem
-from forcectl.recording.writer import LogWriter
+from forcectl.recording.ros2 import encode_joint_state
+from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter
 from forcectl.solvers import HierarchicalProblem, Solution
 from forcectl.solvers.problem import Vector
 
@@ -43,6 +44,9 @@ class CycleRecorder:
                 "acceleration": qdd.tolist(),
                 "effort": None if effort is None else effort.tolist(),
             },
+        )
+        self.log.write_raw(
+            ROS_JOINT_STATES, t, encode_joint_state(t, self.joint_names, q, qd, effort)
         )
 
     def path(

@@ -1,4 +1,5 @@
-"""MCAP log writer: JSON-encoded channels with JSON Schemas, written incrementally."""
+"""MCAP log writer: JSON-encoded channels with JSON Schemas, written incrementally, and a
+standard ROS 2 ``/joint_states`` channel (CDR)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,11 @@ from typing import Any, BinaryIO
 
 from mcap.writer import CompressionType, Writer
 
+from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
 from forcectl.recording.schemas import TOPICS
+
+ROS_JOINT_STATES = "/joint_states"
+"""The standard ROS 2 channel (CDR ``sensor_msgs/msg/JointState``) beside the JSON ones."""
 
 PROFILE = "forcectl"
 
@@ -29,6 +34,12 @@ class LogWriter:
             self._channels[topic] = self._writer.register_channel(
                 topic=topic, message_encoding="json", schema_id=sid
             )
+        ros_schema = self._writer.register_schema(
+            name=JOINT_STATE, encoding="ros2msg", data=JOINT_STATE_MSGDEF.encode()
+        )
+        self._channels[ROS_JOINT_STATES] = self._writer.register_channel(
+            topic=ROS_JOINT_STATES, message_encoding="cdr", schema_id=ros_schema
+        )
         self._seq = 0
         self._closed = False
 
@@ -41,6 +52,14 @@ class LogWriter:
             publish_time=stamp,
             data=json.dumps(message, allow_nan=False).encode(),
             sequence=self._seq,
+        )
+
+    def write_raw(self, topic: str, t: float, data: bytes) -> None:
+        """An already encoded message (the CDR ``/joint_states``)."""
+        stamp = round(t * 1e9)
+        self._seq += 1
+        self._writer.add_message(
+            self._channels[topic], log_time=stamp, publish_time=stamp, data=data, sequence=self._seq
         )
 
     def metadata(self, name: str, data: dict[str, str]) -> None:

@@ -120,3 +120,52 @@ def test_bad_logs_are_one_line_exit_2(make: str, token: str, identified, tmp_pat
     assert token in proc.stderr and "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+def test_a_ros2_bag_of_the_same_motions_identifies_the_same_friction(identified, tmp_path: Path):
+    """The identification run rewritten as a ROS 2 bag by mcap-ros2-support's writer (no
+    accelerations in it: they are differentiated, zero phase)."""
+    from mcap_ros2.writer import Writer
+
+    from forcectl.recording.reader import read_log
+    from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
+
+    friction, _, run_dir = identified
+    bag = tmp_path / "bag.mcap"
+    with bag.open("wb") as f:
+        w = Writer(f)
+        schema = w.register_msgdef(JOINT_STATE, JOINT_STATE_MSGDEF)
+        for m in read_log(run_dir / "log.mcap").messages["/joint_state"]:
+            if m["effort"] is None:
+                continue
+            ns = round(m["t"] * 1e9)
+            stamp = {"sec": ns // 10**9, "nanosec": ns % 10**9}
+            msg = {
+                "header": {"stamp": stamp, "frame_id": ""},
+                "name": m["name"],
+                "position": m["position"],
+                "velocity": m["velocity"],
+                "effort": m["effort"],
+            }
+            w.write_message("/robot/joint_states", schema, msg, log_time=ns, publish_time=ns)
+        w.finish()
+    out = tmp_path / "from_bag.yaml"
+    proc = forcectl(
+        "identify-friction",
+        str(bag),
+        "--robot",
+        str(ROOT / "robots" / "baxter.yaml"),
+        "--out",
+        str(out),
+        "--results",
+        str(tmp_path / "r"),
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    from_bag, from_log = load_friction(out), load_friction(friction)
+    # differentiated q̈ smears the acceleration steps of the planner's profiles over two
+    # samples: the fit is a little worse than from the logged accelerations
+    rel = np.abs(from_bag.theta - from_log.theta) / np.abs(from_log.theta)
+    assert np.median(rel) < 0.02 and rel.max() < 0.15
+    proc = forcectl("identify-friction", str(bag), "--results", str(tmp_path / "r2"))
+    assert proc.returncode == 2 and "give --robot" in proc.stderr
