@@ -188,10 +188,31 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     save_figure(fig, path)
 
 
+def tangential_force_figure(log: RunLog, path: Path) -> bool:
+    """Estimated force along the surface's y and z (cf. Fig. 7.4, 7.7); False if none."""
+    tangential = log.matrix("/force", "tangential")
+    if not tangential.size or not np.isfinite(tangential).any():
+        return False
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    series: list[Series] = [
+        (tangential[:, 0], {"color": "tab:olive", "lw": 1.0, "label": "f_y (estimate)"}),
+        (tangential[:, 1], {"color": "tab:green", "lw": 1.0, "label": "f_z (estimate)"}),
+    ]
+    _time_axes(ax, log, "/force", series, "tangential force [N]")
+    save_figure(fig, path)
+    return True
+
+
 def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, str]]:
     """Write every figure; returns (file name, caption) pairs."""
     figures = [
-        ("force.png", "Normal force with reference and bounds (cf. Fig. 5.4, 5.8).", force_figure),
+        (
+            "force.png",
+            "Normal force with reference and bounds (cf. Fig. 5.4, 5.8); with sensing: "
+            "observer, the estimate the controller used and the true force.",
+            force_figure,
+        ),
         (
             "normal_position.png",
             "Tool position along the surface normal and its reference (cf. Fig. 5.3, 5.7).",
@@ -203,6 +224,13 @@ def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, st
     for name, caption, fn in figures:
         fn(log, out_dir / name)
         out.append((name, caption))
+    if tangential_force_figure(log, out_dir / "force_tangential.png"):
+        out.append(
+            (
+                "force_tangential.png",
+                "Estimated tangential force in the surface frame (cf. Fig. 7.4, 7.7).",
+            )
+        )
     compute_time_figure(log, out_dir / "compute_time.png", budget)
     out.append(
         ("compute_time.png", "Compute time per cycle: model, constraints (incl. planner), solve.")

@@ -66,3 +66,6 @@ def test_sensorless_wipe_holds_3_n_of_true_force(tmp_path: Path):
     assert np.isfinite(tangential[wipe]).all()
     effort = log.matrix("/joint_state", "effort")
     assert effort.shape[1] == 14 and np.isfinite(effort[10:]).all()
+    # the report shows the estimate with the truth, and the tangential components
+    assert (result.out_dir / "force_tangential.png").stat().st_size > 0
+    assert "force_tangential.png" in (result.out_dir / "report.md").read_text()
