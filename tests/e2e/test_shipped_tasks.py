@@ -37,8 +37,12 @@ def test_log_is_a_standard_mcap_with_schemas(shipped_runs, name):
         topics = {c.topic for c in summary.channels.values()}
         assert {"/joint_state", "/path", "/tool", "/force", "/solver", "/events"} <= topics
         for channel in summary.channels.values():
-            assert channel.message_encoding == "json"
             schema = summary.schemas[channel.schema_id]
+            if channel.topic == "/joint_states":  # the standard ROS 2 channel
+                assert (channel.message_encoding, schema.encoding) == ("cdr", "ros2msg")
+                assert schema.name == "sensor_msgs/msg/JointState"
+                continue
+            assert channel.message_encoding == "json"
             assert schema.encoding == "jsonschema"
             json.loads(schema.data)
         names = {m.name for m in reader.iter_metadata()}

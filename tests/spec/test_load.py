@@ -35,6 +35,7 @@ runner = CliRunner()
 def test_the_shipped_tasks_are_these():
     assert [p.name for p in SHIPPED] == [
         "force_bounds_circle.yaml",
+        "identify_friction.yaml",
         "wipe_circle.yaml",
         "wipe_circle_panda.yaml",
         "wipe_circle_sensorless.yaml",
