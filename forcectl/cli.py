@@ -354,17 +354,30 @@ def identify_friction(
 ) -> None:
     """Fit the friction model (6.11–6.12) per joint to logged unloaded motions; writes a
     friction file with the 2σ of (6.13), and results/identify-<UTC time>/ with a report."""
+    import shutil
+
     from forcectl import api
     from forcectl.errors import ForcectlError
     from forcectl.identify import TABLE_HEADER, identify_log, write_identification
 
-    path = log / "log.mcap" if log.is_dir() else log
+    path = log
+    if log.is_dir():  # a forcectl run folder, or a rosbag2 folder with one .mcap file
+        found = [log / "log.mcap"] if (log / "log.mcap").is_file() else sorted(log.glob("*.mcap"))
+        if len(found) != 1:
+            _fail(f"{log}: expected one .mcap file in the folder, found {len(found)}")
+        path = found[0]
+    if out is not None and not out.parent.is_dir():
+        _fail(f"--out {out}: the folder {out.parent} does not exist")
     try:
         ident = identify_log(path, robot, topic)
     except ForcectlError as exc:
         _fail(str(exc))
     out_dir = api.new_run_dir(results, "identify")
-    rows = write_identification(ident, out_dir, out)
+    try:
+        rows = write_identification(ident, out_dir, out)
+    except OSError as exc:
+        shutil.rmtree(out_dir, ignore_errors=True)  # no half-written results
+        _fail(f"cannot write the results: {exc}")
     notes = [f"weighted deadzone (6.16): {100 * ident.fit.deadzone:.4f} %"]
     if out is not None:
         notes.append(f"friction file: {out}")

@@ -125,7 +125,15 @@ def identify_log(
     else:
         qdd = differentiate(t, qd)
         how = "differentiated"
-    keep = np.isfinite(tau).all(axis=1) & np.isfinite(qdd).all(axis=1) & np.isfinite(qd).all(axis=1)
+    if not np.isfinite(qd).any() or not np.isfinite(q).any():
+        what = "velocities" if np.isfinite(q).any() else "positions"
+        raise IdentificationError(f"{log_path}: the joint states have no {what}")
+    keep = (
+        np.isfinite(tau).all(axis=1)
+        & np.isfinite(qdd).all(axis=1)
+        & np.isfinite(qd).all(axis=1)
+        & np.isfinite(q).all(axis=1)
+    )
     fit = identify_friction(RobotDynamics(model), q[keep], qd[keep], qdd[keep], tau[keep])
     return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how)
 
@@ -169,12 +177,12 @@ def _reconstruction_figure(ident: Identification, path: Path, joint: int) -> Non
     """Fig. 6.3: measured and reconstructed torque of one joint, with its velocity."""
     plt = pyplot()
     fit = ident.fit
-    stretch = slice(0, min(len(ident.t), 2500))  # the first 10 s at 4 ms
-    t = ident.t[stretch]
+    stretch = ident.t <= ident.t[0] + 10.0  # the first 10 s
+    t = ident.t[stretch] - ident.t[0]
     fig, ax = plt.subplots(figsize=(9, 3.4))
     ax.plot(t, ident.tau[stretch, joint], color="tab:blue", lw=1, label="τ measured")
     ax.plot(t, fit.tau_model[stretch, joint], color="tab:green", lw=1, label="τ reconstructed")
-    ax.set_xlabel("t [s]")
+    ax.set_xlabel("t − t₀ [s]")
     ax.set_ylabel(f"{fit.model.joints[joint]} torque [N·m]")
     twin = ax.twinx()
     twin.plot(t, ident.qd[stretch, joint], color="tab:red", lw=0.8, label="q̇")
@@ -187,7 +195,8 @@ def _reconstruction_figure(ident: Identification, path: Path, joint: int) -> Non
 def write_identification(
     ident: Identification, out_dir: Path, extra: Path | None
 ) -> list[list[str]]:
-    """``friction.yaml``, ``identify.json``, ``report.md`` and figures; returns the table."""
+    """``friction.yaml``, ``identify.json``, ``report.md`` and figures; returns the table.
+    ``extra`` (``--out``) is written last, once everything else succeeded."""
     fit = ident.fit
     header = (
         f"identified by forcectl identify-friction from {ident.log}\n"
@@ -195,8 +204,6 @@ def write_identification(
         f"weighted deadzone (6.16) {100 * fit.deadzone:.4f} %"
     )
     save_friction(fit.model, out_dir / "friction.yaml", header)
-    if extra is not None:
-        save_friction(fit.model, extra, header)
     joint = 1 if len(fit.model.joints) > 1 else 0  # the thesis shows joint 2
     _error_figure(ident, out_dir / "error.png")
     _reconstruction_figure(ident, out_dir / "reconstruction.png", joint)
@@ -250,4 +257,6 @@ def write_identification(
         "",
     ]
     (out_dir / "report.md").write_text("\n".join(lines))
+    if extra is not None:
+        save_friction(fit.model, extra, header)
     return rows

@@ -119,6 +119,7 @@ class Runner:
             loaded.robot_path,
         )
         self.reading = ForceReading(0.0)
+        self._read_at: float | None = None
 
     # --- events ------------------------------------------------------------------------
 
@@ -236,8 +237,11 @@ class Runner:
         normal = normal_kinematics(model, self.arm, self.task_joints, surface)
         p_tool, _ = model.tool_pose(self.arm)
         f_true = self.contact.force(surface.to_local(p_tool), plant.s, run.on_surface)
-        # the torques read now reflect the acceleration of the cycle just ended
-        self.reading = self.sensing.read(plant.q, plant.qd, plant.qdd, f_true, surface)
+        # the torques read now reflect the acceleration of the cycle just ended; a cycle
+        # that only switches phase does not step the plant, so the state is read once
+        if self._read_at != self.t:
+            self.reading = self.sensing.read(plant.q, plant.qd, plant.qdd, f_true, surface)
+            self._read_at = self.t
         f_meas = self.reading.normal
         t_model = time.perf_counter() - c0
 

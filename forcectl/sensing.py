@@ -7,8 +7,10 @@ arm would report (6.1, ``forcectl.sim.torques``) with the "true" friction, noise
 the momentum observer (6.6) turns them into residuals ``r ≈ τ_ext``; the residuals are
 conditioned (deadzone 6.14–6.16); the task arm's residuals give the tool wrench by the
 damped ``pinv(Jᵀ)`` of (6.10); its force, in the surface frame, pressing into the surface,
-is the measurement, optionally corrected (7.16–7.20) and filtered (8.8). The true force
-stays in the log next to it.
+is the measurement, optionally corrected (7.16–7.20) and low-pass filtered with the
+first-order filter of (8.8). The thesis filters only the force its dynamic velocity limit
+uses; here the filtered value is what every force constraint and ``until: contact`` see,
+so λ puts a lag of about ``Ts/λ`` inside the force loop. The true force stays in the log.
 
 Timing: the torque read at the start of cycle k reflects the acceleration applied over
 the cycle just ended (the previous command), as a real sensor's reading does.
@@ -119,16 +121,20 @@ class ObserverSensing:
         )
         self.observer = MomentumObserver(dynamics, Ts, assumed_friction, spec.observer_gain)
         self.columns = np.array(model.arms[arm].joint_indices)
-        self.two_sigma = two_sigma
-        self.deadzone_w = weighted_deadzone(two_sigma) if two_sigma is not None else 0.0
+        # conditioning on the task arm's joints only: the other arm carries no contact
+        # torque, and its noise would widen the weighted norm (6.15)
+        self.tau_max_arm = tau_max[self.columns]
+        self.two_sigma = None if two_sigma is None else two_sigma[self.columns]
+        self.deadzone_w = weighted_deadzone(self.two_sigma) if self.two_sigma is not None else 0.0
         self._filtered: float | None = None
 
     def _condition(self, r: Vector) -> Vector:
+        """The task arm's residuals, with the deadzone the task asks for."""
         if self.two_sigma is None or self.spec.deadzone == "none":
             return r
         if self.spec.deadzone == "component":
-            return apply_component_deadzones(r, self.tau_max, self.two_sigma)  # (6.14)
-        return apply_weighted_deadzone(r, self.tau_max, self.deadzone_w)  # (6.15–6.16)
+            return apply_component_deadzones(r, self.tau_max_arm, self.two_sigma)  # (6.14)
+        return apply_weighted_deadzone(r, self.tau_max_arm, self.deadzone_w)  # (6.15–6.16)
 
     def read(
         self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
@@ -138,9 +144,9 @@ class ObserverSensing:
         normal = surface.rotation[:, 0]  # into the surface, world frame
         wrench = np.concatenate([-f_true * normal, np.zeros(3)])  # the surface on the tool
         tau = self.sensor.measure(q, qd, qdd_last, J, wrench)
-        r = self._condition(self.observer.update(q, qd, tau))
         cols = self.columns
-        f_tool = external_wrench(J[:, cols], r[cols])  # (6.10), damped near singularities
+        r = self._condition(self.observer.update(q, qd, tau)[cols])
+        f_tool = external_wrench(J[:, cols], r)  # (6.10), damped near singularities
         f = -(surface.rotation.T @ f_tool[:3])  # the tool on the surface, surface frame
         if self.spec.correction is not None:
             f = correct_onto_normal(f, self.spec.correction)
@@ -152,11 +158,23 @@ class ObserverSensing:
         return ForceReading(fn, f[1:3].copy(), tau)
 
 
-def _load(path: Path, key: str) -> FrictionModel:
+def _load(path: Path, key: str, model: RobotModel, arm: str) -> FrictionModel:
+    """A friction file whose joints are the robot's, covering the task arm."""
     try:
-        return load_friction(path)
+        friction = load_friction(path)
     except SpecError as exc:
         raise SpecError(str(exc), ("sensing", key)) from None
+    unknown = [n for n in friction.joints if n not in model.names]
+    arm_joints = [model.names[i] for i in model.arms[arm].joint_indices]
+    missing = [n for n in arm_joints if n not in friction.joints]
+    if unknown or missing:
+        problem = (
+            f"names joints the robot does not have: {unknown}"
+            if unknown
+            else (f"lacks the task arm's joints {missing}")
+        )
+        raise SpecError(f"{path}: the friction file {problem}", ("sensing", key))
+    return friction
 
 
 def _friction_path(spec_path: str | None, default: Path, task_dir: Path) -> Path:
@@ -176,11 +194,11 @@ def make_sensing(
             f"sensing: observer needs the true friction file {true_path} (set true_friction)",
             ("sensing", "true_friction"),
         )
-    true_friction = _load(true_path, "true_friction")
+    true_friction = _load(true_path, "true_friction", model, arm)
     assumed_path = _friction_path(spec.friction, true_path, task_dir)
     if not assumed_path.is_file():
         raise SpecError(f"no friction file {assumed_path}", ("sensing", "friction"))
-    assumed = _load(assumed_path, "friction")
+    assumed = _load(assumed_path, "friction", model, arm)
     two_sigma: Vector | None
     if spec.two_sigma is not None:
         if np.size(spec.two_sigma) not in (1, model.n):

@@ -54,6 +54,8 @@ class Planner:
             self._inp.max_jerk = (np.asarray(self._inp.max_acceleration) * 1e3 / self.Ts).tolist()
             try:
                 result = self._otg.update(self._inp, self._out)
+            except ruckig.RuckigError as exc:
+                raise RuntimeError(f"Ruckig could not plan ({exc})") from None
             finally:
                 self._inp.max_jerk = [float("inf")] * self.dofs
         if result not in (ruckig.Result.Working, ruckig.Result.Finished):

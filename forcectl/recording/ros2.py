@@ -133,25 +133,30 @@ def read_joint_states(path: Path, topic: str | None = None) -> JointStates:
         topic = topics[0]
     elif topic not in topics:
         raise ForcectlError(f"{path}: no {JOINT_STATE} topic {topic!r}; found {topics or 'none'}")
-    t, pos, vel, eff = [], [], [], []
-    names: list[str] | None = None
+    # Drivers often publish several joint groups on one topic (Baxter: arms, head and
+    # grippers in separate messages): the messages are grouped by their joint names and
+    # the most frequent group is the one returned.
+    groups: dict[tuple[str, ...], list[tuple[float, Vector, Vector, Vector]]] = {}
     with path.open("rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         for _, _, message, msg in reader.iter_decoded_messages(topics=[topic]):
-            if names is None:
-                names = list(msg.name)
-            elif list(msg.name) != names:
-                at = message.log_time * 1e-9
-                raise ForcectlError(f"{path}: {topic}: the joint names change at t = {at:.6f} s")
+            names = tuple(msg.name)
             stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
-            t.append(stamp if stamp > 0 else message.log_time * 1e-9)
             n = len(names)
-            pos.append(_row(msg.position, n))
-            vel.append(_row(msg.velocity, n))
-            eff.append(_row(msg.effort, n))
-    if names is None:
+            groups.setdefault(names, []).append(
+                (
+                    stamp if stamp > 0 else message.log_time * 1e-9,
+                    _row(msg.position, n),
+                    _row(msg.velocity, n),
+                    _row(msg.effort, n),
+                )
+            )
+    if not groups:
         raise ForcectlError(f"{path}: {topic} has no messages")
-    return JointStates(np.array(t), names, np.array(pos), np.array(vel), np.array(eff), topic)
+    names_key = max(groups, key=lambda k: len(groups[k]))
+    rows = groups[names_key]
+    t, pos, vel, eff = (np.array(column) for column in zip(*rows, strict=True))
+    return JointStates(t, list(names_key), pos, vel, eff, topic)
 
 
 def _row(values: list[float], n: int) -> Vector:

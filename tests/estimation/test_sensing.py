@@ -69,3 +69,40 @@ def test_sensorless_wipe_holds_3_n_of_true_force(tmp_path: Path):
     # the report shows the estimate with the truth, and the tangential components
     assert (result.out_dir / "force_tangential.png").stat().st_size > 0
     assert "force_tangential.png" in (result.out_dir / "report.md").read_text()
+
+
+def test_the_state_is_read_once_per_plant_step(tmp_path: Path):
+    """A cycle that only switches phase does not step the plant: reading the torques again
+    would integrate a cycle that never happened into the observer."""
+    from forcectl.recording.writer import LogWriter
+    from forcectl.runner import Runner
+
+    task = load(TASKS / "wipe_circle_sensorless.yaml", ["phases.wipe.path.circle.turns=0.02"])
+    log = LogWriter(tmp_path / "log.mcap")
+    runner = Runner(task, log)
+    reads: list[float] = []
+    inner = runner.sensing.read
+
+    def counting(q, qd, qdd, f, surface):
+        reads.append(runner.t)
+        return inner(q, qd, qdd, f, surface)
+
+    runner.sensing.read = counting  # type: ignore[method-assign]
+    assert runner.run().status == "completed"
+    log.close()
+    assert len(reads) == len(set(reads))  # never twice at the same time
+    assert len(reads) >= 100
+
+
+def test_friction_files_must_name_the_robots_joints(tmp_path: Path):
+    bad = tmp_path / "f.yaml"
+    bad.write_text("joints: {left_s9: {d_p: 1, tc_p: 1, d_n: 1, tc_n: 1}}\n")
+    with pytest.raises(SpecError, match=r"does not have: \['left_s9'\]"):
+        load(TASKS / "wipe_circle_sensorless.yaml", [f"sensing.true_friction={bad}"])
+
+
+def test_filter_and_correction_need_observer_sensing_and_explicit_offsets():
+    with pytest.raises(ValidationError, match="filter apply to mode: observer"):
+        SensingSpec(mode="ideal", filter=0.1)
+    with pytest.raises(ValidationError, match="alpha_y"):
+        CorrectionSpec()  # type: ignore[call-arg]

@@ -81,6 +81,26 @@ def _bag(path: Path, topics: dict[str, list[str]]) -> None:
         w.finish()
 
 
+def _bag_groups(path: Path, topic: str, groups: dict[tuple[str, ...], int]) -> None:
+    with path.open("wb") as f:
+        w = Writer(f)
+        schema = w.register_msgdef(JOINT_STATE, JOINT_STATE_MSGDEF)
+        ns = 1_000_000_000
+        for names, count in groups.items():
+            for _ in range(count):
+                ns += 4_000_000
+                stamp = {"sec": ns // 10**9, "nanosec": ns % 10**9}
+                msg = {
+                    "header": {"stamp": stamp, "frame_id": ""},
+                    "name": list(names),
+                    "position": [0.0] * len(names),
+                    "velocity": [],
+                    "effort": [],
+                }
+                w.write_message(topic, schema, msg, log_time=ns, publish_time=ns)
+        w.finish()
+
+
 def test_read_a_bag_and_its_errors(tmp_path: Path):
     _bag(tmp_path / "one.mcap", {"/arm/joint_states": ["j1", "j2"]})
     states = read_joint_states(tmp_path / "one.mcap")
@@ -88,6 +108,9 @@ def test_read_a_bag_and_its_errors(tmp_path: Path):
     np.testing.assert_allclose(states.t, 1.0 + 0.004 * np.arange(5))
     np.testing.assert_allclose(states.position[:, 0], 0.1 * np.arange(5))
     assert np.isnan(states.effort).all()
+    # a driver publishing two joint groups on one topic: the more frequent group is read
+    _bag_groups(tmp_path / "groups.mcap", "/robot/joint_states", {("j1", "j2"): 5, ("head",): 2})
+    assert read_joint_states(tmp_path / "groups.mcap").names == ["j1", "j2"]
     _bag(tmp_path / "two.mcap", {"/a/joint_states": ["j"], "/b/joint_states": ["j"]})
     with pytest.raises(ForcectlError, match=r"several .* pick one with --topic"):
         read_joint_states(tmp_path / "two.mcap")
