@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forcectl.constraints import ClosedLoopIK, CycleContext, JointTarget, NormalPosition, PathState
+from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
     FramePose,
@@ -25,17 +25,15 @@ from forcectl.model.frames import (
     normal_kinematics,
     tool_state,
 )
-from forcectl.monitor import PathWatch
-from forcectl.paths import Circle, Path, path_from_spec
+from forcectl.phase_run import PhaseRun, enter_phase, until_text
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.sensing import ForceReading, make_sensing
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
-from forcectl.spec import task as ts
 from forcectl.stack import CompiledTask, Phase
-from forcectl.trajectory import PlannedStep, Planner
+from forcectl.trajectory import PlannedStep
 
 EXIT_OK = 0
 EXIT_CRASH = 1
@@ -62,21 +60,6 @@ class _Abort(Exception):
     def __init__(self, kind: str, message: str) -> None:
         super().__init__(message)
         self.kind = kind
-
-
-@dataclass
-class _PhaseRun:
-    phase: Phase
-    start_t: float
-    planner: Planner
-    path: Path | None = None
-    frame: FramePose | None = None
-    orientation_ref: np.ndarray | None = None
-    clik_rows: np.ndarray | None = None
-    on_surface: bool = False
-    """Waviness (5.24) applies: a circle in the surface frame."""
-    watch: PathWatch | None = None
-    solver_warned: bool = False
 
 
 class Runner:
@@ -130,71 +113,14 @@ class Runner:
         self.warnings.append(message)
         self._event("warning", message, phase)
 
-    def _enter(self, phase: Phase) -> _PhaseRun:
-        self.plant.reset_path()
-        model = self.model
-        if phase.joint_target is not None:
-            planner = Planner(
-                self.Ts,
-                phase.joint_target,
-                phase.spec.speed * model.vel_max[phase.active],
-                model.acc_max[phase.active],
-            )
-            run = _PhaseRun(phase, self.t, planner)
-        else:
-            assert phase.spec.path is not None and phase.path_limits is not None
-            model.update(self.plant.q, self.plant.qd)
-            surface = self.task.surface.pose(model)
-            frame = (
-                surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
-            )
-            p, R = model.tool_pose(self.arm)
-            start = frame.to_local(p)
-            path = path_from_spec(phase.spec.path, start, frame.to_local(surface.position))
-            lim = phase.path_limits
-            planner = Planner(
-                self.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max])
-            )
-            rows = sorted(
-                {
-                    int(i)
-                    for level in phase.stack.levels
-                    for c in level.constraints
-                    if isinstance(c, ClosedLoopIK) and not isinstance(c, NormalPosition)
-                    for i in c.index
-                    if i < 3
-                }
-            )
-            run = _PhaseRun(
-                phase,
-                self.t,
-                planner,
-                path,
-                frame,
-                xzx_from_matrix(frame.rotation.T @ R),
-                np.array(rows, dtype=int),
-                on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
-                watch=PathWatch(phase.name, self.spec.path_error_warning, lim.sd_max),
-            )
+    def _enter(self, phase: Phase) -> PhaseRun:
+        run = enter_phase(self.task, phase, self.plant, self.t)
         self._event(
             "phase_start",
             f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'",
             phase.name,
         )
         return run
-
-    def _ended(self, run: _PhaseRun, finished: bool, force: float) -> bool:
-        until = run.phase.until
-        if isinstance(until, ts.UntilTime):
-            return self.t - run.start_t >= until.time - 1e-12
-        if until == "contact":
-            return force > self.spec.sensing.contact_threshold
-        if until == "path_done":
-            # ṡ >= 0 (4.67): a path end passed at rest is done even if the planner,
-            # whose target is behind, never reports it
-            passed = run.path is not None and self.plant.s >= run.path.s_end
-            return (finished or passed) and abs(self.plant.sd) < 1e-3
-        return finished and float(np.max(np.abs(self.plant.qd))) < 1e-3  # motion_done
 
     # --- the loop ----------------------------------------------------------------------
 
@@ -228,7 +154,7 @@ class Runner:
                 self._event("crash", message, phases[index].name)
             return Outcome("crashed", EXIT_CRASH, message, self.warnings, detail)
 
-    def _cycle(self, run: _PhaseRun, index: int, cycle: int) -> tuple[bool, _PhaseRun, int]:
+    def _cycle(self, run: PhaseRun, index: int, cycle: int) -> tuple[bool, PhaseRun, int]:
         c0 = time.perf_counter()
         model, plant, phase = self.model, self.plant, run.phase
         model.update(plant.q, plant.qd)
@@ -251,10 +177,10 @@ class Runner:
             step = run.planner.step(np.array([plant.s]), np.array([plant.sd]))
         else:
             step = run.planner.step(plant.q[active], plant.qd[active])
-        if self._ended(run, step.finished, f_meas):
-            self._event(
-                "phase_end", f"'{phase.name}' ended: {_until_text(phase.until)}", phase.name
-            )
+        if run.ended(
+            self.t, self.plant, step.finished, f_meas, self.spec.sensing.contact_threshold
+        ):
+            self._event("phase_end", f"'{phase.name}' ended: {until_text(phase.until)}", phase.name)
             if index + 1 >= len(self.task.phases):
                 return True, run, index
             index += 1
@@ -265,7 +191,7 @@ class Runner:
         if self.t - run.start_t > phase.spec.timeout:
             raise _Abort(
                 "timeout",
-                f"phase '{phase.name}' did not reach '{_until_text(phase.until)}' within "
+                f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
                 f"{phase.spec.timeout:g} s",
             )
         ctx, tool = self._context(run, step, f_meas, normal)
@@ -308,7 +234,7 @@ class Runner:
         return False, run, index
 
     def _context(
-        self, run: _PhaseRun, step: PlannedStep, f_meas: float, normal: NormalKinematics
+        self, run: PhaseRun, step: PlannedStep, f_meas: float, normal: NormalKinematics
     ) -> tuple[CycleContext, ToolState | None]:
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
@@ -340,7 +266,7 @@ class Runner:
 
     # --- monitoring and recording --------------------------------------------------
 
-    def _path_error(self, run: _PhaseRun, tool: ToolState) -> float | None:
+    def _path_error(self, run: PhaseRun, tool: ToolState) -> float | None:
         """‖g(s) − p‖ over the CLIK's position rows [m] (None when it has none)."""
         assert run.path is not None and run.clik_rows is not None
         if not run.clik_rows.size:
@@ -350,7 +276,7 @@ class Runner:
 
     def _record(
         self,
-        run: _PhaseRun,
+        run: PhaseRun,
         ctx: CycleContext,
         tool: ToolState | None,
         solution: Solution,
@@ -421,7 +347,3 @@ class Runner:
             self.t += self.Ts
             self.rec.joint_state(self.t, phase_name, plant.q, plant.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)
-
-
-def _until_text(until: ts.Until) -> str:
-    return f"time {until.time:g} s" if isinstance(until, ts.UntilTime) else str(until)

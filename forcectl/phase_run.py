@@ -1,0 +1,107 @@
+"""One phase while it runs: its planner, path and frame, and when it is over (§5.1).
+
+``enter_phase`` sets a phase up from the plant's state: a joint move gets a joint-space
+planner at ``speed`` times the velocity limits; a path phase gets its path ``g(s)`` from the
+tool's current position in the path frame, a planner on ``s`` within the path limits, the
+orientation to hold, the CLIK position rows (for the path error) and a ``PathWatch``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from forcectl.constraints import ClosedLoopIK, NormalPosition
+from forcectl.model.euler import xzx_from_matrix
+from forcectl.model.frames import FramePose
+from forcectl.monitor import PathWatch
+from forcectl.paths import Circle, Path, path_from_spec
+from forcectl.sim.plant import Plant
+from forcectl.spec import task as ts
+from forcectl.stack import CompiledTask, Phase
+from forcectl.trajectory import Planner
+
+
+@dataclass
+class PhaseRun:
+    phase: Phase
+    start_t: float
+    planner: Planner
+    path: Path | None = None
+    frame: FramePose | None = None
+    orientation_ref: np.ndarray | None = None
+    clik_rows: np.ndarray | None = None
+    on_surface: bool = False
+    """Waviness (5.24) applies: a circle in the surface frame."""
+    watch: PathWatch | None = None
+    solver_warned: bool = False
+
+    def ended(
+        self, t: float, plant: Plant, finished: bool, force: float, contact_threshold: float
+    ) -> bool:
+        """Whether the phase's ``until`` is met at time ``t`` [s]."""
+        until = self.phase.until
+        if isinstance(until, ts.UntilTime):
+            return t - self.start_t >= until.time - 1e-12
+        if until == "contact":
+            return force > contact_threshold
+        if until == "path_done":
+            # ṡ >= 0 (4.67): a path end passed at rest is done even if the planner,
+            # whose target is behind, never reports it
+            passed = self.path is not None and plant.s >= self.path.s_end
+            return (finished or passed) and abs(plant.sd) < 1e-3
+        return finished and float(np.max(np.abs(plant.qd))) < 1e-3  # motion_done
+
+
+def _clik_position_rows(phase: Phase) -> np.ndarray:
+    """The path-frame position rows (x, y, z) the phase's CLIK constraints hold."""
+    rows = {
+        int(i)
+        for level in phase.stack.levels
+        for c in level.constraints
+        if isinstance(c, ClosedLoopIK) and not isinstance(c, NormalPosition)
+        for i in c.index
+        if i < 3
+    }
+    return np.array(sorted(rows), dtype=int)
+
+
+def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> PhaseRun:
+    """Set ``phase`` up from the plant's state at time ``t``."""
+    plant.reset_path()
+    model = task.model
+    if phase.joint_target is not None:
+        planner = Planner(
+            task.Ts,
+            phase.joint_target,
+            phase.spec.speed * model.vel_max[phase.active],
+            model.acc_max[phase.active],
+        )
+        return PhaseRun(phase, t, planner)
+    assert phase.spec.path is not None and phase.path_limits is not None
+    spec = task.task.spec
+    model.update(plant.q, plant.qd)
+    surface = task.surface.pose(model)
+    frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
+    p, R = model.tool_pose(spec.task_arm)
+    path = path_from_spec(phase.spec.path, frame.to_local(p), frame.to_local(surface.position))
+    lim = phase.path_limits
+    planner = Planner(
+        task.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max])
+    )
+    return PhaseRun(
+        phase,
+        t,
+        planner,
+        path,
+        frame,
+        xzx_from_matrix(frame.rotation.T @ R),
+        _clik_position_rows(phase),
+        on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
+        watch=PathWatch(phase.name, spec.path_error_warning, lim.sd_max),
+    )
+
+
+def until_text(until: ts.Until) -> str:
+    return f"time {until.time:g} s" if isinstance(until, ts.UntilTime) else str(until)
