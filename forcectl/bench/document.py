@@ -13,7 +13,7 @@ import numpy as np
 
 from forcectl.bench.study import Recorded
 from forcectl.compare.replay import StackReplay, summarise
-from forcectl.report.document import clean_json, markdown_table
+from forcectl.report.document import clean_json, fmt_us, markdown_table
 from forcectl.report.figures import BACKEND_COLORS, pyplot, save_figure
 
 RECORDED_HEADER = [
@@ -31,13 +31,7 @@ AGREEMENT_HEADER = ["backend", "failed", "not honoured", "agree", "worse", "bett
 Table = tuple[list[str], list[list[str]]]
 
 
-def _us(seconds: float | None) -> str:
-    if seconds is None or not np.isfinite(seconds):
-        return "–"
-    return f"{seconds * 1e6:.0f}"
-
-
-def _median_us(stack: StackReplay, backend: str) -> float:
+def _medianfmt_us(stack: StackReplay, backend: str) -> float:
     return float(np.median(stack.backends[backend].times)) * 1e6
 
 
@@ -71,10 +65,12 @@ def _scaling_table(stacks: Sequence[StackReplay], values: Sequence[int], what: s
     """One row per value of the parameter, one column per backend, and the growth."""
     backends = list(stacks[0].backends)
     rows = [
-        [str(v), *(f"{_median_us(s, b):.0f}" for b in backends)]
+        [str(v), *(f"{_medianfmt_us(s, b):.0f}" for b in backends)]
         for v, s in zip(values, stacks, strict=True)
     ]
-    growth = [f"{_median_us(stacks[-1], b) / _median_us(stacks[0], b):.1f}×" for b in backends]
+    growth = [
+        f"{_medianfmt_us(stacks[-1], b) / _medianfmt_us(stacks[0], b):.1f}×" for b in backends
+    ]
     rows.append(["last/first", *growth])
     return [what, *backends], rows
 
@@ -105,9 +101,9 @@ def _recorded_table(runs: Sequence[Recorded]) -> Table:
                 [
                     task,
                     backend,
-                    _us(t["median"]),
-                    _us(t["p99"]),
-                    _us(t["max"]),
+                    fmt_us(t["median"]),
+                    fmt_us(t["p99"]),
+                    fmt_us(t["max"]),
                     str(b["failures"]),
                     str(b["statuses"].get("hierarchy_not_honoured", 0)),
                     f"{b['agree']}/{b['compared']}",
@@ -162,7 +158,7 @@ def write_bench(
         tables[f"agreement with the reference, {title} study"] = agreement
         data[f"scaling_{title}"] = {
             "values": list(values),
-            "median_us": {b: [_median_us(s, b) for s in stacks] for b in stacks[0].backends},
+            "median_us": {b: [_medianfmt_us(s, b) for s in stacks] for b in stacks[0].backends},
             "agreement": summarise(stacks)["backends"],
         }
         lines += [

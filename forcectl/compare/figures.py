@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -96,10 +97,7 @@ def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
             label="bounds" if first else None,
         )
         ax.plot(t, run.log.column("/force", "upper"), color="k", lw=0.5, ls=":")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("true normal force [N]")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    _finish_overlay(ax, "true normal force [N]")
     save_figure(fig, path)
 
 
@@ -108,12 +106,21 @@ def path_error_overlay(runs: Sequence[BackendRun], path: Path) -> None:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 3.4))
     for run in runs:
-        t = run.log.column("/tool", "t")
         e = run.log.column("/tool", "path_error") * 1000
-        ax.plot(t, np.where(e > 0, e, np.nan), lw=1.0, color=_color(run.backend), label=run.backend)
+        ax.plot(
+            run.log.column("/tool", "t"),
+            np.where(e > 0, e, np.nan),
+            lw=1.0,
+            color=_color(run.backend),
+            label=run.backend,
+        )
     ax.set_yscale("log")
+    _finish_overlay(ax, "path error [mm]")
+    save_figure(fig, path)
+
+
+def _finish_overlay(ax: Any, ylabel: str) -> None:
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("path error [mm]")
+    ax.set_ylabel(ylabel)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    save_figure(fig, path)

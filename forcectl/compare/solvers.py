@@ -20,7 +20,7 @@ from forcectl.compare.closed_loop import BackendRun, run_each, summarise_run
 from forcectl.compare.replay import AGREE_TOL, REFERENCE, StackReplay, replay, summarise
 from forcectl.errors import ForcectlError
 from forcectl.recording.reader import read_log
-from forcectl.report.document import clean_json, fmt, markdown_table
+from forcectl.report.document import clean_json, fmt, fmt_us, markdown_table
 from forcectl.solvers import available_solvers, get_solver, unavailable_solvers
 
 OPEN_HEADER = [
@@ -149,12 +149,6 @@ def _open_loop(
     return _open_loop_document(summary, stacks, out_dir, notes)
 
 
-def _us(seconds: float | None) -> str:
-    if seconds is None or not np.isfinite(seconds):
-        return "–"
-    return f"{seconds * 1e6:.0f}"
-
-
 def _first_worse(summary: dict[str, Any], name: str) -> str:
     """The phase/level where the backend most often first falls behind the reference."""
     counts: dict[str, int] = {}
@@ -175,9 +169,9 @@ def _open_rows(summary: dict[str, Any]) -> list[list[str]]:
         rows.append(
             [
                 name,
-                _us(b["time"]["median"]),
-                _us(b["time"]["p99"]),
-                _us(b["time"]["max"]),
+                fmt_us(b["time"]["median"]),
+                fmt_us(b["time"]["p99"]),
+                fmt_us(b["time"]["max"]),
                 str(b["failures"]),
                 str(b["statuses"].get("hierarchy_not_honoured", 0)),
                 f"{b['agree']}/{b['compared']}",
@@ -282,8 +276,8 @@ def _closed_rows(summary: dict[str, Any]) -> list[list[str]]:
                 fmt(_worst(b["phases"], "path_error_max"), 1e3, digits=2),
                 fmt(lim.get("position_min_margin"), digits=2),
                 fmt(lim.get("acceleration_max_ratio"), digits=3),
-                f"{_us(b['solve_time']['median'])}/{_us(b['solve_time']['p99'])}",
-                f"{_us(b['cycle_time']['median'])}/{_us(b['cycle_time']['p99'])}",
+                f"{fmt_us(b['solve_time']['median'])}/{fmt_us(b['solve_time']['p99'])}",
+                f"{fmt_us(b['cycle_time']['median'])}/{fmt_us(b['cycle_time']['p99'])}",
             ]
         )
     return rows

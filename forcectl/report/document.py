@@ -18,6 +18,13 @@ def fmt(value: Any, scale: float = 1.0, digits: int = 3) -> str:
     return f"{value * scale:.{digits}g}"
 
 
+def fmt_us(seconds: float | None) -> str:
+    """A time in whole microseconds; "–" when there is none."""
+    if seconds is None or not math.isfinite(seconds):
+        return "–"
+    return f"{seconds * 1e6:.0f}"
+
+
 def clean_json(obj: Any) -> Any:
     """NaN -> None, so summary.json is strict JSON."""
     if isinstance(obj, float):
