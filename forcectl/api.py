@@ -19,7 +19,7 @@ from typing import Any
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
-from forcectl.runner import Outcome, Progress, Runner
+from forcectl.run.loop import Outcome, Progress, Runner
 from forcectl.solvers import get_solver
 from forcectl.spec import load_task
 from forcectl.stack import CompiledTask, compile_task

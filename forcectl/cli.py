@@ -358,7 +358,7 @@ def identify_friction(
 
     from forcectl import api
     from forcectl.errors import ForcectlError
-    from forcectl.identify import TABLE_HEADER, identify_log, write_identification
+    from forcectl.identify.workflow import TABLE_HEADER, identify_log, write_identification
 
     path = log
     if log.is_dir():  # a forcectl run folder, or a rosbag2 folder with one .mcap file

@@ -27,9 +27,9 @@ from forcectl.constraints import (
     PathTracking,
 )
 from forcectl.errors import SpecError
+from forcectl.estimation.sensing import make_sensing
 from forcectl.model.robot import RobotModel
-from forcectl.model.surface import Surface
-from forcectl.sensing import make_sensing
+from forcectl.sim.surface import Surface
 from forcectl.solvers import HierarchicalProblem, Level
 from forcectl.solvers.registry import known_solvers
 from forcectl.spec import LoadedTask

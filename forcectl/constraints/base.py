@@ -5,12 +5,25 @@ from __future__ import annotations
 import abc
 import functools
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from forcectl.model.frames import NormalKinematics, ToolState
-from forcectl.paths import Path
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
+
+
+class PathCurve(Protocol):
+    """A geometric path g(s) in its frame, with G = ∂g/∂s and ∂G/∂s (4.49–4.51)."""
+
+    @property
+    def s_end(self) -> float: ...
+
+    def g(self, s: float) -> Vector: ...
+
+    def G(self, s: float) -> Vector: ...
+
+    def dG(self, s: float) -> Vector: ...
 
 
 @dataclass(frozen=True)
@@ -31,7 +44,7 @@ class Rows:
 class PathState:
     """The path abscissa now and the planner's next reference (§1 of the digest)."""
 
-    path: Path
+    path: PathCurve
     s: float
     sd: float
     s_ref: float

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from forcectl.constraints.base import Constraint, CycleContext, Rows, identity_rows
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 
 def position_upper_bound(q: Vector, qd: Vector, q_sup: Vector, a: Vector, Ts: float) -> Vector:

@@ -8,7 +8,7 @@ import numpy as np
 
 from forcectl.constraints.base import Constraint, CycleContext, Rows, require_path
 from forcectl.model.euler import wrap_angle
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 ROW_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 SIGMA_MIN = 1e-2
 """Singular values of J below this are damped in ``external_wrench``."""

@@ -20,7 +20,7 @@ import numpy as np
 import yaml
 
 from forcectl.errors import SpecError
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 BAND = 0.01
 """Half-width of the linear band around q̇ = 0 [rad/s] (6.11)."""

@@ -26,7 +26,7 @@ from forcectl.errors import ForcectlError
 from forcectl.estimation.conditioning import weighted_deadzone
 from forcectl.estimation.friction import BAND, FrictionModel, regressor
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 MIN_SAMPLES = 50
 """Samples needed beyond the band, on each side, to identify a joint."""

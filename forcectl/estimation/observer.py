@@ -26,7 +26,7 @@ import numpy as np
 
 from forcectl.estimation.friction import FrictionModel
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 DEFAULT_GAIN = 50.0
 """K_o [1/s] of the experiments (7.1)."""

@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from forcectl.model.robot import RobotModel
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 
 class RobotDynamics:

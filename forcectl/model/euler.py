@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 
 def rot_x(a: float) -> Matrix:

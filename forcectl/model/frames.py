@@ -8,7 +8,7 @@ import numpy as np
 
 from forcectl.model.euler import analytic_map, analytic_map_rate, xzx_from_matrix
 from forcectl.model.robot import RobotModel
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 
 @dataclass(frozen=True)

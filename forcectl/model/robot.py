@@ -15,8 +15,8 @@ import numpy as np
 import pinocchio as pin
 
 from forcectl.errors import SpecError
-from forcectl.solvers.problem import Matrix, Vector
 from forcectl.spec.robot import RobotSpec
+from forcectl.types import Matrix, Vector
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 

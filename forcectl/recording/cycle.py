@@ -10,7 +10,7 @@ from forcectl.recording.problems import encode_problem
 from forcectl.recording.ros2 import encode_joint_state
 from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter
 from forcectl.solvers import HierarchicalProblem, Solution
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 
 class CycleRecorder:

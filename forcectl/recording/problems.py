@@ -12,7 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.solvers.problem import HierarchicalProblem, Level, Vector
+from forcectl.solvers.problem import HierarchicalProblem, Level
+from forcectl.types import Vector
 
 
 def _pack(a: np.ndarray) -> str:

@@ -20,7 +20,7 @@ import numpy as np
 from mcap.reader import make_reader
 
 from forcectl.errors import ForcectlError
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 JOINT_STATE = "sensor_msgs/msg/JointState"
 JOINT_STATE_MSGDEF = """std_msgs/Header header

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 
 class Plant:

@@ -13,7 +13,7 @@ import numpy as np
 
 from forcectl.estimation.friction import FrictionModel
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.solvers.problem import Matrix, Vector
+from forcectl.types import Matrix, Vector
 
 
 class JointTorqueSensor:

@@ -13,8 +13,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-Vector = NDArray[np.float64]
-Matrix = NDArray[np.float64]
+from forcectl.types import Matrix, Vector
+
+__all__ = ["HierarchicalProblem", "Level", "Matrix", "Solution", "SolveStatus", "Vector"]
 
 
 def _as_matrix(a: object) -> Matrix:

@@ -383,7 +383,7 @@ class TaskSpec(Strict):
     phases: list[PhaseSpec] = Field(min_length=1)
     path_error_warning: Positive = 0.01
     """Warn once per phase when the tool's position error on the path exceeds this [m]
-    (or when the path stalls: see ``forcectl.monitor``)."""
+    (or when the path stalls: see ``forcectl.run.monitor``)."""
 
     @field_validator("sensing", mode="before")
     @classmethod

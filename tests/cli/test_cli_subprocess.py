@@ -9,7 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from clirun import forcectl
+
+from tests.clirun import forcectl
 
 CORPUS = Path(__file__).resolve().parent.parent / "corpus"
 

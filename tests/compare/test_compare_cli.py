@@ -6,9 +6,9 @@ import json
 from pathlib import Path
 
 import pytest
-from clirun import forcectl
 
 from forcectl.recording.reader import read_log
+from tests.clirun import forcectl
 
 TASK = Path(__file__).resolve().parents[2] / "tasks" / "wipe_circle.yaml"
 SHORT = "phases.wipe.path.circle.turns=0.02"

@@ -8,7 +8,7 @@ import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.model.frames import NormalKinematics, ToolState
-from forcectl.paths import Circle, Path
+from forcectl.run.paths import Circle, Path
 
 TS = 0.004
 N = 7

@@ -6,10 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 
 from forcectl.constraints import CartesianLimits
 from forcectl.constraints.base import ContextError
+from tests.constraints.ctxhelp import TS, random_context
 
 
 def test_bounds_are_4_65_4_66_combined_by_4_69() -> None:

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 
 from forcectl.constraints import ForceBounds, ForceReference
 from forcectl.constraints.base import ContextError, CycleContext
 from forcectl.model.frames import NormalKinematics
+from tests.constraints.ctxhelp import TS, random_context
 
 D1, D2, K = 0.3, 0.004, 800.0
 

@@ -7,12 +7,12 @@ from dataclasses import dataclass
 import hypothesis.extra.numpy as hnp
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from forcectl.constraints import JointLimits
 from forcectl.constraints.joint_limits import braking_bounds
+from tests.constraints.ctxhelp import TS, random_context
 
 TOL = 1e-9
 

@@ -6,12 +6,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from ctxhelp import random_context
 
 from forcectl.constraints import ClosedLoopIK, CycleContext, NormalPosition
 from forcectl.constraints.base import ContextError
 from forcectl.model.euler import wrap_angle
-from forcectl.paths import Circle, Segment
+from forcectl.run.paths import Circle, Segment
+from tests.constraints.ctxhelp import random_context
 
 ALL = ["x", "y", "z", "rx", "ry", "rz"]
 

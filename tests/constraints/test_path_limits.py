@@ -6,10 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 
 from forcectl.constraints import PathLimits
 from forcectl.constraints.base import ContextError, CycleContext
+from tests.constraints.ctxhelp import TS, random_context
 
 
 def with_sd(ctx: CycleContext, sd: float) -> CycleContext:

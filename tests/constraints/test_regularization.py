@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 
 from forcectl.constraints import MinJointVelocity
+from tests.constraints.ctxhelp import TS, random_context
 
 
 @pytest.mark.parametrize("n_paths", [0, 1])

@@ -6,10 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from ctxhelp import TS, random_context
 
 from forcectl.constraints import JointReference, PathTracking
 from forcectl.constraints.base import ContextError
+from tests.constraints.ctxhelp import TS, random_context
 
 
 @pytest.mark.parametrize(("qp", "qv"), [(0.01, 1.0), (2.0, 0.3)])

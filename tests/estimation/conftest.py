@@ -1,11 +1,8 @@
-"""Makes the sibling test modules (``test_friction``'s table) importable."""
+"""Shared fixtures of the estimation tests: Baxter's dynamics."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import pytest
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_friction import TABLE_7_1
 
 from forcectl.estimation.conditioning import (
     apply_component_deadzones,
@@ -13,6 +12,7 @@ from forcectl.estimation.conditioning import (
     weighted_deadzone,
     weighted_norm,
 )
+from tests.estimation.test_friction import TABLE_7_1
 
 
 def test_weighted_deadzone_of_table_7_1_follows_6_16():

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ROBOTS
 
 from forcectl.estimation.friction import load_friction
 from forcectl.estimation.identification import (
@@ -13,6 +12,7 @@ from forcectl.estimation.identification import (
     identify_friction,
 )
 from forcectl.sim.torques import JointTorqueSensor
+from tests.locations import ROBOTS
 
 TS = 0.004
 

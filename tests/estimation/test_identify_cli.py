@@ -8,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from clirun import forcectl
 
 from forcectl.api import load, run
 from forcectl.estimation.friction import load_friction
+from tests.clirun import forcectl
 
 ROOT = Path(__file__).resolve().parents[2]
 TRUE = load_friction(ROOT / "robots" / "baxter_friction.yaml")

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ROBOTS
 
 from forcectl.estimation.friction import load_friction
 from forcectl.estimation.observer import MomentumObserver
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.sim.torques import JointTorqueSensor
+from tests.locations import ROBOTS
 
 TS = 0.004
 K_O = 50.0

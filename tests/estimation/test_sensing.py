@@ -10,7 +10,7 @@ from pydantic import ValidationError
 
 from forcectl.api import load, run
 from forcectl.errors import SpecError
-from forcectl.sensing import correct_onto_normal
+from forcectl.estimation.sensing import correct_onto_normal
 from forcectl.spec.task import CorrectionSpec, SensingSpec
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
@@ -75,7 +75,7 @@ def test_the_state_is_read_once_per_plant_step(tmp_path: Path):
     """A cycle that only switches phase does not step the plant: reading the torques again
     would integrate a cycle that never happened into the observer."""
     from forcectl.recording.writer import LogWriter
-    from forcectl.runner import Runner
+    from forcectl.run.loop import Runner
 
     task = load(TASKS / "wipe_circle_sensorless.yaml", ["phases.wipe.path.circle.turns=0.02"])
     log = LogWriter(tmp_path / "log.mcap")

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from conftest import ROBOTS
 
 from forcectl.estimation.friction import load_friction
 from forcectl.sim.torques import JointTorqueSensor
+from tests.locations import ROBOTS
 
 
 def test_torque_is_inverse_dynamics_plus_friction_minus_contact(baxter_dynamics):

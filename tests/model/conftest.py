@@ -1,13 +1,10 @@
-"""Robot models for the model tests; makes the shared ``fdhelp`` module importable."""
+"""Robot models for the model tests (finite differences live in ``fdhelp``)."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import load_robot

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from fdhelp import line_derivatives
 
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.robot import RobotModel
+from tests.model.fdhelp import line_derivatives
 
 
 def _state(robot: RobotModel, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from fdhelp import vee
 
 from forcectl.model.euler import (
     analytic_map,
@@ -18,6 +17,7 @@ from forcectl.model.euler import (
     wrap_angle,
     xzx_from_matrix,
 )
+from tests.model.fdhelp import vee
 
 RNG_SEED = 20140101
 

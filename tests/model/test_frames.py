@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fdhelp import central_diff, line_derivatives
 
 from forcectl.model.euler import matrix_from_xzx, rpy_matrix, wrap_angle, xzx_from_matrix
 from forcectl.model.frames import FramePose, normal_kinematics, tool_state
 from forcectl.model.robot import RobotModel
+from tests.model.fdhelp import central_diff, line_derivatives
 
 PANDA_Q = np.array([-0.0044, 0.2061, 0.0042, -2.4011, -0.0017, 2.6072, 0.5347])
 BAXTER_Q = np.array([0.3, -0.5, 0.2, 1.2, -0.3, 0.9, 0.4, -0.3, -0.4, 0.1, 1.0, 0.2, 0.8, -0.5])

@@ -1,13 +1,8 @@
-"""Shared fixtures for the solver tests; makes ``reference`` and ``problems`` importable."""
+"""Shared fixtures for the solver tests (problems and the reference in sibling modules)."""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from forcectl.solvers.registry import available_solvers, get_solver
 

@@ -18,7 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from problems import (
+
+from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
+from forcectl.solvers.registry import STRICT_BACKENDS, available_solvers, get_solver, known_solvers
+from tests.solvers.problems import (
     equality_stack,
     equality_stack_as_pairs,
     expected_problem,
@@ -27,16 +30,13 @@ from problems import (
     row_normalised,
     unsatisfiable_problem,
 )
-from reference import (
+from tests.solvers.reference import (
     ReferenceSolution,
     assert_same_hierarchy,
     nested_pinv_solution,
     reference_solve,
     weighted_lstsq_under_equalities,
 )
-
-from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
-from forcectl.solvers.registry import STRICT_BACKENDS, available_solvers, get_solver, known_solvers
 
 INF = np.inf
 BACKENDS = available_solvers()

@@ -9,23 +9,23 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from problems import (
+
+from forcectl.errors import SolverUnavailable
+from forcectl.solvers.problem import HierarchicalProblem, Level, SolveStatus
+from forcectl.solvers.registry import available_solvers, get_solver
+from tests.solvers.problems import (
     equality_stack,
     equality_stack_as_pairs,
     random_mixed_problem,
     robot_like_problem,
     unsatisfiable_problem,
 )
-from reference import (
+from tests.solvers.reference import (
     assert_matches_reference,
     nested_pinv_solution,
     reference_solve,
     weighted_lstsq_under_equalities,
 )
-
-from forcectl.errors import SolverUnavailable
-from forcectl.solvers.problem import HierarchicalProblem, Level, SolveStatus
-from forcectl.solvers.registry import available_solvers, get_solver
 
 INF = np.inf
 

@@ -11,11 +11,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from problems import expected_problem
-from reference import assert_matches_reference, reference_solve
 
 from forcectl.api import load, run
 from forcectl.solvers import HierarchicalProblem, SolveStatus, available_solvers, get_solver
+from tests.solvers.problems import expected_problem
+from tests.solvers.reference import assert_matches_reference, reference_solve
 
 TASK = Path(__file__).resolve().parents[2] / "tasks" / "wipe_circle.yaml"
 SAMPLES = 36

@@ -5,15 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from problems import equality_stack, equality_stack_as_pairs, random_mixed_problem
-from reference import (
+
+from forcectl.solvers.problem import HierarchicalProblem, Level
+from tests.solvers.problems import equality_stack, equality_stack_as_pairs, random_mixed_problem
+from tests.solvers.reference import (
     assert_same_hierarchy,
     nested_pinv_solution,
     reference_solve,
     weighted_lstsq_under_equalities,
 )
-
-from forcectl.solvers.problem import HierarchicalProblem, Level
 
 INF = np.inf
 TOL = 1e-6

@@ -37,8 +37,8 @@ from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose
 from forcectl.model.robot import RobotModel
 from forcectl.sim.torques import JointTorqueSensor
-from forcectl.solvers.problem import Vector
 from forcectl.spec.task import CorrectionSpec, SensingSpec
+from forcectl.types import Vector
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcectl.solvers.problem import Vector
 from forcectl.spec.task import PathSpec
+from forcectl.types import Vector
 
 
 @dataclass(frozen=True)

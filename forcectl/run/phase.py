@@ -15,12 +15,12 @@ import numpy as np
 from forcectl.constraints import ClosedLoopIK, NormalPosition
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose
-from forcectl.monitor import PathWatch
-from forcectl.paths import Circle, Path, path_from_spec
+from forcectl.run.monitor import PathWatch
+from forcectl.run.paths import Circle, Path, path_from_spec
+from forcectl.run.planner import Planner
 from forcectl.sim.plant import Plant
 from forcectl.spec import task as ts
 from forcectl.stack import CompiledTask, Phase
-from forcectl.trajectory import Planner
 
 
 @dataclass

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import ruckig
 
-from forcectl.trajectory import Planner
+from forcectl.run.planner import Planner
 
 TS = 0.004
 # A joint exactly on its braking curve: v²/2a = 0.0837 rad, 0.0837 rad from the target

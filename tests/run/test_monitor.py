@@ -1,6 +1,6 @@
 """PathWatch: one warning per phase, for a growing error or a stalled path."""
 
-from forcectl.monitor import PathWatch
+from forcectl.run.monitor import PathWatch
 
 TS = 0.004
 

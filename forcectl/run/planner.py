@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import ruckig
 
-from forcectl.solvers.problem import Vector
+from forcectl.types import Vector
 
 
 @dataclass(frozen=True)

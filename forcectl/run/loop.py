@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
+from forcectl.estimation.sensing import ForceReading, make_sensing
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
     FramePose,
@@ -25,15 +26,14 @@ from forcectl.model.frames import (
     normal_kinematics,
     tool_state,
 )
-from forcectl.phase_run import PhaseRun, enter_phase, until_text
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
-from forcectl.sensing import ForceReading, make_sensing
+from forcectl.run.phase import PhaseRun, enter_phase, until_text
+from forcectl.run.planner import PlannedStep
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
 from forcectl.stack import CompiledTask, Phase
-from forcectl.trajectory import PlannedStep
 
 EXIT_OK = 0
 EXIT_CRASH = 1

@@ -1,0 +1,1 @@
+"""``forcectl identify-friction``: friction parameters and deadzones from logged motions."""

@@ -1,8 +1,0 @@
-"""Makes the shared ``ctxhelp`` module (hand-built cycle contexts) importable."""
-
-from __future__ import annotations
-
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
