@@ -20,7 +20,7 @@ from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
 from forcectl.run.loop import Outcome, Progress, Runner
-from forcectl.solvers import get_solver
+from forcectl.solvers import Backend, get_solver
 from forcectl.spec import load_task
 from forcectl.stack import CompiledTask, compile_task
 
@@ -55,7 +55,7 @@ def new_run_dir(results: Path, name: str) -> Path:
 def run(
     task: CompiledTask,
     results: str | Path = "results",
-    solver: str | None = None,
+    solver: str | Backend | None = None,
     progress: Progress | None = None,
     should_stop: Callable[[], bool] | None = None,
     record_problems: bool = False,
@@ -66,9 +66,13 @@ def run(
     ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
     ``time_limit`` [s of simulated time] stops the run as failed once passed.
+    ``solver`` is a backend name (default: the task's) or a backend object.
     """
     spec = task.task.spec
-    backend = get_solver(solver or spec.solver)
+    if solver is None or isinstance(solver, str):
+        backend = get_solver(solver or spec.solver)
+    else:
+        backend = solver
     name = task.task.path.stem
     out_dir = new_run_dir(Path(results), name)
     log = LogWriter(out_dir / "log.mcap")
