@@ -6,39 +6,33 @@ stability (4.27–4.28). Every failure is a ``SpecError`` naming the file, line 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from forcectl.analysis.stability import force_loop_poles, loop_poles
 from forcectl.constraints import (
-    CartesianLimits,
-    ClosedLoopIK,
+    CONSTRAINTS,
+    PHASE_PROVIDES,
+    CompileEnv,
     Constraint,
     CycleContext,
-    ForceBounds,
-    ForceReference,
-    JointLimits,
-    JointReference,
-    MinJointVelocity,
-    NormalPosition,
-    PathLimits,
-    PathTracking,
+    ForceTarget,
+    SpecProblem,
 )
 from forcectl.errors import SpecError
-from forcectl.estimation.sensing import make_sensing
+from forcectl.estimation.sensing import SensingSetup, load_sensing
 from forcectl.model.robot import RobotModel
-from forcectl.sim.surface import Surface
+from forcectl.sim.scene import Scene
 from forcectl.solvers import HierarchicalProblem, Level
 from forcectl.solvers.registry import known_solvers
-from forcectl.spec import LoadedTask
 from forcectl.spec import task as ts
+from forcectl.spec.load import LoadedTask
 
 DEFAULT_JOINT_MOVE_STACK: list[list[Any]] = [
-    [ts.JointLimitsSpec()],
-    [ts.JointReferenceSpec()],
-    [ts.MinJointVelocitySpec()],
+    [CONSTRAINTS["joint_limits"].Spec()],
+    [CONSTRAINTS["joint_reference"].Spec()],
+    [CONSTRAINTS["min_joint_velocity"].Spec()],
 ]
 
 
@@ -85,10 +79,16 @@ class Phase:
     active: np.ndarray
     """Indices of the active joints in the robot's joint vector."""
     joint_target: np.ndarray | None = None
-    path_limits: PathLimits | None = None
-    force_lower: float | None = None
-    force_upper: float | None = None
-    force_reference: float | None = None
+    speed_limits: tuple[float, float] | None = None
+    """(ṡ_max, s̈_max) of the path planner, declared by a constraint (``path_limits``)."""
+    force_target: ForceTarget = field(default_factory=ForceTarget)
+    """The force reference and bounds the phase's constraints impose (for the log)."""
+    tracked_rows: tuple[int, ...] = ()
+    """Path-frame position rows the tool follows (the path error is measured on them)."""
+
+    @property
+    def constraints(self) -> list[Constraint]:
+        return [c for level in self.stack.levels for c in level.constraints]
 
     @property
     def name(self) -> str:
@@ -109,7 +109,8 @@ class Phase:
 class CompiledTask:
     task: LoadedTask
     model: RobotModel
-    surface: Surface
+    scene: Scene
+    sensing: SensingSetup
     phases: list[Phase]
     q0: np.ndarray
     """Initial posture: the neutral configuration, kept 0.05 rad inside the limits."""
@@ -119,63 +120,11 @@ class CompiledTask:
         return self.task.spec.cycle_time
 
 
-def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, K_amb: float) -> Constraint:
-    Ts = task.spec.cycle_time
-    if isinstance(spec, ts.ForceSpec | ts.ForceBoundsSpec):
-        delta2 = spec.delta2 if spec.delta2 is not None else Ts
-        K = spec.stiffness if spec.stiffness is not None else K_amb
-        _check_force_loop(spec.delta1, delta2, K, K_amb, Ts, loc, task)
-        if isinstance(spec, ts.ForceSpec):
-            return ForceReference(spec.reference, spec.delta1, delta2, K)
-        return ForceBounds(spec.lower, spec.upper, spec.delta1, delta2, K)
-    if isinstance(spec, ts.JointLimitsSpec):
-        return JointLimits()
-    if isinstance(spec, ts.JointReferenceSpec):
-        return JointReference(spec.qp, spec.qv)
-    if isinstance(spec, ts.ClikSpec):
-        return ClosedLoopIK(spec.rows, spec.kp, spec.kd)
-    if isinstance(spec, ts.NormalPositionSpec):
-        return NormalPosition(spec.kp, spec.kd, spec.depth)
-    if isinstance(spec, ts.CartesianLimitsSpec):
-        return CartesianLimits(spec.v_max, spec.a_max)
-    if isinstance(spec, ts.PathLimitsSpec):
-        return PathLimits(spec.sd_max, spec.sdd_max)
-    if isinstance(spec, ts.PathTrackingSpec):
-        return PathTracking(spec.qp, spec.qv)
-    if isinstance(spec, ts.MinJointVelocitySpec):
-        return MinJointVelocity()
-    raise task.error(loc, f"constraint {spec.type!r} is not supported here")
-
-
-def _check_force_loop(
-    delta1: float, delta2: float, K: float, K_amb: float, Ts: float, loc: Any, task: LoadedTask
-) -> None:
-    """Reject time constants that make the force loop unstable or marginal.
-
-    Poles of (4.27) for δ2 = Ts; for another δ2, of the same closed loop (4.24–4.25) with
-    δ2 kept (``forcectl.analysis.stability.loop_poles``).
-    """
-    G, R = delta1 / Ts, K / K_amb
-    poles = force_loop_poles(G, R) if delta2 == Ts else loop_poles(Ts, delta1, delta2, K, K_amb)
-    radius = float(np.max(np.abs(poles)))
-    if radius >= 1.0 - 1e-9:
-        mags = ", ".join(f"{abs(p):.3f}" for p in poles)
-        why = (
-            f"delta1 = {delta1:g} s must be greater than the cycle time Ts = {Ts:g} s"
-            if G <= 1.0
-            else f"delta1 = {delta1:g} s, delta2 = {delta2:g} s with K/K_amb = {R:g}"
-        )
-        raise task.error(
-            (*loc, "delta1"),
-            f"{why}: the force loop (4.27) with G = δ1/Ts = {G:.3g}, R = {R:.3g} has pole "
-            f"magnitudes {mags} (needs < 1; G = 1 is the stability limit of 4.28)",
-        )
-    if delta2 > delta1:
-        raise task.error(
-            (*loc, "delta2"),
-            f"delta2 = {delta2:g} s exceeds delta1 = {delta1:g} s; δ1 is the dominant "
-            "time constant of (4.14)",
-        )
+def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, env: CompileEnv) -> Constraint:
+    try:
+        return CONSTRAINTS[spec.type].from_spec(spec, env)
+    except SpecProblem as exc:
+        raise task.error((*loc, exc.field) if exc.field else loc, str(exc)) from None
 
 
 def _joint_target(
@@ -234,12 +183,12 @@ def compile_task(task: LoadedTask) -> CompiledTask:
             ("solver",), f"unknown solver {spec.solver!r}; known: {', '.join(known_solvers())}"
         )
     try:  # friction files and the sensing options, checked before any run
-        make_sensing(
-            spec.sensing, model, spec.task_arm, spec.cycle_time, task.path.parent, task.robot_path
+        sensing = load_sensing(
+            spec.sensing, model, spec.task_arm, task.path.parent, task.robot_path
         )
     except SpecError as exc:
         raise task.error(exc.loc or ("sensing",), str(exc)) from None
-    K_amb = surface_spec.stiffness
+    env = CompileEnv(spec.cycle_time, surface_spec.stiffness)
     phases: list[Phase] = []
     task_joints = np.array(model.arms[spec.task_arm].joint_indices)
     for i, ph in enumerate(spec.phases):
@@ -247,8 +196,10 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         target = None
         if ph.joint_move is not None:
             active, target = _joint_target(ph, loc, task, model)
+            kind = "joint_move"
         else:
             active = task_joints
+            kind = "path"
         levels_spec = ph.stack if ph.stack is not None else DEFAULT_JOINT_MOVE_STACK
         levels: list[CompiledLevel] = []
         phase = Phase(i, ph, Stack(levels), active, target)
@@ -258,24 +209,20 @@ def compile_task(task: LoadedTask) -> CompiledTask:
             objs = []
             for k, c in enumerate(level):
                 cloc = (*loc, "stack", j, k, c.type)
-                if ph.joint_move is not None and c.type not in (
-                    "joint_limits",
-                    "joint_reference",
-                    "min_joint_velocity",
-                ):
-                    raise task.error(cloc, f"{c.type!r} needs a path; this phase is a joint move")
-                if ph.joint_move is None and c.type == "joint_reference":
-                    raise task.error(cloc, "'joint_reference' is for joint moves")
-                obj = _constraint(c, cloc, task, K_amb)
+                missing = CONSTRAINTS[c.type].needs - PHASE_PROVIDES[kind]
+                if missing:
+                    what = " and ".join(sorted(n.value for n in missing))
+                    this = "a joint move" if kind == "joint_move" else "a path phase"
+                    raise task.error(cloc, f"{c.type!r} needs {what}; this phase is {this}")
+                obj = _constraint(c, cloc, task, env)
                 objs.append(obj)
-                if isinstance(obj, PathLimits):
-                    phase.path_limits = obj
-                if isinstance(obj, ForceBounds):
-                    phase.force_lower, phase.force_upper = obj.lower, obj.upper
-                if isinstance(obj, ForceReference):
-                    phase.force_reference = obj.reference
+                phase.force_target = phase.force_target.merged(obj.force_target() or ForceTarget())
+                phase.speed_limits = obj.path_speed_limits() or phase.speed_limits
             levels.append(CompiledLevel("+".join(o.describe() for o in objs), tuple(objs)))
+        phase.tracked_rows = tuple(
+            sorted({r for c in phase.constraints for r in c.tracked_position_rows()})
+        )
         phases.append(phase)
     margin = np.minimum(0.05, 0.25 * (model.upper - model.lower))
     q0 = np.clip(np.zeros(model.n), model.lower + margin, model.upper - margin)
-    return CompiledTask(task, model, Surface(surface_spec), phases, q0)
+    return CompiledTask(task, model, Scene(spec.scene), sensing, phases, q0)

@@ -1,6 +1,33 @@
-"""One small class per constraint family; each returns ``Rows`` over ``u = [qdd; sdd]``."""
+"""One module per constraint type: its spec (task-file form) and its rows over ``u = [qdd; sdd]``.
 
-from forcectl.constraints.base import Constraint, CycleContext, JointTarget, PathState, Rows
+Adding a constraint: a new module here whose class is decorated with ``@register``, and
+its name in the import line below (which is what registers it).
+"""
+
+from forcectl.constraints import (  # noqa: F401  (importing a module registers its types)
+    cartesian_limits,
+    force,
+    joint_limits,
+    path_following,
+    path_limits,
+    regularization,
+    tracking,
+)
+from forcectl.constraints.base import (
+    CONSTRAINTS,
+    PHASE_PROVIDES,
+    CompileEnv,
+    Constraint,
+    ConstraintSpec,
+    CycleContext,
+    ForceTarget,
+    JointTarget,
+    Needs,
+    PathState,
+    Rows,
+    SpecProblem,
+    constraint_specs,
+)
 from forcectl.constraints.cartesian_limits import CartesianLimits
 from forcectl.constraints.force import ForceBounds, ForceReference
 from forcectl.constraints.joint_limits import JointLimits
@@ -10,19 +37,27 @@ from forcectl.constraints.regularization import MinJointVelocity
 from forcectl.constraints.tracking import JointReference, PathTracking
 
 __all__ = [
+    "CONSTRAINTS",
+    "PHASE_PROVIDES",
     "CartesianLimits",
     "ClosedLoopIK",
+    "CompileEnv",
     "Constraint",
+    "ConstraintSpec",
     "CycleContext",
     "ForceBounds",
     "ForceReference",
+    "ForceTarget",
     "JointLimits",
     "JointReference",
     "JointTarget",
     "MinJointVelocity",
+    "Needs",
     "NormalPosition",
     "PathLimits",
     "PathState",
     "PathTracking",
     "Rows",
+    "SpecProblem",
+    "constraint_specs",
 ]

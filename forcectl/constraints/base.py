@@ -1,15 +1,23 @@
-"""What every constraint sees each cycle, and the rows it returns over ``u = [qdd; sdd]``."""
+"""What every constraint is: a spec (its YAML form), a row builder over ``u = [qdd; sdd]``,
+and what it declares to the compiler and the run loop.
+
+A constraint module holds its spec model and its ``Constraint`` subclass, registered with
+``@register``; ``forcectl.constraints`` imports the modules, and the task file's union of
+constraint types is derived from the registry (``constraint_specs``).
+"""
 
 from __future__ import annotations
 
 import abc
+import enum
 import functools
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
 from forcectl.model.frames import NormalKinematics, ToolState
+from forcectl.spec.base import Strict
 from forcectl.types import Matrix, Vector
 
 
@@ -95,16 +103,124 @@ class ContextError(RuntimeError):
     """A constraint needs something the phase does not provide (a compile-time bug)."""
 
 
-class Constraint(abc.ABC):
-    """A small object turning a cycle's state into rows over ``u``."""
+class Needs(enum.Enum):
+    """Parts of the cycle context a constraint reads; a phase provides some of them."""
 
-    name: str = "constraint"
+    PATH = "a path"
+    """``ctx.path``, ``ctx.tool`` and ``ctx.normal``: path phases."""
+    JOINT_TARGET = "a joint move"
+    """``ctx.joint_target``: joint moves."""
+
+
+PHASE_PROVIDES = {"path": frozenset({Needs.PATH}), "joint_move": frozenset({Needs.JOINT_TARGET})}
+"""What each kind of phase puts in the cycle context."""
+
+
+class ConstraintSpec(Strict):
+    """A stack item as written in a task file: ``name`` or ``name: {params}``."""
+
+    type: str
+
+
+@dataclass(frozen=True)
+class CompileEnv:
+    """What a constraint may need from the task when it is built from its spec."""
+
+    Ts: float
+    """Cycle time [s]."""
+    contact_stiffness: float
+    """The scene's true K_amb [N/m]: the default estimate, and the stability check."""
+
+
+class SpecProblem(ValueError):
+    """A spec that validates alone but not in its task (e.g. an unstable force loop);
+    the compiler turns it into a located error at ``field`` of the stack item."""
+
+    def __init__(self, field: str | None, message: str) -> None:
+        super().__init__(message)
+        self.field = field
+
+
+@dataclass(frozen=True)
+class ForceTarget:
+    """What a phase asks of the normal force, for the log and the report [N]."""
+
+    reference: float | None = None
+    lower: float | None = None
+    upper: float | None = None
+
+    def merged(self, other: ForceTarget) -> ForceTarget:
+        return ForceTarget(
+            other.reference if other.reference is not None else self.reference,
+            other.lower if other.lower is not None else self.lower,
+            other.upper if other.upper is not None else self.upper,
+        )
+
+
+class Constraint(abc.ABC):
+    """A small object turning a cycle's state into rows over ``u``.
+
+    A subclass sets ``name`` (its type tag in task files), ``Spec`` (its pydantic model)
+    and ``needs``; it overrides ``from_spec`` when its parameters are not the spec's
+    fields one to one, and the ``force_target`` / ``path_speed_limits`` /
+    ``tracked_position_rows`` declarations when it has something to say there.
+    """
+
+    name: ClassVar[str] = "constraint"
+    Spec: ClassVar[type[Any]]
+    """The pydantic model of its task-file form (a ``ConstraintSpec`` subclass)."""
+    needs: ClassVar[frozenset[Needs]] = frozenset()
+    """Context parts ``rows`` reads: the compiler allows the constraint only in phases
+    that provide them."""
+
+    @classmethod
+    def from_spec(cls, spec: Any, env: CompileEnv) -> Constraint:
+        """The constraint a validated spec describes (``SpecProblem`` if it cannot be)."""
+        return cls(**spec.model_dump(exclude={"type"}))
 
     @abc.abstractmethod
     def rows(self, ctx: CycleContext) -> Rows: ...
 
     def describe(self) -> str:
         return self.name
+
+    def reset(self) -> None:  # noqa: B027  (a hook: stateless constraints keep nothing)
+        """Forget per-run state (called when a phase starts)."""
+
+    def force_target(self) -> ForceTarget | None:
+        """The force reference or bounds this constraint imposes, for the log."""
+        return None
+
+    def path_speed_limits(self) -> tuple[float, float] | None:
+        """(ṡ_max, s̈_max) the path planner must respect, if this constraint sets them."""
+        return None
+
+    def tracked_position_rows(self) -> tuple[int, ...]:
+        """Path-frame position rows (0 x, 1 y, 2 z) this constraint makes the tool follow:
+        the path error is measured on them."""
+        return ()
+
+
+C = TypeVar("C", bound=type[Constraint])
+
+CONSTRAINTS: dict[str, type[Constraint]] = {}
+"""Every constraint type by its task-file name, filled by ``@register``."""
+
+
+def register(cls: C) -> C:
+    """Make a constraint type known to task files and the compiler."""
+    tag = cls.Spec.model_fields["type"].default
+    if tag != cls.name:
+        raise TypeError(f"{cls.__name__}: Spec type {tag!r} differs from name {cls.name!r}")
+    if cls.name in CONSTRAINTS:
+        raise TypeError(f"constraint type {cls.name!r} is registered twice")
+    CONSTRAINTS[cls.name] = cls
+    return cls
+
+
+def constraint_specs() -> tuple[type[ConstraintSpec], ...]:
+    """The spec model of every registered constraint type, in registration order."""
+    return tuple(cls.Spec for cls in CONSTRAINTS.values())
 
 
 @functools.lru_cache(maxsize=64)

@@ -2,15 +2,40 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
-from forcectl.constraints.base import Constraint, CycleContext, Rows, joint_rows, require_path
+from forcectl.constraints.base import (
+    Constraint,
+    ConstraintSpec,
+    CycleContext,
+    Needs,
+    Rows,
+    joint_rows,
+    register,
+    require_path,
+)
+from forcectl.spec.base import Positive
 
 
+class CartesianLimitsSpec(ConstraintSpec):
+    """Tool linear velocity and acceleration limits per axis of the path frame (4.65–4.66)."""
+
+    type: Literal["cartesian_limits"] = "cartesian_limits"
+    v_max: Positive = 0.25
+    """[m/s]"""
+    a_max: Positive = 2.0
+    """[m/s²]"""
+
+
+@register
 class CartesianLimits(Constraint):
     """``max(lb1, lb2) <= J qdd <= min(ub1, ub2)`` on the tool's linear motion (4.69)."""
 
     name = "cartesian_limits"
+    Spec = CartesianLimitsSpec
+    needs = frozenset({Needs.PATH})
 
     def __init__(self, v_max: float, a_max: float) -> None:
         if not (v_max > 0 and a_max > 0):

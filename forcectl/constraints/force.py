@@ -2,9 +2,86 @@
 
 from __future__ import annotations
 
-import numpy as np
+from typing import Any, Literal
 
-from forcectl.constraints.base import Constraint, ContextError, CycleContext, Rows, joint_rows
+import numpy as np
+from pydantic import model_validator
+
+from forcectl.analysis.stability import force_loop_poles, loop_poles
+from forcectl.constraints.base import (
+    CompileEnv,
+    Constraint,
+    ConstraintSpec,
+    ContextError,
+    CycleContext,
+    ForceTarget,
+    Needs,
+    Rows,
+    SpecProblem,
+    joint_rows,
+    register,
+)
+from forcectl.spec.base import Positive
+
+
+class _ForceSpecBase(ConstraintSpec):
+    delta1: Positive = 0.03
+    """Dominant time constant δ1 [s] of (4.14); must exceed the cycle time (4.28)."""
+    delta2: Positive | None = None
+    """Second time constant δ2 [s]; defaults to the cycle time, as in (4.26)."""
+    stiffness: Positive | None = None
+    """Estimated contact stiffness K [N/m]; defaults to the scene's K_amb (R = 1)."""
+
+
+class ForceSpec(_ForceSpecBase):
+    """Force reference ``f = f_ref`` along the surface normal (4.16–4.19)."""
+
+    type: Literal["force"] = "force"
+    reference: float
+    """f_ref [N]."""
+
+
+class ForceBoundsSpec(_ForceSpecBase):
+    """Force bounds ``f_lb <= f <= f_ub`` along the surface normal (4.16–4.19)."""
+
+    type: Literal["force_bounds"] = "force_bounds"
+    lower: float
+    upper: float
+
+    @model_validator(mode="after")
+    def _ordered(self) -> ForceBoundsSpec:
+        if self.lower > self.upper:
+            raise ValueError(f"lower = {self.lower} N is greater than upper = {self.upper} N")
+        return self
+
+
+def check_force_loop(delta1: float, delta2: float, K: float, K_amb: float, Ts: float) -> None:
+    """Reject time constants that make the force loop unstable or marginal (``SpecProblem``).
+
+    Poles of (4.27) for δ2 = Ts; for another δ2, of the same closed loop (4.24–4.25) with
+    δ2 kept (``forcectl.analysis.stability.loop_poles``).
+    """
+    G, R = delta1 / Ts, K / K_amb
+    poles = force_loop_poles(G, R) if delta2 == Ts else loop_poles(Ts, delta1, delta2, K, K_amb)
+    radius = float(np.max(np.abs(poles)))
+    if radius >= 1.0 - 1e-9:
+        mags = ", ".join(f"{abs(p):.3f}" for p in poles)
+        why = (
+            f"delta1 = {delta1:g} s must be greater than the cycle time Ts = {Ts:g} s"
+            if G <= 1.0
+            else f"delta1 = {delta1:g} s, delta2 = {delta2:g} s with K/K_amb = {R:g}"
+        )
+        raise SpecProblem(
+            "delta1",
+            f"{why}: the force loop (4.27) with G = δ1/Ts = {G:.3g}, R = {R:.3g} has pole "
+            f"magnitudes {mags} (needs < 1; G = 1 is the stability limit of 4.28)",
+        )
+    if delta2 > delta1:
+        raise SpecProblem(
+            "delta2",
+            f"delta2 = {delta2:g} s exceeds delta1 = {delta1:g} s; δ1 is the dominant "
+            "time constant of (4.14)",
+        )
 
 
 class _ForceRow(Constraint):
@@ -14,6 +91,8 @@ class _ForceRow(Constraint):
     ``δ1``, ``δ2`` [s] are the time constants of (4.14).
     """
 
+    needs = frozenset({Needs.PATH})
+
     def __init__(self, delta1: float, delta2: float, stiffness: float) -> None:
         for arg, value in (("delta1", delta1), ("delta2", delta2), ("stiffness", stiffness)):
             if not value > 0:
@@ -21,6 +100,14 @@ class _ForceRow(Constraint):
         self.delta1 = delta1
         self.delta2 = delta2
         self.stiffness = stiffness
+
+    @staticmethod
+    def loop_parameters(spec: Any, env: CompileEnv) -> tuple[float, float, float]:
+        """(δ1, δ2, K) with the defaults of the spec filled in, checked for stability."""
+        delta2 = spec.delta2 if spec.delta2 is not None else env.Ts
+        K = spec.stiffness if spec.stiffness is not None else env.contact_stiffness
+        check_force_loop(spec.delta1, delta2, K, env.contact_stiffness, env.Ts)
+        return spec.delta1, delta2, K
 
     def _row(self, ctx: CycleContext, target: float) -> tuple[np.ndarray, float]:
         normal = ctx.normal
@@ -34,16 +121,22 @@ class _ForceRow(Constraint):
         return A, b
 
 
+@register
 class ForceReference(_ForceRow):
     """Equality ``f = f_ref`` (4.9, 4.16)."""
 
     name = "force"
+    Spec = ForceSpec
 
     def __init__(self, reference: float, delta1: float, delta2: float, stiffness: float) -> None:
         super().__init__(delta1, delta2, stiffness)
         if not np.isfinite(reference):
             raise ValueError(f"ForceReference: reference must be finite, got {reference}")
         self.reference = reference
+
+    @classmethod
+    def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
+        return cls(spec.reference, *cls.loop_parameters(spec, env))
 
     def rows(self, ctx: CycleContext) -> Rows:
         A, b = self._row(ctx, self.reference)
@@ -52,11 +145,16 @@ class ForceReference(_ForceRow):
     def describe(self) -> str:
         return f"force({self.reference:g} N)"
 
+    def force_target(self) -> ForceTarget:
+        return ForceTarget(reference=self.reference)
 
+
+@register
 class ForceBounds(_ForceRow):
     """Inequality ``f_lb <= f <= f_ub`` (4.9); converges by Grönwall's lemma (§4.1.2)."""
 
     name = "force_bounds"
+    Spec = ForceBoundsSpec
 
     def __init__(
         self, lower: float, upper: float, delta1: float, delta2: float, stiffness: float
@@ -69,6 +167,10 @@ class ForceBounds(_ForceRow):
         self.lower = lower
         self.upper = upper
 
+    @classmethod
+    def from_spec(cls, spec: Any, env: CompileEnv) -> ForceBounds:
+        return cls(spec.lower, spec.upper, *cls.loop_parameters(spec, env))
+
     def rows(self, ctx: CycleContext) -> Rows:
         A, b_lo = self._row(ctx, self.lower)
         _, b_hi = self._row(ctx, self.upper)
@@ -76,3 +178,6 @@ class ForceBounds(_ForceRow):
 
     def describe(self) -> str:
         return f"force_bounds({self.lower:g}..{self.upper:g} N)"
+
+    def force_target(self) -> ForceTarget:
+        return ForceTarget(lower=self.lower, upper=self.upper)

@@ -2,9 +2,18 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
-from forcectl.constraints.base import Constraint, CycleContext, Rows, identity_rows
+from forcectl.constraints.base import (
+    Constraint,
+    ConstraintSpec,
+    CycleContext,
+    Rows,
+    identity_rows,
+    register,
+)
 from forcectl.types import Vector
 
 
@@ -65,10 +74,18 @@ def braking_bounds(
     return lo, hi
 
 
+class JointLimitsSpec(ConstraintSpec):
+    """Joint position (with braking), velocity and acceleration limits (4.31–4.48)."""
+
+    type: Literal["joint_limits"] = "joint_limits"
+
+
+@register
 class JointLimits(Constraint):
     """``max_i lb_i <= qdd <= min_i ub_i`` (4.48) for every active joint."""
 
     name = "joint_limits"
+    Spec = JointLimitsSpec
 
     def rows(self, ctx: CycleContext) -> Rows:
         lo, hi = braking_bounds(

@@ -3,14 +3,56 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any, ClassVar, Literal
 
 import numpy as np
+from pydantic import field_validator
 
-from forcectl.constraints.base import Constraint, CycleContext, Rows, require_path
+from forcectl.constraints.base import (
+    Constraint,
+    ConstraintSpec,
+    CycleContext,
+    Needs,
+    Rows,
+    register,
+    require_path,
+)
 from forcectl.model.euler import wrap_angle
+from forcectl.spec.base import Positive
 from forcectl.types import Vector
 
 ROW_INDEX = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
+
+Row = Literal["x", "y", "z", "rx", "ry", "rz"]
+"""Task-space rows of the path frame: position x y z, then the XZX Euler angles (5.3)."""
+
+
+class ClikSpec(ConstraintSpec):
+    """Second-order closed-loop IK on the path (4.52–4.56) for the chosen rows."""
+
+    type: Literal["clik"] = "clik"
+    rows: list[Row] = ["x", "y", "z", "rx", "ry", "rz"]  # noqa: RUF012  (pydantic copies it)
+    kp: Positive = 50.0
+    kd: Positive = 50.0
+
+    @field_validator("rows")
+    @classmethod
+    def _unique(cls, rows: list[str]) -> list[str]:
+        if not rows:
+            raise ValueError("rows must name at least one of x, y, z, rx, ry, rz")
+        if len(set(rows)) != len(rows):
+            raise ValueError(f"rows repeats a name: {rows}")
+        return rows
+
+
+class NormalPositionSpec(ConstraintSpec):
+    """Position reference along the force direction (level 4 of 5.18): CLIK on row x."""
+
+    type: Literal["normal_position"] = "normal_position"
+    kp: Positive = 50.0
+    kd: Positive = 50.0
+    depth: float = 0.0
+    """Reference penetration along the surface normal [m]; 0 is the nominal surface."""
 
 
 def path_reference(ctx: CycleContext) -> tuple[Vector, Vector, Vector]:
@@ -29,6 +71,7 @@ def task_error(x_ref: Vector, x: Vector) -> Vector:
     return e
 
 
+@register
 class ClosedLoopIK(Constraint):
     """``[J_A  −G] u = Ġṡ − J̇_A q̇ + Kd (G ṡ − J_A q̇) + Kp e`` on the chosen rows (4.55–4.56).
 
@@ -36,6 +79,8 @@ class ClosedLoopIK(Constraint):
     """
 
     name = "clik"
+    Spec: ClassVar[type[Any]] = ClikSpec
+    needs = frozenset({Needs.PATH})
 
     def __init__(self, rows: Sequence[str], kp: float = 50.0, kd: float = 50.0) -> None:
         who = type(self).__name__
@@ -68,7 +113,11 @@ class ClosedLoopIK(Constraint):
     def describe(self) -> str:
         return f"{self.name}({','.join(self.row_names)})"
 
+    def tracked_position_rows(self) -> tuple[int, ...]:
+        return tuple(int(i) for i in self.index if i < 3)
 
+
+@register
 class NormalPosition(ClosedLoopIK):
     """Position reference along the force direction, row x of the CLIK (level 4 of 5.18).
 
@@ -76,6 +125,7 @@ class NormalPosition(ClosedLoopIK):
     """
 
     name = "normal_position"
+    Spec = NormalPositionSpec
 
     def __init__(self, kp: float = 50.0, kd: float = 50.0, depth: float = 0.0) -> None:
         super().__init__(["x"], kp, kd)
@@ -89,3 +139,6 @@ class NormalPosition(ClosedLoopIK):
 
     def describe(self) -> str:
         return self.name
+
+    def tracked_position_rows(self) -> tuple[int, ...]:
+        return ()  # the normal is force-controlled or held at a depth, not on the path

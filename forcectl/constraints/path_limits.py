@@ -2,13 +2,38 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
-from forcectl.constraints.base import Constraint, CycleContext, Rows, require_path
+from forcectl.constraints.base import (
+    Constraint,
+    ConstraintSpec,
+    CycleContext,
+    Needs,
+    Rows,
+    register,
+    require_path,
+)
+from forcectl.spec.base import Positive
 
 
+class PathLimitsSpec(ConstraintSpec):
+    """Path-abscissa limits ``0 <= sd <= sd_max``, ``|sdd| <= sdd_max`` (4.67–4.70)."""
+
+    type: Literal["path_limits"] = "path_limits"
+    sd_max: Positive = 0.1
+    """[unit of s per s]: m/s on segments, rad/s on circles."""
+    sdd_max: Positive = 0.5
+
+
+@register
 class PathLimits(Constraint):
+    """``max(lb, −s̈_max) <= s̈ <= min(ub, s̈_max)`` (4.70); also the path planner's limits."""
+
     name = "path_limits"
+    Spec = PathLimitsSpec
+    needs = frozenset({Needs.PATH})
 
     def __init__(self, sd_max: float, sdd_max: float) -> None:
         if not (sd_max > 0 and sdd_max > 0):
@@ -29,3 +54,6 @@ class PathLimits(Constraint):
         A = np.zeros((1, ctx.n_u))
         A[0, ctx.n_joints] = 1.0
         return Rows(A, np.array([lo]), np.array([hi]))
+
+    def path_speed_limits(self) -> tuple[float, float]:
+        return self.sd_max, self.sdd_max

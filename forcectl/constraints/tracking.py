@@ -2,16 +2,38 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from forcectl.constraints.base import (
     Constraint,
+    ConstraintSpec,
     ContextError,
     CycleContext,
+    Needs,
     Rows,
     identity_rows,
+    register,
     require_path,
 )
+from forcectl.spec.base import Positive
+
+
+class JointReferenceSpec(ConstraintSpec):
+    """Track the joint-space trajectory generator's next state (joint moves), as (7.14)."""
+
+    type: Literal["joint_reference"] = "joint_reference"
+    qp: Positive = 0.01
+    qv: Positive = 1.0
+
+
+class PathTrackingSpec(ConstraintSpec):
+    """Track the planner's next ``s`` and ``sd`` with weights sqrt(Qp), sqrt(Qv) (7.13–7.14)."""
+
+    type: Literal["path_tracking"] = "path_tracking"
+    qp: Positive = 0.01
+    qv: Positive = 1.0
 
 
 class _Tracking(Constraint):
@@ -40,10 +62,13 @@ class _Tracking(Constraint):
         return Rows.equality(np.vstack([Av, Ap]), np.concatenate([bv, bp]))
 
 
+@register
 class PathTracking(_Tracking):
     """Track the planner's s[k+1], ṡ[k+1] (7.14); ``qp = Qp``, ``qv = Qv``."""
 
     name = "path_tracking"
+    Spec = PathTrackingSpec
+    needs = frozenset({Needs.PATH})
 
     def rows(self, ctx: CycleContext) -> Rows:
         path = require_path(ctx, self.name)
@@ -59,10 +84,13 @@ class PathTracking(_Tracking):
         )
 
 
+@register
 class JointReference(_Tracking):
     """Track the joint-space planner's q[k+1], q̇[k+1] for every active joint (joint moves)."""
 
     name = "joint_reference"
+    Spec = JointReferenceSpec
+    needs = frozenset({Needs.JOINT_TARGET})
 
     def rows(self, ctx: CycleContext) -> Rows:
         target = ctx.joint_target

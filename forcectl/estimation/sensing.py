@@ -2,10 +2,10 @@
 
 ``ideal``: the measured normal force is the contact model's.
 
-``observer`` (ch. 6, 7.2–7.3): the simulator produces the joint torques a torque-sensing
-arm would report (6.1, ``forcectl.sim.torques``) with the "true" friction, noise and bias;
-the momentum observer (6.6) turns them into residuals ``r ≈ τ_ext``; the residuals are
-conditioned (deadzone 6.14–6.16); the task arm's residuals give the tool wrench by the
+``observer`` (ch. 6, 7.2–7.3): the joint torques a torque-sensing arm reports (simulated by
+``forcectl.sim.torques`` with the "true" friction, noise and bias; or a real robot's) go
+through the momentum observer (6.6), which turns them into residuals ``r ≈ τ_ext``; the
+residuals are conditioned (deadzone 6.14–6.16); the task arm's residuals give the tool wrench by the
 damped ``pinv(Jᵀ)`` of (6.10); its force, in the surface frame, pressing into the surface,
 is the measurement, optionally corrected (7.16–7.20) and low-pass filtered with the
 first-order filter of (8.8). The thesis filters only the force its dynamic velocity limit
@@ -35,8 +35,8 @@ from forcectl.estimation.friction import FrictionModel, load_friction
 from forcectl.estimation.observer import MomentumObserver
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose
+from forcectl.model.kinematics import Kinematics
 from forcectl.model.robot import RobotModel
-from forcectl.sim.torques import JointTorqueSensor
 from forcectl.spec.task import CorrectionSpec, SensingSpec
 from forcectl.types import Vector
 
@@ -55,15 +55,18 @@ class ForceReading:
 
 class ForceSensing(Protocol):
     def read(
-        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
-    ) -> ForceReading: ...
+        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
+    ) -> ForceReading:
+        """This cycle's force from the true contact force [N] (ideal sensing) or the
+        measured joint torques (observer), with the cycle's kinematics and surface frame."""
+        ...
 
 
 class IdealSensing:
     """The contact model's force, as is."""
 
     def read(
-        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
+        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
     ) -> ForceReading:
         return ForceReading(f_true)
 
@@ -94,36 +97,25 @@ def correct_onto_normal(f: Vector, correction: CorrectionSpec) -> Vector:
 
 
 class ObserverSensing:
-    """Joint torques -> momentum observer -> conditioned residual -> tool force (ch. 6)."""
+    """Measured joint torques -> momentum observer -> conditioned residual -> tool force (ch. 6)."""
 
     def __init__(
         self,
-        model: RobotModel,
+        dynamics: RobotDynamics,
         arm: str,
         Ts: float,
         spec: SensingSpec,
-        true_friction: FrictionModel,
         assumed_friction: FrictionModel,
         two_sigma: Vector | None,
     ) -> None:
-        self.model = model
+        model = dynamics.robot
         self.arm = arm
         self.spec = spec
-        dynamics = RobotDynamics(model)
-        tau_max = dynamics.effort_max
-        self.tau_max = tau_max
-        self.sensor = JointTorqueSensor(
-            dynamics,
-            true_friction,
-            noise_std=spec.torque_noise * tau_max,
-            bias=spec.torque_bias * tau_max,
-            seed=spec.seed,
-        )
         self.observer = MomentumObserver(dynamics, Ts, assumed_friction, spec.observer_gain)
         self.columns = np.array(model.arms[arm].joint_indices)
         # conditioning on the task arm's joints only: the other arm carries no contact
         # torque, and its noise would widen the weighted norm (6.15)
-        self.tau_max_arm = tau_max[self.columns]
+        self.tau_max_arm = dynamics.effort_max[self.columns]
         self.two_sigma = None if two_sigma is None else two_sigma[self.columns]
         self.deadzone_w = weighted_deadzone(self.two_sigma) if self.two_sigma is not None else 0.0
         self._filtered: float | None = None
@@ -137,15 +129,13 @@ class ObserverSensing:
         return apply_weighted_deadzone(r, self.tau_max_arm, self.deadzone_w)  # (6.15–6.16)
 
     def read(
-        self, q: Vector, qd: Vector, qdd_last: Vector, f_true: float, surface: FramePose
+        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
     ) -> ForceReading:
-        """Call after ``model.update(q, qd)``: it uses the tool Jacobian at this state."""
-        J = self.model.tool_jacobian(self.arm)
-        normal = surface.rotation[:, 0]  # into the surface, world frame
-        wrench = np.concatenate([-f_true * normal, np.zeros(3)])  # the surface on the tool
-        tau = self.sensor.measure(q, qd, qdd_last, J, wrench)
+        if torques is None:
+            raise ValueError("ObserverSensing needs the measured joint torques")
+        J = kin.arm(self.arm).J
         cols = self.columns
-        r = self._condition(self.observer.update(q, qd, tau)[cols])
+        r = self._condition(self.observer.update(kin.q, kin.qd, torques)[cols])
         f_tool = external_wrench(J[:, cols], r)  # (6.10), damped near singularities
         f = -(surface.rotation.T @ f_tool[:3])  # the tool on the surface, surface frame
         if self.spec.correction is not None:
@@ -155,7 +145,7 @@ class ObserverSensing:
         if lam is not None:
             self._filtered = fn if self._filtered is None else (1 - lam) * self._filtered + lam * fn
             fn = self._filtered  # (8.8)
-        return ForceReading(fn, f[1:3].copy(), tau)
+        return ForceReading(fn, f[1:3].copy(), torques)
 
 
 def _load(path: Path, key: str, model: RobotModel, arm: str) -> FrictionModel:
@@ -181,12 +171,40 @@ def _friction_path(spec_path: str | None, default: Path, task_dir: Path) -> Path
     return (task_dir / spec_path).resolve() if spec_path is not None else default
 
 
-def make_sensing(
-    spec: SensingSpec, model: RobotModel, arm: str, Ts: float, task_dir: Path, robot_path: Path
-) -> ForceSensing:
+@dataclass(frozen=True)
+class SensingSetup:
+    """A task's sensing, with its friction files read and checked once, at compile time.
+
+    ``start`` makes the stateful pieces of one run (observer, filter) afresh, so a compiled
+    task can be run several times.
+    """
+
+    spec: SensingSpec
+    true_friction: FrictionModel | None = None
+    """The simulator's joint friction (observer mode)."""
+    assumed_friction: FrictionModel | None = None
+    """The friction the observer assumes (observer mode)."""
+    two_sigma: Vector | None = None
+    """Per joint of the whole robot, for the deadzone (6.13–6.16)."""
+
+    @property
+    def needs_torques(self) -> bool:
+        return self.spec.mode == "observer"
+
+    def start(self, dynamics: RobotDynamics | None, arm: str, Ts: float) -> ForceSensing:
+        """Fresh sensing for one run (``dynamics`` is needed in observer mode)."""
+        if self.spec.mode == "ideal":
+            return IdealSensing()
+        assert dynamics is not None and self.assumed_friction is not None
+        return ObserverSensing(dynamics, arm, Ts, self.spec, self.assumed_friction, self.two_sigma)
+
+
+def load_sensing(
+    spec: SensingSpec, model: RobotModel, arm: str, task_dir: Path, robot_path: Path
+) -> SensingSetup:
     """The sensing a task asks for; friction files are read here (``SpecError`` if bad)."""
     if spec.mode == "ideal":
-        return IdealSensing()
+        return SensingSetup(spec)
     default = robot_path.parent / f"{model.name}_friction.yaml"
     true_path = _friction_path(spec.true_friction, default, task_dir)
     if not true_path.is_file():
@@ -211,4 +229,4 @@ def make_sensing(
         two_sigma = assumed.for_joints(model.names).two_sigma
     else:
         two_sigma = None
-    return ObserverSensing(model, arm, Ts, spec, true_friction, assumed, two_sigma)
+    return SensingSetup(spec, true_friction, assumed, two_sigma)

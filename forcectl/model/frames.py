@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from forcectl.model.euler import analytic_map, analytic_map_rate, xzx_from_matrix
-from forcectl.model.robot import RobotModel
+from forcectl.model.kinematics import ArmKinematics
 from forcectl.types import Matrix, Vector
 
 
@@ -40,12 +40,12 @@ class ToolState:
 
 
 def tool_state(
-    model: RobotModel, arm: str, active: Vector, frame: FramePose, qd_active: Vector
+    arm: ArmKinematics, active: Vector, frame: FramePose, qd_active: Vector
 ) -> ToolState:
-    """Analytic Jacobian in ``frame`` (5.14–5.15) and its J̇_A q̇ (after ``model.update``)."""
-    p, R = model.tool_pose(arm)
-    J = model.tool_jacobian(arm)[:, active]
-    a = model.tool_bias_acceleration(arm)
+    """Analytic Jacobian in ``frame`` (5.14–5.15) and its J̇_A q̇, columns ``active``."""
+    p, R = arm.position, arm.rotation
+    J = arm.J[:, active]
+    a = arm.bias
     Rf = frame.rotation.T
     R_rel = Rf @ R  # (5.14)
     phi = xzx_from_matrix(R_rel)
@@ -70,12 +70,10 @@ class NormalKinematics:
     bias: float
 
 
-def normal_kinematics(
-    model: RobotModel, arm: str, active: Vector, surface: FramePose
-) -> NormalKinematics:
-    """Tool point (the contact point, M = I by 5.11) along the surface normal (after ``update``)."""
-    p, _ = model.tool_pose(arm)
+def normal_kinematics(arm: ArmKinematics, active: Vector, surface: FramePose) -> NormalKinematics:
+    """The tool point (the contact point, M = I by 5.11) along the surface normal."""
+    p = arm.position
     n = surface.rotation[:, 0]
-    J = model.tool_jacobian(arm)[:3, active]
-    a = model.tool_bias_acceleration(arm)[:3]
+    J = arm.J[:3, active]
+    a = arm.bias[:3]
     return NormalKinematics(depth=float(n @ (p - surface.position)), J=n @ J, bias=float(n @ a))

@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from forcectl.errors import SpecError
+from forcectl.model.kinematics import Kinematics
 from forcectl.spec.robot import RobotSpec
 from forcectl.types import Matrix, Vector
 
@@ -168,6 +169,8 @@ class RobotModel:
         self.vel_max = np.array(vel)
         self.acc_max = np.array(acc)
         self._zero = np.zeros(self.n)
+        self.generation = 0
+        """Counts ``update`` calls, so a stale ``Kinematics`` snapshot is noticed."""
 
     def to_pin(self, x: Vector) -> Vector:
         out = np.empty(self.n)
@@ -183,6 +186,12 @@ class RobotModel:
         pin.forwardKinematics(self.model, self.data, qp, vp, self._zero)
         pin.computeJointJacobians(self.model, self.data, qp)
         pin.updateFramePlacements(self.model, self.data)
+        self.generation += 1
+
+    def kinematics(self, q: Vector, qd: Vector) -> Kinematics:
+        """Update at (q, qd) and return the cycle's snapshot (tool poses, J, J̇q̇ per arm)."""
+        self.update(q, qd)
+        return Kinematics(self, q, qd)
 
     def tool_pose(self, arm: str) -> tuple[Vector, Matrix]:
         """World position [m] and rotation of the arm's tool frame (after ``update``)."""

@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
-from forcectl.estimation.sensing import ForceReading, make_sensing
+from forcectl.estimation.sensing import ForceReading, SensingSetup
+from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
     FramePose,
@@ -26,12 +27,13 @@ from forcectl.model.frames import (
     normal_kinematics,
     tool_state,
 )
+from forcectl.model.kinematics import ArmKinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
-from forcectl.sim.contact import ElasticContact
 from forcectl.sim.plant import Plant
+from forcectl.sim.torques import JointTorqueSensor
 from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
 from forcectl.stack import CompiledTask, Phase
 
@@ -82,25 +84,16 @@ class Runner:
         self.solver = solver if solver is not None else get_solver(self.spec.solver)
         self.progress = progress
         self.should_stop = should_stop
-        scene = self.spec.scene
-        self.contact = ElasticContact(
-            scene.surface.stiffness, scene.waviness, scene.surface.extent, scene.surface.thickness
-        )
+        self.scene = task.scene
         self.plant = Plant(task.q0, self.Ts)
         self.t = 0.0
         self.arm = self.spec.task_arm
         self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
         self.warnings: list[str] = []
         self.rec = CycleRecorder(log, self.model.names)
-        loaded = task.task
-        self.sensing = make_sensing(
-            self.spec.sensing,
-            self.model,
-            self.arm,
-            self.Ts,
-            loaded.path.parent,
-            loaded.robot_path,
-        )
+        dynamics = RobotDynamics(self.model) if task.sensing.needs_torques else None
+        self.torque_sensor = None if dynamics is None else _torque_sensor(task.sensing, dynamics)
+        self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
 
@@ -157,16 +150,25 @@ class Runner:
     def _cycle(self, run: PhaseRun, index: int, cycle: int) -> tuple[bool, PhaseRun, int]:
         c0 = time.perf_counter()
         model, plant, phase = self.model, self.plant, run.phase
-        model.update(plant.q, plant.qd)
-        surface = self.task.surface.pose(model)
+        kin = model.kinematics(plant.q, plant.qd)
+        surface = self.scene.nominal_surface(kin)
         active = phase.active
-        normal = normal_kinematics(model, self.arm, self.task_joints, surface)
-        p_tool, _ = model.tool_pose(self.arm)
-        f_true = self.contact.force(surface.to_local(p_tool), plant.s, run.on_surface)
+        tool_arm = kin.arm(self.arm)
+        normal = normal_kinematics(tool_arm, self.task_joints, surface)
+        contact = self.scene.true_contact(
+            tool_arm.position, surface, self.t, plant.s, run.on_surface
+        )
+        f_true = contact.force
         # the torques read now reflect the acceleration of the cycle just ended; a cycle
         # that only switches phase does not step the plant, so the state is read once
         if self._read_at != self.t:
-            self.reading = self.sensing.read(plant.q, plant.qd, plant.qdd, f_true, surface)
+            torques = None
+            if self.torque_sensor is not None:  # the surface's wrench on the tool (6.1)
+                wrench = np.concatenate([-f_true * contact.normal, np.zeros(3)])
+                torques = self.torque_sensor.measure(
+                    plant.q, plant.qd, plant.qdd, tool_arm.J, wrench
+                )
+            self.reading = self.sensing.read(kin, f_true, torques, surface)
             self._read_at = self.t
         f_meas = self.reading.normal
         t_model = time.perf_counter() - c0
@@ -194,7 +196,7 @@ class Runner:
                 f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
                 f"{phase.spec.timeout:g} s",
             )
-        ctx, tool = self._context(run, step, f_meas, normal)
+        ctx, tool = self._context(run, step, f_meas, normal, tool_arm)
         problem = phase.stack.problem(ctx)
         t_constraints = time.perf_counter() - c1
 
@@ -202,7 +204,7 @@ class Runner:
         t_total = time.perf_counter() - c0
         if self.record_problems:  # after the clock: recording is not part of the cycle
             self.rec.problem(self.t, phase.name, problem)
-        if solution.extras.get("unverified_qps", 0.0) > 0 and not run.solver_warned:
+        if solution.stats.unverified_qps > 0 and not run.solver_warned:
             run.solver_warned = True
             self._warn(
                 f"solver answer not verified optimal in phase '{phase.name}' at "
@@ -218,14 +220,18 @@ class Runner:
                 residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
             )
             times = (t_model, t_constraints, solution.solve_time, t_total)
-            self._record(run, ctx, tool, failed, f_meas, f_true, normal.depth, times, surface)
+            self._record(
+                run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface
+            )
             raise _Abort(
                 "solver_failure",
                 f"solver {self.solver.name} failed at t = {self.t:.3f} s "
                 f"in phase '{phase.name}' ({solution.status.value})",
             )
         times = (t_model, t_constraints, solution.solve_time, t_total)
-        self._record(run, ctx, tool, solution, f_meas, f_true, normal.depth, times, surface)
+        self._record(
+            run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface
+        )
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
         self.t = (cycle + 1) * self.Ts
@@ -234,7 +240,12 @@ class Runner:
         return False, run, index
 
     def _context(
-        self, run: PhaseRun, step: PlannedStep, f_meas: float, normal: NormalKinematics
+        self,
+        run: PhaseRun,
+        step: PlannedStep,
+        f_meas: float,
+        normal: NormalKinematics,
+        tool_arm: ArmKinematics,
     ) -> tuple[CycleContext, ToolState | None]:
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
@@ -253,7 +264,7 @@ class Runner:
                 **common, joint_target=JointTarget(step.position, step.velocity)
             ), None
         assert run.path is not None and run.frame is not None and run.orientation_ref is not None
-        tool = tool_state(model, self.arm, active, run.frame, plant.qd[active])
+        tool = tool_state(tool_arm, active, run.frame, plant.qd[active])
         path_state = PathState(
             run.path,
             plant.s,
@@ -279,6 +290,7 @@ class Runner:
         run: PhaseRun,
         ctx: CycleContext,
         tool: ToolState | None,
+        tool_arm: ArmKinematics,
         solution: Solution,
         f_meas: float,
         f_true: float,
@@ -291,12 +303,12 @@ class Runner:
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
         rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques)
-        p_tool, R_tool = self.model.tool_pose(self.arm)
+        p_tool, R_tool = tool_arm.position, tool_arm.rotation
         ref_s = None
         path_error = None
         if ctx.path is not None:
             assert run.frame is not None and run.path is not None and tool is not None
-            assert run.watch is not None and phase.path_limits is not None
+            assert run.watch is not None and phase.speed_limits is not None
             ref_world = run.frame.rotation @ run.path.g(plant.s) + run.frame.position
             ref_s = surface.to_local(ref_world)
             path_error = self._path_error(run, tool)
@@ -311,7 +323,7 @@ class Runner:
                 float(solution.x[n]),
                 ctx.path.s_ref,
                 ctx.path.sd_ref,
-                phase.path_limits.sd_max,
+                phase.speed_limits[0],
                 run.path.s_end,
             )
         rec.tool(
@@ -327,9 +339,9 @@ class Runner:
             name,
             f_meas,
             f_true,
-            phase.force_reference,
-            phase.force_lower,
-            phase.force_upper,
+            phase.force_target.reference,
+            phase.force_target.lower,
+            phase.force_target.upper,
             depth,
             self.reading.tangential,
         )
@@ -347,3 +359,16 @@ class Runner:
             self.t += self.Ts
             self.rec.joint_state(self.t, phase_name, plant.q, plant.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)
+
+
+def _torque_sensor(setup: SensingSetup, dynamics: RobotDynamics) -> JointTorqueSensor:
+    """The simulated joint torque sensors: the true friction, noise and bias (6.1)."""
+    tau_max = dynamics.effort_max
+    spec = setup.spec
+    return JointTorqueSensor(
+        dynamics,
+        setup.true_friction,
+        noise_std=spec.torque_noise * tau_max,
+        bias=spec.torque_bias * tau_max,
+        seed=spec.seed,
+    )

@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcectl.constraints import ClosedLoopIK, NormalPosition
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose
 from forcectl.run.monitor import PathWatch
@@ -54,22 +53,11 @@ class PhaseRun:
         return finished and float(np.max(np.abs(plant.qd))) < 1e-3  # motion_done
 
 
-def _clik_position_rows(phase: Phase) -> np.ndarray:
-    """The path-frame position rows (x, y, z) the phase's CLIK constraints hold."""
-    rows = {
-        int(i)
-        for level in phase.stack.levels
-        for c in level.constraints
-        if isinstance(c, ClosedLoopIK) and not isinstance(c, NormalPosition)
-        for i in c.index
-        if i < 3
-    }
-    return np.array(sorted(rows), dtype=int)
-
-
 def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> PhaseRun:
     """Set ``phase`` up from the plant's state at time ``t``."""
     plant.reset_path()
+    for constraint in phase.constraints:
+        constraint.reset()
     model = task.model
     if phase.joint_target is not None:
         planner = Planner(
@@ -79,27 +67,27 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
             model.acc_max[phase.active],
         )
         return PhaseRun(phase, t, planner)
-    assert phase.spec.path is not None and phase.path_limits is not None
+    assert phase.spec.path is not None and phase.speed_limits is not None
     spec = task.task.spec
-    model.update(plant.q, plant.qd)
-    surface = task.surface.pose(model)
+    kin = model.kinematics(plant.q, plant.qd)
+    surface = task.scene.nominal_surface(kin)
     frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
-    p, R = model.tool_pose(spec.task_arm)
-    path = path_from_spec(phase.spec.path, frame.to_local(p), frame.to_local(surface.position))
-    lim = phase.path_limits
-    planner = Planner(
-        task.Ts, np.array([path.s_end]), np.array([lim.sd_max]), np.array([lim.sdd_max])
+    tool = kin.arm(spec.task_arm)
+    path = path_from_spec(
+        phase.spec.path, frame.to_local(tool.position), frame.to_local(surface.position)
     )
+    sd_max, sdd_max = phase.speed_limits
+    planner = Planner(task.Ts, np.array([path.s_end]), np.array([sd_max]), np.array([sdd_max]))
     return PhaseRun(
         phase,
         t,
         planner,
         path,
         frame,
-        xzx_from_matrix(frame.rotation.T @ R),
-        _clik_position_rows(phase),
+        xzx_from_matrix(frame.rotation.T @ tool.rotation),
+        np.array(phase.tracked_rows, dtype=int),
         on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
-        watch=PathWatch(phase.name, spec.path_error_warning, lim.sd_max),
+        watch=PathWatch(phase.name, spec.path_error_warning, sd_max),
     )
 
 

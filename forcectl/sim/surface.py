@@ -6,7 +6,7 @@ import numpy as np
 
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
-from forcectl.model.robot import RobotModel
+from forcectl.model.kinematics import Kinematics
 from forcectl.spec.task import SurfaceSpec
 
 
@@ -25,10 +25,11 @@ class Surface:
         self._offset = np.array(spec.offset)
         self._offset_rot = rpy_matrix(np.radians(spec.rpy_deg))
 
-    def pose(self, model: RobotModel) -> FramePose:
-        """Current pose (after ``model.update``)."""
+    def pose(self, kin: Kinematics) -> FramePose:
+        """Current pose, from this cycle's kinematics when an arm holds the surface."""
         if self._fixed is not None:
             return self._fixed
         assert self.spec.held_by is not None
-        p, R = model.tool_pose(self.spec.held_by)
+        arm = kin.arm(self.spec.held_by)
+        p, R = arm.position, arm.rotation
         return FramePose(p + R @ self._offset, R @ self._offset_rot)

@@ -1,7 +1,3 @@
-"""Task and robot file models (pydantic) and their YAML loading."""
-
-from forcectl.spec.load import LoadedTask, load_robot, load_task
-from forcectl.spec.robot import RobotSpec
-from forcectl.spec.task import TaskSpec
-
-__all__ = ["LoadedTask", "RobotSpec", "TaskSpec", "load_robot", "load_task"]
+"""Task and robot files: pydantic models (``task``, ``robot``) and YAML loading with
+locations (``load``). Import from the submodules: this package imports nothing, so that
+constraint and disturbance modules can use ``forcectl.spec.base`` without a cycle."""

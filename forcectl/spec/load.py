@@ -10,10 +10,11 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from forcectl.constraints import CONSTRAINTS
 from forcectl.errors import SpecError
 from forcectl.spec.robot import RobotSpec
-from forcectl.spec.task import CONSTRAINT_TYPES, TaskSpec
-from forcectl.spec.yamlload import LocatedDocument, Location, load_yaml
+from forcectl.spec.task import TaskSpec
+from forcectl.spec.yamlload import LocatedDocument, Location, format_loc, load_yaml
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -38,13 +39,6 @@ class LoadedTask:
         return located_error(self.robot_doc, loc, message)
 
 
-def format_loc(loc: Sequence[str | int]) -> str:
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out or "(top level)"
-
-
 def located_error(doc: LocatedDocument, loc: Location, message: str) -> SpecError:
     return SpecError(f"{doc.path}:{doc.line_of(loc)}: {format_loc(loc)}: {message}")
 
@@ -59,7 +53,7 @@ def _yaml_loc(loc: tuple[str | int, ...], data: Any) -> Location:
         if is_key or is_index:
             out.append(part)
             node = node[part]
-        elif isinstance(node, dict) and len(node) == 1 and part in CONSTRAINT_TYPES:
+        elif isinstance(node, dict) and len(node) == 1 and part in CONSTRAINTS:
             # a stack item {force: {...}}: pydantic's discriminator tag is the YAML key
             key = next(iter(node))
             out.append(key)
@@ -75,7 +69,7 @@ def _describe(error: Any) -> str:
         return "unknown key"
     if kind == "union_tag_invalid":
         return f"unknown constraint type {error['input'].get('type')!r}; expected one of " + (
-            ", ".join(CONSTRAINT_TYPES)
+            ", ".join(CONSTRAINTS)
         )
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
@@ -135,7 +129,7 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
             item = node[index]
             if isinstance(item, str):  # bare constraint name: give it a params mapping
                 node[index] = item = {item: {}}
-            if isinstance(item, dict) and len(item) == 1 and part in CONSTRAINT_TYPES:
+            if isinstance(item, dict) and len(item) == 1 and part in CONSTRAINTS:
                 if item[part] is None:
                     item[part] = {}
                 item = item[part]

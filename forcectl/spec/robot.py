@@ -2,16 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from pydantic import Field, model_validator
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
-
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
-Vec3 = tuple[float, float, float]
-
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+from forcectl.spec.base import Positive, Strict, Vec3
 
 
 class UrdfSource(Strict):
@@ -55,6 +48,6 @@ class ArmSpec(Strict):
 class RobotSpec(Strict):
     name: str
     urdf: UrdfSource
-    locked_joints: list[str] = []
+    locked_joints: list[str] = []  # noqa: RUF012  (pydantic copies it)
     """Joints fixed at their neutral position (buildReducedModel)."""
     arms: dict[str, ArmSpec] = Field(min_length=1)

@@ -7,157 +7,19 @@ each written as a bare name (``joint_limits``) or a one-key mapping
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, create_model, field_validator, model_validator
 
-from forcectl.spec.robot import Vec3
+from forcectl.constraints import ConstraintSpec, constraint_specs
+from forcectl.sim.disturbances import DISTURBANCES
+from forcectl.spec.base import NonNegative, Positive, Strict, Vec3
 
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
-
-Row = Literal["x", "y", "z", "rx", "ry", "rz"]
-"""Task-space rows of the path frame: position x y z, then the XZX Euler angles (5.3)."""
-
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-# --- constraints -----------------------------------------------------------------------
-
-
-class JointLimitsSpec(Strict):
-    """Joint position (with braking), velocity and acceleration limits (4.31–4.48)."""
-
-    type: Literal["joint_limits"] = "joint_limits"
-
-
-class JointReferenceSpec(Strict):
-    """Track the joint-space trajectory generator's next state (joint moves), as (7.14)."""
-
-    type: Literal["joint_reference"] = "joint_reference"
-    qp: Positive = 0.01
-    qv: Positive = 1.0
-
-
-class ClikSpec(Strict):
-    """Second-order closed-loop IK on the path (4.52–4.56) for the chosen rows."""
-
-    type: Literal["clik"] = "clik"
-    rows: list[Row] = ["x", "y", "z", "rx", "ry", "rz"]
-    kp: Positive = 50.0
-    kd: Positive = 50.0
-
-    @field_validator("rows")
-    @classmethod
-    def _unique(cls, rows: list[str]) -> list[str]:
-        if not rows:
-            raise ValueError("rows must name at least one of x, y, z, rx, ry, rz")
-        if len(set(rows)) != len(rows):
-            raise ValueError(f"rows repeats a name: {rows}")
-        return rows
-
-
-class NormalPositionSpec(Strict):
-    """Position reference along the force direction (level 4 of 5.18): CLIK on row x."""
-
-    type: Literal["normal_position"] = "normal_position"
-    kp: Positive = 50.0
-    kd: Positive = 50.0
-    depth: float = 0.0
-    """Reference penetration along the surface normal [m]; 0 is the nominal surface."""
-
-
-class _ForceBase(Strict):
-    delta1: Positive = 0.03
-    """Dominant time constant δ1 [s] of (4.14); must exceed the cycle time (4.28)."""
-    delta2: Positive | None = None
-    """Second time constant δ2 [s]; defaults to the cycle time, as in (4.26)."""
-    stiffness: Positive | None = None
-    """Estimated contact stiffness K [N/m]; defaults to the scene's K_amb (R = 1)."""
-
-
-class ForceSpec(_ForceBase):
-    """Force reference ``f = f_ref`` along the surface normal (4.16–4.19)."""
-
-    type: Literal["force"] = "force"
-    reference: float
-    """f_ref [N]."""
-
-
-class ForceBoundsSpec(_ForceBase):
-    """Force bounds ``f_lb <= f <= f_ub`` along the surface normal (4.16–4.19)."""
-
-    type: Literal["force_bounds"] = "force_bounds"
-    lower: float
-    upper: float
-
-    @model_validator(mode="after")
-    def _ordered(self) -> ForceBoundsSpec:
-        if self.lower > self.upper:
-            raise ValueError(f"lower = {self.lower} N is greater than upper = {self.upper} N")
-        return self
-
-
-class CartesianLimitsSpec(Strict):
-    """Tool linear velocity and acceleration limits per axis of the path frame (4.65–4.66)."""
-
-    type: Literal["cartesian_limits"] = "cartesian_limits"
-    v_max: Positive = 0.25
-    """[m/s]"""
-    a_max: Positive = 2.0
-    """[m/s²]"""
-
-
-class PathLimitsSpec(Strict):
-    """Path-abscissa limits ``0 <= sd <= sd_max``, ``|sdd| <= sdd_max`` (4.67–4.70)."""
-
-    type: Literal["path_limits"] = "path_limits"
-    sd_max: Positive = 0.1
-    """[unit of s per s]: m/s on segments, rad/s on circles."""
-    sdd_max: Positive = 0.5
-
-
-class PathTrackingSpec(Strict):
-    """Track the planner's next ``s`` and ``sd`` with weights sqrt(Qp), sqrt(Qv) (7.13–7.14)."""
-
-    type: Literal["path_tracking"] = "path_tracking"
-    qp: Positive = 0.01
-    qv: Positive = 1.0
-
-
-class MinJointVelocitySpec(Strict):
-    """Lowest level: ``Ts qdd = -qd`` (4.71–4.72)."""
-
-    type: Literal["min_joint_velocity"] = "min_joint_velocity"
-
-
-ConstraintSpec = Annotated[
-    JointLimitsSpec
-    | JointReferenceSpec
-    | ClikSpec
-    | NormalPositionSpec
-    | ForceSpec
-    | ForceBoundsSpec
-    | CartesianLimitsSpec
-    | PathLimitsSpec
-    | PathTrackingSpec
-    | MinJointVelocitySpec,
-    Field(discriminator="type"),
-]
-CONSTRAINT_TYPES = (
-    "joint_limits",
-    "joint_reference",
-    "clik",
-    "normal_position",
-    "force",
-    "force_bounds",
-    "cartesian_limits",
-    "path_limits",
-    "path_tracking",
-    "min_joint_velocity",
-)
+if TYPE_CHECKING:
+    StackItem = ConstraintSpec
+else:
+    # the union of every registered constraint's spec, tagged by ``type``
+    StackItem = Annotated[Union[constraint_specs()], Field(discriminator="type")]  # noqa: UP007
 
 
 def _normalise_item(item: Any) -> Any:
@@ -230,7 +92,7 @@ class PhaseSpec(Strict):
     speed: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 1.0
     """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
-    stack: list[list[ConstraintSpec]] | None = None
+    stack: list[list[StackItem]] | None = None
     until: Until | None = None
     timeout: Positive = 120.0
     """A phase that has not met ``until`` by then aborts the run safely [s]."""
@@ -303,16 +165,21 @@ class SurfaceSpec(Strict):
         return self
 
 
-class WavinessSpec(Strict):
-    """Surface waviness Δ = amplitude·cos(k s)·sin(s) added to the penetration (5.24–5.25)."""
+class _SceneBase(Strict):
+    """The surface and, each under its own key, the disturbances only the simulator knows
+    (``forcectl.sim.disturbances``: one optional key per registered disturbance)."""
 
-    amplitude: float = 0.005
-    k: float = 2.0
-
-
-class SceneSpec(Strict):
     surface: SurfaceSpec
-    waviness: WavinessSpec | None = None
+
+
+if TYPE_CHECKING:
+    SceneSpec = _SceneBase
+else:
+    SceneSpec = create_model(
+        "SceneSpec",
+        __base__=_SceneBase,
+        **{key: (cls.Spec | None, None) for key, cls in DISTURBANCES.items()},
+    )
 
 
 class CorrectionSpec(Strict):

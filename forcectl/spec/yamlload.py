@@ -60,13 +60,15 @@ class _KeyProblem(Exception):
     def __init__(self, line: int, loc: Location, message: str) -> None:
         super().__init__(message)
         self.line = line
-        self.where = (
-            "".join(
-                f"[{p}]" if isinstance(p, int) else (f".{p}" if i else str(p))
-                for i, p in enumerate(loc)
-            )
-            or "(top level)"
-        )
+        self.where = format_loc(loc)
+
+
+def format_loc(loc: Location) -> str:
+    """``phases[1].stack[0]``: a location as the error messages print it."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
 
 
 def _scalar(node: yaml.Node) -> Any:

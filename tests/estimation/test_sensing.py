@@ -12,8 +12,7 @@ from forcectl.api import load, run
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import correct_onto_normal
 from forcectl.spec.task import CorrectionSpec, SensingSpec
-
-TASKS = Path(__file__).resolve().parents[2] / "tasks"
+from tests.locations import TASKS
 
 
 def test_observer_options_are_refused_for_ideal_sensing():
@@ -46,6 +45,7 @@ def test_a_missing_true_friction_file_is_a_located_error(tmp_path: Path):
     assert f"{task}:" in str(info.value)
 
 
+@pytest.mark.slow
 def test_sensorless_wipe_holds_3_n_of_true_force(tmp_path: Path):
     """Noise-free torques and the true friction known to the observer: the force the
     controller sees is the estimate, and the true force settles on 3 N (unit static gain
@@ -83,9 +83,9 @@ def test_the_state_is_read_once_per_plant_step(tmp_path: Path):
     reads: list[float] = []
     inner = runner.sensing.read
 
-    def counting(q, qd, qdd, f, surface):
+    def counting(kin, f_true, torques, surface):
         reads.append(runner.t)
-        return inner(q, qd, qdd, f, surface)
+        return inner(kin, f_true, torques, surface)
 
     runner.sensing.read = counting  # type: ignore[method-assign]
     assert runner.run().status == "completed"

@@ -7,6 +7,7 @@ import pytest
 
 from forcectl.model.euler import matrix_from_xzx, rpy_matrix, wrap_angle, xzx_from_matrix
 from forcectl.model.frames import FramePose, normal_kinematics, tool_state
+from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.model.robot import RobotModel
 from tests.model.fdhelp import central_diff, line_derivatives
 
@@ -23,6 +24,11 @@ CASES = [
     ("baxter", "left", BAXTER_Q, X_DOWN),
     ("baxter", "right", BAXTER_Q, TILTED),
 ]
+
+
+def now(model: RobotModel, arm: str) -> ArmKinematics:
+    """The arm's kinematics at the model's last ``update``."""
+    return Kinematics(model, np.zeros(model.n), np.zeros(model.n)).arm(arm)
 
 
 def task_coordinates(model: RobotModel, arm: str, q: np.ndarray, frame: FramePose) -> np.ndarray:
@@ -59,7 +65,7 @@ def test_postures_are_away_from_the_euler_singularity(case) -> None:
 def test_state_pose_and_rotation(case) -> None:
     model, arm, q, qd, active, frame = case
     model.update(q, qd)
-    st = tool_state(model, arm, active, frame, qd[active])
+    st = tool_state(now(model, arm), active, frame, qd[active])
     p, R = model.tool_pose(arm)
     np.testing.assert_allclose(st.rotation, frame.rotation.T @ R, atol=1e-14)
     np.testing.assert_allclose(matrix_from_xzx(st.x[3:]), st.rotation, atol=1e-12)
@@ -69,7 +75,7 @@ def test_state_pose_and_rotation(case) -> None:
 def test_analytic_jacobian_by_finite_differences(case) -> None:
     model, arm, q, qd, active, frame = case
     model.update(q, qd)
-    st = tool_state(model, arm, active, frame, qd[active])
+    st = tool_state(now(model, arm), active, frame, qd[active])
     assert st.J.shape == (6, active.size)
 
     def x_of(qa: np.ndarray) -> np.ndarray:
@@ -85,7 +91,7 @@ def test_analytic_jacobian_by_finite_differences(case) -> None:
 def test_velocity_is_J_A_qd_and_the_rate_of_x(case) -> None:
     model, arm, q, qd, active, frame = case
     model.update(q, qd)
-    st = tool_state(model, arm, active, frame, qd[active])
+    st = tool_state(now(model, arm), active, frame, qd[active])
     np.testing.assert_allclose(st.xd, st.J @ qd[active], atol=1e-14)
     x0 = task_coordinates(model, arm, q, frame)
 
@@ -102,12 +108,12 @@ def test_bias_by_finite_differences(case) -> None:
     """J̇_A q̇ = d/dt[J_A(q + t q̇)] q̇ = d²x/dt² along q + t q̇ (q̈ = 0)."""
     model, arm, q, qd, active, frame = case
     model.update(q, qd)
-    st = tool_state(model, arm, active, frame, qd[active])
+    st = tool_state(now(model, arm), active, frame, qd[active])
     h = 1e-6
 
     def J_A(x: np.ndarray) -> np.ndarray:
         model.update(x, np.zeros(model.n))
-        return tool_state(model, arm, active, frame, np.zeros(active.size)).J
+        return tool_state(now(model, arm), active, frame, np.zeros(active.size)).J
 
     fd = (J_A(q + h * qd) - J_A(q - h * qd)) @ qd[active] / (2 * h)
     np.testing.assert_allclose(st.bias, fd, atol=1e-6)
@@ -126,7 +132,7 @@ def test_bias_by_finite_differences(case) -> None:
 def test_normal_kinematics_by_finite_differences(case) -> None:
     model, arm, q, qd, active, frame = case
     model.update(q, qd)
-    nk = normal_kinematics(model, arm, active, frame)
+    nk = normal_kinematics(now(model, arm), active, frame)
     assert nk.depth == pytest.approx(normal_coordinate(model, arm, q, frame), abs=1e-14)
 
     def depth_of(qa: np.ndarray) -> float:
@@ -139,7 +145,7 @@ def test_normal_kinematics_by_finite_differences(case) -> None:
     assert float(nk.J @ qd[active]) == pytest.approx(float(rate), abs=1e-7)
     assert nk.bias == pytest.approx(float(acc), abs=1e-5)
     model.update(q, qd)
-    st = tool_state(model, arm, active, frame, qd[active])  # the normal is row x of the task frame
+    st = tool_state(now(model, arm), active, frame, qd[active])  # the normal is row x of the task frame
     np.testing.assert_allclose(nk.J, st.J[0], atol=1e-14)
     assert nk.bias == pytest.approx(st.bias[0], abs=1e-12)
     assert nk.depth == pytest.approx(st.x[0], abs=1e-14)
@@ -152,8 +158,8 @@ def test_depth_sign_inside_the_surface(panda: RobotModel) -> None:
     above = FramePose(np.array([0.0, 0.0, p[2] - 0.01]), X_DOWN.rotation)
     below = FramePose(np.array([0.0, 0.0, p[2] + 0.02]), X_DOWN.rotation)
     active = np.arange(7)
-    assert normal_kinematics(panda, "arm", active, above).depth == pytest.approx(-0.01, abs=1e-12)
-    assert normal_kinematics(panda, "arm", active, below).depth == pytest.approx(0.02, abs=1e-12)
+    assert normal_kinematics(now(panda, "arm"), active, above).depth == pytest.approx(-0.01, abs=1e-12)
+    assert normal_kinematics(now(panda, "arm"), active, below).depth == pytest.approx(0.02, abs=1e-12)
 
 
 def test_frame_to_local() -> None:

@@ -1,0 +1,10 @@
+"""One module per scene disturbance: its spec (a key under ``scene:``) and its effect.
+
+Adding a disturbance: a new module here whose class is decorated with ``@register``, and
+its name in the import line below (which is what registers it).
+"""
+
+from forcectl.sim.disturbances import waviness  # noqa: F401  (importing registers)
+from forcectl.sim.disturbances.base import DISTURBANCES, Disturbance, DisturbanceSpec
+
+__all__ = ["DISTURBANCES", "Disturbance", "DisturbanceSpec"]

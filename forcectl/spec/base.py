@@ -1,0 +1,17 @@
+"""What every spec model shares: strict frozen models and the common number types."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
+Vec3 = tuple[float, float, float]
+
+
+class Strict(BaseModel):
+    """Unknown keys are errors; validated specs are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
