@@ -6,7 +6,7 @@ stability (4.27–4.28). Every failure is a ``SpecError`` naming the file, line 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -214,7 +214,10 @@ def compile_task(task: LoadedTask) -> CompiledTask:
                     what = " and ".join(sorted(n.value for n in missing))
                     this = "a joint move" if kind == "joint_move" else "a path phase"
                     raise task.error(cloc, f"{c.type!r} needs {what}; this phase is {this}")
-                obj = _constraint(c, cloc, task, env)
+                phase_env = replace(
+                    env, force_target=phase.force_target, speed_limits=phase.speed_limits
+                )
+                obj = _constraint(c, cloc, task, phase_env)
                 objs.append(obj)
                 phase.force_target = phase.force_target.merged(obj.force_target() or ForceTarget())
                 phase.speed_limits = obj.path_speed_limits() or phase.speed_limits

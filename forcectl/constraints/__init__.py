@@ -6,6 +6,7 @@ its name in the import line below (which is what registers it).
 
 from forcectl.constraints import (  # noqa: F401  (importing a module registers its types)
     cartesian_limits,
+    dynamic_velocity_limit,
     force,
     joint_limits,
     path_following,

@@ -123,25 +123,6 @@ class ConstraintSpec(Strict):
 
 
 @dataclass(frozen=True)
-class CompileEnv:
-    """What a constraint may need from the task when it is built from its spec."""
-
-    Ts: float
-    """Cycle time [s]."""
-    contact_stiffness: float
-    """The scene's true K_amb [N/m]: the default estimate, and the stability check."""
-
-
-class SpecProblem(ValueError):
-    """A spec that validates alone but not in its task (e.g. an unstable force loop);
-    the compiler turns it into a located error at ``field`` of the stack item."""
-
-    def __init__(self, field: str | None, message: str) -> None:
-        super().__init__(message)
-        self.field = field
-
-
-@dataclass(frozen=True)
 class ForceTarget:
     """What a phase asks of the normal force, for the log and the report [N]."""
 
@@ -155,6 +136,29 @@ class ForceTarget:
             other.lower if other.lower is not None else self.lower,
             other.upper if other.upper is not None else self.upper,
         )
+
+
+@dataclass(frozen=True)
+class CompileEnv:
+    """What a constraint may need from its task and phase when it is built from its spec."""
+
+    Ts: float
+    """Cycle time [s]."""
+    contact_stiffness: float
+    """The scene's true K_amb [N/m]: the default estimate, and the stability check."""
+    force_target: ForceTarget | None = None
+    """The force reference and bounds declared by the constraints above, in this phase."""
+    speed_limits: tuple[float, float] | None = None
+    """(ṡ_max, s̈_max) declared by a constraint above, in this phase (``path_limits``)."""
+
+
+class SpecProblem(ValueError):
+    """A spec that validates alone but not in its task (e.g. an unstable force loop);
+    the compiler turns it into a located error at ``field`` of the stack item."""
+
+    def __init__(self, field: str | None, message: str) -> None:
+        super().__init__(message)
+        self.field = field
 
 
 class Constraint(abc.ABC):

@@ -13,7 +13,7 @@ from pydantic import Field, create_model, field_validator, model_validator
 
 from forcectl.constraints import ConstraintSpec, constraint_specs
 from forcectl.sim.disturbances import DISTURBANCES
-from forcectl.spec.base import NonNegative, Positive, Strict, Vec3
+from forcectl.spec.base import Fraction, NonNegative, Positive, Strict, Vec3
 
 if TYPE_CHECKING:
     StackItem = ConstraintSpec
@@ -85,11 +85,17 @@ class UntilTime(Strict):
 Until = Literal["contact", "path_done", "motion_done"] | UntilTime
 
 
+_PATH_PHASE_NEEDS = {
+    "path_limits": "the planner takes sd_max/sdd_max from it",
+    "path_tracking": "it makes s follow the planner",
+}
+
+
 class PhaseSpec(Strict):
     name: str = Field(min_length=1)
     joint_move: dict[str, list[float]] | None = None
     """Target posture [rad] per arm, in the robot file's joint order."""
-    speed: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] = 1.0
+    speed: Fraction = 1.0
     """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
     stack: list[list[StackItem]] | None = None
@@ -120,11 +126,10 @@ class PhaseSpec(Strict):
             if self.stack is None:
                 raise ValueError(f"phase {self.name!r} follows a path and needs a 'stack'")
             kinds = {c.type for level in self.stack for c in level}
-            for needed in ("path_limits", "path_tracking"):
+            for needed, why in _PATH_PHASE_NEEDS.items():
                 if needed not in kinds:
                     raise ValueError(
-                        f"phase {self.name!r}: a path phase needs a '{needed}' constraint "
-                        "(the planner takes sd_max/sdd_max from path_limits)"
+                        f"phase {self.name!r}: a path phase needs a '{needed}' constraint ({why})"
                     )
             if self.until == "motion_done":
                 raise ValueError("'motion_done' ends joint moves; use 'path_done' on paths")
@@ -220,7 +225,7 @@ class SensingSpec(Strict):
     ``two_sigma``, else no deadzone. Only the task arm's joints are used."""
     correction: CorrectionSpec | None = None
     """Rotate the estimate onto the surface normal (7.16–7.20)."""
-    filter: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False, strict=True)] | None = None
+    filter: Fraction | None = None
     """λ of a first-order filter on the estimated force (the filter of 8.8),
     ``f ← (1 − λ) f + λ f_new``: what the force constraints see, lagging by ~Ts/λ."""
 

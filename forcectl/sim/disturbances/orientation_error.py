@@ -1,0 +1,32 @@
+"""A surface orientation error (ch. 8): the true surface is rotated about its own z axis."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.model.euler import rot_z
+from forcectl.model.frames import FramePose
+from forcectl.sim.disturbances.base import Disturbance, DisturbanceSpec, register
+
+
+class OrientationErrorSpec(DisturbanceSpec):
+    """The true surface is the declared one rotated about its own z axis (Fig. 8.1)."""
+
+    z_deg: float
+    """Rotation about the surface frame's z axis [deg]; the thesis' was negative."""
+
+
+@register
+class OrientationError(Disturbance):
+    """The normal tilts by ``z_deg`` towards the surface's y axis: along y the true plane
+    rises (or falls) by tan(θ) per metre, which the controller does not know (ch. 8)."""
+
+    key = "orientation_error"
+    Spec = OrientationErrorSpec
+
+    def __init__(self, spec: OrientationErrorSpec) -> None:
+        super().__init__(spec)
+        self.rotation = rot_z(float(np.radians(spec.z_deg)))
+
+    def surface_pose(self, nominal: FramePose, t: float) -> FramePose:
+        return FramePose(nominal.position, nominal.rotation @ self.rotation)

@@ -1,0 +1,94 @@
+"""The compiler: task spec -> phases of stacks, what the constraints declare, located errors."""
+
+from __future__ import annotations
+
+import pytest
+
+from forcectl.api import load
+from forcectl.constraints import CONSTRAINTS, Needs
+from forcectl.errors import SpecError
+from forcectl.spec.task import TaskSpec
+from tests.locations import TASKS
+
+WIPE = TASKS / "wipe_circle.yaml"
+
+
+def phase(task, name):  # type: ignore[no-untyped-def]
+    return next(p for p in task.phases if p.name == name)
+
+
+def test_levels_follow_the_file_in_priority_order() -> None:
+    wipe = phase(load(WIPE), "wipe")
+    assert wipe.stack.names == [
+        "joint_limits",
+        "force_bounds(1..5 N)+clik(y,z,rx,ry,rz)",
+        "path_limits",
+        "force(3 N)",
+        "path_tracking",
+        "min_joint_velocity",
+    ]
+
+
+def test_what_the_constraints_declare_reaches_the_phase() -> None:
+    """Force bounds (level 1) and reference (level 3) merge into one target; the planner's
+    limits come from path_limits; the path error is measured on the CLIK's y and z only."""
+    task = load(WIPE)
+    wipe = phase(task, "wipe")
+    assert (wipe.force_target.reference, wipe.force_target.lower, wipe.force_target.upper) == (
+        3.0,
+        1.0,
+        5.0,
+    )
+    assert wipe.speed_limits == (0.1, 0.5)
+    assert wipe.tracked_rows == (1, 2)
+    approach = phase(task, "approach")
+    assert approach.tracked_rows == (0, 1, 2)
+    assert approach.force_target.reference is None and approach.force_target.lower is None
+
+
+def test_a_joint_move_gets_the_default_stack_and_its_target() -> None:
+    task = load(WIPE)
+    home = phase(task, "home")
+    assert home.stack.names == ["joint_limits", "joint_reference", "min_joint_velocity"]
+    assert home.speed_limits is None
+    assert len(home.active) == 14 and home.joint_target is not None
+    assert home.joint_target[0] == pytest.approx(0.012)  # left s0, the file's first value
+
+
+def test_defaults_of_the_force_loop_come_from_the_scene() -> None:
+    """δ2 defaults to Ts (4.26) and K to the scene's K_amb (R = 1)."""
+    task = load(WIPE, ["scene.surface.stiffness=2500"])
+    (force,) = [c for c in phase(task, "wipe").constraints if c.name == "force"]
+    assert force.delta2 == task.Ts
+    assert force.stiffness == 2500
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("phases.home.stack=[[joint_limits], [force: {reference: 1}]]", "needs a path"),
+        ("phases.wipe.stack.5=[joint_reference]", "'joint_reference' needs a joint move"),
+        (
+            "phases.wipe.stack.3.force.delta1=0.004",
+            r"stack\[3\]\[0\]\.force\.delta1: delta1 = 0.004 s must be greater",
+        ),
+        ("phases.wipe.stack.3.force.delta2=0.05", r"force\.delta2: delta2 = 0.05 s exceeds"),
+        ("phases.wipe.stack.1=[]", "a level needs at least one constraint"),
+    ],
+)
+def test_errors_name_the_stack_item(override: str, message: str) -> None:
+    with pytest.raises(SpecError, match=message) as err:
+        load(WIPE, [override])
+    assert str(err.value).startswith(f"{WIPE}:")
+
+
+def test_the_stack_item_union_is_the_registry() -> None:
+    """Every registered constraint can be written in a task file and nothing else can: the
+    union in the JSON Schema is derived from the registry, with each type's tag its name."""
+    schema = TaskSpec.model_json_schema()
+    mapping = schema["$defs"]["PhaseSpec"]["properties"]["stack"]["anyOf"][0]["items"]["items"]
+    tags = set(mapping["discriminator"]["mapping"])
+    assert tags == set(CONSTRAINTS)
+    for name, cls in CONSTRAINTS.items():
+        assert cls.Spec.model_fields["type"].default == name
+        assert cls.needs <= set(Needs)
