@@ -150,7 +150,7 @@ class CycleRecorder:
                 "constraints_time": t_constraints,
                 "solve_time": t_solve,
                 "cycle_time": t_total,
-                "qp_solves": float(solution.extras.get("qp_solves", 0.0)),
+                "qp_solves": float(solution.stats.qp_solves),
             },
         )
 

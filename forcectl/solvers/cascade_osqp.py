@@ -21,10 +21,11 @@ Numerics (documented, not hidden):
   answer stays, accurate to ``eps_abs`` (1e-6), a tenth of the slack that freezes a row
   (``_SLACK_TOL``; a tighter ``eps_abs`` makes ADMM hit its iteration limit more often).
   OSQP's C code reports polishing on the terminal even with ``verbose`` off, so its solve
-  runs with the process' standard output silenced.
+  runs with the process' standard output silenced (for as long as any thread is in one).
 * Only frozen rows that are linearly independent of the rows frozen so far are added
-  (3.14 for the others is implied); two dependent equalities whose values differ in the
-  last digits would make the next QP infeasible.
+  (3.14 for the others is implied; ``forcectl.solvers.linalg.independent_rows``): two
+  dependent equalities whose values differ in the last digits would make the next QP
+  infeasible.
 * OSQP's infeasibility detection is switched off: every QP here is feasible by
   construction (the previous level's ``x`` meets every constraint, the slack absorbs the
   level), and OSQP's certificate test misfires on nearly degenerate frozen sets.
@@ -33,7 +34,8 @@ Numerics (documented, not hidden):
 Status: ``OPTIMAL`` when every QP reached ``solved`` (strict to the accuracy above). A QP
 that stopped at ``solved inaccurate``, or at the iteration limit with a primal residual
 below ``1e3·eps_abs``, gives ``HIERARCHY_NOT_HONOURED`` (the frozen values may be off by
-more than the tolerance); any other outcome is a failure. On hard random stacks ADMM does hit the
+more than the tolerance) and is counted in ``stats.inaccurate_qps``; any other outcome is
+a failure. On hard random stacks ADMM does hit the
 iteration limit now and then (about 3 in 40 of the test generators' problems).
 """
 
@@ -42,20 +44,22 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 import time
 from collections.abc import Iterator
 
 import numpy as np
 import osqp
 import scipy.sparse as sp
-from numpy.typing import NDArray
 
-from forcectl.solvers.linalg import rank_split
+from forcectl.solvers.linalg import independent_rows
 from forcectl.solvers.problem import (
     HierarchicalProblem,
     Level,
     Matrix,
+    QPFailure,
     Solution,
+    SolveStats,
     SolveStatus,
     Vector,
 )
@@ -68,23 +72,49 @@ _SLACK_TOL = 1e-5
 ``eps_abs``, so that an unpolished answer does not freeze a row by its noise."""
 
 
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence OSQP's C-level ``printf`` (its polishing reports even with verbose off)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    null = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(null, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(null)
-        os.close(saved)
+class _Silencer:
+    """File descriptor 1 pointed at ``/dev/null`` while at least one thread is inside.
+
+    The descriptor is the process', so concurrent solves share one silencing: the first to
+    enter saves the real descriptor, the last to leave restores it.
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._inside = 0
+        self._saved = -1
+
+    @contextlib.contextmanager
+    def __call__(self) -> Iterator[None]:
+        with self._lock:
+            if self._inside == 0:
+                sys.stdout.flush()
+                self._saved = os.dup(1)
+                null = os.open(os.devnull, os.O_WRONLY)
+                os.dup2(null, 1)
+                os.close(null)
+            self._inside += 1
+        try:
+            yield
+        finally:
+            with self._lock:
+                self._inside -= 1
+                if self._inside == 0:
+                    os.dup2(self._saved, 1)
+                    os.close(self._saved)
+                    self._saved = -1
 
 
-class _QPFailure(Exception):
-    pass
+_quiet_stdout = _Silencer()
+"""Silence OSQP's C-level ``printf`` (its polishing reports even with verbose off)."""
+
+
+class _Tally:
+    """What one solve counts (per solve, so that one instance can serve several threads)."""
+
+    def __init__(self) -> None:
+        self.qps = 0
+        self.inaccurate = 0
 
 
 class _Rows:
@@ -125,30 +155,28 @@ class CascadeOSQP:
         n = problem.n_variables
         above = _Rows(n)
         x = np.zeros(n) if warm_start is None else np.asarray(warm_start, dtype=float)
-        self._inaccurate = 0
-        n_qp = 0
+        tally = _Tally()
         try:
             for level in problem.levels:
                 if level.n_rows == 0:
                     continue
-                x = self._level(level, above, x)
-                n_qp += 1
-            x = self._least_norm(above, x, n)
-            n_qp += 1
-        except _QPFailure:
-            return Solution.failed(problem, time.perf_counter() - start, {"qp_solves": n_qp})
-        status = (
-            SolveStatus.OPTIMAL if self._inaccurate == 0 else SolveStatus.HIERARCHY_NOT_HONOURED
-        )
+                x = self._level(level, above, x, tally)
+                tally.qps += 1
+            x = self._least_norm(above, x, n, tally)
+            tally.qps += 1
+        except QPFailure:
+            stats = SolveStats(qp_solves=tally.qps)
+            return Solution.failed(problem, time.perf_counter() - start, stats)
+        exact = tally.inaccurate == 0
         return Solution(
             x,
-            status,
+            SolveStatus.OPTIMAL if exact else SolveStatus.HIERARCHY_NOT_HONOURED,
             problem.residuals(x),
             time.perf_counter() - start,
-            {"qp_solves": float(n_qp), "inaccurate_qps": float(self._inaccurate)},
+            SolveStats(qp_solves=tally.qps, inaccurate_qps=tally.inaccurate),
         )
 
-    def _level(self, level: Level, above: _Rows, x0: Vector) -> Vector:
+    def _level(self, level: Level, above: _Rows, x0: Vector, tally: _Tally) -> Vector:
         n, m, k = above.C.shape[1], level.n_rows, above.C.shape[0]
         P = sp.block_diag([self.regularization * sp.eye(n), sp.eye(m)], format="csc")
         C = sp.vstack(
@@ -161,17 +189,17 @@ class CascadeOSQP:
         lower = np.concatenate([level.lower, above.lower])
         upper = np.concatenate([level.upper, above.upper])
         start = np.concatenate([x0, level.A @ x0 - np.clip(level.A @ x0, level.lower, level.upper)])
-        z = self._qp(P, np.zeros(n + m), C, lower, upper, start)
+        z = self._qp(P, np.zeros(n + m), C, lower, upper, start, tally)
         x, w = z[:n], z[n:]
         y = level.A @ x
         frozen = level.is_equality | (np.abs(w) > _SLACK_TOL)
-        rows = _independent(level.A[frozen], above.frozen)
+        rows = independent_rows(level.A[frozen], above.frozen)
         above.add(level.A[frozen][rows], y[frozen][rows], y[frozen][rows])  # (3.14)
         above.frozen = np.vstack([above.frozen, level.A[frozen][rows]])
         above.add(level.A[~frozen], level.lower[~frozen], level.upper[~frozen])  # (3.15)
         return x
 
-    def _least_norm(self, above: _Rows, x0: Vector, n: int) -> Vector:
+    def _least_norm(self, above: _Rows, x0: Vector, n: int, tally: _Tally) -> Vector:
         if above.C.shape[0] == 0:
             return np.zeros(n)
         return self._qp(
@@ -181,11 +209,20 @@ class CascadeOSQP:
             above.lower,
             above.upper,
             x0,
+            tally,
         )
 
     def _qp(
-        self, P: sp.csc_matrix, q: Vector, C: sp.csc_matrix, lo: Vector, hi: Vector, x0: Vector
+        self,
+        P: sp.csc_matrix,
+        q: Vector,
+        C: sp.csc_matrix,
+        lo: Vector,
+        hi: Vector,
+        x0: Vector,
+        tally: _Tally,
     ) -> Vector:
+        """One OSQP solve; an inaccurate but usable answer is counted in ``tally``."""
         solver = osqp.OSQP()
         solver.setup(
             sp.triu(P, format="csc"),
@@ -207,7 +244,7 @@ class CascadeOSQP:
         status = result.info.status_val
         z = np.asarray(result.x, dtype=float)
         if not np.isfinite(z).all():
-            raise _QPFailure(result.info.status)
+            raise QPFailure(result.info.status)
         if status == osqp.SolverStatus.OSQP_SOLVED:
             return z
         close = status == osqp.SolverStatus.OSQP_MAX_ITER_REACHED and (
@@ -217,25 +254,6 @@ class CascadeOSQP:
             status in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
             or close
         ):
-            self._inaccurate += 1
+            tally.inaccurate += 1
             return z
-        raise _QPFailure(result.info.status)
-
-
-def _independent(new: Matrix, frozen: Matrix) -> NDArray[np.intp]:
-    """Indices of rows of ``new`` that are independent of ``frozen`` and of each other.
-
-    A frozen row that depends on others is implied by them; freezing it too would give
-    OSQP a pair of equalities that differ in the last digits, i.e. an infeasible QP. Rows
-    are taken in order, each kept if it raises the numerical rank (``RANK_RTOL``).
-    """
-    keep: list[int] = []
-    basis = frozen
-    rank = rank_split(basis)[0] if basis.shape[0] else 0
-    for i, row in enumerate(new):
-        trial = np.vstack([basis, row])
-        trial_rank = rank_split(trial)[0]
-        if trial_rank > rank:
-            keep.append(i)
-            basis, rank = trial, trial_rank
-    return np.array(keep, dtype=np.intp)
+        raise QPFailure(result.info.status)

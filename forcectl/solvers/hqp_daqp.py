@@ -25,7 +25,7 @@ the degenerate case above). When a level had to be relaxed (the normal case for
 conflicting levels; DAQP's exit flag 2, "soft optimal", which it also reports for slacks
 of 1e-11) the status is ``HIERARCHY_NOT_HONOURED``: the compromise is DAQP's, with rows
 normalised, and cannot be guaranteed to be the strict one of ``hqp-proxsuite``. Negative
-exit flags are failures.
+exit flags are failures. The exit flag and DAQP's iteration count are in ``stats``.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import time
 import daqp
 import numpy as np
 
-from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStatus, Vector
+from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStats, SolveStatus, Vector
 
 _DAQP_INF = 1e30
 """DAQP's own bound for "no bound"."""
@@ -93,13 +93,13 @@ class DaqpHQP:
             primal_start=warm_start,
         )
         x = np.asarray(x, dtype=float)
-        extras = {"exitflag": float(exitflag), "iterations": float(info.get("iterations", 0))}
+        stats = SolveStats(exit_flag=int(exitflag), iterations=int(info.get("iterations", 0)))
         if exitflag < 1 or not np.isfinite(x).all():
-            return Solution.failed(problem, time.perf_counter() - start, extras)
+            return Solution.failed(problem, time.perf_counter() - start, stats)
         # every (normalised) row met: the hierarchy holds trivially; otherwise levels were
         # relaxed, and DAQP's compromise (normalised rows, the limitation above) is not
         # the product's strict one in general
         y = A @ x
         met = bool((np.maximum(lower - y, y - upper) <= _MET_TOL).all())
         status = SolveStatus.OPTIMAL if met else SolveStatus.HIERARCHY_NOT_HONOURED
-        return Solution(x, status, problem.residuals(x), time.perf_counter() - start, extras)
+        return Solution(x, status, problem.residuals(x), time.perf_counter() - start, stats)

@@ -25,7 +25,7 @@ How (cost does not grow like a full re-solve per level, unlike the cascade 3.11â
    active-set method on the undamped QP, accepted only if it passes the optimality
    conditions), so neither the damping nor ProxSuite's tolerances bias the slack. If no
    polish verifies, ProxSuite's own answer is used and counted in
-   ``extras["unverified_qps"]``. Rows with non-zero slack and equality rows are then
+   ``stats.unverified_qps``. Rows with non-zero slack and equality rows are then
    frozen at their optimal values (3.14); inequality rows with zero slack are kept as
    inequalities for the levels below (3.15). The slack is unique, so this describes
    exactly the level's optimal set.
@@ -48,7 +48,9 @@ from forcectl.solvers.problem import (
     HierarchicalProblem,
     Level,
     Matrix,
+    QPFailure,
     Solution,
+    SolveStats,
     SolveStatus,
     Vector,
 )
@@ -94,8 +96,12 @@ class _Kept:
         return bool((excess <= _FEAS_TOL * (1.0 + np.abs(y))).all())
 
 
-class _QPFailure(Exception):
-    pass
+class _Tally:
+    """What one solve counts (per solve, so that one instance can serve several threads)."""
+
+    def __init__(self) -> None:
+        self.qps = 0
+        self.unverified = 0
 
 
 class ProxsuiteHQP:
@@ -115,42 +121,42 @@ class ProxsuiteHQP:
         x = np.zeros(n)
         Z = np.eye(n)
         kept = _Kept(n)
-        n_qp = 0
-        self._unverified = 0
+        tally = _Tally()
         try:
             for level in problem.levels:
                 if Z.shape[1] == 0:
                     break
-                x, Z, used_qp = self._level(level, x, Z, kept)
-                n_qp += used_qp
-            x, used_qp = self._least_norm(x, Z, kept)
-            n_qp += used_qp
-        except _QPFailure:
-            return self._failed(problem, start, n_qp)
+                x, Z = self._level(level, x, Z, kept, tally)
+            x = self._least_norm(x, Z, kept, tally)
+        except QPFailure:
+            return self._failed(problem, start, tally)
         if not np.isfinite(x).all():
-            return self._failed(problem, start, n_qp)
+            return self._failed(problem, start, tally)
         return Solution(
             x=x,
             status=SolveStatus.OPTIMAL,
             residuals=problem.residuals(x),
             solve_time=time.perf_counter() - start,
-            extras={"qp_solves": float(n_qp), "unverified_qps": float(self._unverified)},
+            stats=SolveStats(qp_solves=tally.qps, unverified_qps=tally.unverified),
         )
 
-    def _failed(self, problem: HierarchicalProblem, start: float, n_qp: int) -> Solution:
-        return Solution.failed(problem, time.perf_counter() - start, {"qp_solves": float(n_qp)})
+    def _failed(self, problem: HierarchicalProblem, start: float, tally: _Tally) -> Solution:
+        stats = SolveStats(qp_solves=tally.qps)
+        return Solution.failed(problem, time.perf_counter() - start, stats)
 
-    def _level(self, level: Level, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, Matrix, int]:
+    def _level(
+        self, level: Level, x: Vector, Z: Matrix, kept: _Kept, tally: _Tally
+    ) -> tuple[Vector, Matrix]:
         A, lower, upper = level.A, level.lower, level.upper
         if level.n_rows == 0:
-            return x, Z, 0
+            return x, Z
         eq = level.is_equality
         AZ = A @ Z
         if eq.all():
             dz, null_AZ = min_norm_lstsq(AZ, lower - A @ x)
             x_try = x + Z @ dz
             if kept.holds(x_try):
-                return x_try, Z @ null_AZ, 0
+                return x_try, Z @ null_AZ
         else:
             found = self._satisfying_point(level, x, Z, AZ, kept)
             if found is not None:
@@ -160,13 +166,13 @@ class ProxsuiteHQP:
                     null_eq = null_space(AZ[eq]) if eq.any() else None
                 Z_new = Z @ null_eq if null_eq is not None else Z
                 kept.add(A[~eq], lower[~eq], upper[~eq])
-                return x_ok, Z_new, 0
-        dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept)
+                return x_ok, Z_new
+        dz, w = self._slack_qp(AZ, lower - A @ x, upper - A @ x, x, Z, kept, tally)
         x_new = x + Z @ dz
         frozen = eq | (np.abs(w) > _SLACK_TOL)
         Z_new = Z @ null_space(AZ[frozen]) if frozen.any() else Z
         kept.add(A[~frozen], lower[~frozen], upper[~frozen])
-        return x_new, Z_new, 1
+        return x_new, Z_new
 
     def _satisfying_point(
         self, level: Level, x: Vector, Z: Matrix, AZ: Matrix, kept: _Kept
@@ -203,7 +209,14 @@ class ProxsuiteHQP:
         return None
 
     def _slack_qp(
-        self, AZ: Matrix, lo: Vector, hi: Vector, x: Vector, Z: Matrix, kept: _Kept
+        self,
+        AZ: Matrix,
+        lo: Vector,
+        hi: Vector,
+        x: Vector,
+        Z: Matrix,
+        kept: _Kept,
+        tally: _Tally,
     ) -> tuple[Vector, Vector]:
         m, r = AZ.shape
         H = np.zeros((r + m, r + m))
@@ -217,20 +230,19 @@ class ProxsuiteHQP:
             hi_all = np.concatenate([hi, k_hi])
         # dz = 0 with the slack taking up the level is feasible: the polish's last resort
         start = np.concatenate([np.zeros(r), -np.clip(0.0, lo, hi)])
-        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, damp=r, feasible=start)
+        y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, tally, damp=r, feasible=start)
         return y[:r], y[r:]
 
-    def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept) -> tuple[Vector, int]:
+    def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept, tally: _Tally) -> Vector:
         if Z.shape[1] == 0:
-            return x, 0
+            return x
         dz = -Z.T @ x
         x_ln = x + Z @ dz
         if kept.holds(x_ln):
-            return x_ln, 0
+            return x_ln
         r = Z.shape[1]
         CZ, k_lo, k_hi = kept.in_null_space(x, Z)
-        y = self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi, feasible=np.zeros(r))
-        return x + Z @ y, 1
+        return x + Z @ self._qp(np.eye(r), Z.T @ x, CZ, k_lo, k_hi, tally, feasible=np.zeros(r))
 
     def _proxqp(
         self, H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, closest: bool
@@ -256,10 +268,14 @@ class ProxsuiteHQP:
         C: Matrix,
         lo: Vector,
         hi: Vector,
+        tally: _Tally,
         damp: int = 0,
         feasible: Vector | None = None,
     ) -> Vector:
         """Solve with ProxSuite, then polish to an exact, verified optimum (``polish``).
+
+        Counted in ``tally`` once it succeeds (an unverified answer also as such); raises
+        ``QPFailure`` when ProxSuite gives nothing usable.
 
         The first ``damp`` variables (dz, flat directions of ``H``) get the damping
         ``_DAMPING`` in ProxSuite's problem only, to keep them bounded and its iterations
@@ -285,11 +301,13 @@ class ProxsuiteHQP:
             z = np.asarray(result.z, dtype=float)
             exact = polish(H, g, C, lo, hi, y, z, feasible)
             if exact is not None:
+                tally.qps += 1
                 return exact
             if fallback is None and (result.info.status == solved or result.info.pri_res <= 1e-7):
                 fallback = y  # feasible, and as optimal as ProxSuite got it
         if fallback is not None:
             # ProxSuite's own answer, optimal to its tolerances but not verified exactly
-            self._unverified += 1
+            tally.qps += 1
+            tally.unverified += 1
             return fallback
-        raise _QPFailure(str(result.info.status))
+        raise QPFailure(str(result.info.status))

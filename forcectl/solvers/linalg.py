@@ -8,6 +8,7 @@ directly, and a single row has a closed form (a Householder reflection).
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.linalg import lapack
 
 from forcectl.solvers.problem import Matrix, Vector
@@ -65,3 +66,31 @@ def null_space(M: Matrix) -> Matrix:
             return _row_complement(a)
     rank, _, _, Vt = rank_split(M)
     return Vt[rank:].T
+
+
+def independent_rows(M: Matrix, prior: Matrix | None = None) -> NDArray[np.intp]:
+    """Indices of the rows of ``M``, taken in order, that are linearly independent of the
+    rows of ``prior`` and of the rows kept before them.
+
+    Gram–Schmidt: a row is kept when its part off the span so far has a norm above
+    ``RANK_RTOL * (1 + ||row||)``. ``prior`` (rows already chosen) spans the start.
+    """
+    basis = np.zeros((0, M.shape[1]))
+    if prior is not None:
+        for row in prior:
+            basis, _ = _extend(basis, row)
+    keep: list[int] = []
+    for i, row in enumerate(M):
+        basis, added = _extend(basis, row)
+        if added:
+            keep.append(i)
+    return np.array(keep, dtype=np.intp)
+
+
+def _extend(basis: Matrix, row: Vector) -> tuple[Matrix, bool]:
+    """``basis`` (orthonormal rows) with ``row``'s part off its span, if that part counts."""
+    residual = row - basis.T @ (basis @ row) if basis.shape[0] else row
+    norm = float(np.linalg.norm(residual))
+    if norm > RANK_RTOL * (1.0 + float(np.linalg.norm(row))):
+        return np.vstack([basis, residual / norm]), True
+    return basis, False

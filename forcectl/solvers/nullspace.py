@@ -22,7 +22,7 @@ Limits (what the status reports):
   not necessarily optimal: the status is ``HIERARCHY_NOT_HONOURED``.
 * If violations remain after ``max_saturations`` the status is the same. Inequality rows
   broken at the answer (of any level, including rows a level simply cannot meet) are
-  counted in ``extras["violated_rows"]``.
+  counted in ``stats.violated_rows``, the saturations in ``stats.saturations``.
 * With no saturation and every inequality met at the answer, the answer is exactly the
   strict optimum (the equality-only optimum is feasible, hence optimal), and the status
   is ``OPTIMAL``.
@@ -41,6 +41,7 @@ from forcectl.solvers.problem import (
     Level,
     Matrix,
     Solution,
+    SolveStats,
     SolveStatus,
     Vector,
 )
@@ -102,7 +103,7 @@ class NullSpaceProjection:
             SolveStatus.OPTIMAL if exact else SolveStatus.HIERARCHY_NOT_HONOURED,
             problem.residuals(x),
             time.perf_counter() - start,
-            {"saturations": float(saturations), "violated_rows": float(violated)},
+            SolveStats(saturations=saturations, violated_rows=violated),
         )
 
 

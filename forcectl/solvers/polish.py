@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from forcectl.solvers.linalg import null_space
+from forcectl.solvers.linalg import independent_rows, null_space
 from forcectl.solvers.problem import Matrix, Vector
 
 _TOL = 1e-9
@@ -24,9 +24,6 @@ _KKT_TOL = 1e-8
 level slack is then exact far below the 1e-6 freezing threshold)."""
 _MAX_ITER = 100
 _STEP_TOL = 1e-9
-_KKT_TOL = 1e-8
-"""Optimality conditions met this well by the solver's own answer need no polish (the
-level slack is then exact far below the 1e-6 freezing threshold)."""
 """A step this small (relative) is the numerical zero of the KKT solve: check optimality."""
 
 
@@ -117,7 +114,9 @@ def _active_set(
         working &= eq | (np.abs(z) > z_scale) | ~np.isfinite(z)
     # a degenerate point (more rows on bounds than it has dimensions) gives non-unique
     # multipliers: keep a linearly independent working set, equalities first
-    working = _independent(C, working, eq)
+    order = np.concatenate([np.flatnonzero(working & eq), np.flatnonzero(working & ~eq)])
+    working = np.zeros_like(working)
+    working[order[independent_rows(C[order])]] = True
     y = _project(y, C, np.where(upper, hi, lo), working)
     for _ in range(_MAX_ITER):
         Cw = C[working]
@@ -180,23 +179,6 @@ def _kkt_holds(
     on_hi = np.abs(hi - Cy) <= band
     on_lo = np.abs(Cy - lo) <= band
     return bool((((z <= z_tol) | on_hi) & ((z >= -z_tol) | on_lo)).all())
-
-
-def _independent(C: Matrix, candidates: np.ndarray, first: np.ndarray) -> np.ndarray:
-    """A maximal linearly independent subset of the candidate rows, ``first`` rows first."""
-    order = [i for i in np.nonzero(candidates & first)[0]] + [
-        i for i in np.nonzero(candidates & ~first)[0]
-    ]
-    chosen = np.zeros_like(candidates)
-    basis = np.zeros((0, C.shape[1]))
-    for i in order:
-        row = C[i]
-        residual = row - basis.T @ (basis @ row) if basis.shape[0] else row
-        norm = float(np.linalg.norm(residual))
-        if norm > 1e-9 * (1.0 + float(np.linalg.norm(row))):
-            basis = np.vstack([basis, residual / norm])
-            chosen[i] = True
-    return chosen
 
 
 def _project(y: Vector, C: Matrix, bound: Vector, working: np.ndarray) -> Vector:

@@ -8,14 +8,23 @@ from __future__ import annotations
 
 import enum
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from forcectl.types import Matrix, Vector
 
-__all__ = ["HierarchicalProblem", "Level", "Matrix", "Solution", "SolveStatus", "Vector"]
+__all__ = [
+    "HierarchicalProblem",
+    "Level",
+    "Matrix",
+    "QPFailure",
+    "Solution",
+    "SolveStats",
+    "SolveStatus",
+    "Vector",
+]
 
 
 def _as_matrix(a: object) -> Matrix:
@@ -130,6 +139,40 @@ class SolveStatus(enum.Enum):
 
 
 @dataclass(frozen=True)
+class SolveStats:
+    """What a backend reports about one solve besides its answer.
+
+    Each backend fills the fields that apply to it; the others keep their defaults (zero,
+    ``None``, ``False``), so a field reads the same whichever backend solved.
+    """
+
+    qp_solves: int = 0
+    """QPs solved (``hqp-proxsuite``, ``cascade-osqp``); on failure, those that succeeded."""
+    unverified_qps: int = 0
+    """``hqp-proxsuite``: QPs whose answer no polish verified, used within ProxSuite's
+    tolerances."""
+    inaccurate_qps: int = 0
+    """``cascade-osqp``: QPs that stopped ``solved inaccurate`` or at the iteration limit."""
+    saturations: int = 0
+    """``nullspace``: inequality rows pinned at a bound."""
+    violated_rows: int = 0
+    """``nullspace``: inequality rows broken at the answer."""
+    first_level_relaxed: bool = False
+    """``weighted``: the hard first level could not be met and was solved as a soft one."""
+    exit_flag: int | None = None
+    """``hqp-daqp``: DAQP's exit flag (``None`` when DAQP was not called)."""
+    iterations: int = 0
+    """``hqp-daqp``: DAQP's iterations."""
+
+
+class QPFailure(Exception):
+    """A QP inside a backend failed; the backend's ``solve`` returns ``Solution.failed``.
+
+    Never leaves a backend.
+    """
+
+
+@dataclass(frozen=True)
 class Solution:
     """A backend's answer. ``x`` is always finite: on failure it is zeros and status says so."""
 
@@ -138,7 +181,7 @@ class Solution:
     residuals: Vector
     solve_time: float
     """Wall time of the solve [s]."""
-    extras: dict[str, float] = field(default_factory=dict)
+    stats: SolveStats = SolveStats()
 
     @property
     def ok(self) -> bool:
@@ -146,8 +189,9 @@ class Solution:
 
     @classmethod
     def failed(
-        cls, problem: HierarchicalProblem, solve_time: float, extras: dict[str, float] | None = None
+        cls, problem: HierarchicalProblem, solve_time: float, stats: SolveStats | None = None
     ) -> Solution:
         """The answer of a numerical failure: zeros, never NaN."""
         x = np.zeros(problem.n_variables)
-        return cls(x, SolveStatus.FAILED, problem.residuals(x), solve_time, dict(extras or {}))
+        stats = SolveStats() if stats is None else stats
+        return cls(x, SolveStatus.FAILED, problem.residuals(x), solve_time, stats)

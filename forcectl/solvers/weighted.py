@@ -22,7 +22,7 @@ construction (with one level too: the damping biases its slack); ``compare`` sho
 it costs (force error, path error) against the strict
 backends. If the hard level cannot be met (the QP is infeasible, or it does not converge
 and the hard level alone has a non-zero least slack), it is solved as a soft level instead
-and ``extras["hard_first_relaxed"]`` is 1; a QP that does not converge otherwise is a
+and ``stats.first_level_relaxed`` is true; a QP that does not converge otherwise is a
 failure, not a relaxation.
 
 Solved by ProxSuite's dense QP (the product's QP engine), with its slack variables. The
@@ -41,7 +41,14 @@ import time
 import numpy as np
 import proxsuite
 
-from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
+from forcectl.solvers.problem import (
+    HierarchicalProblem,
+    Level,
+    Solution,
+    SolveStats,
+    SolveStatus,
+    Vector,
+)
 
 _FREE = 1e20
 """ProxSuite treats ±1e20 as no bound."""
@@ -83,19 +90,19 @@ class WeightedQP:
         non_empty = sum(1 for level in problem.levels if _bounded(level))
         hard = self.hard_first and non_empty > 1
         outcome, x = self._qp(problem, hard)
-        relaxed = 0.0
+        relaxed = False
         if outcome == _FAILED and hard and not self._top_level_feasible(problem):
             outcome = _INFEASIBLE  # ProxSuite does not always detect infeasibility as such
         if outcome == _INFEASIBLE:  # the top level cannot be met: solve it as a soft one
-            relaxed = 1.0
+            relaxed = True
             outcome, x = self._qp(problem, False)
-        extras = {"hard_first_relaxed": relaxed}
+        stats = SolveStats(first_level_relaxed=relaxed)
         if outcome != _SOLVED:
-            return Solution.failed(problem, time.perf_counter() - start, extras)
+            return Solution.failed(problem, time.perf_counter() - start, stats)
         # the damping biases even a single level's slack: never claimed exact, except when
         # there was nothing to solve
         status = SolveStatus.OPTIMAL if non_empty == 0 else SolveStatus.HIERARCHY_NOT_HONOURED
-        return Solution(x, status, problem.residuals(x), time.perf_counter() - start, extras)
+        return Solution(x, status, problem.residuals(x), time.perf_counter() - start, stats)
 
     def _top_level_feasible(self, problem: HierarchicalProblem) -> bool:
         """Whether the top non-empty level can be met on its own (its least slack is 0)."""

@@ -19,8 +19,21 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStatus, Vector
-from forcectl.solvers.registry import STRICT_BACKENDS, available_solvers, get_solver, known_solvers
+from forcectl.solvers.problem import (
+    HierarchicalProblem,
+    Level,
+    Solution,
+    SolveStats,
+    SolveStatus,
+    Vector,
+)
+from forcectl.solvers.registry import (
+    available_solvers,
+    backend_info,
+    get_solver,
+    known_solvers,
+    strict_solvers,
+)
 from tests.solvers.problems import (
     equality_stack,
     equality_stack_as_pairs,
@@ -31,6 +44,7 @@ from tests.solvers.problems import (
     unsatisfiable_problem,
 )
 from tests.solvers.reference import (
+    X_RTOL,
     ReferenceSolution,
     assert_same_hierarchy,
     nested_pinv_solution,
@@ -40,48 +54,47 @@ from tests.solvers.reference import (
 
 INF = np.inf
 BACKENDS = available_solvers()
-STRICT = [name for name in STRICT_BACKENDS if name in BACKENDS]
+STRICT = [name for name in strict_solvers() if name in BACKENDS]
 
 
 @dataclass(frozen=True)
 class Tolerance:
-    """How close a backend must come to the expected answer."""
+    """How close a backend must come to an exact answer, and how often it must be OPTIMAL.
+
+    Against the Clarabel reference the bounds are the registry's: each level's residual
+    within ``backend_info(name).agreement_tol`` relative to ``1 + residual``, ``x`` within
+    ``reference.X_RTOL`` relative to ``1 + ||x_ref||``, both plus 10x the reference's own
+    uncertainty (as in ``reference.assert_matches_reference``).
+    """
 
     closed_form: float
     """On ``||x - x_expected||`` relative to ``1 + ||x_expected||``, against an exact answer
     (nested pseudo-inverse, a hand-solved case, the same backend cold-started)."""
-    x: float
-    """The same, against the Clarabel reference (which adds its own error, see below)."""
-    residual: float
-    """On each level's residual against the reference, relative to ``1 + residual``."""
     min_optimal: float = 1.0
     """Fraction of a generator's problems that must come back ``OPTIMAL``."""
 
 
-# Bounds leave >= 10x over the worst value measured on the seeds used below (in comments).
-# Against the reference, 10x the reference's own uncertainty is allowed on top, as in
-# reference.assert_matches_reference; the x/residual values there are the reference's own
-# RES_RTOL/X_RTOL except for cascade-osqp.
+# Bounds leave >= 10x over the worst value measured on the seeds used below (in comments;
+# the measurements against the reference are with the registry's agreement_tol). Against
+# the reference, x agrees within 3.7e-7 (hqp-proxsuite), 2.9e-7 (cascade-osqp, OPTIMAL
+# answers) and 4.8e-6 (hqp-daqp, normalised robot_like seed 14, inside the allowance).
 TOLERANCES: dict[str, Tolerance] = {
     # closed forms 2.1e-14 on equality stacks (one SVD per level), 2.4e-9 where polished QPs
-    # are involved (padded robot_like seed 2); reference: residual 4.4e-7, x 3.7e-7 (inside
-    # the reference's uncertainty allowance).
-    "hqp-proxsuite": Tolerance(closed_form=1e-7, x=1e-5, residual=1e-6),
+    # are involved (padded robot_like seed 2).
+    "hqp-proxsuite": Tolerance(closed_form=1e-7),
     # closed forms 2.4e-8 (a fully determined satisfiable stack, seed 29), normalised equality
-    # stacks 5.1e-10; normalised reference: residual and x 4.8e-6 on robot_like seed 14, whose
-    # reference uncertainty is 1e-4 (covered by the allowance), 2.5e-9 elsewhere.
-    # Its status is OPTIMAL only where every row is met (checked on its own), so no
-    # minimum share of OPTIMAL answers applies.
-    "hqp-daqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-6, min_optimal=0.0),
-    # ADMM with polishing ("exact to a few 1e-8"): closed forms 4.1e-8; reference: residual
-    # 8.2e-7, x 2.9e-7 on OPTIMAL answers. HIERARCHY_NOT_HONOURED on 2/40 equality stacks,
-    # 2/40 mixed, 1/40 robot-like problems (the docstring says ~3 in 40): at least 90 % OPTIMAL.
-    "cascade-osqp": Tolerance(closed_form=1e-6, x=1e-5, residual=1e-5, min_optimal=0.9),
+    # stacks 5.1e-10. Its status is OPTIMAL only where every row is met (checked on its
+    # own), so no minimum share of OPTIMAL answers applies.
+    "hqp-daqp": Tolerance(closed_form=1e-6, min_optimal=0.0),
+    # ADMM with polishing ("exact to a few 1e-8"): closed forms 4.1e-8.
+    # HIERARCHY_NOT_HONOURED on 2/40 equality stacks, 2/40 mixed, 1/40 robot-like problems
+    # (the docstring says ~3 in 40): at least 90 % OPTIMAL.
+    "cascade-osqp": Tolerance(closed_form=1e-6, min_optimal=0.9),
     # closed forms 2.1e-14; compared with the reference only when OPTIMAL (no saturation).
-    "nullspace": Tolerance(closed_form=1e-9, x=1e-5, residual=1e-6, min_optimal=0.0),
-    # not strict, never compared with the reference (x, residual unused): closed forms only
-    # where one point meets every level, 1.2e-8 off it (the damping) on the hand-made stack.
-    "weighted": Tolerance(closed_form=1e-6, x=1e-6, residual=1e-6, min_optimal=0.0),
+    "nullspace": Tolerance(closed_form=1e-9, min_optimal=0.0),
+    # not strict, never compared with the reference: closed forms only where one point
+    # meets every level, 1.2e-8 off it (the damping) on the hand-made stack.
+    "weighted": Tolerance(closed_form=1e-6, min_optimal=0.0),
 }
 
 WEIGHTED_TOP_LEVEL_EXCESS = 1e-5
@@ -162,12 +175,14 @@ def relative_error(x: Vector, expected: Vector) -> float:
 
 
 def assert_matches(
-    problem: HierarchicalProblem, x: Vector, ref: ReferenceSolution, tol: Tolerance, context: str
+    problem: HierarchicalProblem, x: Vector, ref: ReferenceSolution, name: str, context: str
 ) -> None:
-    """``x`` has the reference's per-level residuals (lexicographically) and is close to it."""
-    res_tol = tol.residual * (1.0 + ref.residuals) + 10.0 * ref.residual_uncertainty
+    """``x`` has the reference's per-level residuals (lexicographically, within backend
+    ``name``'s ``agreement_tol``) and is close to it."""
+    res_rtol = backend_info(name).agreement_tol
+    res_tol = res_rtol * (1.0 + ref.residuals) + 10.0 * ref.residual_uncertainty
     assert_same_hierarchy(problem.residuals(x), ref.residuals, res_tol, context)
-    x_tol = tol.x * (1.0 + float(np.linalg.norm(ref.x))) + 10.0 * ref.x_uncertainty
+    x_tol = X_RTOL * (1.0 + float(np.linalg.norm(ref.x))) + 10.0 * ref.x_uncertainty
     dx = float(np.linalg.norm(x - ref.x))
     assert dx <= x_tol, f"{context}||x - x_ref|| = {dx:.2e} > {x_tol:.1e}"
 
@@ -332,9 +347,9 @@ def test_strict_backends_match_reference(name, family):
     def check(seed: int) -> None:
         problem, sol = make(family, seed), solved(name, family, seed)
         statuses.append(sol.status)
-        assert sol.status is not SolveStatus.FAILED, f"FAILED, extras {sol.extras}"
+        assert sol.status is not SolveStatus.FAILED, f"FAILED, stats {sol.stats}"
         if sol.status is SolveStatus.OPTIMAL:
-            assert_matches(problem, sol.x, reference(family, seed), tol, f"{name} {family}: ")
+            assert_matches(problem, sol.x, reference(family, seed), name, f"{name} {family}: ")
 
     check_all(SEEDS, check)
     optimal = statuses.count(SolveStatus.OPTIMAL) / len(statuses)
@@ -348,8 +363,8 @@ def test_daqp_matches_reference_on_the_row_normalised_problem(family):
         ref = reference(family, seed, normalised=True)
         met = every_row_met(row_normalised(problem), ref.x, 1e-8)
         expected = SolveStatus.OPTIMAL if met else SolveStatus.HIERARCHY_NOT_HONOURED
-        assert sol.status is expected, f"{sol.status.name}, extras {sol.extras}"
-        assert_matches(row_normalised(problem), sol.x, ref, TOLERANCES["hqp-daqp"], "hqp-daqp: ")
+        assert sol.status is expected, f"{sol.status.name}, stats {sol.stats}"
+        assert_matches(row_normalised(problem), sol.x, ref, "hqp-daqp", "hqp-daqp: ")
 
     check_all(SEEDS, check)
 
@@ -448,18 +463,16 @@ def test_nullspace_status_says_when_the_answer_is_exact(family):
 
     def check(seed: int) -> None:
         problem, sol = make(family, seed), solved("nullspace", family, seed)
-        saturations, violated = sol.extras["saturations"], sol.extras["violated_rows"]
+        saturations, violated = sol.stats.saturations, sol.stats.violated_rows
         # its tolerance is 1e-8 (1 + |a x|): bracket the count between a looser and a tighter one
         assert _violated_inequality_rows(problem, sol.x, 1e-6) <= violated
         assert violated <= _violated_inequality_rows(problem, sol.x, 1e-10)
         exact = saturations == 0 and violated == 0
         assert (sol.status is SolveStatus.OPTIMAL) == exact, (
-            f"{sol.status.name} with {saturations:g} saturations, {violated:g} violated rows"
+            f"{sol.status.name} with {saturations} saturations, {violated} violated rows"
         )
         if exact:
-            assert_matches(
-                problem, sol.x, reference(family, seed), TOLERANCES["nullspace"], "nullspace: "
-            )
+            assert_matches(problem, sol.x, reference(family, seed), "nullspace", "nullspace: ")
 
     check_all(SEEDS, check)
 
@@ -479,7 +492,7 @@ def test_nullspace_saturation_misses_the_strict_optimum():
     np.testing.assert_allclose(ref.x, [2.0, 3.0], atol=1e-6)
     sol = get_solver("nullspace").solve(p)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.extras["saturations"] == 2
+    assert sol.stats.saturations == 2
     np.testing.assert_allclose(sol.x, [2.0, 2.0], atol=1e-9)
     excess = p.residuals(sol.x) - ref.residuals
     assert excess[0] == pytest.approx(0.0, abs=1e-8)
@@ -495,7 +508,7 @@ def test_nullspace_single_saturated_joint_limit_is_the_strict_answer():
     sol = get_solver("nullspace").solve(p)
     np.testing.assert_allclose(sol.x, [1.0, 0.5], atol=1e-12)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.extras == {"saturations": 1.0, "violated_rows": 0.0}
+    assert sol.stats == SolveStats(saturations=1, violated_rows=0)
 
 
 def test_nullspace_inactive_inequalities_give_an_optimal_answer():
@@ -680,8 +693,9 @@ def test_weighted_two_soft_levels_1d(ratio):
 def test_weighted_objective_is_the_documented_one(hard_first):
     """The answer minimises (3.16) with the documented weights: its objective is the closed
     form's. Level 0 hard when ``hard_first`` and it can be met (and then it holds); if it
-    cannot, ``hard_first_relaxed`` is 1 and every level is soft. Ratio 10 keeps every stack's
-    span within ``WEIGHTED_SPAN_LIMIT`` (the default ratio: the top-level test above)."""
+    cannot, ``stats.first_level_relaxed`` is set and every level is soft. Ratio 10 keeps
+    every stack's span within ``WEIGHTED_SPAN_LIMIT`` (the default ratio: the top-level
+    test above)."""
     ratio = 10.0
     seen = {"hard": 0, "relaxed": 0}
 
@@ -697,13 +711,13 @@ def test_weighted_objective_is_the_documented_one(hard_first):
         hard = applies and holds_level_0_hard(problem)
         if hard:
             seen["hard"] += 1
-            assert sol.extras["hard_first_relaxed"] == 0
+            assert not sol.stats.first_level_relaxed
             assert problem.residuals(sol.x)[top_index(problem)] <= 1e-8 * (
                 1 + np.abs(top.lower).max()
             )
         elif applies:
             seen["relaxed"] += 1
-            assert sol.extras["hard_first_relaxed"] == 1
+            assert sol.stats.first_level_relaxed
         weights = soft_weights(problem, ratio, hard)
         optimum = weighted_optimum(problem, weights, top if hard else None)
         f_star = weighted_objective(problem, optimum, weights)
@@ -720,7 +734,7 @@ def test_weighted_hard_first_holds_the_limits():
     p = HierarchicalProblem([L([[1]], [-INF], [1]), L([[1]], [3], [3])])
     hard = get_solver("weighted", hard_first=True).solve(p)
     soft = get_solver("weighted", hard_first=False).solve(p)
-    assert hard.extras["hard_first_relaxed"] == 0
+    assert not hard.stats.first_level_relaxed
     assert hard.x[0] == pytest.approx(1.0, abs=1e-8)
     assert soft.x[0] > 1.0 + 1e-4
 
@@ -733,7 +747,7 @@ def test_weighted_hard_first_holds_robot_limits():
     def check(seed: int) -> None:
         problem = make("robot_like", seed)
         sol = get_solver("weighted", ratio=10.0).solve(problem)
-        assert sol.extras["hard_first_relaxed"] == 0, "relaxed a level 0 that can be met"
+        assert not sol.stats.first_level_relaxed, "relaxed a level 0 that can be met"
         assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
         assert problem.residuals(sol.x)[0] <= 1e-8
 
@@ -746,7 +760,7 @@ def test_weighted_relaxes_only_a_level_0_that_cannot_be_met():
     problem = make("robot_like", 0)
     assert problem.residuals(np.zeros(problem.n_variables))[0] == 0.0
     sol = get_solver("weighted").solve(problem)
-    assert sol.extras["hard_first_relaxed"] == 0
+    assert not sol.stats.first_level_relaxed
 
 
 @pytest.mark.parametrize("ratio", [1e2, 1e3, 1e5])
@@ -757,7 +771,7 @@ def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
     p = HierarchicalProblem([L([[1], [1]], [-INF, 1], [-1, INF]), L([[1]], [3], [3])])
     sol = get_solver("weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=True).solve(p)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.extras["hard_first_relaxed"] == 1
+    assert sol.stats.first_level_relaxed
     assert sol.x[0] == pytest.approx(3.0 / (2.0 * ratio + 1.0 + WEIGHTED_DAMPING), abs=1e-8)
 
 
@@ -839,7 +853,7 @@ def test_edge_cases_match_reference(name, case):
     sol = get_solver(name).solve(problem)
     assert promised(name, sol)
     expected = expected_problem(name, problem)
-    assert_matches(expected, sol.x, reference_solve(expected), TOLERANCES[name], f"{name}: ")
+    assert_matches(expected, sol.x, reference_solve(expected), name, f"{name}: ")
 
 
 @pytest.mark.parametrize("case", ["single-empty", "all-empty"])

@@ -40,7 +40,7 @@ def solve_ok(backend, problem: HierarchicalProblem):
     """Solve and check the parts of the contract every answer must meet."""
     sol = backend.solve(problem)
     assert sol.status is SolveStatus.OPTIMAL, (
-        f"{backend.name}: status {sol.status.name} (extras {sol.extras}) on a problem that has "
+        f"{backend.name}: status {sol.status.name} (stats {sol.stats}) on a problem that has "
         f"a solution"
     )
     assert sol.x.shape == (problem.n_variables,)

@@ -13,7 +13,13 @@ import numpy as np
 import pytest
 
 from forcectl.api import load, run
-from forcectl.solvers import HierarchicalProblem, SolveStatus, available_solvers, get_solver
+from forcectl.solvers import (
+    HierarchicalProblem,
+    SolveStatus,
+    available_solvers,
+    backend_info,
+    get_solver,
+)
 from tests.solvers.problems import expected_problem
 from tests.solvers.reference import assert_matches_reference, reference_solve
 
@@ -53,15 +59,16 @@ def test_dedicated_hqps_match_the_reference(name: str, recorded):
 
 
 def test_cascade_matches_the_reference_to_osqp_accuracy(recorded):
-    """ADMM with polishing: residuals within 1e-5 row units of the reference's (the
-    tolerance the cascade documents, ~10× its worst on the random stacks)."""
+    """ADMM with polishing: residuals within the registry's ``agreement_tol`` (1e-5 row
+    units, ~10× its worst on the random stacks) of the reference's."""
     solver = get_solver("cascade-osqp")
+    tol = backend_info("cascade-osqp").agreement_tol
     for k, (phase, problem) in enumerate(recorded):
         sol = solver.solve(problem)
         assert sol.ok, f"{phase} #{k}"
         ref = reference_solve(problem)
         excess = sol.residuals - ref.residuals
-        first = np.flatnonzero(np.abs(excess) > 1e-5 * (1.0 + ref.residuals))
+        first = np.flatnonzero(np.abs(excess) > tol * (1.0 + ref.residuals))
         assert first.size == 0 or excess[first[0]] < 0, f"{phase} #{k}: excess {excess}"
 
 
@@ -73,10 +80,10 @@ def test_nullspace_is_exact_when_it_says_optimal(recorded):
         statuses.add(sol.status)
         assert sol.ok and np.isfinite(sol.x).all()
         if sol.status is SolveStatus.OPTIMAL:
-            assert sol.extras["saturations"] == 0
+            assert sol.stats.saturations == 0
             assert_matches_reference(problem, sol.x, reference_solve(problem), f"{phase} #{k}: ")
         else:
-            assert sol.extras["saturations"] > 0 or sol.extras["violated_rows"] > 0
+            assert sol.stats.saturations > 0 or sol.stats.violated_rows > 0
     assert SolveStatus.OPTIMAL in statuses  # free-space joint moves need no saturation
 
 

@@ -1,4 +1,5 @@
-"""The backend registry: names, availability, and the errors for unknown or missing backends."""
+"""The backend registry: names, facts, availability, and the errors for unknown or missing
+backends."""
 
 from __future__ import annotations
 
@@ -9,10 +10,12 @@ import pytest
 from forcectl.errors import ForcectlError, SolverUnavailable
 from forcectl.solvers import registry
 from forcectl.solvers.registry import (
-    STRICT_BACKENDS,
+    BackendInfo,
     available_solvers,
+    backend_info,
     get_solver,
     known_solvers,
+    strict_solvers,
     unavailable_solvers,
 )
 
@@ -24,8 +27,16 @@ MISSING = "forcectl_no_such_pkg"
 @pytest.fixture
 def ghost(monkeypatch: pytest.MonkeyPatch) -> str:
     """A registered backend whose solver package is not installed."""
-    entry = registry._Entry(
-        "forcectl.solvers.ghost", "GhostQP", (MISSING,), "pip install forcectl-ghost-solver"
+    entry = BackendInfo(
+        name="ghost",
+        module="forcectl.solvers.ghost",
+        cls="GhostQP",
+        packages=(MISSING,),
+        install="pip install forcectl-ghost-solver",
+        strict=False,
+        color="tab:gray",
+        semantics="a backend that is never installed",
+        agreement_tol=1e-6,
     )
     monkeypatch.setitem(registry._BACKENDS, "ghost", entry)
     return "ghost"
@@ -39,10 +50,45 @@ def test_available_solvers_are_known():
     assert set(available_solvers()) <= set(known_solvers())
 
 
-def test_strict_backends_are_known_and_exclude_the_approximations():
-    assert set(STRICT_BACKENDS) <= set(known_solvers())
-    assert "nullspace" not in STRICT_BACKENDS
-    assert "weighted" not in STRICT_BACKENDS
+def test_strict_solvers_are_the_dedicated_hqps_and_the_cascade():
+    assert strict_solvers() == ["hqp-proxsuite", "hqp-daqp", "cascade-osqp"]
+    assert set(strict_solvers()) <= set(known_solvers())
+    for name in known_solvers():
+        assert backend_info(name).strict == (name in strict_solvers())
+
+
+@pytest.mark.parametrize("name", FIVE)
+def test_every_backend_carries_its_facts(name):
+    info = backend_info(name)
+    assert info.name == name
+    assert info.install.startswith("pip install ")
+    for package in info.packages:
+        assert package in info.install
+    assert info.color.startswith("tab:")
+    assert info.semantics and "\n" not in info.semantics
+    assert 0.0 < info.agreement_tol <= 1e-5
+
+
+def test_backends_have_distinct_colours():
+    colours = [backend_info(name).color for name in known_solvers()]
+    assert len(set(colours)) == len(colours)
+
+
+def test_backend_info_is_frozen():
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        backend_info("nullspace").strict = True  # type: ignore[misc]
+
+
+def test_backend_info_of_an_unknown_name_lists_the_known_ones():
+    with pytest.raises(SolverUnavailable) as info:
+        backend_info("nope")
+    assert "'nope'" in str(info.value)
+    for name in FIVE:
+        assert name in str(info.value)
+
+
+def test_the_table_is_keyed_by_each_entry_s_name():
+    assert all(key == info.name for key, info in registry._BACKENDS.items())
 
 
 def test_unknown_solver_names_the_known_ones():
