@@ -235,6 +235,15 @@ def identity_rows(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
     return A
 
 
+@functools.lru_cache(maxsize=64)
+def path_acceleration_row(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
+    """``scale · s̈`` of the first path as one row over ``u`` (shared, read-only)."""
+    A = np.zeros((1, n_joints + n_paths))
+    A[0, n_joints] = scale
+    A.setflags(write=False)
+    return A
+
+
 def joint_rows(ctx: CycleContext, A_joints: Matrix) -> Matrix:
     """Pad joint-space rows with zero columns for the path accelerations."""
     return np.hstack([A_joints, np.zeros((A_joints.shape[0], ctx.n_paths))])

@@ -30,6 +30,7 @@ from forcectl.constraints.base import (
     Needs,
     Rows,
     SpecProblem,
+    path_acceleration_row,
     register,
     require_path,
 )
@@ -102,8 +103,7 @@ class DynamicVelocityLimit(Constraint):
         self._abs_error = abs_error
         relative = self.alpha * self.sd_max / abs(self.f_ref)
         b = self.sd_max - path.sd - relative * (abs_error + self.delta_s * rate)  # (8.7)
-        A = np.zeros((1, ctx.n_u))
-        A[0, ctx.n_joints] = self.delta_s  # (8.6)
+        A = path_acceleration_row(ctx.n_joints, ctx.n_paths, self.delta_s)  # (8.6)
         return Rows(A, np.array([-np.inf]), np.array([b]))
 
     def describe(self) -> str:

@@ -12,6 +12,7 @@ from forcectl.constraints.base import (
     CycleContext,
     Needs,
     Rows,
+    path_acceleration_row,
     register,
     require_path,
 )
@@ -51,8 +52,7 @@ class PathLimits(Constraint):
         hi = min(ub3, self.sdd_max)
         if lo > hi:  # ṡ outside [0, ṡ_max] by more than a cycle: the nearest allowed s̈
             lo = hi = self.sdd_max if path.sd < 0.0 else -self.sdd_max
-        A = np.zeros((1, ctx.n_u))
-        A[0, ctx.n_joints] = 1.0
+        A = path_acceleration_row(ctx.n_joints, ctx.n_paths)
         return Rows(A, np.array([lo]), np.array([hi]))
 
     def path_speed_limits(self) -> tuple[float, float]:

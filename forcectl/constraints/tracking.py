@@ -14,6 +14,7 @@ from forcectl.constraints.base import (
     Needs,
     Rows,
     identity_rows,
+    path_acceleration_row,
     register,
     require_path,
 )
@@ -72,8 +73,7 @@ class PathTracking(_Tracking):
 
     def rows(self, ctx: CycleContext) -> Rows:
         path = require_path(ctx, self.name)
-        A = np.zeros((1, ctx.n_u))
-        A[0, ctx.n_joints] = 1.0
+        A = path_acceleration_row(ctx.n_joints, ctx.n_paths)
         return self._stack(
             ctx.Ts,
             A,
