@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from forcectl.api import load, run
+from forcectl.api import SHIPPED_TASKS, load, run, shipped_task
 
-ROOT = Path(__file__).resolve().parents[1]
-DEFAULT = ["wipe_circle", "force_bounds_circle", "wipe_circle_panda"]
+DEFAULT = [shipped_task(name) for name in SHIPPED_TASKS]
 
 
 def main() -> None:
@@ -26,7 +25,7 @@ def main() -> None:
     parser.add_argument("--turns", type=float, default=0.25, help="circle turns per run")
     parser.add_argument("--solver", default=None, help="backend (default: the task's)")
     args = parser.parse_args()
-    tasks = [Path(t) for t in args.tasks] or [ROOT / "tasks" / f"{n}.yaml" for n in DEFAULT]
+    tasks = [Path(t) for t in args.tasks] or DEFAULT
     print(f"{'task':24s} {'part':12s} {'median':>9s} {'p99':>9s} {'max':>9s}  [µs]")
     with tempfile.TemporaryDirectory() as tmp:
         for path in tasks:

@@ -11,18 +11,27 @@ from __future__ import annotations
 
 import datetime as dt
 import json
-from collections.abc import Callable, Sequence
+import shutil
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from forcectl.errors import ForcectlError
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
 from forcectl.run.loop import Outcome, Progress, Runner
 from forcectl.solvers import Backend, get_solver
-from forcectl.spec import load_task
+from forcectl.spec.load import load_task
 from forcectl.stack import CompiledTask, compile_task
+
+if TYPE_CHECKING:
+    from forcectl.bench.document import Table
+    from forcectl.compare.solvers import Comparison
+    from forcectl.compare.solvers import Progress as CommandProgress
+    from forcectl.identify.workflow import Identification
 
 
 def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
@@ -133,3 +142,159 @@ def run(
 def rebuild_report(run_dir: str | Path) -> dict[str, Any]:
     """Recompute summary.json, report.md and figures from ``run_dir/log.mcap``."""
     return write_report(Path(run_dir))
+
+
+SHIPPED_TASKS = ("wipe_circle", "force_bounds_circle", "wipe_circle_panda")
+"""The example tasks in ``tasks/`` that ``forcectl bench`` records by default."""
+
+
+def shipped_task(name: str) -> Path:
+    """``tasks/<name>.yaml`` here, else in the checkout this forcectl was installed from."""
+    here = Path("tasks") / f"{name}.yaml"
+    checkout = Path(__file__).resolve().parents[1] / "tasks" / f"{name}.yaml"
+    return here if here.exists() or not checkout.exists() else checkout
+
+
+@contextmanager
+def _output_dir(results: str | Path, name: str) -> Iterator[Path]:
+    """A new ``results/<name>-<UTC time>/``, removed again when filling it fails or is
+    interrupted (Ctrl-C): no half-written results. An ``OSError`` becomes a
+    ``ForcectlError`` that says the results could not be written."""
+    out_dir = new_run_dir(Path(results), name)
+    try:
+        yield out_dir
+    except (Exception, KeyboardInterrupt) as exc:
+        shutil.rmtree(out_dir, ignore_errors=True)
+        if isinstance(exc, OSError):
+            raise ForcectlError(f"cannot write the results: {exc}") from exc
+        raise
+
+
+def compare_solvers(
+    target: str | Path,
+    backends: Sequence[str] | None = None,
+    results: str | Path = "results",
+    stride: int | None = None,
+    overrides: Sequence[str] = (),
+    progress: CommandProgress | None = None,
+) -> Comparison:
+    """Compare backends on a run folder (or its ``log.mcap``) recorded with
+    ``record_problems`` (open loop: every ``stride``-th problem, default 1, through every
+    backend), or on a task file (closed loop, with ``overrides``: one run per backend).
+
+    ``backends``: default every installed one. Every input is checked before
+    ``results/compare-<UTC time>/`` is made. A run interrupted by Ctrl-C ends the closed
+    loop early and is reported (``Comparison.interrupted``).
+    """
+    from forcectl.compare import document
+    from forcectl.compare import solvers as compare
+    from forcectl.compare.closed_loop import run_each
+
+    target = Path(target)
+    if not target.exists():
+        raise ForcectlError(f"{target}: no such run folder or task file")
+    names = compare.resolve_backends(backends)
+    notes = compare.unavailable_notes(backends)
+    if compare.is_recorded_run(target):
+        if overrides:
+            raise ForcectlError("--set applies to a task file, not to a recorded run")
+        if stride is not None and stride < 1:
+            raise ForcectlError(f"--stride must be >= 1, got {stride}")
+        summary, stacks = compare.replay_recorded(target, names, stride or 1, progress)
+        with _output_dir(results, "compare") as out_dir:
+            return document.open_loop_document(summary, stacks, out_dir, notes)
+    if stride is not None:
+        raise ForcectlError("--stride applies to a recorded run, not to a task file")
+    task = load(target, overrides)
+    with _output_dir(results, "compare") as out_dir:
+        runs = run_each(task, names, out_dir, progress)
+        return document.closed_loop_document(target, runs, out_dir, notes)
+
+
+@dataclass
+class BenchResult:
+    out_dir: Path
+    tables: dict[str, Table]
+    """``{title: (header, rows)}``, in report order."""
+    notes: list[str]
+    """Lines for the terminal under the tables (backends not available here)."""
+
+
+def bench(
+    tasks: Sequence[str | Path] = (),
+    backends: Sequence[str] | None = None,
+    results: str | Path = "results",
+    max_problems: int = 300,
+    repeats: int = 20,
+    scaling_only: bool = False,
+    progress: CommandProgress | None = None,
+) -> BenchResult:
+    """Time every backend side by side on the problems recorded by ``tasks`` (default: the
+    shipped tasks; none with ``scaling_only``), ``max_problems`` of each, and on the
+    generated stacks of the scaling studies, ``repeats`` per point. Every task file is
+    checked before ``results/bench-<UTC time>/`` is made; nothing is left of it when the
+    bench fails or is interrupted."""
+    from forcectl.bench import document, study
+    from forcectl.compare.solvers import resolve_backends, unavailable_notes
+
+    if max_problems < 1 or repeats < 1:
+        raise ForcectlError("--max-problems and --repeats must be >= 1")
+    if tasks and scaling_only:
+        raise ForcectlError("--scaling-only records no task: drop the task files or the option")
+    paths = list(tasks) or [shipped_task(name) for name in SHIPPED_TASKS]
+    names = resolve_backends(backends)
+    compiled = [] if scaling_only else [load(path) for path in paths]  # all checked, once
+    notes = unavailable_notes(backends)
+    with _output_dir(results, "bench") as out_dir:
+        runs = study.recorded(compiled, names, out_dir, max_problems, progress)
+        levels = study.scaling_levels(names, repeats, progress=progress)
+        variables = study.scaling_variables(names, repeats, progress=progress)
+        tables = document.write_bench(
+            out_dir, runs, levels, study.LEVELS, variables, study.VARIABLES, notes
+        )
+    return BenchResult(out_dir, tables, notes)
+
+
+@dataclass
+class IdentifyResult:
+    out_dir: Path
+    identification: Identification
+    header: list[str]
+    rows: list[list[str]]
+    """The friction table (6.11) in the layout of Table 7.1."""
+    friction_file: Path | None
+    """Where the friction file was also written (``out``), if anywhere."""
+
+
+def identify_friction(
+    log: str | Path,
+    robot: str | Path | None = None,
+    out: str | Path | None = None,
+    topic: str | None = None,
+    results: str | Path = "results",
+) -> IdentifyResult:
+    """Fit the friction model (6.11–6.12) per joint to the logged motions in ``log`` (a
+    forcectl log, its run folder, a ROS 2 bag or a rosbag2 folder with one ``.mcap``);
+    writes ``results/identify-<UTC time>/`` with the friction file and a report, and the
+    friction file to ``out`` too, last. ``robot``: default the one the log's task names;
+    ``topic``: the ``JointState`` topic of a bag."""
+    from forcectl.identify.document import TABLE_HEADER, write_identification
+    from forcectl.identify.workflow import identify_log
+
+    path = Path(log)
+    if path.is_dir():  # a forcectl run folder, or a rosbag2 folder with one .mcap file
+        found = sorted(path.glob("*.mcap"))
+        if (path / "log.mcap").is_file():
+            found = [path / "log.mcap"]
+        if len(found) != 1:
+            raise ForcectlError(f"{log}: expected one .mcap file in the folder, found {len(found)}")
+        path = found[0]
+    friction_file = Path(out) if out is not None else None
+    if friction_file is not None and not friction_file.parent.is_dir():
+        raise ForcectlError(
+            f"--out {friction_file}: the folder {friction_file.parent} does not exist"
+        )
+    ident = identify_log(path, Path(robot) if robot is not None else None, topic)
+    with _output_dir(results, "identify") as out_dir:
+        rows = write_identification(ident, out_dir, friction_file)
+    return IdentifyResult(out_dir, ident, TABLE_HEADER, rows, friction_file)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
 
@@ -40,6 +42,34 @@ def _fail(message: str, code: int = EXIT_USAGE) -> NoReturn:
     raise typer.Exit(code)
 
 
+Show = Callable[[str, str, float | None], None]
+"""``show(description, detail, completed)`` updates the progress bar (``completed``: None
+keeps it)."""
+
+
+@contextmanager
+def _progress_bar(quiet: bool, description: str, total: float | None) -> Iterator[Show]:
+    """The one progress bar on stderr (gone when done); ``total`` None: no known end."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.fields[detail]}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        disable=quiet,
+        transient=True,
+    ) as bar:
+        job = bar.add_task(description, total=total, detail="")
+
+        def show(what: str, detail: str, completed: float | None = None) -> None:
+            bar.update(job, description=what, detail=detail, completed=completed)
+
+        yield show
+
+
 @app.command()
 def run(
     task: TaskArg = Path("tasks/wipe_circle.yaml"),
@@ -58,9 +88,6 @@ def run(
     ] = False,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
     from forcectl import api
     from forcectl.errors import ForcectlError
 
@@ -72,22 +99,11 @@ def run(
             get_solver(solver)
     except ForcectlError as exc:
         _fail(str(exc))
-    console = Console(stderr=True)
     n_phases = len(compiled.phases)
-    with Progress(
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        TextColumn("phase {task.completed:.0f}/{task.total:.0f}"),
-        TextColumn("t = {task.fields[t]:6.2f} s"),
-        TimeElapsedColumn(),
-        console=console,
-        disable=quiet,
-        transient=True,
-    ) as bar:
-        job = bar.add_task(compiled.phases[0].name, total=n_phases, t=0.0)
+    with _progress_bar(quiet, compiled.phases[0].name, n_phases) as show:
 
         def progress(t: float, index: int, name: str) -> None:
-            bar.update(job, completed=index + 1, description=name, t=t)
+            show(name, f"phase {index + 1}/{n_phases}  t = {t:6.2f} s", index + 1)
 
         result = api.run(
             compiled, results, solver=solver, progress=progress, record_problems=record_problems
@@ -164,21 +180,6 @@ compare_app = typer.Typer(no_args_is_help=True, help="Compare solver backends on
 app.add_typer(compare_app, name="compare")
 
 
-def _progress_bar(quiet: bool) -> Any:
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-    return Progress(
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        TextColumn("{task.fields[detail]}"),
-        TimeElapsedColumn(),
-        console=Console(stderr=True),
-        disable=quiet,
-        transient=True,
-    )
-
-
 def _print_tables(
     tables: list[tuple[str, list[str], list[list[str]]]], notes: list[str], out_dir: Path
 ) -> None:
@@ -223,25 +224,25 @@ def compare_solvers(
 ) -> None:
     """Compare backends: solve time, failures, agreement with the reference, or closed-loop
     force and path error; writes results/compare-<UTC time>/."""
-    from forcectl.compare.solvers import compare_solvers as compare
+    from forcectl import api
     from forcectl.errors import ForcectlError
 
-    if not target.exists():
-        _fail(f"{target}: no such run folder or task file")
-    with _progress_bar(quiet) as bar:
-        job = bar.add_task("compare", total=1.0, detail="")
+    try:
+        with _progress_bar(quiet, "compare", 1.0) as show:
 
-        def progress(what: str, value: float) -> None:
-            if what == "replay":
-                bar.update(job, completed=value, description="replay", detail=f"{value:.0%}")
-            else:
-                bar.update(job, description=what, detail=f"t = {value:6.2f} s", total=None)
+            def progress(what: str, value: float) -> None:
+                if what == "replay":
+                    show("replay", f"{value:.0%}", value)
+                else:
+                    show(what, f"t = {value:6.2f} s", None)
 
-        try:
-            result = compare(target, _names(backends), results, stride, progress, set_ or [])
-        except ForcectlError as exc:
-            bar.stop()
-            _fail(str(exc))
+            result = api.compare_solvers(
+                target, _names(backends), results, stride, overrides=set_ or [], progress=progress
+            )
+    except ForcectlError as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        _fail("interrupted; nothing written", 130)
     title = f"{result.out_dir.name}: {result.kind.replace('_', ' ')}"
     # the terminal gets the figures; where each backend first falls behind is in report.md
     header, rows = result.header, result.rows
@@ -250,16 +251,6 @@ def compare_solvers(
     _print_tables([(title, header, rows)], result.notes, result.out_dir)
     if result.interrupted:
         raise typer.Exit(130)
-
-
-SHIPPED_TASKS = ("wipe_circle", "force_bounds_circle", "wipe_circle_panda")
-
-
-def _shipped_task(name: str) -> Path:
-    """``tasks/<name>.yaml`` here, else in the checkout this forcectl was installed from."""
-    here = Path("tasks") / f"{name}.yaml"
-    checkout = Path(__file__).resolve().parents[1] / "tasks" / f"{name}.yaml"
-    return here if here.exists() or not checkout.exists() else checkout
 
 
 @app.command()
@@ -283,46 +274,30 @@ def bench(
 ) -> None:
     """Time every backend side by side on recorded and generated stacks (prints figures,
     asserts nothing); writes results/bench-<UTC time>/ with bench.json, report.md, plots."""
-    import shutil
-
     from forcectl import api
-    from forcectl.bench import document, study
-    from forcectl.compare.solvers import resolve_backends, unavailable_notes
     from forcectl.errors import ForcectlError
 
-    if max_problems < 1 or repeats < 1:
-        _fail("--max-problems and --repeats must be >= 1")
-    if tasks and scaling_only:
-        _fail("--scaling-only records no task: drop the task files or the option")
-    paths = list(tasks or [_shipped_task(name) for name in SHIPPED_TASKS])
     try:
-        names = resolve_backends(_names(backends))
-        # every task file is checked before the first one runs, and loaded once
-        compiled = [] if scaling_only else [api.load(path) for path in paths]
-    except ForcectlError as exc:
-        _fail(str(exc))
-    notes = unavailable_notes(_names(backends))
-    out_dir = api.new_run_dir(results, "bench")
-    try:
-        with _progress_bar(quiet) as bar:
-            job = bar.add_task("bench", total=None, detail="")
+        with _progress_bar(quiet, "bench", None) as show:
 
             def progress(what: str, value: float) -> None:
                 detail = f"t = {value:6.2f} s" if what.startswith("record") else f"{value:.0%}"
-                bar.update(job, description=what, detail=detail)
+                show(what, detail, None)
 
-            runs = study.recorded(compiled, names, out_dir, max_problems, progress)
-            levels = study.scaling_levels(names, repeats, progress=progress)
-            variables = study.scaling_variables(names, repeats, progress=progress)
-        tables = document.write_bench(
-            out_dir, runs, levels, study.LEVELS, variables, study.VARIABLES, notes
-        )
-    except (ForcectlError, KeyboardInterrupt) as exc:
-        shutil.rmtree(out_dir, ignore_errors=True)  # no half-written bench
-        if isinstance(exc, KeyboardInterrupt):
-            _fail("interrupted; nothing written", 130)
+            result = api.bench(
+                tasks or [],
+                _names(backends),
+                results,
+                max_problems=max_problems,
+                repeats=repeats,
+                scaling_only=scaling_only,
+                progress=progress,
+            )
+    except ForcectlError as exc:
         _fail(str(exc))
-    _print_tables([(t, h, r) for t, (h, r) in tables.items()], notes, out_dir)
+    except KeyboardInterrupt:
+        _fail("interrupted; nothing written", 130)
+    _print_tables([(t, h, r) for t, (h, r) in result.tables.items()], result.notes, result.out_dir)
 
 
 @app.command("identify-friction")
@@ -354,34 +329,20 @@ def identify_friction(
 ) -> None:
     """Fit the friction model (6.11–6.12) per joint to logged unloaded motions; writes a
     friction file with the 2σ of (6.13), and results/identify-<UTC time>/ with a report."""
-    import shutil
-
     from forcectl import api
     from forcectl.errors import ForcectlError
-    from forcectl.identify.workflow import TABLE_HEADER, identify_log, write_identification
 
-    path = log
-    if log.is_dir():  # a forcectl run folder, or a rosbag2 folder with one .mcap file
-        found = [log / "log.mcap"] if (log / "log.mcap").is_file() else sorted(log.glob("*.mcap"))
-        if len(found) != 1:
-            _fail(f"{log}: expected one .mcap file in the folder, found {len(found)}")
-        path = found[0]
-    if out is not None and not out.parent.is_dir():
-        _fail(f"--out {out}: the folder {out.parent} does not exist")
     try:
-        ident = identify_log(path, robot, topic)
+        result = api.identify_friction(log, robot, out, topic, results)
     except ForcectlError as exc:
         _fail(str(exc))
-    out_dir = api.new_run_dir(results, "identify")
-    try:
-        rows = write_identification(ident, out_dir, out)
-    except OSError as exc:
-        shutil.rmtree(out_dir, ignore_errors=True)  # no half-written results
-        _fail(f"cannot write the results: {exc}")
-    notes = [f"weighted deadzone (6.16): {100 * ident.fit.deadzone:.4f} %"]
-    if out is not None:
-        notes.append(f"friction file: {out}")
-    _print_tables([("friction (6.11), Table 7.1 layout", TABLE_HEADER, rows)], notes, out_dir)
+    except KeyboardInterrupt:
+        _fail("interrupted; nothing written", 130)
+    notes = [f"weighted deadzone (6.16): {100 * result.identification.fit.deadzone:.4f} %"]
+    if result.friction_file is not None:
+        notes.append(f"friction file: {result.friction_file}")
+    table = ("friction (6.11), Table 7.1 layout", result.header, result.rows)
+    _print_tables([table], notes, result.out_dir)
 
 
 def main() -> None:  # pragma: no cover

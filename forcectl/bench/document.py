@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 from collections.abc import Sequence
@@ -13,8 +12,9 @@ import numpy as np
 
 from forcectl.bench.study import Recorded
 from forcectl.compare.replay import StackReplay, summarise
-from forcectl.report.document import clean_json, fmt_us, markdown_table
-from forcectl.report.figures import BACKEND_COLORS, pyplot, save_figure
+from forcectl.report.document import Document, fmt_us
+from forcectl.report.figures import pyplot, save_figure
+from forcectl.solvers import backend_info
 
 RECORDED_HEADER = [
     "task",
@@ -31,7 +31,8 @@ AGREEMENT_HEADER = ["backend", "failed", "not honoured", "agree", "worse", "bett
 Table = tuple[list[str], list[list[str]]]
 
 
-def _medianfmt_us(stack: StackReplay, backend: str) -> float:
+def _median_us(stack: StackReplay, backend: str) -> float:
+    """One backend's median solve time [µs] on one point of a study."""
     return float(np.median(stack.backends[backend].times)) * 1e6
 
 
@@ -43,7 +44,7 @@ def scaling_figure(
     fig, ax = plt.subplots(figsize=(7.5, 4))
     for backend in stacks[0].backends:
         t = [np.array(s.backends[backend].times) * 1e6 for s in stacks]
-        color = BACKEND_COLORS.get(backend, "tab:gray")
+        color = backend_info(backend).color
         ax.plot(values, [float(np.median(x)) for x in t], "o-", color=color, label=backend)
         ax.fill_between(
             values,
@@ -65,12 +66,10 @@ def _scaling_table(stacks: Sequence[StackReplay], values: Sequence[int], what: s
     """One row per value of the parameter, one column per backend, and the growth."""
     backends = list(stacks[0].backends)
     rows = [
-        [str(v), *(f"{_medianfmt_us(s, b):.0f}" for b in backends)]
+        [str(v), *(f"{_median_us(s, b):.0f}" for b in backends)]
         for v, s in zip(values, stacks, strict=True)
     ]
-    growth = [
-        f"{_medianfmt_us(stacks[-1], b) / _medianfmt_us(stacks[0], b):.1f}×" for b in backends
-    ]
+    growth = [f"{_median_us(stacks[-1], b) / _median_us(stacks[0], b):.1f}×" for b in backends]
     rows.append(["last/first", *growth])
     return [what, *backends], rows
 
@@ -124,7 +123,8 @@ def write_bench(
     """Write the bench's outputs; returns the tables as ``{title: (header, rows)}``."""
     tables: dict[str, Table] = {}
     machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
-    lines = ["# forcectl bench", "", f"- machine: {machine}", *(f"- {n}" for n in notes), ""]
+    doc = Document("forcectl bench")
+    doc.bullets([f"machine: {machine}", *notes])
     data: dict[str, Any] = {"machine": machine, "notes": list(notes)}
     if runs:
         header, rows = _recorded_table(runs)
@@ -133,16 +133,13 @@ def write_bench(
             run.task: {"run_dir": str(run.run_dir), "outcome": run.outcome, **summarise(run.stacks)}
             for run in runs
         }
-        lines += [
-            "## Recorded problems",
-            "",
+        doc.section("Recorded problems")
+        doc.paragraph(
             "Every backend on the same problems, interleaved; *agree*: problems where every "
             "level's residual equals the reference's (`hqp-proxsuite`). A task whose recording "
-            "run did not complete is marked.",
-            "",
-            *markdown_table(header, rows),
-            "",
-        ]
+            "run did not complete is marked."
+        )
+        doc.table(header, rows)
     studies = (
         ("levels", levels, level_values, "task levels (30 rows in all, 15 variables)"),
         ("variables", variables, variable_values, "variables (5 task levels, 2 rows a variable)"),
@@ -158,22 +155,20 @@ def write_bench(
         tables[f"agreement with the reference, {title} study"] = agreement
         data[f"scaling_{title}"] = {
             "values": list(values),
-            "median_us": {b: [_medianfmt_us(s, b) for s in stacks] for b in stacks[0].backends},
+            "median_us": {b: [_median_us(s, b) for s in stacks] for b in stacks[0].backends},
             "agreement": summarise(stacks)["backends"],
         }
-        lines += [
-            f"## Scaling: median solve time [µs] against {xlabel}",
-            "",
-            *markdown_table(header, rows),
-            "",
-            f"![scaling against {title}]({name})",
-            "",
+        doc.section(f"Scaling: median solve time [µs] against {xlabel}")
+        doc.table(header, rows)
+        doc.figure(
+            name,
+            f"Median solve time against the number of {xlabel}, per backend "
+            "(band: 10th–90th percentile).",
+        )
+        doc.paragraph(
             "Agreement with the reference over this study (unit rows, so `hqp-daqp`'s row "
-            "normalisation changes nothing here):",
-            "",
-            *markdown_table(*agreement),
-            "",
-        ]
-    (out_dir / "bench.json").write_text(json.dumps(clean_json(data), indent=2) + "\n")
-    (out_dir / "report.md").write_text("\n".join(lines))
+            "normalisation changes nothing here):"
+        )
+        doc.table(*agreement)
+    doc.write(out_dir, "bench.json", data)
     return tables

@@ -15,7 +15,7 @@ reference, so a fast backend that is wrong shows it next to its time.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,10 +24,9 @@ import numpy as np
 from forcectl import api
 from forcectl.bench.stacks import generated_stack
 from forcectl.compare.replay import StackReplay, replay
+from forcectl.compare.solvers import Progress
 from forcectl.solvers import HierarchicalProblem
 from forcectl.stack import CompiledTask
-
-Progress = Callable[[str, float], None]
 
 LEVELS = tuple(range(1, 11))
 LEVEL_STUDY_VARIABLES = 15

@@ -8,13 +8,14 @@ per-cycle measure.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from forcectl import api
 from forcectl.compare.replay import REFERENCE
+from forcectl.compare.solvers import Progress
 from forcectl.recording.reader import RunLog
 from forcectl.stack import CompiledTask
 
@@ -37,7 +38,7 @@ def run_each(
     task: CompiledTask,
     backends: Sequence[str],
     out_dir: Path,
-    progress: Callable[[str, float], None] | None = None,
+    progress: Progress | None = None,
 ) -> list[BackendRun]:
     """Run ``task`` once per backend into ``out_dir/runs/``, the reference backend first;
     an interrupted run (Ctrl-C) ends the series.

@@ -10,11 +10,8 @@ import numpy as np
 
 from forcectl.compare.closed_loop import BackendRun
 from forcectl.compare.replay import StackReplay
-from forcectl.report.figures import BACKEND_COLORS, pyplot, save_figure
-
-
-def _color(name: str) -> str:
-    return BACKEND_COLORS.get(name, "tab:gray")
+from forcectl.report.figures import pyplot, save_figure
+from forcectl.solvers import backend_info
 
 
 def timing_histogram(times_us: dict[str, np.ndarray], path: Path, what: str) -> None:
@@ -28,7 +25,8 @@ def timing_histogram(times_us: dict[str, np.ndarray], path: Path, what: str) -> 
         for (name, _), t in zip(times_us.items(), finite, strict=True):
             if t.size:
                 label = f"{name} (median {np.median(t):.0f} µs)"
-                ax.hist(t, bins=bins, histtype="step", lw=1.5, color=_color(name), label=label)
+                color = backend_info(name).color
+                ax.hist(t, bins=bins, histtype="step", lw=1.5, color=color, label=label)
         ax.set_xscale("log")
         ax.legend(fontsize=8)
     ax.set_xlabel(f"{what} [µs]")
@@ -50,7 +48,7 @@ def agreement_figure(stacks: Sequence[StackReplay], path: Path, tol: float) -> N
             excess = np.array(stack.backends[name].excess).reshape(-1, len(stack.level_names))
             worst = np.array([np.nanmax(c) if np.isfinite(c).any() else np.nan for c in excess.T])
             shown = np.where(np.isfinite(worst) & (worst > 0), worst, np.nan)
-            ax.bar(levels + j * width, shown, width, color=_color(name), label=name)
+            ax.bar(levels + j * width, shown, width, color=backend_info(name).color, label=name)
         ax.axhline(tol, color="k", lw=0.8, ls=":")
         ax.set_yscale("log")
         ax.set_ylim(bottom=1e-12)
@@ -74,7 +72,7 @@ def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
             t,
             run.log.column("/force", "true"),
             lw=1.1,
-            color=_color(run.backend),
+            color=backend_info(run.backend).color,
             label=run.backend,
         )
     for k, run in enumerate(runs):  # phases start at different times for each backend
@@ -111,7 +109,7 @@ def path_error_overlay(runs: Sequence[BackendRun], path: Path) -> None:
             run.log.column("/tool", "t"),
             np.where(e > 0, e, np.nan),
             lw=1.0,
-            color=_color(run.backend),
+            color=backend_info(run.backend).color,
             label=run.backend,
         )
     ax.set_yscale("log")

@@ -33,13 +33,15 @@ class RunLog:
         values = [m[key] for m in self.messages.get(topic, [])]
         return np.array([np.nan if v is None else v for v in values], dtype=float)
 
-    def matrix(self, topic: str, key: str) -> np.ndarray:
-        """An array field over time (rows: messages); missing values become NaN rows."""
-        rows = [m[key] for m in self.messages.get(topic, [])]
+    def matrix(self, topic: str, key: str, full_rows_only: bool = False) -> np.ndarray:
+        """An array field over time (rows: messages, as wide as the widest); a missing or
+        null value becomes a NaN row. A shorter row is padded with NaN, or, with
+        ``full_rows_only`` (where a column means one joint), is all NaN."""
+        rows = [m.get(key) for m in self.messages.get(topic, [])]
         width = max((len(r) for r in rows if r is not None), default=0)
         out = np.full((len(rows), width), np.nan)
         for i, r in enumerate(rows):
-            if r is not None:
+            if r is not None and (len(r) == width or not full_rows_only):
                 out[i, : len(r)] = r
         return out
 

@@ -1,1 +1,1 @@
-"""Metrics, figures and the run report."""
+"""Metrics, figures and the run report; ``document.Document`` builds every command's report."""

@@ -1,9 +1,15 @@
-"""``summary.json`` and ``report.md`` for a run directory, rebuilt from ``log.mcap`` alone."""
+"""One document builder for every command's ``report.md`` and JSON file, and the run report.
+
+``Document`` is the only place that knows Markdown; ``fmt``, ``fmt_us`` and ``clean_json``
+are the only number and JSON formatters. ``write_report`` builds ``summary.json`` and
+``report.md`` of a run directory from ``log.mcap`` alone.
+"""
 
 from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +19,7 @@ from forcectl.report.metrics import run_metrics
 
 
 def fmt(value: Any, scale: float = 1.0, digits: int = 3) -> str:
+    """``value · scale`` to ``digits`` significant digits; "–" when there is none (None, NaN)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "–"
     return f"{value * scale:.{digits}g}"
@@ -26,7 +33,7 @@ def fmt_us(seconds: float | None) -> str:
 
 
 def clean_json(obj: Any) -> Any:
-    """NaN -> None, so summary.json is strict JSON."""
+    """NaN and ±inf -> None, so the JSON files are strict JSON."""
     if isinstance(obj, float):
         return None if math.isnan(obj) or math.isinf(obj) else obj
     if isinstance(obj, dict):
@@ -36,13 +43,59 @@ def clean_json(obj: Any) -> Any:
     return obj
 
 
-def markdown_table(header: list[str], rows: list[list[str]]) -> list[str]:
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
     """The lines of a Markdown table."""
     return [
         "| " + " | ".join(header) + " |",
         "|" + "---|" * len(header),
         *("| " + " | ".join(r) + " |" for r in rows),
     ]
+
+
+Bullet = str | tuple[str, Sequence[str]]
+"""A list item: one line, or a line with its sub-items."""
+
+
+class Document:
+    """A ``report.md`` built block by block, in reading order, and written together with
+    the command's JSON file. Blocks are separated by one blank line."""
+
+    def __init__(self, title: str) -> None:
+        self.title = title
+        self._blocks: list[list[str]] = [[f"# {title}"]]
+
+    def section(self, heading: str, level: int = 2) -> None:
+        """A heading: ``level`` 2 for a section, 3 for a subsection."""
+        self._blocks.append([f"{'#' * level} {heading}"])
+
+    def bullets(self, items: Iterable[Bullet]) -> None:
+        """A list; nothing when ``items`` is empty."""
+        lines = []
+        for item in items:
+            text, sub = (item, ()) if isinstance(item, str) else item
+            lines += [f"- {text}", *(f"  - {s}" for s in sub)]
+        if lines:
+            self._blocks.append(lines)
+
+    def paragraph(self, text: str) -> None:
+        """Running text (Markdown inline markup allowed)."""
+        self._blocks.append([text])
+
+    def table(self, header: Sequence[str], rows: Iterable[Sequence[str]]) -> None:
+        self._blocks.append(markdown_table(header, rows))
+
+    def figure(self, file: str, caption: str) -> None:
+        """An image in the output folder, with its caption in italics under it."""
+        alt = Path(file).stem.replace("_", " ")
+        self._blocks += [[f"![{alt}]({file})"], [f"*{caption}*"]]
+
+    def markdown(self) -> str:
+        return "\n\n".join("\n".join(block) for block in self._blocks) + "\n"
+
+    def write(self, out_dir: Path, json_name: str, data: Any) -> None:
+        """Write ``out_dir/json_name`` (``data`` as strict JSON) and ``out_dir/report.md``."""
+        (out_dir / json_name).write_text(json.dumps(clean_json(data), indent=2) + "\n")
+        (out_dir / "report.md").write_text(self.markdown())
 
 
 def _target(force: dict[str, Any]) -> str:
@@ -82,6 +135,20 @@ PHASE_HEADER = [
     "f peak [N]",
     "path err [mm]",
 ]
+COMPUTE_HEADER = ["part", "median [µs]", "p99 [µs]", "max [µs]"]
+
+
+def _limit_lines(lim: dict[str, Any]) -> list[str]:
+    lines = [
+        f"smallest joint position margin: {fmt(lim['position_min_margin'])} rad",
+        f"largest |q̇|/q̇_max: {fmt(lim['velocity_max_ratio'])}, "
+        f"largest |q̈|/q̈_max: {fmt(lim['acceleration_max_ratio'])}",
+    ]
+    if "sd_min" in lim:
+        lines.append(
+            f"ṡ: min {fmt(lim['sd_min'])}, largest excess over ṡ_max {fmt(lim['sd_max_excess'])}"
+        )
+    return lines
 
 
 def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
@@ -93,60 +160,42 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     budget = float(config.get("cycle_time", 0.004))
     figures = all_figures(log, run_dir, budget)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
-    (run_dir / "summary.json").write_text(json.dumps(clean_json(metrics), indent=2) + "\n")
     outcome = metrics["outcome"]
-    lines = [
-        f"# forcectl run: {task.get('name', run_dir.name)}",
-        "",
-        f"- task file: `{task.get('path', '?')}`",
-        f"- outcome: **{outcome.get('status') or 'unknown'}** (exit {outcome.get('exit_code')})"
-        + (f": {outcome['message']}" if outcome.get("message") else ""),
-        f"- solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
-        f"- contact peak: {fmt(metrics['contact_peak'])} N",
-        "",
-    ]
-    if outcome.get("status") not in ("completed", ""):
-        lines += [f"> **The run did not complete: {outcome.get('message')}**", ""]
-    if metrics["warnings"]:
-        lines += ["## Warnings", ""] + [f"- {w}" for w in metrics["warnings"]] + [""]
-    lines += ["## Phases", "", *markdown_table(PHASE_HEADER, phase_rows(metrics))]
-    lines += ["", f"Steady values are taken {metrics['transient']:g} s after a phase starts.", ""]
-    lim = metrics["limits"]
-    if lim:
-        lines += [
-            "## Limits",
-            "",
-            f"- smallest joint position margin: {fmt(lim['position_min_margin'])} rad",
-            f"- largest |q̇|/q̇_max: {fmt(lim['velocity_max_ratio'])}, "
-            f"largest |q̈|/q̈_max: {fmt(lim['acceleration_max_ratio'])}",
+    doc = Document(f"forcectl run: {task.get('name', run_dir.name)}")
+    doc.bullets(
+        [
+            f"task file: `{task.get('path', '?')}`",
+            f"outcome: **{outcome.get('status') or 'unknown'}** (exit {outcome.get('exit_code')})"
+            + (f": {outcome['message']}" if outcome.get("message") else ""),
+            f"solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
+            f"contact peak: {fmt(metrics['contact_peak'])} N",
         ]
-        if "sd_min" in lim:
-            lines.append(
-                f"- ṡ: min {fmt(lim['sd_min'])}, largest excess over ṡ_max "
-                f"{fmt(lim['sd_max_excess'])}"
-            )
-        lines.append("")
-    ct = metrics["compute_time"]
-    lines += [
-        "## Compute time per cycle",
-        "",
-        "| part | median [µs] | p99 [µs] | max [µs] |",
-        "|---|---|---|---|",
-    ]
-    for part, st in ct.items():
-        lines.append(
-            f"| {part} | {fmt(st['median'], 1e6)} | {fmt(st['p99'], 1e6)} | {fmt(st['max'], 1e6)} |"
-        )
-    lines += ["", "## Figures", ""]
-    for name, caption in figures:
-        lines += [f"![{caption}]({name})", "", f"*{caption}*", ""]
-    lines += (
-        ["## Events", ""]
-        + [
-            f"- t = {e['t']:.3f} s [{e['phase']}] {e['kind']}: {e['message']}"
-            for e in metrics["events"]
-        ]
-        + [""]
     )
-    (run_dir / "report.md").write_text("\n".join(lines))
+    if outcome.get("status") not in ("completed", ""):
+        doc.paragraph(f"> **The run did not complete: {outcome.get('message')}**")
+    if metrics["warnings"]:
+        doc.section("Warnings")
+        doc.bullets(metrics["warnings"])
+    doc.section("Phases")
+    doc.table(PHASE_HEADER, phase_rows(metrics))
+    doc.paragraph(f"Steady values are taken {metrics['transient']:g} s after a phase starts.")
+    if metrics["limits"]:
+        doc.section("Limits")
+        doc.bullets(_limit_lines(metrics["limits"]))
+    doc.section("Compute time per cycle")
+    doc.table(
+        COMPUTE_HEADER,
+        [
+            [part, fmt_us(st["median"]), fmt_us(st["p99"]), fmt_us(st["max"])]
+            for part, st in metrics["compute_time"].items()
+        ],
+    )
+    doc.section("Figures")
+    for name, caption in figures:
+        doc.figure(name, caption)
+    doc.section("Events")
+    doc.bullets(
+        f"t = {e['t']:.3f} s [{e['phase']}] {e['kind']}: {e['message']}" for e in metrics["events"]
+    )
+    doc.write(run_dir, "summary.json", metrics)
     return metrics

@@ -9,15 +9,6 @@ import numpy as np
 
 from forcectl.recording.reader import RunLog
 
-BACKEND_COLORS = {
-    "hqp-proxsuite": "tab:blue",
-    "hqp-daqp": "tab:orange",
-    "cascade-osqp": "tab:green",
-    "nullspace": "tab:red",
-    "weighted": "tab:purple",
-}
-"""One colour per solver backend, the same in every figure."""
-
 
 def pyplot() -> Any:
     """matplotlib.pyplot on the Agg backend (no screen needed), imported on first use."""

@@ -163,7 +163,17 @@ def test_unavailable_backends_are_named_with_their_install_hint(monkeypatch):
     from forcectl.compare.solvers import unavailable_notes
     from forcectl.solvers import registry
 
-    ghost = registry._Entry("forcectl.solvers.ghost", "Ghost", ("no_such_pkg_x",), "pip install g")
+    ghost = registry.BackendInfo(
+        name="ghost",
+        module="forcectl.solvers.ghost",
+        cls="Ghost",
+        packages=("no_such_pkg_x",),
+        install="pip install g",
+        strict=False,
+        color="tab:gray",
+        semantics="",
+        agreement_tol=1e-6,
+    )
     monkeypatch.setitem(registry._BACKENDS, "ghost", ghost)
     (note,) = [n for n in unavailable_notes(None) if "ghost" in n]
     assert "no_such_pkg_x" in note and "pip install g" in note
