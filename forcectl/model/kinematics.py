@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from forcectl.model.robot import RobotModel
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ArmKinematics:
     """An arm's tool frame at this cycle's (q, q̇), world-aligned."""
 
@@ -30,24 +30,36 @@ class ArmKinematics:
 
 
 class Kinematics:
-    """The snapshot of one ``RobotModel.update(q, qd)``; each arm is read on first use."""
+    """The snapshot of one ``RobotModel.update(q, qd)``; each arm is read on first use:
+    ``pose`` alone (an arm that only holds the surface), or everything with ``arm``."""
 
     def __init__(self, model: RobotModel, q: Vector, qd: Vector) -> None:
         self.model = model
         self.q = q
         self.qd = qd
         self._generation = model.generation
+        self._poses: dict[str, tuple[Vector, Matrix]] = {}
         self._arms: dict[str, ArmKinematics] = {}
 
+    def _current(self) -> RobotModel:
+        if self.model.generation != self._generation:
+            raise RuntimeError("kinematics snapshot read after the model was updated again")
+        return self.model
+
+    def pose(self, name: str) -> tuple[Vector, Matrix]:
+        """The arm's tool position [m] and rotation."""
+        pose = self._poses.get(name)
+        if pose is None:
+            pose = self._poses[name] = self._current().tool_pose(name)
+        return pose
+
     def arm(self, name: str) -> ArmKinematics:
-        cached = self._arms.get(name)
-        if cached is None:
-            model = self.model
-            if model.generation != self._generation:
-                raise RuntimeError("kinematics snapshot read after the model was updated again")
-            position, rotation = model.tool_pose(name)
-            cached = ArmKinematics(
+        """The arm's tool pose, Jacobian and J̇q̇."""
+        arm = self._arms.get(name)
+        if arm is None:
+            model = self._current()
+            position, rotation = self.pose(name)
+            arm = self._arms[name] = ArmKinematics(
                 position, rotation, model.tool_jacobian(name), model.tool_bias_acceleration(name)
             )
-            self._arms[name] = cached
-        return cached
+        return arm

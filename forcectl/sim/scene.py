@@ -45,10 +45,11 @@ class Scene:
     ) -> Contact:
         """The contact at world point ``tool`` [m], time ``t`` [s] and path abscissa ``s``
         (surface heights apply on paths drawn on the surface)."""
-        pose = nominal
+        pose, height = nominal, 0.0
         for disturbance in self.disturbances:
             pose = disturbance.surface_pose(pose, t)
-        height = sum(d.height(s) for d in self.disturbances) if on_surface_path else 0.0
+            if on_surface_path:
+                height += disturbance.height(s)
         return Contact(self.contact.force(pose.to_local(tool), height), pose.rotation[:, 0])
 
 

@@ -30,6 +30,5 @@ class Surface:
         if self._fixed is not None:
             return self._fixed
         assert self.spec.held_by is not None
-        arm = kin.arm(self.spec.held_by)
-        p, R = arm.position, arm.rotation
+        p, R = kin.pose(self.spec.held_by)
         return FramePose(p + R @ self._offset, R @ self._offset_rot)

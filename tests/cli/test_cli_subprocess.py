@@ -11,9 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests.clirun import forcectl
-
-CORPUS = Path(__file__).resolve().parent.parent / "corpus"
-
+from tests.locations import CORPUS
 
 # (file, where the error is, line, tokens): the same expectations as the file's header
 CASES = [

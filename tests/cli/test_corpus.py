@@ -25,8 +25,8 @@ import pytest
 from typer.testing import CliRunner
 
 from forcectl.cli import app
+from tests.locations import CORPUS, ROBOTS
 
-CORPUS = Path(__file__).resolve().parent.parent / "corpus"
 VALID = CORPUS / "valid_minimal.yaml"
 
 
@@ -204,7 +204,7 @@ def _reject(task: Path, tmp_path: Path) -> str:
 
 def test_unreadable_robot_file_chmod_000(tmp_path: Path):
     robot = tmp_path / "robot.yaml"
-    shutil.copy(CORPUS.parent.parent / "robots" / "baxter.yaml", robot)
+    shutil.copy(ROBOTS / "baxter.yaml", robot)
     robot.chmod(0)
     try:
         if os.access(robot, os.R_OK):

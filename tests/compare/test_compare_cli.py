@@ -33,6 +33,7 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return run_dir
 
 
+@pytest.mark.slow
 def test_record_problems_logs_one_problem_per_solver_cycle(recorded: Path):
     log = read_log(recorded / "log.mcap")
     problems = log.problems()
@@ -44,6 +45,7 @@ def test_record_problems_logs_one_problem_per_solver_cycle(recorded: Path):
     assert names == solver_levels
 
 
+@pytest.mark.slow
 def test_open_loop_compare_replays_every_nth_problem(recorded: Path, tmp_path: Path):
     proc = forcectl(
         "compare",
@@ -72,6 +74,7 @@ def test_open_loop_compare_replays_every_nth_problem(recorded: Path, tmp_path: P
         assert (out / name).stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_closed_loop_compare_runs_the_task_once_per_backend(tmp_path: Path):
     proc = forcectl(
         "compare",
@@ -100,6 +103,7 @@ def test_closed_loop_compare_runs_the_task_once_per_backend(tmp_path: Path):
         assert (out / name).stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_compare_on_a_run_without_problems_says_how_to_record_them(tmp_path: Path):
     results = tmp_path / "plain"
     assert (
@@ -130,6 +134,7 @@ def test_compare_bad_input_is_one_line_exit_2(args: list[str], token: str, tmp_p
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_bench_scaling_prints_figures_and_writes_plots(tmp_path: Path):
     proc = forcectl(
         "bench",

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
+import pytest
 
 from forcectl.api import load, new_run_dir, run
 from forcectl.solvers import HierarchicalProblem, Solution, SolveStatus, get_solver
+from tests.locations import TASKS
 
-TASKS = Path(__file__).resolve().parents[2] / "tasks"
 SHORT = ["phases.wipe.path.circle.turns=0.02"]
 
 
@@ -30,20 +29,10 @@ class FailingAfter:
         return Solution(x, SolveStatus.FAILED, problem.residuals(np.zeros_like(x)), 0.0)
 
 
-def _run_with(task, backend, tmp_path, **kw):
-    import forcectl.api as api
-
-    original = api.get_solver
-    api.get_solver = lambda name: backend  # the run uses the injected backend
-    try:
-        return run(task, results=tmp_path, **kw)
-    finally:
-        api.get_solver = original
-
-
+@pytest.mark.slow
 def test_solver_failure_brakes_to_rest_and_exits_3(tmp_path):
     task = load(TASKS / "wipe_circle.yaml", SHORT)
-    result = _run_with(task, FailingAfter(1500), tmp_path)
+    result = run(task, results=tmp_path, solver=FailingAfter(1500))  # a backend object
     assert result.outcome.exit_code == 3
     assert result.outcome.status == "failed"
     log = result.log
@@ -71,6 +60,7 @@ def test_ctrl_c_finalises_and_exits_130(tmp_path):
     assert result.log.metadata["outcome"]["status"] == "interrupted"
 
 
+@pytest.mark.slow
 def test_unreachable_path_warns_once_and_is_reported(tmp_path):
     task = load(
         TASKS / "wipe_circle.yaml",
@@ -99,6 +89,7 @@ def test_runs_never_overwrite(tmp_path):
     assert len(dirs) == 3
 
 
+@pytest.mark.slow
 def test_estimated_stiffness_is_independent_of_the_true_one(tmp_path):
     """K in the force row (4.18–4.19) is an estimate: with K = 0.5 K_amb the loop is still
     stable by (4.27) (G = 7.5, R = 0.5) and its static gain is one (4.29), so the wipe still

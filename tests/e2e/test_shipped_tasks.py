@@ -8,13 +8,15 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
+from forcectl.api import SHIPPED_TASKS
 from forcectl.recording.reader import read_log
 
-SHIPPED = ["wipe_circle", "force_bounds_circle", "wipe_circle_panda"]
 TOL = 1e-9
 
+pytestmark = pytest.mark.slow  # every test here uses the session fixture ``shipped_runs``
 
-@pytest.mark.parametrize("name", SHIPPED)
+
+@pytest.mark.parametrize("name", SHIPPED_TASKS)
 def test_completes_with_every_artifact(shipped_runs, name):
     result = shipped_runs[name]
     assert result.outcome.status == "completed", result.outcome.message
@@ -27,7 +29,7 @@ def test_completes_with_every_artifact(shipped_runs, name):
     assert "contact_peak" in summary
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", SHIPPED_TASKS)
 def test_log_is_a_standard_mcap_with_schemas(shipped_runs, name):
     path = shipped_runs[name].out_dir / "log.mcap"
     with path.open("rb") as f:
@@ -49,7 +51,7 @@ def test_log_is_a_standard_mcap_with_schemas(shipped_runs, name):
     assert {"task", "config", "robot", "outcome"} <= names
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", SHIPPED_TASKS)
 def test_phases_in_order_contact_in_approach_retract_ends_free(shipped_runs, name):
     log = shipped_runs[name].log
     starts = [e["phase"] for e in log.events if e["kind"] == "phase_start"]
@@ -65,7 +67,7 @@ def test_phases_in_order_contact_in_approach_retract_ends_free(shipped_runs, nam
     assert force[phases == "wipe"][0] > 0.0
 
 
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", SHIPPED_TASKS)
 def test_limits_hold_at_every_cycle(shipped_runs, name):
     log = shipped_runs[name].log
     limits = json.loads(log.metadata["robot"]["limits"])

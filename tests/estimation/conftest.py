@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import load_robot
-
-ROBOTS = Path(__file__).resolve().parents[2] / "robots"
+from tests.locations import ROBOTS
 
 
 @pytest.fixture(scope="session")

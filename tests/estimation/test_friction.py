@@ -14,8 +14,7 @@ from forcectl.estimation.friction import (
     regressor,
     save_friction,
 )
-
-ROBOTS = Path(__file__).resolve().parents[2] / "robots"
+from tests.locations import ROBOTS
 
 TABLE_7_1 = np.array(  # 2σ [%], d_p, tc_p, d_n, tc_n for q1…q7 of FRIDA
     [

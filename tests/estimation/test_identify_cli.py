@@ -17,6 +17,9 @@ ROOT = Path(__file__).resolve().parents[2]
 TRUE = load_friction(ROOT / "robots" / "baxter_friction.yaml")
 
 
+pytestmark = pytest.mark.slow  # every test shares a 30-45 s identification run
+
+
 @pytest.fixture(scope="module")
 def identified(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path]:
     base = tmp_path_factory.mktemp("identify")

@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import load_robot
-
-REPO = Path(__file__).resolve().parents[2]
-ROBOTS = REPO / "robots"
+from tests.locations import ROBOTS
 
 
 def build_robot(name: str) -> RobotModel:

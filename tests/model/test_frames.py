@@ -145,7 +145,8 @@ def test_normal_kinematics_by_finite_differences(case) -> None:
     assert float(nk.J @ qd[active]) == pytest.approx(float(rate), abs=1e-7)
     assert nk.bias == pytest.approx(float(acc), abs=1e-5)
     model.update(q, qd)
-    st = tool_state(now(model, arm), active, frame, qd[active])  # the normal is row x of the task frame
+    # the normal is row x of the task frame
+    st = tool_state(now(model, arm), active, frame, qd[active])
     np.testing.assert_allclose(nk.J, st.J[0], atol=1e-14)
     assert nk.bias == pytest.approx(st.bias[0], abs=1e-12)
     assert nk.depth == pytest.approx(st.x[0], abs=1e-14)
@@ -158,8 +159,9 @@ def test_depth_sign_inside_the_surface(panda: RobotModel) -> None:
     above = FramePose(np.array([0.0, 0.0, p[2] - 0.01]), X_DOWN.rotation)
     below = FramePose(np.array([0.0, 0.0, p[2] + 0.02]), X_DOWN.rotation)
     active = np.arange(7)
-    assert normal_kinematics(now(panda, "arm"), active, above).depth == pytest.approx(-0.01, abs=1e-12)
-    assert normal_kinematics(now(panda, "arm"), active, below).depth == pytest.approx(0.02, abs=1e-12)
+    kin = now(panda, "arm")
+    assert normal_kinematics(kin, active, above).depth == pytest.approx(-0.01, abs=1e-12)
+    assert normal_kinematics(kin, active, below).depth == pytest.approx(0.02, abs=1e-12)
 
 
 def test_frame_to_local() -> None:

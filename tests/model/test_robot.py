@@ -11,9 +11,9 @@ import yaml
 
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import load_robot
+from tests.locations import ROBOTS
 from tests.model.fdhelp import central_diff, line_derivatives, rotation_diff
 
-ROBOTS = Path(__file__).resolve().parents[2] / "robots"
 PANDA_Q = np.array([-0.0044, 0.2061, 0.0042, -2.4011, -0.0017, 2.6072, 0.5347])
 
 

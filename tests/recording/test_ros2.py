@@ -20,8 +20,7 @@ from forcectl.recording.ros2 import (
     read_joint_states,
 )
 from forcectl.recording.writer import LogWriter
-
-TASKS = Path(__file__).resolve().parents[2] / "tasks"
+from tests.locations import TASKS
 
 
 def test_our_cdr_decodes_with_mcap_ros2_support(tmp_path: Path):
@@ -46,6 +45,7 @@ def test_our_cdr_decodes_with_mcap_ros2_support(tmp_path: Path):
     assert list(second.effort) == []  # no torques measured: an empty field
 
 
+@pytest.mark.slow
 def test_runs_write_joint_states_beside_the_json_channel(tmp_path: Path):
     result = run(
         load(TASKS / "wipe_circle.yaml", ["phases.wipe.path.circle.turns=0.02"]), results=tmp_path

@@ -14,11 +14,9 @@ from typer.testing import CliRunner
 from forcectl import api
 from forcectl.cli import app
 from forcectl.errors import SpecError
-from forcectl.spec import load_task
-from forcectl.spec.load import apply_override, format_loc
+from forcectl.spec.load import apply_override, format_loc, load_task
+from tests.locations import ROBOTS, TASKS
 
-ROOT = Path(__file__).resolve().parent.parent.parent
-TASKS = ROOT / "tasks"
 WIPE = TASKS / "wipe_circle.yaml"
 SHIPPED = sorted(TASKS.glob("*.yaml"))
 FORCE = "phases.wipe.stack.3.force"
@@ -53,7 +51,7 @@ def test_validate_accepts_every_shipped_task(path: Path):
 def test_load_task_reads_task_and_robot():
     task = load_task(WIPE)
     assert task.path == WIPE
-    assert task.robot_path == (ROOT / "robots" / "baxter.yaml").resolve()
+    assert task.robot_path == (ROBOTS / "baxter.yaml").resolve()
     assert task.robot.name == "baxter"
     assert [p.name for p in task.spec.phases] == ["home", "approach", "wipe", "retract"]
     assert task.spec.cycle_time == 0.004

@@ -9,10 +9,9 @@ import yaml
 
 from forcectl.errors import SpecError
 from forcectl.spec.yamlload import load_yaml
+from tests.locations import CORPUS, ROBOTS, TASKS
 
-ROOT = Path(__file__).resolve().parent.parent.parent
-SHIPPED = sorted((ROOT / "tasks").glob("*.yaml")) + sorted((ROOT / "robots").glob("*.yaml"))
-CORPUS = ROOT / "tests" / "corpus"
+SHIPPED = sorted(TASKS.glob("*.yaml")) + sorted(ROBOTS.glob("*.yaml"))
 
 DOC = """\
 # a comment on line 1
@@ -114,7 +113,7 @@ def test_a_mapping_key_is_on_the_line_of_the_key_not_the_value(tmp_path: Path):
 
 
 def test_line_numbers_of_the_shipped_wipe_task():
-    doc = load_yaml(ROOT / "tasks" / "wipe_circle.yaml")
+    doc = load_yaml(TASKS / "wipe_circle.yaml")
     assert doc.lines[("robot",)] == 4
     assert doc.lines[("scene", "surface", "stiffness")] == 12
     assert doc.lines[("phases", 0, "joint_move", "right", 6)] == 20
