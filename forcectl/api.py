@@ -9,8 +9,6 @@ result.log.column("/force", "measured")
 
 from __future__ import annotations
 
-import datetime as dt
-import json
 import shutil
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -19,46 +17,23 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from forcectl.errors import ForcectlError
-from forcectl.recording.reader import RunLog, read_log
-from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
-from forcectl.run.loop import Outcome, Progress, Runner
+from forcectl.run.loop import Progress
+from forcectl.run.session import RunResult, new_run_dir, run_task
 from forcectl.solvers import Backend, get_solver
 from forcectl.spec.load import load_task
 from forcectl.stack import CompiledTask, compile_task
+from forcectl.types import StageProgress
 
 if TYPE_CHECKING:
     from forcectl.bench.document import Table
     from forcectl.compare.solvers import Comparison
-    from forcectl.compare.solvers import Progress as CommandProgress
     from forcectl.identify.workflow import Identification
 
 
 def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
     """Load, override, validate and compile a task file (raises ``SpecError``)."""
     return compile_task(load_task(path, overrides))
-
-
-@dataclass
-class RunResult:
-    out_dir: Path
-    outcome: Outcome
-    metrics: dict[str, Any]
-    log: RunLog
-
-
-def new_run_dir(results: Path, name: str) -> Path:
-    """``results/<name>-<UTC time>``; never an existing folder."""
-    stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%SZ")
-    results.mkdir(parents=True, exist_ok=True)
-    for k in range(1, 1000):
-        candidate = results / (f"{name}-{stamp}" + (f"-{k}" if k > 1 else ""))
-        try:
-            candidate.mkdir()
-        except FileExistsError:
-            continue
-        return candidate
-    raise FileExistsError(f"too many runs named {name}-{stamp} in {results}")
 
 
 def run(
@@ -72,71 +47,24 @@ def run(
 ) -> RunResult:
     """Run every phase, write log.mcap, summary.json, report.md and figures.
 
+    ``solver`` is a backend name (default: the task's) or a backend object.
     ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
     ``time_limit`` [s of simulated time] stops the run as failed once passed.
-    ``solver`` is a backend name (default: the task's) or a backend object.
     """
-    spec = task.task.spec
-    if solver is None or isinstance(solver, str):
-        backend = get_solver(solver or spec.solver)
-    else:
-        backend = solver
-    name = task.task.path.stem
-    out_dir = new_run_dir(Path(results), name)
-    log = LogWriter(out_dir / "log.mcap")
-    model = task.model
-    resolved = spec.model_dump(mode="json")
-    resolved["solver"] = backend.name
-    outcome: Outcome | None = None
-    try:
-        log.metadata(
-            "task",
-            {
-                "name": name,
-                "path": str(task.task.path),
-                "yaml": task.task.path.read_text(),
-                "overrides": json.dumps(list(task.task.overrides)),
-            },
-        )
-        log.metadata("config", {"resolved": json.dumps(resolved)})
-        log.metadata(
-            "robot",
-            {
-                "name": model.name,
-                "urdf": str(model.urdf),
-                "limits": json.dumps(
-                    {
-                        "names": model.names,
-                        "lower": model.lower.tolist(),
-                        "upper": model.upper.tolist(),
-                        "velocity": model.vel_max.tolist(),
-                        "acceleration": model.acc_max.tolist(),
-                    }
-                ),
-            },
-        )
-        outcome = Runner(
-            task, log, backend, progress, should_stop, record_problems, time_limit
-        ).run()
-    finally:
-        status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
-        try:
-            log.metadata(
-                "outcome",
-                {
-                    "status": status.status,
-                    "exit_code": str(status.exit_code),
-                    "message": status.message,
-                },
-            )
-        finally:
-            log.close()
-    if outcome.detail:
-        (out_dir / "error.txt").write_text(outcome.detail)
-    run_log = read_log(out_dir / "log.mcap")
-    metrics = write_report(out_dir, run_log)
-    return RunResult(out_dir, outcome, metrics, run_log)
+    return run_task(task, results, solver, progress, should_stop, record_problems, time_limit)
+
+
+def backend(name: str) -> Backend:
+    """A backend by name (``SolverUnavailable``, with the install command, if it cannot run)."""
+    return get_solver(name)
+
+
+def task_schema() -> dict[str, Any]:
+    """The JSON Schema of task files (for editors)."""
+    from forcectl.spec.task import TaskSpec
+
+    return TaskSpec.model_json_schema()
 
 
 def rebuild_report(run_dir: str | Path) -> dict[str, Any]:
@@ -176,7 +104,7 @@ def compare_solvers(
     results: str | Path = "results",
     stride: int | None = None,
     overrides: Sequence[str] = (),
-    progress: CommandProgress | None = None,
+    progress: StageProgress | None = None,
 ) -> Comparison:
     """Compare backends on a run folder (or its ``log.mcap``) recorded with
     ``record_problems`` (open loop: every ``stride``-th problem, default 1, through every
@@ -227,7 +155,7 @@ def bench(
     max_problems: int = 300,
     repeats: int = 20,
     scaling_only: bool = False,
-    progress: CommandProgress | None = None,
+    progress: StageProgress | None = None,
 ) -> BenchResult:
     """Time every backend side by side on the problems recorded by ``tasks`` (default: the
     shipped tasks; none with ``scaling_only``), ``max_problems`` of each, and on the

@@ -93,10 +93,7 @@ def run(
 
     try:
         compiled = api.load(task, set_ or [])
-        if solver is not None:
-            from forcectl.solvers import get_solver
-
-            get_solver(solver)
+        backend = api.backend(solver or compiled.task.spec.solver)
     except ForcectlError as exc:
         _fail(str(exc))
     n_phases = len(compiled.phases)
@@ -105,9 +102,12 @@ def run(
         def progress(t: float, index: int, name: str) -> None:
             show(name, f"phase {index + 1}/{n_phases}  t = {t:6.2f} s", index + 1)
 
-        result = api.run(
-            compiled, results, solver=solver, progress=progress, record_problems=record_problems
-        )
+        try:
+            result = api.run(
+                compiled, results, backend, progress=progress, record_problems=record_problems
+            )
+        except ForcectlError as exc:  # the results folder cannot be written
+            _fail(str(exc))
     _print_summary(result.metrics, result.out_dir, result.outcome.message, result.outcome.status)
     raise typer.Exit(result.outcome.exit_code)
 
@@ -157,9 +157,9 @@ def validate(task: TaskArg, set_: SetOpt = None) -> None:
 @app.command()
 def schema() -> None:
     """Print the JSON Schema of task files (for editor completion)."""
-    from forcectl.spec.task import TaskSpec
+    from forcectl import api
 
-    typer.echo(json.dumps(TaskSpec.model_json_schema(), indent=2))
+    typer.echo(json.dumps(api.task_schema(), indent=2))
 
 
 @app.command()

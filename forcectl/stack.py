@@ -1,7 +1,9 @@
 """The compiler: a validated task -> phases, each a stack of levels of constraint objects.
 
-Also the checks that need the robot or the physics: arms and joint targets, force-loop
-stability (4.27–4.28). Every failure is a ``SpecError`` naming the file, line and field.
+Also the checks that need the robot or the whole task: arms and joint targets, where each
+constraint may stand (what it ``needs``), what a path phase must have; each constraint's
+own checks (e.g. force-loop stability, 4.27–4.28, in ``constraints.force``) run as it is
+built. Every failure is a ``SpecError`` naming the file, line and field.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from forcectl.constraints import (
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import SensingSetup, load_sensing
 from forcectl.model.robot import RobotModel
+from forcectl.model.surface import Surface
 from forcectl.sim.scene import Scene
 from forcectl.solvers import HierarchicalProblem, Level
 from forcectl.solvers.registry import known_solvers
@@ -109,7 +112,10 @@ class Phase:
 class CompiledTask:
     task: LoadedTask
     model: RobotModel
+    surface: Surface
+    """The nominal surface frame: what the controller works with."""
     scene: Scene
+    """The simulator's contact and disturbances, which the controller does not know."""
     sensing: SensingSetup
     phases: list[Phase]
     q0: np.ndarray
@@ -125,6 +131,24 @@ def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, env: CompileE
         return CONSTRAINTS[spec.type].from_spec(spec, env)
     except SpecProblem as exc:
         raise task.error((*loc, exc.field) if exc.field else loc, str(exc)) from None
+    except ValueError as exc:  # a constructor's check of its arguments
+        raise task.error(loc, str(exc)) from None
+
+
+def _check_path_phase(phase: Phase, loc: tuple[Any, ...], task: LoadedTask) -> None:
+    """A path phase needs the planner's limits and a constraint that follows the planner."""
+    if phase.speed_limits is None:
+        raise task.error(
+            (*loc, "stack"),
+            f"phase {phase.name!r}: a path phase needs a constraint that gives the path "
+            "planner its limits ('path_limits')",
+        )
+    if not any(c.follows_planner for c in phase.constraints):
+        raise task.error(
+            (*loc, "stack"),
+            f"phase {phase.name!r}: a path phase needs a constraint that makes s follow the "
+            "planner ('path_tracking')",
+        )
 
 
 def _joint_target(
@@ -222,10 +246,11 @@ def compile_task(task: LoadedTask) -> CompiledTask:
                 phase.force_target = phase.force_target.merged(obj.force_target() or ForceTarget())
                 phase.speed_limits = obj.path_speed_limits() or phase.speed_limits
             levels.append(CompiledLevel("+".join(o.describe() for o in objs), tuple(objs)))
-        phase.tracked_rows = tuple(
-            sorted({r for c in phase.constraints for r in c.tracked_position_rows()})
-        )
+        rows = {r for c in phase.constraints for r in c.tracked_position_rows()}
+        phase.tracked_rows = tuple(sorted(rows))
+        if kind == "path":
+            _check_path_phase(phase, loc, task)
         phases.append(phase)
     margin = np.minimum(0.05, 0.25 * (model.upper - model.lower))
     q0 = np.clip(np.zeros(model.n), model.lower + margin, model.upper - margin)
-    return CompiledTask(task, model, Scene(spec.scene), sensing, phases, q0)
+    return CompiledTask(task, model, Surface(surface_spec), Scene(spec.scene), sensing, phases, q0)

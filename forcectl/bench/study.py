@@ -21,12 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
-from forcectl import api
 from forcectl.bench.stacks import generated_stack
 from forcectl.compare.replay import StackReplay, replay
-from forcectl.compare.solvers import Progress
+from forcectl.run.session import run_task
 from forcectl.solvers import HierarchicalProblem
 from forcectl.stack import CompiledTask
+from forcectl.types import StageProgress as Progress
 
 LEVELS = tuple(range(1, 11))
 LEVEL_STUDY_VARIABLES = 15
@@ -60,7 +60,7 @@ def recorded(
             if progress is not None:
                 progress(f"record {name}", t)
 
-        result = api.run(task, out_dir / "runs", progress=step, record_problems=True)
+        result = run_task(task, out_dir / "runs", progress=step, record_problems=True)
         problems = [(phase, problem) for _, phase, problem in result.log.problems()]
         if len(problems) > max_problems:
             keep = np.unique(np.linspace(0, len(problems) - 1, max_problems).astype(int))

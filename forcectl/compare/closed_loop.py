@@ -13,17 +13,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from forcectl import api
 from forcectl.compare.replay import REFERENCE
-from forcectl.compare.solvers import Progress
 from forcectl.recording.reader import RunLog
+from forcectl.run.session import RunResult, run_task
 from forcectl.stack import CompiledTask
+from forcectl.types import StageProgress as Progress
 
 
 @dataclass
 class BackendRun:
     backend: str
-    result: api.RunResult
+    result: RunResult
 
     @property
     def log(self) -> RunLog:
@@ -56,7 +56,7 @@ def run_each(
             if progress is not None:
                 progress(name, t)
 
-        result = api.run(task, out_dir / "runs", solver=name, progress=step, time_limit=limit)
+        result = run_task(task, out_dir / "runs", solver=name, progress=step, time_limit=limit)
         runs[name] = BackendRun(name, result)
         if result.outcome.status == "interrupted":  # Ctrl-C stops the comparison, not one run
             break

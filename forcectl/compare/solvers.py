@@ -8,7 +8,7 @@ before it makes ``results/compare-<UTC time>/``; ``forcectl.compare.document`` f
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,11 +17,7 @@ from forcectl.compare.replay import StackReplay, replay, summarise
 from forcectl.errors import ForcectlError
 from forcectl.recording.reader import read_log
 from forcectl.solvers import available_solvers, get_solver, unavailable_solvers
-
-Progress = Callable[[str, float], None]
-"""``progress(what, value)`` of ``compare`` and ``bench``: what runs now (a backend, ``record
-<task>``) and its simulated time [s], or what is replayed (``replay``, a scaling study) and
-the fraction done."""
+from forcectl.types import StageProgress
 
 
 @dataclass
@@ -59,7 +55,7 @@ def is_recorded_run(target: Path) -> bool:
 
 
 def replay_recorded(
-    target: Path, names: Sequence[str], stride: int, progress: Progress | None = None
+    target: Path, names: Sequence[str], stride: int, progress: StageProgress | None = None
 ) -> tuple[dict[str, Any], list[StackReplay]]:
     """Replay every ``stride``-th problem recorded in ``target`` (a run folder or its
     ``log.mcap``) through ``names``; returns the open-loop summary and the replays."""

@@ -29,35 +29,18 @@ from forcectl.constraints.base import (
     SpecProblem,
     constraint_specs,
 )
-from forcectl.constraints.cartesian_limits import CartesianLimits
-from forcectl.constraints.force import ForceBounds, ForceReference
-from forcectl.constraints.joint_limits import JointLimits
-from forcectl.constraints.path_following import ClosedLoopIK, NormalPosition
-from forcectl.constraints.path_limits import PathLimits
-from forcectl.constraints.regularization import MinJointVelocity
-from forcectl.constraints.tracking import JointReference, PathTracking
 
 __all__ = [
     "CONSTRAINTS",
     "PHASE_PROVIDES",
-    "CartesianLimits",
-    "ClosedLoopIK",
     "CompileEnv",
     "Constraint",
     "ConstraintSpec",
     "CycleContext",
-    "ForceBounds",
-    "ForceReference",
     "ForceTarget",
-    "JointLimits",
-    "JointReference",
     "JointTarget",
-    "MinJointVelocity",
     "Needs",
-    "NormalPosition",
-    "PathLimits",
     "PathState",
-    "PathTracking",
     "Rows",
     "SpecProblem",
     "constraint_specs",

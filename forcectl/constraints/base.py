@@ -176,6 +176,8 @@ class Constraint(abc.ABC):
     needs: ClassVar[frozenset[Needs]] = frozenset()
     """Context parts ``rows`` reads: the compiler allows the constraint only in phases
     that provide them."""
+    follows_planner: ClassVar[bool] = False
+    """It makes the path abscissa follow the planner's reference; a path phase needs one."""
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> Constraint:

@@ -82,6 +82,8 @@ class DynamicVelocityLimit(Constraint):
             raise SpecProblem(
                 None, "needs a force reference ('force') above it in this phase's stack (8.1)"
             )
+        if target.reference == 0:
+            raise SpecProblem(None, "the force reference above it is 0 N: (8.1) divides by f_ref")
         if env.speed_limits is None:
             raise SpecProblem(None, "needs 'path_limits' above it in this phase's stack (ṡ_max)")
         sd_max, sdd_max = env.speed_limits

@@ -21,7 +21,7 @@ from forcectl.constraints.base import (
     joint_rows,
     register,
 )
-from forcectl.spec.base import Positive
+from forcectl.spec.base import Finite, Positive
 
 
 class _ForceSpecBase(ConstraintSpec):
@@ -37,7 +37,7 @@ class ForceSpec(_ForceSpecBase):
     """Force reference ``f = f_ref`` along the surface normal (4.16–4.19)."""
 
     type: Literal["force"] = "force"
-    reference: float
+    reference: Finite
     """f_ref [N]."""
 
 
@@ -45,8 +45,10 @@ class ForceBoundsSpec(_ForceSpecBase):
     """Force bounds ``f_lb <= f <= f_ub`` along the surface normal (4.16–4.19)."""
 
     type: Literal["force_bounds"] = "force_bounds"
-    lower: float
-    upper: float
+    lower: Finite
+    """f_lb [N]."""
+    upper: Finite
+    """f_ub [N]."""
 
     @model_validator(mode="after")
     def _ordered(self) -> ForceBoundsSpec:

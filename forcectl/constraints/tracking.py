@@ -70,6 +70,7 @@ class PathTracking(_Tracking):
     name = "path_tracking"
     Spec = PathTrackingSpec
     needs = frozenset({Needs.PATH})
+    follows_planner = True
 
     def rows(self, ctx: CycleContext) -> Rows:
         path = require_path(ctx, self.name)

@@ -1,1 +1,2 @@
-"""Sensorless force: friction model, momentum observer, conditioning of the estimate (ch. 6)."""
+"""The force the controller sees: ideal or sensorless sensing, the momentum observer,
+friction model and identification, conditioning of the estimate (ch. 6)."""

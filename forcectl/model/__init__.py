@@ -1,1 +1,2 @@
-"""Robot model (Pinocchio), Euler XZX map, task-frame kinematics, surface frame."""
+"""Robot model (Pinocchio), the per-cycle kinematics snapshot, Euler XZX map, task-frame
+kinematics, the nominal surface frame, rigid-body dynamics."""

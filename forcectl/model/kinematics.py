@@ -34,6 +34,8 @@ class Kinematics:
     ``pose`` alone (an arm that only holds the surface), or everything with ``arm``."""
 
     def __init__(self, model: RobotModel, q: Vector, qd: Vector) -> None:
+        """Made by ``RobotModel.kinematics(q, qd)`` right after its update; ``q`` and ``qd``
+        [rad, rad/s] are kept by reference (the plant's arrays: read them this cycle)."""
         self.model = model
         self.q = q
         self.qd = qd

@@ -34,7 +34,7 @@ from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.sim.plant import Plant
 from forcectl.sim.torques import JointTorqueSensor
-from forcectl.solvers import Backend, Solution, SolveStatus, get_solver
+from forcectl.solvers import Backend, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
 
 EXIT_OK = 0
@@ -69,7 +69,7 @@ class Runner:
         self,
         task: CompiledTask,
         log: LogWriter,
-        solver: Backend | None = None,
+        solver: Backend,
         progress: Progress | None = None,
         should_stop: Callable[[], bool] | None = None,
         record_problems: bool = False,
@@ -81,7 +81,7 @@ class Runner:
         self.spec = task.task.spec
         self.model = task.model
         self.Ts = task.Ts
-        self.solver = solver if solver is not None else get_solver(self.spec.solver)
+        self.solver = solver
         self.progress = progress
         self.should_stop = should_stop
         self.scene = task.scene
@@ -151,7 +151,7 @@ class Runner:
         c0 = time.perf_counter()
         model, plant, phase = self.model, self.plant, run.phase
         kin = model.kinematics(plant.q, plant.qd)
-        surface = self.scene.nominal_surface(kin)
+        surface = self.task.surface.pose(kin)  # nominal: what the controller is told
         active = phase.active
         tool_arm = kin.arm(self.arm)
         normal = normal_kinematics(tool_arm, self.task_joints, surface)
@@ -278,11 +278,11 @@ class Runner:
     # --- monitoring and recording --------------------------------------------------
 
     def _path_error(self, run: PhaseRun, tool: ToolState) -> float | None:
-        """‖g(s) − p‖ over the CLIK's position rows [m] (None when it has none)."""
-        assert run.path is not None and run.clik_rows is not None
-        if not run.clik_rows.size:
+        """‖g(s) − p‖ over the phase's tracked position rows [m] (None when it has none)."""
+        assert run.path is not None and run.tracked_rows is not None
+        if not run.tracked_rows.size:
             return None
-        err = (run.path.g(self.plant.s) - tool.x[:3])[run.clik_rows]
+        err = (run.path.g(self.plant.s) - tool.x[:3])[run.tracked_rows]
         return float(np.linalg.norm(err))
 
     def _record(

@@ -3,7 +3,8 @@
 ``enter_phase`` sets a phase up from the plant's state: a joint move gets a joint-space
 planner at ``speed`` times the velocity limits; a path phase gets its path ``g(s)`` from the
 tool's current position in the path frame, a planner on ``s`` within the path limits, the
-orientation to hold, the CLIK position rows (for the path error) and a ``PathWatch``.
+orientation to hold, the position rows the phase tracks (for the path error) and a
+``PathWatch``.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ class PhaseRun:
     path: Path | None = None
     frame: FramePose | None = None
     orientation_ref: np.ndarray | None = None
-    clik_rows: np.ndarray | None = None
+    tracked_rows: np.ndarray | None = None
     on_surface: bool = False
     """Waviness (5.24) applies: a circle in the surface frame."""
     watch: PathWatch | None = None
@@ -70,7 +71,7 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
     assert phase.spec.path is not None and phase.speed_limits is not None
     spec = task.task.spec
     kin = model.kinematics(plant.q, plant.qd)
-    surface = task.scene.nominal_surface(kin)
+    surface = task.surface.pose(kin)
     frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
     tool = kin.arm(spec.task_arm)
     path = path_from_spec(

@@ -85,12 +85,6 @@ class UntilTime(Strict):
 Until = Literal["contact", "path_done", "motion_done"] | UntilTime
 
 
-_PATH_PHASE_NEEDS = {
-    "path_limits": "the planner takes sd_max/sdd_max from it",
-    "path_tracking": "it makes s follow the planner",
-}
-
-
 class PhaseSpec(Strict):
     name: str = Field(min_length=1)
     joint_move: dict[str, list[float]] | None = None
@@ -125,12 +119,6 @@ class PhaseSpec(Strict):
         if self.path is not None:
             if self.stack is None:
                 raise ValueError(f"phase {self.name!r} follows a path and needs a 'stack'")
-            kinds = {c.type for level in self.stack for c in level}
-            for needed, why in _PATH_PHASE_NEEDS.items():
-                if needed not in kinds:
-                    raise ValueError(
-                        f"phase {self.name!r}: a path phase needs a '{needed}' constraint ({why})"
-                    )
             if self.until == "motion_done":
                 raise ValueError("'motion_done' ends joint moves; use 'path_done' on paths")
         elif self.until in ("contact", "path_done"):

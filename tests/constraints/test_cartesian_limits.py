@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from forcectl.constraints import CartesianLimits
 from forcectl.constraints.base import ContextError
+from forcectl.constraints.cartesian_limits import CartesianLimits
 from tests.constraints.ctxhelp import TS, random_context
 
 

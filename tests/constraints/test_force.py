@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from forcectl.constraints import ForceBounds, ForceReference
 from forcectl.constraints.base import ContextError, CycleContext
+from forcectl.constraints.force import ForceBounds, ForceReference
 from forcectl.model.frames import NormalKinematics
 from tests.constraints.ctxhelp import TS, random_context
 

@@ -10,8 +10,7 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from forcectl.constraints import JointLimits
-from forcectl.constraints.joint_limits import braking_bounds
+from forcectl.constraints.joint_limits import JointLimits, braking_bounds
 from tests.constraints.ctxhelp import TS, random_context
 
 TOL = 1e-9

@@ -7,8 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from forcectl.constraints import ClosedLoopIK, CycleContext, NormalPosition
+from forcectl.constraints import CycleContext
 from forcectl.constraints.base import ContextError
+from forcectl.constraints.path_following import ClosedLoopIK, NormalPosition
 from forcectl.model.euler import wrap_angle
 from forcectl.run.paths import Circle, Segment
 from tests.constraints.ctxhelp import random_context

@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from forcectl.constraints import PathLimits
 from forcectl.constraints.base import ContextError, CycleContext
+from forcectl.constraints.path_limits import PathLimits
 from tests.constraints.ctxhelp import TS, random_context
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from forcectl.constraints import MinJointVelocity
+from forcectl.constraints.regularization import MinJointVelocity
 from tests.constraints.ctxhelp import TS, random_context
 
 

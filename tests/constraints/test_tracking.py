@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from forcectl.constraints import JointReference, PathTracking
 from forcectl.constraints.base import ContextError
+from forcectl.constraints.tracking import JointReference, PathTracking
 from tests.constraints.ctxhelp import TS, random_context
 
 

@@ -76,10 +76,11 @@ def test_the_state_is_read_once_per_plant_step(tmp_path: Path):
     would integrate a cycle that never happened into the observer."""
     from forcectl.recording.writer import LogWriter
     from forcectl.run.loop import Runner
+    from forcectl.solvers import get_solver
 
     task = load(TASKS / "wipe_circle_sensorless.yaml", ["phases.wipe.path.circle.turns=0.02"])
     log = LogWriter(tmp_path / "log.mcap")
-    runner = Runner(task, log)
+    runner = Runner(task, log, get_solver(task.task.spec.solver))
     reads: list[float] = []
     inner = runner.sensing.read
 

@@ -81,13 +81,13 @@ def test_entering_a_path_phase_starts_at_the_tool(task: CompiledTask) -> None:
     p = Plant(task.q0, task.Ts)
     run = enter_phase(task, wipe, p, 7.0)
     kin = task.model.kinematics(p.q, p.qd)
-    surface = task.scene.nominal_surface(kin)
+    surface = task.surface.pose(kin)
     assert run.path is not None and run.frame is not None
     np.testing.assert_allclose(
         run.path.g(0.0), surface.to_local(kin.arm("left").position), atol=1e-12
     )
     assert run.start_t == 7.0 and run.on_surface
-    assert list(run.clik_rows) == [1, 2]
+    assert list(run.tracked_rows) == [1, 2]
 
 
 def test_until_text() -> None:

@@ -8,6 +8,7 @@ import pytest
 
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
+from forcectl.model.surface import Surface
 from forcectl.sim.contact import ElasticContact
 from forcectl.sim.disturbances import DISTURBANCES
 from forcectl.sim.scene import Scene
@@ -71,10 +72,12 @@ def test_orientation_error_rotates_the_true_surface_about_its_z_axis() -> None:
 
 def test_the_controller_keeps_the_nominal_surface() -> None:
     """Disturbances change the contact, not the surface frame the constraints are given."""
-    s = scene(orientation_error={"z_deg": 30.0})
-    nominal = s.nominal_surface(None)  # type: ignore[arg-type]  (a fixed pose needs no arm)
+    spec = SceneSpec.model_validate(
+        {"surface": {"pose": {"position": [0, 0, 0]}}, "orientation_error": {"z_deg": 30.0}}
+    )
+    nominal = Surface(spec.surface).pose(None)  # type: ignore[arg-type]  (fixed: no arm)
     np.testing.assert_array_equal(nominal.rotation, np.eye(3))
-    assert len(s.disturbances) == 1
+    assert len(Scene(spec).disturbances) == 1
 
 
 def test_every_disturbance_is_a_scene_key() -> None:

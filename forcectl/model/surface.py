@@ -15,7 +15,6 @@ class Surface:
 
     def __init__(self, spec: SurfaceSpec) -> None:
         self.spec = spec
-        self.stiffness = spec.stiffness
         if spec.pose is not None:
             self._fixed: FramePose | None = FramePose(
                 np.array(spec.pose.position), rpy_matrix(np.radians(spec.pose.rpy_deg))

@@ -1,0 +1,129 @@
+"""One run of a compiled task into its own folder: log.mcap, summary.json, report.md.
+
+What ``forcectl run`` does, and what every command that runs tasks (compare, bench) calls.
+A compiled task may be run several times, one run after the other (its robot model is
+updated in place by each run).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from forcectl.errors import ForcectlError
+from forcectl.recording.reader import RunLog, read_log
+from forcectl.recording.writer import LogWriter
+from forcectl.report.document import write_report
+from forcectl.run.loop import Outcome, Progress, Runner
+from forcectl.solvers import Backend, get_solver
+from forcectl.stack import CompiledTask
+
+
+@dataclass
+class RunResult:
+    out_dir: Path
+    outcome: Outcome
+    metrics: dict[str, Any]
+    log: RunLog
+
+
+def new_run_dir(results: Path, name: str) -> Path:
+    """``results/<name>-<UTC time>``; never an existing folder. A results folder that
+    cannot be made is a ``ForcectlError`` (one line), not a traceback."""
+    stamp = dt.datetime.now(dt.UTC).strftime("%Y%m%dT%H%M%SZ")
+    try:
+        results.mkdir(parents=True, exist_ok=True)
+        for k in range(1, 1000):
+            candidate = results / (f"{name}-{stamp}" + (f"-{k}" if k > 1 else ""))
+            try:
+                candidate.mkdir()
+            except FileExistsError:
+                continue
+            return candidate
+    except OSError as exc:
+        raise ForcectlError(
+            f"cannot write the results in {results}: {exc.strerror or exc}"
+        ) from None
+    raise ForcectlError(f"too many runs named {name}-{stamp} in {results}")
+
+
+def run_task(
+    task: CompiledTask,
+    results: str | Path = "results",
+    solver: str | Backend | None = None,
+    progress: Progress | None = None,
+    should_stop: Callable[[], bool] | None = None,
+    record_problems: bool = False,
+    time_limit: float | None = None,
+) -> RunResult:
+    """Run every phase, write log.mcap, summary.json, report.md and figures.
+
+    ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
+    ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
+    ``time_limit`` [s of simulated time] stops the run as failed once passed.
+    ``solver`` is a backend name (default: the task's) or a backend object.
+    """
+    spec = task.task.spec
+    if solver is None or isinstance(solver, str):
+        backend = get_solver(solver or spec.solver)
+    else:
+        backend = solver
+    name = task.task.path.stem
+    out_dir = new_run_dir(Path(results), name)
+    log = LogWriter(out_dir / "log.mcap")
+    model = task.model
+    resolved = spec.model_dump(mode="json")
+    resolved["solver"] = backend.name
+    outcome: Outcome | None = None
+    try:
+        log.metadata(
+            "task",
+            {
+                "name": name,
+                "path": str(task.task.path),
+                "yaml": task.task.path.read_text(),
+                "overrides": json.dumps(list(task.task.overrides)),
+            },
+        )
+        log.metadata("config", {"resolved": json.dumps(resolved)})
+        log.metadata(
+            "robot",
+            {
+                "name": model.name,
+                "urdf": str(model.urdf),
+                "limits": json.dumps(
+                    {
+                        "names": model.names,
+                        "lower": model.lower.tolist(),
+                        "upper": model.upper.tolist(),
+                        "velocity": model.vel_max.tolist(),
+                        "acceleration": model.acc_max.tolist(),
+                    }
+                ),
+            },
+        )
+        outcome = Runner(
+            task, log, backend, progress, should_stop, record_problems, time_limit
+        ).run()
+    finally:
+        status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
+        try:
+            log.metadata(
+                "outcome",
+                {
+                    "status": status.status,
+                    "exit_code": str(status.exit_code),
+                    "message": status.message,
+                },
+            )
+        finally:
+            log.close()
+    if outcome.detail:
+        (out_dir / "error.txt").write_text(outcome.detail)
+    run_log = read_log(out_dir / "log.mcap")
+    metrics = write_report(out_dir, run_log)
+    return RunResult(out_dir, outcome, metrics, run_log)
