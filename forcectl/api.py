@@ -44,15 +44,20 @@ def run(
     should_stop: Callable[[], bool] | None = None,
     record_problems: bool = False,
     time_limit: float | None = None,
+    out_dir: Path | None = None,
 ) -> RunResult:
-    """Run every phase, write log.mcap, summary.json, report.md and figures.
+    """Run every phase, write log.mcap, summary.json, report.md and figures into a new
+    ``results/<task>-<UTC time>/`` (or into ``out_dir``, which must not exist).
 
     ``solver`` is a backend name (default: the task's) or a backend object.
     ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
-    ``time_limit`` [s of simulated time] stops the run as failed once passed.
+    ``time_limit`` [s of simulated time] stops the run as failed once passed. SIGTERM
+    stops it as Ctrl-C does (exit code 143); either way the run is finalised.
     """
-    return run_task(task, results, solver, progress, should_stop, record_problems, time_limit)
+    return run_task(
+        task, results, solver, progress, should_stop, record_problems, time_limit, out_dir
+    )
 
 
 def backend(name: str) -> Backend:

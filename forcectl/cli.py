@@ -112,17 +112,33 @@ def run(
     raise typer.Exit(result.outcome.exit_code)
 
 
-def _print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
+def _console() -> Any:
+    """Standard output; when it is not a terminal (a CI log, a pipe), as wide as the
+    tables need, so that no cell is cut at 80 columns."""
     from rich.console import Console
+
+    return Console() if sys.stdout.isatty() else Console(width=1000, soft_wrap=True)
+
+
+def _table(title: str, header: list[str], rows: list[list[str]]) -> Any:
+    """A rich table of plain text: ``[s]`` and ``[mm]`` in headers are units, not markup."""
     from rich.table import Table
+    from rich.text import Text
+
+    table = Table(title=Text(title))
+    for h in header:
+        table.add_column(Text(h))
+    for row in rows:
+        table.add_row(*(Text(cell) for cell in row))
+    return table
+
+
+def _print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
 
     from forcectl.report.document import PHASE_HEADER, phase_rows
 
-    console = Console()
-    table = Table(*PHASE_HEADER, title=f"{out_dir.name}: {status}")
-    for row in phase_rows(metrics):
-        table.add_row(*row)
-    console.print(table)
+    console = _console()
+    console.print(_table(f"{out_dir.name}: {status}", PHASE_HEADER, phase_rows(metrics)))
     ct = metrics["compute_time"]
     console.print(
         "compute per cycle [µs]: "
@@ -183,15 +199,10 @@ app.add_typer(compare_app, name="compare")
 def _print_tables(
     tables: list[tuple[str, list[str], list[list[str]]]], notes: list[str], out_dir: Path
 ) -> None:
-    from rich.console import Console
-    from rich.table import Table
 
-    console = Console()
+    console = _console()
     for title, header, rows in tables:
-        table = Table(*header, title=title)
-        for row in rows:
-            table.add_row(*row)
-        console.print(table)
+        console.print(_table(title, header, rows))
     for note in notes:
         console.print(note)
     console.print(f"results: {out_dir}")

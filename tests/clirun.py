@@ -15,7 +15,7 @@ if not FORCECTL.exists():  # pragma: no cover - tests run from the project venv
 def forcectl(
     *args: str, cwd: Path | None = None, timeout: float = 60
 ) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "NO_COLOR": "1", "COLUMNS": "200"}
+    env = {**os.environ, "NO_COLOR": "1"}
     return subprocess.run(
         [str(FORCECTL), *args], capture_output=True, text=True, timeout=timeout, cwd=cwd, env=env
     )

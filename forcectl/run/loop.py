@@ -32,6 +32,7 @@ from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
+from forcectl.run.signals import Terminated
 from forcectl.sim.plant import Plant
 from forcectl.sim.torques import JointTorqueSensor
 from forcectl.solvers import Backend, Solution, SolveStatus
@@ -41,6 +42,8 @@ EXIT_OK = 0
 EXIT_CRASH = 1
 EXIT_FAULT = 3
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+"""128 + SIGTERM, the shell's convention."""
 
 Progress = Callable[[float, int, str], None]
 """Called now and then with (simulated time [s], phase index, phase name)."""
@@ -50,7 +53,7 @@ Progress = Callable[[float, int, str], None]
 class Outcome:
     status: str
     """``completed``; ``failed`` (solver failure, non-finite solution, timeout);
-    ``interrupted``; ``crashed``."""
+    ``interrupted`` (Ctrl-C); ``terminated`` (SIGTERM); ``crashed``."""
     exit_code: int
     message: str = ""
     warnings: list[str] = field(default_factory=list)
@@ -136,10 +139,18 @@ class Runner:
             self._event(abort.kind, str(abort), phases[index].name)
             self._brake(phases[index].name)
             return Outcome("failed", EXIT_FAULT, str(abort), self.warnings)
-        except KeyboardInterrupt:
-            self._event("interrupted", "stopped by the user (Ctrl-C)", phases[index].name)
+        except KeyboardInterrupt as stop:
+            if isinstance(stop, Terminated):
+                kind, message, code = "terminated", "stopped by SIGTERM", EXIT_TERMINATED
+            else:
+                kind, message, code = (
+                    "interrupted",
+                    "stopped by the user (Ctrl-C)",
+                    EXIT_INTERRUPTED,
+                )
+            self._event(kind, message, phases[index].name)
             self._brake(phases[index].name)
-            return Outcome("interrupted", EXIT_INTERRUPTED, "interrupted", self.warnings)
+            return Outcome(kind, code, kind, self.warnings)
         except Exception as exc:  # a bug: record it, finalise, report
             detail = traceback.format_exc()
             message = f"internal error: {type(exc).__name__}: {exc}"

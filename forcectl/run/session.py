@@ -19,6 +19,7 @@ from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
 from forcectl.run.loop import Outcome, Progress, Runner
+from forcectl.run.signals import sigterm_as_interrupt
 from forcectl.solvers import Backend, get_solver
 from forcectl.stack import CompiledTask
 
@@ -59,6 +60,7 @@ def run_task(
     should_stop: Callable[[], bool] | None = None,
     record_problems: bool = False,
     time_limit: float | None = None,
+    out_dir: Path | None = None,
 ) -> RunResult:
     """Run every phase, write log.mcap, summary.json, report.md and figures.
 
@@ -66,6 +68,9 @@ def run_task(
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
     ``time_limit`` [s of simulated time] stops the run as failed once passed.
     ``solver`` is a backend name (default: the task's) or a backend object.
+    ``out_dir``: this folder (made here, it must not exist) instead of a new
+    ``results/<task>-<UTC time>/``. SIGTERM stops the loop as Ctrl-C does (exit code 143),
+    and the run is finalised.
     """
     spec = task.task.spec
     if solver is None or isinstance(solver, str):
@@ -73,7 +78,13 @@ def run_task(
     else:
         backend = solver
     name = task.task.path.stem
-    out_dir = new_run_dir(Path(results), name)
+    if out_dir is None:
+        out_dir = new_run_dir(Path(results), name)
+    else:
+        try:
+            out_dir.mkdir(parents=True)
+        except OSError as exc:
+            raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
     log = LogWriter(out_dir / "log.mcap")
     model = task.model
     resolved = spec.model_dump(mode="json")
@@ -106,9 +117,9 @@ def run_task(
                 ),
             },
         )
-        outcome = Runner(
-            task, log, backend, progress, should_stop, record_problems, time_limit
-        ).run()
+        runner = Runner(task, log, backend, progress, should_stop, record_problems, time_limit)
+        with sigterm_as_interrupt():
+            outcome = runner.run()
     finally:
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:
