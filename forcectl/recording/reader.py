@@ -8,8 +8,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from mcap.exceptions import McapError
+from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import make_reader
+from mcap.records import Channel, Message, Metadata
+from mcap.stream_reader import StreamReader
 
 from forcectl.errors import ForcectlError
 from forcectl.recording.problems import decode_problem
@@ -27,6 +29,10 @@ class RunLog:
 
     messages: dict[str, list[dict[str, Any]]]
     metadata: dict[str, dict[str, str]] = field(default_factory=dict)
+    truncated: str | None = None
+    """Why and where the log ends early (a run killed or cut by a power loss), else None;
+    such a log's ``outcome`` metadata, which a run writes as it ends, is then status
+    ``truncated`` with this message."""
 
     def column(self, topic: str, key: str) -> np.ndarray:
         """One field over time; None becomes NaN."""
@@ -70,21 +76,71 @@ class RunLog:
 
 
 def read_log(path: Path) -> RunLog:
+    """Every JSON message and the metadata of a forcectl log. A log whose writer never
+    finished (SIGKILL, power loss) is read up to its last complete chunk, and says so in
+    ``RunLog.truncated``."""
     if not path.is_file():
         raise LogError(f"{path}: no such log")
-    messages: dict[str, list[dict[str, Any]]] = {topic: [] for topic in TOPICS}
-    metadata: dict[str, dict[str, str]] = {}
     try:
-        with path.open("rb") as f:
-            reader = make_reader(f)
-            for _schema, channel, message in reader.iter_messages(log_time_order=False):
-                if channel.message_encoding != "json":
-                    continue
-                messages.setdefault(channel.topic, []).append(json.loads(message.data))
-            f.seek(0)
-            reader = make_reader(f)
-            for record in reader.iter_metadata():
-                metadata[record.name] = dict(record.metadata)
+        return _read_indexed(path)
     except (McapError, ValueError, OSError, json.JSONDecodeError) as exc:
-        raise LogError(f"{path}: not a readable MCAP log ({exc})") from None
+        indexed_error = exc
+    try:
+        log = _read_stream(path)
+    except (McapError, ValueError, OSError, json.JSONDecodeError):
+        log = None
+    if log is None or not any(log.messages.values()):
+        raise LogError(f"{path}: not a readable MCAP log ({indexed_error})") from None
+    return log
+
+
+def _empty() -> dict[str, list[dict[str, Any]]]:
+    return {topic: [] for topic in TOPICS}
+
+
+def _read_indexed(path: Path) -> RunLog:
+    """A finished log, through its summary and index."""
+    messages = _empty()
+    metadata: dict[str, dict[str, str]] = {}
+    with path.open("rb") as f:
+        reader = make_reader(f)
+        for _schema, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.message_encoding != "json":
+                continue
+            messages.setdefault(channel.topic, []).append(json.loads(message.data))
+        f.seek(0)
+        reader = make_reader(f)
+        for record in reader.iter_metadata():
+            metadata[record.name] = dict(record.metadata)
     return RunLog(messages, metadata)
+
+
+def _read_stream(path: Path) -> RunLog:
+    """A log without its summary, record by record up to where it is cut: whole chunks only
+    (a chunk is written whole, so a cut one is left out)."""
+    messages = _empty()
+    metadata: dict[str, dict[str, str]] = {}
+    topics: dict[int, tuple[str, str]] = {}
+    last_t: float | None = None
+    with path.open("rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False, validate_crcs=True).records:
+                if isinstance(record, Channel):
+                    topics[record.id] = (record.topic, record.message_encoding)
+                elif isinstance(record, Message):
+                    topic, encoding = topics.get(record.channel_id, ("", ""))
+                    if encoding == "json":
+                        messages.setdefault(topic, []).append(json.loads(record.data))
+                        last_t = record.log_time * 1e-9
+                elif isinstance(record, Metadata):
+                    metadata[record.name] = dict(record.metadata)
+        except EndOfFile:
+            pass
+    where = "before its first message" if last_t is None else f"at t = {last_t:.3f} s"
+    why = (
+        f"the log ends {where} (its last complete chunk): the run was cut before it "
+        "finished (killed, or the machine stopped), so it has no outcome"
+    )
+    # the outcome is written when the run ends: a cut log says instead where it ends
+    metadata.setdefault("outcome", {"status": "truncated", "exit_code": "", "message": why})
+    return RunLog(messages, metadata, truncated=why)
