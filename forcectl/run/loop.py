@@ -243,6 +243,8 @@ class Runner:
         self._record(
             run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface
         )
+        if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
+            raise _Abort("stall", self._stall_message(run))
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
         self.t = (cycle + 1) * self.Ts
@@ -357,6 +359,22 @@ class Runner:
             self.reading.tangential,
         )
         rec.solver(t, name, solution, phase.stack.names, times)
+
+    def _stall_message(self, run: PhaseRun) -> str:
+        """Which joint is nearest to a position limit when the path has stalled."""
+        model, phase, q = self.model, run.phase, self.plant.q
+        active = phase.active
+        to_upper, to_lower = model.upper[active] - q[active], q[active] - model.lower[active]
+        k = int(np.argmin(np.minimum(to_upper, to_lower)))
+        joint = int(active[k])
+        upper = to_upper[k] <= to_lower[k]
+        side, limit = ("upper", model.upper[joint]) if upper else ("lower", model.lower[joint])
+        margin = min(to_upper[k], to_lower[k])
+        return (
+            f"phase '{phase.name}' stalled for {phase.spec.stall_timeout:g} s at s = "
+            f"{self.plant.s:.3g} (stall_timeout): {model.names[joint]} is {margin:.3g} rad "
+            f"from its {side} limit {limit:.3g} rad; the path is out of reach from here"
+        )
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""

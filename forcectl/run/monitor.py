@@ -4,7 +4,8 @@ from __future__ import annotations
 
 
 class PathWatch:
-    """One warning per phase, when the tool leaves its path or the path stops progressing.
+    """One warning per phase, when the tool leaves its path or the path stops progressing;
+    and how long the path has been stalled, for the phase's ``stall_timeout``.
 
     An arm that cannot follow (out of reach, singular) shows either as a growing position
     error on the CLIK rows, or — because ``sdd`` is a decision variable of the CLIK level
@@ -19,9 +20,11 @@ class PathWatch:
         self.window = window
         self.warned = False
         self._mark: tuple[float, float] | None = None
+        self._stalled_since: float | None = None
 
     def update(self, t: float, s: float, path_error: float | None, s_end: float) -> str | None:
         """A warning message the first time something is wrong in this phase, else None."""
+        stall = self._track(t, s, s_end)
         if self.warned:
             return None
         message = None
@@ -30,17 +33,36 @@ class PathWatch:
                 f"path error {path_error * 1000:.1f} mm exceeds {self.error_limit * 1000:.1f} mm "
                 f"in phase '{self.phase}' at t = {t:.2f} s (out of reach or near a singularity?)"
             )
-        elif self._mark is None:
-            self._mark = (t, s)
-        elif t - self._mark[0] >= self.window:
-            progress = s - self._mark[1]
-            if progress < self.min_progress and s_end - s > self.min_progress:
-                message = (
-                    f"path stalled in phase '{self.phase}' at t = {t:.2f} s: s advanced "
-                    f"{progress:.3g} in {self.window:g} s at s = {s:.3g} "
-                    "(out of reach or near a singularity?)"
-                )
-            self._mark = (t, s)
+        elif stall is not None:
+            message = stall
         if message is not None:
             self.warned = True
+        return message
+
+    def stalled_for(self, t: float) -> float:
+        """How long [s] the path has made no progress, up to the last full window (0 if it
+        is moving)."""
+        return 0.0 if self._stalled_since is None else t - self._stalled_since
+
+    def _track(self, t: float, s: float, s_end: float) -> str | None:
+        """Progress over each window; the stall message when a window shows none."""
+        if self._mark is None:
+            self._mark = (t, s)
+            return None
+        if t - self._mark[0] < self.window:
+            return None
+        progress = s - self._mark[1]
+        stalled = progress < self.min_progress and s_end - s > self.min_progress
+        message = None
+        if stalled:
+            if self._stalled_since is None:
+                self._stalled_since = self._mark[0]
+            message = (
+                f"path stalled in phase '{self.phase}' at t = {t:.2f} s: s advanced "
+                f"{progress:.3g} in {self.window:g} s at s = {s:.3g} "
+                "(out of reach or near a singularity?)"
+            )
+        else:
+            self._stalled_since = None
+        self._mark = (t, s)
         return message

@@ -96,6 +96,9 @@ class PhaseSpec(Strict):
     until: Until | None = None
     timeout: Positive = 120.0
     """A phase that has not met ``until`` by then aborts the run safely [s]."""
+    stall_timeout: Positive = 3.0
+    """A path phase whose abscissa has not progressed for this long aborts the run safely,
+    naming the joint nearest to its limit [s] (an out-of-reach path stalls)."""
 
     @field_validator("stack", mode="before")
     @classmethod

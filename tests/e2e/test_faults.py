@@ -116,3 +116,22 @@ def test_estimated_stiffness_is_independent_of_the_true_one(tmp_path):
         for K, r in runs.items()
     }
     assert np.max(np.abs(early[500.0] - early[1000.0])) > 0.05
+
+
+@pytest.mark.slow
+def test_an_out_of_reach_circle_is_a_fault_within_the_stall_timeout(tmp_path):
+    """A circle of 12 cm stalls the Baxter arm: the phase ends as a fault after
+    stall_timeout (not at the 120 s phase timeout), naming the joint nearest its limit."""
+    task = load(
+        TASKS / "wipe_circle.yaml",
+        ["phases.wipe.path.circle.radius=0.12", "phases.wipe.stall_timeout=2"],
+    )
+    result = run(task, results=tmp_path)
+    assert result.outcome.exit_code == 3
+    (stall,) = [e for e in result.log.events if e["kind"] == "stall"]
+    assert "stalled for 2 s" in stall["message"] and "rad from its" in stall["message"]
+    assert any(name in stall["message"] for name in task.model.names)
+    wipe = next(
+        e["t"] for e in result.log.events if e["kind"] == "phase_start" and "wipe" in e["message"]
+    )
+    assert stall["t"] - wipe < 30.0  # well before the phase timeout of 120 s

@@ -1,5 +1,7 @@
 """PathWatch: one warning per phase, for a growing error or a stalled path."""
 
+import pytest
+
 from forcectl.run.monitor import PathWatch
 
 TS = 0.004
@@ -39,3 +41,18 @@ def test_stall_warns_once():
 def test_stopping_at_the_end_of_the_path_is_not_a_stall():
     watch = PathWatch("wipe", 0.01, sd_max=0.1)
     assert _feed(watch, lambda t: min(0.1 * t, 0.05), s_end=0.05) == []
+
+
+def test_stalled_for_counts_from_the_first_window_without_progress() -> None:
+    """Windows of 1 s: moving for 2 s, then still; the stall is dated from the start of the
+    first still window, and forgotten once the path moves again."""
+    watch = PathWatch("wipe", error_limit=0.01, sd_max=0.1)
+    s = 0.0
+    for k in range(0, 601):  # 6 s at 10 ms
+        t = 0.01 * k
+        if t < 2.0 or t >= 5.0:
+            s += 0.1 * 0.01
+        watch.update(t, s, None, s_end=10.0)
+        if t == pytest.approx(4.0):
+            assert watch.stalled_for(t) == pytest.approx(2.0)  # from the window starting at 2 s
+    assert watch.stalled_for(6.0) == 0.0  # moving again over the last window
