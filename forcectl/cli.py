@@ -96,6 +96,8 @@ def run(
         backend = api.backend(solver or compiled.task.spec.solver)
     except ForcectlError as exc:
         _fail(str(exc))
+    for warning in compiled.warnings:
+        typer.echo(f"warning: {warning}", err=True)
     n_phases = len(compiled.phases)
     with _progress_bar(quiet, compiled.phases[0].name, n_phases) as show:
 
@@ -163,6 +165,8 @@ def validate(task: TaskArg, set_: SetOpt = None) -> None:
         compiled = api.load(task, set_ or [])
     except ForcectlError as exc:
         _fail(str(exc))
+    for warning in compiled.warnings:
+        typer.echo(f"warning: {warning}", err=True)
     typer.echo(
         f"{task}: ok ({len(compiled.phases)} phases: "
         + ", ".join(p.name for p in compiled.phases)

@@ -120,6 +120,8 @@ class CompiledTask:
     phases: list[Phase]
     q0: np.ndarray
     """Initial posture: the neutral configuration, kept 0.05 rad inside the limits."""
+    warnings: list[str] = field(default_factory=list)
+    """What compiles but will not do what it seems to (``file:line: what``)."""
 
     @property
     def Ts(self) -> float:
@@ -133,6 +135,22 @@ def _constraint(spec: Any, loc: tuple[Any, ...], task: LoadedTask, env: CompileE
         raise task.error((*loc, exc.field) if exc.field else loc, str(exc)) from None
     except ValueError as exc:  # a constructor's check of its arguments
         raise task.error(loc, str(exc)) from None
+
+
+def _conflicting_force(above: ForceTarget, c: Constraint, phase: str) -> str | None:
+    """A force reference outside the force bounds of a higher level is never reached: the
+    bounds win (strict priority), and the reference's level is left unmet."""
+    target = c.force_target()
+    if target is None or target.reference is None or above.lower is None:
+        return None
+    assert above.upper is not None
+    if above.lower <= target.reference <= above.upper:
+        return None
+    return (
+        f"phase {phase!r}: the force reference {target.reference:g} N lies outside the bounds "
+        f"{above.lower:g}..{above.upper:g} N of a higher level; the bounds win and the "
+        "reference is never reached"
+    )
 
 
 def _check_path_phase(phase: Phase, loc: tuple[Any, ...], task: LoadedTask) -> None:
@@ -213,6 +231,7 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     except SpecError as exc:
         raise task.error(exc.loc or ("sensing",), str(exc)) from None
     env = CompileEnv(spec.cycle_time, surface_spec.stiffness)
+    warnings: list[str] = []
     phases: list[Phase] = []
     task_joints = np.array(model.arms[spec.task_arm].joint_indices)
     for i, ph in enumerate(spec.phases):
@@ -243,6 +262,9 @@ def compile_task(task: LoadedTask) -> CompiledTask:
                 )
                 obj = _constraint(c, cloc, task, phase_env)
                 objs.append(obj)
+                warning = _conflicting_force(phase.force_target, obj, ph.name)
+                if warning is not None:
+                    warnings.append(f"{task.doc.path}:{task.doc.line_of(cloc)}: {warning}")
                 phase.force_target = phase.force_target.merged(obj.force_target() or ForceTarget())
                 phase.speed_limits = obj.path_speed_limits() or phase.speed_limits
             levels.append(CompiledLevel("+".join(o.describe() for o in objs), tuple(objs)))
@@ -253,4 +275,6 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         phases.append(phase)
     margin = np.minimum(0.05, 0.25 * (model.upper - model.lower))
     q0 = np.clip(np.zeros(model.n), model.lower + margin, model.upper - margin)
-    return CompiledTask(task, model, Surface(surface_spec), Scene(spec.scene), sensing, phases, q0)
+    return CompiledTask(
+        task, model, Surface(surface_spec), Scene(spec.scene), sensing, phases, q0, warnings
+    )

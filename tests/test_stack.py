@@ -92,3 +92,10 @@ def test_the_stack_item_union_is_the_registry() -> None:
     for name, cls in CONSTRAINTS.items():
         assert cls.Spec.model_fields["type"].default == name
         assert cls.needs <= set(Needs)
+
+
+def test_a_force_reference_outside_higher_bounds_is_warned_about() -> None:
+    """Strict priority: bounds 1..5 N at level 1 win over a 6 N reference at level 3."""
+    assert load(WIPE).warnings == []
+    (warning,) = load(WIPE, ["phases.wipe.stack.3.force.reference=6"]).warnings
+    assert warning.startswith(f"{WIPE}:42: phase 'wipe'") and "outside the bounds 1..5 N" in warning
