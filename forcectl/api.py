@@ -10,7 +10,7 @@ result.log.column("/force", "measured")
 from __future__ import annotations
 
 import shutil
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,8 +18,8 @@ from typing import TYPE_CHECKING, Any
 
 from forcectl.errors import ForcectlError
 from forcectl.report.document import write_report
-from forcectl.run.loop import Progress
-from forcectl.run.session import RunResult, new_run_dir, run_task
+from forcectl.run.session import RunResult, new_run_dir
+from forcectl.run.session import run_task as run
 from forcectl.solvers import Backend, get_solver
 from forcectl.spec.load import load_task
 from forcectl.stack import CompiledTask, compile_task
@@ -31,33 +31,25 @@ if TYPE_CHECKING:
     from forcectl.identify.workflow import Identification
 
 
+__all__ = [
+    "SHIPPED_TASKS",
+    "RunResult",
+    "backend",
+    "bench",
+    "compare_solvers",
+    "identify_friction",
+    "load",
+    "new_run_dir",
+    "rebuild_report",
+    "run",
+    "shipped_task",
+    "task_schema",
+]
+
+
 def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
     """Load, override, validate and compile a task file (raises ``SpecError``)."""
     return compile_task(load_task(path, overrides))
-
-
-def run(
-    task: CompiledTask,
-    results: str | Path = "results",
-    solver: str | Backend | None = None,
-    progress: Progress | None = None,
-    should_stop: Callable[[], bool] | None = None,
-    record_problems: bool = False,
-    time_limit: float | None = None,
-    out_dir: Path | None = None,
-) -> RunResult:
-    """Run every phase, write log.mcap, summary.json, report.md and figures into a new
-    ``results/<task>-<UTC time>/`` (or into ``out_dir``, which must not exist).
-
-    ``solver`` is a backend name (default: the task's) or a backend object.
-    ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
-    ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
-    ``time_limit`` [s of simulated time] stops the run as failed once passed. SIGTERM
-    stops it as Ctrl-C does (exit code 143); either way the run is finalised.
-    """
-    return run_task(
-        task, results, solver, progress, should_stop, record_problems, time_limit, out_dir
-    )
 
 
 def backend(name: str) -> Backend:

@@ -62,15 +62,14 @@ def run_task(
     time_limit: float | None = None,
     out_dir: Path | None = None,
 ) -> RunResult:
-    """Run every phase, write log.mcap, summary.json, report.md and figures.
+    """Run every phase, write log.mcap, summary.json, report.md and figures into a new
+    ``results/<task>-<UTC time>/`` (or into ``out_dir``, which must not exist).
 
+    ``solver`` is a backend name (default: the task's) or a backend object.
     ``record_problems`` also logs every cycle's solver problem on ``/problem`` (for
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
-    ``time_limit`` [s of simulated time] stops the run as failed once passed.
-    ``solver`` is a backend name (default: the task's) or a backend object.
-    ``out_dir``: this folder (made here, it must not exist) instead of a new
-    ``results/<task>-<UTC time>/``. SIGTERM stops the loop as Ctrl-C does (exit code 143),
-    and the run is finalised.
+    ``time_limit`` [s of simulated time] stops the run as failed once passed. SIGTERM
+    stops it as Ctrl-C does (exit code 143); either way the run is finalised.
     """
     spec = task.task.spec
     if solver is None or isinstance(solver, str):
