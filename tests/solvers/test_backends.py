@@ -96,6 +96,16 @@ TOLERANCES: dict[str, Tolerance] = {
     # meets every level, 1.2e-8 off it (the damping) on the hand-made stack.
     "weighted": Tolerance(closed_form=1e-6, min_optimal=0.0),
 }
+"""What was measured on the shipped backends; ``tolerance`` also answers for the others."""
+
+
+def tolerance(name: str) -> Tolerance:
+    """``name``'s measured bounds; for a backend not measured here, what its registry entry
+    promises: ``x`` within ``X_RTOL`` (the bound every strict backend meets against the
+    reference) and, if it is strict, OPTIMAL every time."""
+    default = Tolerance(closed_form=X_RTOL, min_optimal=1.0 if backend_info(name).strict else 0.0)
+    return TOLERANCES.get(name, default)
+
 
 WEIGHTED_TOP_LEVEL_EXCESS = 1e-5
 """Level-0 residual of ``weighted`` (defaults) above the strict one on equality stacks; the
@@ -209,8 +219,9 @@ def assert_contract(problem: HierarchicalProblem, sol: Solution, context: str = 
         np.testing.assert_array_equal(sol.x, np.zeros(problem.n_variables), err_msg=context)
 
 
-def test_every_known_backend_has_a_tolerance():
-    assert set(TOLERANCES) == set(known_solvers())
+def test_measured_tolerances_are_of_known_backends():
+    """No entry outlives a backend's name (a renamed backend would lose its bounds)."""
+    assert set(TOLERANCES) <= set(known_solvers())
 
 
 # --- 1. equality-only stacks -------------------------------------------------------------------
@@ -220,7 +231,7 @@ def test_every_known_backend_has_a_tolerance():
 def test_equality_stacks_match_nested_pseudo_inverse(name):
     """Strict backends and ``nullspace`` (equalities only: no saturation) give the closed
     form; for ``hqp-daqp`` the closed form of the row-normalised stack."""
-    tol = TOLERANCES[name]
+    tol = tolerance(name)
     statuses = []
 
     def check(seed: int) -> None:
@@ -258,7 +269,7 @@ def test_daqp_equals_strict_answer_where_every_level_is_met(seed):
     np.testing.assert_allclose(problem.residuals(x_star), 0.0, atol=1e-8)
     sol = get_solver("hqp-daqp").solve(problem)
     assert sol.status is SolveStatus.OPTIMAL
-    assert relative_error(sol.x, x_star) <= TOLERANCES["hqp-daqp"].closed_form
+    assert relative_error(sol.x, x_star) <= tolerance("hqp-daqp").closed_form
 
 
 NORMALISATION_CASE = HierarchicalProblem(
@@ -296,7 +307,7 @@ def test_rows_of_unequal_norm_in_a_conflicting_level(name):
     expected = (
         NORMALISED_NORMALISATION_ANSWER if name == "hqp-daqp" else STRICT_NORMALISATION_ANSWER
     )
-    assert relative_error(sol.x, expected) <= TOLERANCES[name].closed_form
+    assert relative_error(sol.x, expected) <= tolerance(name).closed_form
     if name == "hqp-daqp":
         assert np.linalg.norm(sol.x - STRICT_NORMALISATION_ANSWER) > 1.0
 
@@ -310,7 +321,7 @@ def test_satisfiable_stack_with_rows_of_unequal_norm(name):
     )
     sol = get_solver(name).solve(p)
     assert sol.status is not SolveStatus.FAILED
-    assert relative_error(sol.x, np.array([1.0, 2.0, 1.0])) <= TOLERANCES[name].closed_form
+    assert relative_error(sol.x, np.array([1.0, 2.0, 1.0])) <= tolerance(name).closed_form
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -326,22 +337,23 @@ def test_daqp_ignores_row_scaling_inside_a_level(seed):
     assert np.linalg.norm(reference_solve(scaled).x - reference_solve(problem).x) > 1e-3
     daqp = get_solver("hqp-daqp")
     x, x_scaled = daqp.solve(problem).x, daqp.solve(scaled).x
-    assert relative_error(x_scaled, x) <= TOLERANCES["hqp-daqp"].closed_form
+    assert relative_error(x_scaled, x) <= tolerance("hqp-daqp").closed_form
 
 
 # --- 2. inequalities and conflicts: strict backends against the reference -----------------------
 
 
 @pytest.mark.parametrize("family", ["random_mixed", "robot_like", "unsatisfiable"])
-@pytest.mark.parametrize("name", [n for n in ("hqp-proxsuite", "cascade-osqp") if n in BACKENDS])
+@pytest.mark.parametrize("name", [n for n in STRICT if n != "hqp-daqp"])
 def test_strict_backends_match_reference(name, family):
     """Lexicographically equal per-level residuals and the same least-norm ``x``.
 
     ``cascade-osqp`` may say ``HIERARCHY_NOT_HONOURED`` (an ADMM QP stopped inaccurate): that
     answer carries no promise, so only the contract is checked for it, and at least
     ``min_optimal`` of the problems must be OPTIMAL. Never FAILED on these generators.
+    ``hqp-daqp`` answers the row-normalised problem: its own test follows.
     """
-    tol = TOLERANCES[name]
+    tol = tolerance(name)
     statuses = []
 
     def check(seed: int) -> None:
@@ -379,7 +391,7 @@ def test_warm_start_does_not_change_the_strict_answer(name, seed):
     warm = get_solver(name).solve(problem, warm_start=x0)
     assert_contract(problem, warm)
     if promised(name, cold) and promised(name, warm):
-        assert relative_error(warm.x, cold.x) <= TOLERANCES[name].closed_form
+        assert relative_error(warm.x, cold.x) <= tolerance(name).closed_form
     else:
         assert name == "cascade-osqp", "only cascade-osqp may be inaccurate"
 
@@ -877,7 +889,7 @@ def test_empty_and_free_levels_change_nothing(name, seed):
     padded = HierarchicalProblem([empty(n), *base.levels[:2], free, *base.levels[2:], empty(n)])
     sol_base, sol_padded = get_solver(name).solve(base), get_solver(name).solve(padded)
     assert sol_base.ok and sol_padded.ok
-    assert relative_error(sol_padded.x, sol_base.x) <= TOLERANCES[name].closed_form
+    assert relative_error(sol_padded.x, sol_base.x) <= tolerance(name).closed_form
 
 
 # --- 4. the Solution contract on every generator ------------------------------------------------

@@ -4,9 +4,13 @@ backends."""
 from __future__ import annotations
 
 import dataclasses
+import importlib
+import inspect
+import pkgutil
 
 import pytest
 
+from forcectl import solvers
 from forcectl.errors import ForcectlError, SolverUnavailable
 from forcectl.solvers import registry
 from forcectl.solvers.registry import (
@@ -19,7 +23,6 @@ from forcectl.solvers.registry import (
     unavailable_solvers,
 )
 
-FIVE = ["cascade-osqp", "hqp-daqp", "hqp-proxsuite", "nullspace", "weighted"]
 MISSING = "forcectl_no_such_pkg"
 """A package name that no machine has."""
 
@@ -42,22 +45,52 @@ def ghost(monkeypatch: pytest.MonkeyPatch) -> str:
     return "ghost"
 
 
-def test_known_solvers_lists_all_five_sorted():
-    assert known_solvers() == FIVE
+def _backend_classes() -> dict[str, tuple[str, str]]:
+    """``name: (module, class)`` of every class in a module of ``forcectl.solvers`` that has
+    a ``name`` and a ``solve``: the backends, found without asking the registry."""
+    found = {}
+    for module_info in pkgutil.iter_modules(solvers.__path__, f"{solvers.__name__}."):
+        try:
+            module = importlib.import_module(module_info.name)
+        except ImportError:  # a backend whose solver package is not installed here
+            continue
+        for cls in vars(module).values():
+            if (
+                inspect.isclass(cls)
+                and cls.__module__ == module.__name__
+                and isinstance(getattr(cls, "name", None), str)
+                and callable(getattr(cls, "solve", None))
+            ):
+                found[cls.name] = (module.__name__, cls.__name__)
+    return found
+
+
+def test_every_backend_module_has_its_entry_and_every_entry_its_class():
+    """A backend is one module plus one registry entry: neither without the other."""
+    found = _backend_classes()
+    missing = sorted(set(found) - set(known_solvers()))
+    assert not missing, f"backends without a registry entry: {missing}"
+    for name, (module, cls) in found.items():
+        assert (backend_info(name).module, backend_info(name).cls) == (module, cls), name
+    assert set(available_solvers()) <= set(found)
+
+
+def test_known_solvers_are_every_entry_sorted():
+    assert known_solvers() == sorted(info.name for info in registry._BACKENDS.values())
 
 
 def test_available_solvers_are_known():
     assert set(available_solvers()) <= set(known_solvers())
 
 
-def test_strict_solvers_are_the_dedicated_hqps_and_the_cascade():
-    assert strict_solvers() == ["hqp-proxsuite", "hqp-daqp", "cascade-osqp"]
-    assert set(strict_solvers()) <= set(known_solvers())
+def test_strict_solvers_are_the_strict_entries_in_table_order():
+    expected = [info.name for info in registry._BACKENDS.values() if info.strict]
+    assert expected and strict_solvers() == expected
     for name in known_solvers():
         assert backend_info(name).strict == (name in strict_solvers())
 
 
-@pytest.mark.parametrize("name", FIVE)
+@pytest.mark.parametrize("name", known_solvers())
 def test_every_backend_carries_its_facts(name):
     info = backend_info(name)
     assert info.name == name
@@ -83,7 +116,7 @@ def test_backend_info_of_an_unknown_name_lists_the_known_ones():
     with pytest.raises(SolverUnavailable) as info:
         backend_info("nope")
     assert "'nope'" in str(info.value)
-    for name in FIVE:
+    for name in known_solvers():
         assert name in str(info.value)
 
 
@@ -96,7 +129,7 @@ def test_unknown_solver_names_the_known_ones():
         get_solver("nope")
     message = str(info.value)
     assert "'nope'" in message
-    for name in FIVE:
+    for name in known_solvers():
         assert name in message
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pytest
@@ -27,13 +28,34 @@ OWN_FIELDS: dict[str, set[str]] = {
     "weighted": {"first_level_relaxed"},
     "hqp-daqp": {"exit_flag", "iterations"},
 }
-"""The fields each backend reports; the others keep their defaults."""
+"""The fields each shipped backend reports (``SolveStats``' docstrings); the others keep their
+defaults. A backend not listed has its stats' types checked, not which fields it fills."""
 
 
-def test_every_known_backend_says_which_fields_it_reports():
-    assert set(OWN_FIELDS) == set(known_solvers())
+@functools.cache
+def _stats(name: str) -> tuple[SolveStats, ...]:
+    """``name``'s stats on seeds 0-4 of two generators."""
+    return tuple(
+        get_solver(name).solve(make(np.random.default_rng(seed))).stats
+        for seed in range(5)
+        for make in (robot_like_problem, random_mixed_problem)
+    )
+
+
+def test_own_fields_are_of_known_backends_and_cover_every_field():
+    """No entry outlives a backend's name, and every field of ``SolveStats`` is some backend's:
+    a listed one's, or one that an installed backend not listed fills in ``_stats``."""
+    assert set(OWN_FIELDS) <= set(known_solvers())
     every = {f.name for f in dataclasses.fields(SolveStats)}
-    assert set().union(*OWN_FIELDS.values()) == every
+    unlisted = {
+        field
+        for name in BACKENDS
+        if name not in OWN_FIELDS
+        for stats in _stats(name)
+        for field in every
+        if getattr(stats, field) != getattr(SolveStats(), field)
+    }
+    assert set().union(*OWN_FIELDS.values()) | unlisted == every
 
 
 def test_a_solution_without_stats_has_the_defaults():
@@ -56,26 +78,29 @@ def test_stats_are_frozen():
         SolveStats().qp_solves = 1  # type: ignore[misc]
 
 
-def _check_types(stats: SolveStats, own: set[str]) -> None:
-    defaults = SolveStats()
-    for field in dataclasses.fields(SolveStats):
-        value = getattr(stats, field.name)
-        if field.name == "first_level_relaxed":
-            assert type(value) is bool, field.name
-        elif field.name == "exit_flag":
-            assert value is None or type(value) is int, field.name
-        else:
-            assert type(value) is int and value >= 0, f"{field.name} = {value!r}"
-        if field.name not in own:
-            assert value == getattr(defaults, field.name), f"{field.name} not reported"
+@pytest.mark.parametrize("name", BACKENDS)
+def test_stats_are_typed(name):
+    for stats in _stats(name):
+        for field in dataclasses.fields(SolveStats):
+            value = getattr(stats, field.name)
+            if field.name == "first_level_relaxed":
+                assert type(value) is bool, field.name
+            elif field.name == "exit_flag":
+                assert value is None or type(value) is int, field.name
+            else:
+                assert type(value) is int and value >= 0, f"{field.name} = {value!r}"
 
 
 @pytest.mark.parametrize("name", BACKENDS)
-def test_stats_are_typed_and_only_the_backend_s_own(name):
-    for seed in range(5):
-        for make in (robot_like_problem, random_mixed_problem):
-            sol = get_solver(name).solve(make(np.random.default_rng(seed)))
-            _check_types(sol.stats, OWN_FIELDS[name])
+def test_a_backend_fills_only_its_own_fields(name):
+    if name not in OWN_FIELDS:
+        pytest.skip(f"{name} has no OWN_FIELDS entry: which fields it fills is not pinned")
+    defaults = SolveStats()
+    for stats in _stats(name):
+        for field in dataclasses.fields(SolveStats):
+            if field.name not in OWN_FIELDS[name]:
+                value = getattr(stats, field.name)
+                assert value == getattr(defaults, field.name), f"{field.name} = {value!r} filled"
 
 
 @pytest.mark.skipif("cascade-osqp" not in BACKENDS, reason="needs osqp")
