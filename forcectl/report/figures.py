@@ -112,40 +112,75 @@ def force_figure(log: RunLog, path: Path) -> None:
     save_figure(fig, path)
 
 
+def _force_controlled(log: RunLog) -> np.ndarray:
+    """Per /tool message: whether its phase has a force reference or bounds (from /force)."""
+    phases = log.strings("/force", "phase")
+    target = np.isfinite(log.column("/force", "reference")) | np.isfinite(
+        log.column("/force", "lower")
+    )
+    controlled = {p for p, flag in zip(phases, target, strict=True) if flag}
+    return np.array([p in controlled for p in log.strings("/tool", "phase")], dtype=bool)
+
+
 def normal_position_figure(log: RunLog, path: Path) -> None:
-    """Tool position along the surface normal and its reference (Fig. 5.3, 5.7)."""
+    """Tool position along the surface normal (Fig. 5.3, 5.7): its reference where a phase
+    controls the position; in force-controlled phases, where nothing tracks x, the
+    penetration with the force it means at the scene's K_amb (5.6), zoomed."""
     plt = pyplot()
     pos = log.matrix("/tool", "position")
     ref = log.matrix("/tool", "position_ref")
+    forced = _force_controlled(log) if pos.size else np.zeros(0, dtype=bool)
+    on_path = np.isfinite(ref[:, 0]) if ref.size else np.zeros(0, dtype=bool)
     series: list[Series] = []
     if pos.size and ref.size:
         # path phases only: in joint moves the surface frame is still being placed
-        x = np.where(np.isfinite(ref[:, 0]), pos[:, 0], np.nan) * 1000
+        x = np.where(on_path, pos[:, 0], np.nan) * 1000
+        x_ref = np.where(on_path & ~forced, ref[:, 0], np.nan) * 1000
         series.append((x, {"color": "tab:blue", "lw": 1.2, "label": "tool x (normal)"}))
-        series.append((ref[:, 0] * 1000, {"color": "tab:red", "lw": 1.0, "label": "reference"}))
-    fig, ax = plt.subplots(figsize=(8, 3.6))
-    _time_axes(
-        ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside the surface)"
-    )
+        series.append((x_ref, {"color": "tab:red", "lw": 1.0, "label": "position reference"}))
+    if not forced.any():
+        fig, ax = plt.subplots(figsize=(8, 3.6))
+        _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
+        save_figure(fig, path)
+        return
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]})
+    _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
+    t = log.column("/tool", "t")
+    depth = np.where(forced, pos[:, 0], np.nan) * 1000
+    zoom.plot(t, depth, color="tab:blue", lw=1.2)
+    zoom.axhline(0.0, color="0.5", lw=0.8, ls=":")
+    zoom.set_xlim(float(np.min(t[forced])), float(np.max(t[forced])))
+    zoom.set_xlabel("t [s]")
+    zoom.set_ylabel("penetration [mm]")
+    zoom.set_title("force-controlled phases: no position reference", fontsize=9)
+    zoom.grid(alpha=0.3)
+    stiffness = log.task.get("scene", {}).get("surface", {}).get("stiffness")
+    if stiffness:  # the right axis reads the same curve as K_amb · x (5.6)
+        k = float(stiffness) / 1000.0  # N per mm
+        right = zoom.secondary_yaxis("right", functions=(lambda x: k * x, lambda f: f / k))
+        right.set_ylabel(f"K_amb · x [N] (K_amb = {float(stiffness):g} N/m)")
     save_figure(fig, path)
 
 
 def path_speed_figure(log: RunLog, path: Path) -> None:
-    """ṡ against ṡ_max per path phase."""
+    """ṡ against the planner's ṡ_ref and ṡ_max per path phase, and ṡ − ṡ_ref below (the
+    three curves lie on top of each other where ṡ follows the plan at full speed)."""
     plt = pyplot()
+    sd, sd_ref = log.column("/path", "sd"), log.column("/path", "sd_ref")
     series: list[Series] = [
-        (log.column("/path", "sd"), {"color": "tab:blue", "lw": 1.2, "label": "ṡ"}),
-        (
-            log.column("/path", "sd_ref"),
-            {"color": "tab:orange", "lw": 0.8, "label": "planner ṡ_ref"},
-        ),
         (
             log.column("/path", "sd_max"),
             {"color": "tab:red", "lw": 1.0, "ls": "--", "label": "ṡ_max"},
         ),
+        (sd_ref, {"color": "tab:orange", "lw": 2.5, "alpha": 0.6, "label": "planner ṡ_ref"}),
+        (sd, {"color": "tab:blue", "lw": 1.0, "label": "ṡ"}),
     ]
-    fig, ax = plt.subplots(figsize=(8, 3.2))
-    _time_axes(ax, log, "/path", series, "ṡ [unit of s / s]")
+    fig, (ax, err) = plt.subplots(
+        2, 1, figsize=(8, 4.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+    )
+    _time_axes(ax, log, "/path", series, "ṡ [m/s on segments,\nrad/s on circles]")
+    ax.set_xlabel("")
+    _time_axes(err, log, "/path", [(sd - sd_ref, {"color": "tab:blue", "lw": 1.0})], "ṡ − ṡ_ref")
     save_figure(fig, path)
 
 
@@ -206,10 +241,16 @@ def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, st
         ),
         (
             "normal_position.png",
-            "Tool position along the surface normal and its reference (cf. Fig. 5.3, 5.7).",
+            "Tool position along the surface normal, with its reference where a phase controls "
+            "it; in force-controlled phases, the penetration and the force it means at K_amb "
+            "(cf. Fig. 5.3, 5.7).",
             normal_position_figure,
         ),
-        ("path_speed.png", "Path speed ṡ against ṡ_max.", path_speed_figure),
+        (
+            "path_speed.png",
+            "Path speed ṡ against the planner's ṡ_ref and ṡ_max, and ṡ − ṡ_ref.",
+            path_speed_figure,
+        ),
     ]
     out = []
     for name, caption, fn in figures:
