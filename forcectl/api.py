@@ -136,6 +136,62 @@ def compare_solvers(
         return document.closed_loop_document(target, runs, out_dir, notes)
 
 
+if TYPE_CHECKING:
+    from forcectl.series.progress import SweepProgress
+    from forcectl.series.sweep import SweepResult
+
+
+def sweep(
+    target: str | Path | None = None,
+    grid: Sequence[str] = (),
+    zip_axes: bool = False,
+    overrides: Sequence[str] = (),
+    workers: int | None = None,
+    executor: str = "local",
+    address: str | None = None,
+    name: str | None = None,
+    resume: str | Path | None = None,
+    results: str | Path = "results",
+    progress: SweepProgress | None = None,
+) -> SweepResult:
+    """Run a task over a grid of parameters into ``results/sweep-<name>-<UTC time>/``.
+
+    ``target``: a task file with ``grid`` axes (``"KEY=v1,v2"``, ``KEY`` any ``--set``
+    key, values read as YAML; the product of the axes, or with ``zip_axes`` their i-th
+    values together) and fixed ``overrides``; or a sweep file (``sweep_schema()``).
+    ``resume``: continue the sweep in that folder instead (its plan is stored there).
+    Every point is loaded and compiled and the executor (``local`` processes, ``workers``
+    of them, default the number of cores; or ``ray`` at ``address``, default a local
+    instance) is ready before anything is written: bad input raises ``ForcectlError``.
+    Ctrl-C or SIGTERM stops the series and the tables of what ran are written
+    (``SweepResult.status``). Local workers are spawned processes: a script that calls
+    this needs ``if __name__ == "__main__":``, as with ``multiprocessing``.
+    """
+    from forcectl.series.sweep import plan_sweep, resume_plan, run_sweep
+
+    if resume is not None:
+        if target is not None or grid or zip_axes or overrides or name is not None:
+            raise ForcectlError(
+                "--resume takes the task, axes, overrides and name from the sweep it "
+                "continues: drop TASK, --grid, --zip, --set and --name"
+            )
+        plan, stored = resume_plan(Path(resume))
+        state: tuple[Path, dict[str, Any]] | None = (Path(resume), stored)
+    elif target is None:
+        raise ForcectlError("give a task file with --grid, a sweep file, or --resume DIR")
+    else:
+        plan = plan_sweep(Path(target), grid, zip_axes, overrides, name)
+        state = None
+    return run_sweep(plan, executor, workers, address, Path(results), state, progress)
+
+
+def sweep_schema() -> dict[str, Any]:
+    """The JSON Schema of sweep files (for editors)."""
+    from forcectl.series.spec import SweepSpec
+
+    return SweepSpec.model_json_schema()
+
+
 @dataclass
 class BenchResult:
     out_dir: Path
@@ -223,3 +279,46 @@ def identify_friction(
     with _output_dir(results, "identify") as out_dir:
         rows = write_identification(ident, out_dir, friction_file)
     return IdentifyResult(out_dir, ident, TABLE_HEADER, rows, friction_file)
+
+
+if TYPE_CHECKING:
+    from forcectl.series.check import CheckProgress, CheckResult
+
+
+def check(
+    baselines: Sequence[str | Path] = (),
+    update: bool = False,
+    junit: str | Path | None = None,
+    markdown: str | Path | None = None,
+    workers: int | None = None,
+    results: str | Path = "results",
+    progress: CheckProgress | None = None,
+) -> CheckResult:
+    """Rerun the baselines (files, or folders of them; default: the default set of
+    ``results/baselines/``) and test their metrics; ``CheckResult.exit_code`` is 0 when
+    everything holds, 1 on a regression. Writes ``results/check-<UTC time>/`` (the runs,
+    ``check.json``, ``report.md``), JUnit XML to ``junit`` and the Markdown summary to
+    ``markdown``. ``update`` stores this run's values in the baseline files, keeping
+    their tolerances and comments. Bad input (a file, a task, a metric) raises
+    ``ForcectlError`` before anything runs, or, for a metric the summary lacks, after.
+    The runs are local worker processes (``workers``, default the number of cores): a
+    script that calls this needs ``if __name__ == "__main__":``."""
+    from forcectl.series.check import run_check, select_baselines
+    from forcectl.series.check_document import junit_cases, wall_times, write_check
+    from forcectl.series.junit import write_junit
+
+    if workers is not None and workers < 1:
+        raise ForcectlError(f"--workers must be >= 1, got {workers}")
+    outputs = [Path(p) for p in (junit, markdown) if p is not None]
+    for out in outputs:
+        if not out.parent.is_dir():
+            raise ForcectlError(f"{out}: the folder {out.parent} does not exist")
+    chosen, skipped = select_baselines([Path(p) for p in baselines])
+    result = run_check(chosen, skipped, Path(results), workers, update, progress)
+    try:
+        write_check(result, Path(markdown) if markdown is not None else None)
+        if junit is not None:
+            write_junit(Path(junit), "forcectl.check", junit_cases(result), wall_times(result))
+    except OSError as exc:
+        raise ForcectlError(f"cannot write the check's results: {exc}") from exc
+    return result

@@ -44,12 +44,12 @@ def clean_json(obj: Any) -> Any:
 
 
 def markdown_table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
-    """The lines of a Markdown table."""
-    return [
-        "| " + " | ".join(header) + " |",
-        "|" + "---|" * len(header),
-        *("| " + " | ".join(r) + " |" for r in rows),
-    ]
+    """The lines of a Markdown table; a ``|`` inside a cell (``|e|``) is escaped."""
+
+    def line(cells: Sequence[str]) -> str:
+        return "| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |"
+
+    return [line(header), "|" + "---|" * len(header), *(line(r) for r in rows)]
 
 
 Bullet = str | tuple[str, Sequence[str]]
@@ -135,6 +135,33 @@ PHASE_HEADER = [
     "f peak [N]",
     "path err [mm]",
 ]
+OBSERVER_HEADER = [
+    "true steady f [N]",
+    "true steady |e| [N]",
+    "est − true RMS [N]",
+    "est − true max [N]",
+]
+"""The columns a run with ``sensing: observer`` adds: the true force beside the estimate."""
+_OBSERVER_KEYS = (
+    "true_steady_mean",
+    "true_steady_mean_abs_error",
+    "estimate_error_rms",
+    "estimate_error_max",
+)
+
+
+def phase_table(metrics: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """The report's phase table: ``PHASE_HEADER`` and ``phase_rows``, and, when the force
+    was estimated (``sensing: observer``), the true force's columns (``OBSERVER_HEADER``)."""
+    rows = phase_rows(metrics)
+    phases = list(metrics["phases"].values())
+    if not any("true_steady_mean" in p.get("force", {}) for p in phases):
+        return PHASE_HEADER, rows
+    for row, p in zip(rows, phases, strict=True):
+        row += [fmt(p.get("force", {}).get(key)) for key in _OBSERVER_KEYS]
+    return PHASE_HEADER + OBSERVER_HEADER, rows
+
+
 COMPUTE_HEADER = ["part", "median [µs]", "p99 [µs]", "max [µs]"]
 
 
@@ -177,7 +204,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
         doc.section("Warnings")
         doc.bullets(metrics["warnings"])
     doc.section("Phases")
-    doc.table(PHASE_HEADER, phase_rows(metrics))
+    doc.table(*phase_table(metrics))
     doc.paragraph(f"Steady values are taken {metrics['transient']:g} s after a phase starts.")
     if metrics["limits"]:
         doc.section("Limits")

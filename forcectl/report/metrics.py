@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from forcectl.recording.reader import RunLog
+from forcectl.solvers import SolveStatus
 
 TRANSIENT = 1.0
 """Time after a phase starts [s] that counts as its transient (contact peak, settling)."""
@@ -77,6 +78,36 @@ def force_metrics(
     return out
 
 
+def true_force_metrics(
+    t: np.ndarray, estimate: np.ndarray, true: np.ndarray, ref: np.ndarray
+) -> dict[str, float]:
+    """What an estimated force (``sensing: observer``) hides, over one phase: the true
+    force's peak and steady mean, its steady error against the reference, and the
+    estimate − truth RMS and max [N]."""
+    t0 = t[0] if t.size else 0.0
+    steady = t - t0 >= TRANSIENT
+    gap = estimate - true
+    out = {
+        "true_peak": float(np.max(true)) if true.size else 0.0,
+        "true_steady_mean": float(np.mean(true[steady])) if np.any(steady) else float("nan"),
+        "estimate_error_rms": float(np.sqrt(np.mean(gap**2))) if gap.size else float("nan"),
+        "estimate_error_max": float(np.max(np.abs(gap))) if gap.size else float("nan"),
+    }
+    if np.all(np.isfinite(ref)) and ref.size:
+        out["true_steady_mean_abs_error"] = (
+            float(np.mean(np.abs(true - ref)[steady])) if np.any(steady) else float("nan")
+        )
+    return out
+
+
+def status_counts(statuses: list[str]) -> dict[str, int]:
+    """How many solves ended in each ``SolveStatus`` (every status named, 0 if none)."""
+    counts = {status.value: 0 for status in SolveStatus}
+    for status in statuses:
+        counts[status] = counts.get(status, 0) + 1
+    return counts
+
+
 def limit_margins(log: RunLog) -> dict[str, Any]:
     robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
     if not robot:
@@ -120,6 +151,9 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
     tool_t = log.column("/tool", "t")
     path_error = log.column("/tool", "path_error")
     tool_phases = log.strings("/tool", "phase")
+    statuses = log.strings("/solver", "status")
+    status_phases = log.strings("/solver", "phase")
+    observer = log.task.get("sensing", {}).get("mode") == "observer"
     out_phases: dict[str, Any] = {}
     tool_masks = _phase_masks(tool_phases)
     for name, m in _phase_masks(phases).items():
@@ -131,12 +165,17 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
         }
         if np.any(np.isfinite(ref[m])) or np.any(np.isfinite(lo[m])):
             entry["force"] = force_metrics(t[m], f[m], ref[m], lo[m], hi[m])
+            if observer:
+                entry["force"].update(true_force_metrics(t[m], f[m], f_true[m], ref[m]))
         else:
             entry["force_peak"] = float(np.max(f[m]))
         pe = path_error[tool_masks.get(name, np.zeros_like(tool_t, dtype=bool))]
         if _finite(pe).size:
             entry["path_error_max"] = float(np.max(_finite(pe)))
             entry["path_error_rms"] = float(np.sqrt(np.mean(_finite(pe) ** 2)))
+        entry["solver_status"] = status_counts(
+            [s for s, p in zip(statuses, status_phases, strict=True) if p == name]
+        )
         out_phases[name] = entry
     contact_peak = max(
         (p["force"]["peak"] for p in out_phases.values() if "force" in p), default=0.0
@@ -147,6 +186,7 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
         "phases": out_phases,
         "contact_peak": contact_peak,
         "limits": limit_margins(log),
+        "solver_status": status_counts(statuses),
         "compute_time": compute_metrics(log),
         "warnings": [e["message"] for e in log.events if e["kind"] == "warning"],
         "events": [

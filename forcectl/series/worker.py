@@ -1,0 +1,36 @@
+"""A local worker process's entry point (``spawn``). It imports nothing heavy before it
+has limited the BLAS libraries to one thread: with one run per core, their own threads
+only compete for the cores (measured on 2 cores, 8 short runs of ``wipe_circle``: 18 s on
+2 workers with OpenBLAS's default threads, 11 s with one thread each, 22 s on 1 worker)."""
+
+from __future__ import annotations
+
+import os
+import signal
+from multiprocessing.connection import Connection
+from typing import Any
+
+THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+"""Set to 1 unless the user set them."""
+
+
+def main(conn: Connection, flag: Any) -> None:
+    """Run the requests ``conn`` sends, one at a time, until it sends None or closes;
+    SIGINT is the driver's to act on (it sets ``flag``, which every run polls)."""
+    for name in THREADS:
+        os.environ.setdefault(name, "1")
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the driver starts workers with both held back (a mask survives exec): SIGTERM to a
+    # worker must still finalise its run
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+    from forcectl.series.executors import StopCheck, run_request
+
+    should_stop = StopCheck(lambda: int(flag.value))
+    while True:
+        try:
+            request = conn.recv()
+        except (EOFError, OSError):  # the driver is gone
+            return
+        if request is None:
+            return
+        conn.send(run_request(request, should_stop))
