@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
-from forcectl.estimation.sensing import ForceReading, SensingSetup
+from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
@@ -30,6 +30,7 @@ from forcectl.model.frames import (
 from forcectl.model.kinematics import ArmKinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
+from forcectl.run.monitor import stall_message
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
@@ -95,7 +96,9 @@ class Runner:
         self.warnings: list[str] = []
         self.rec = CycleRecorder(log, self.model.names)
         dynamics = RobotDynamics(self.model) if task.sensing.needs_torques else None
-        self.torque_sensor = None if dynamics is None else _torque_sensor(task.sensing, dynamics)
+        self.torque_sensor = (
+            None if dynamics is None else JointTorqueSensor.simulating(task.sensing, dynamics)
+        )
         self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
@@ -244,7 +247,10 @@ class Runner:
             run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface
         )
         if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
-            raise _Abort("stall", self._stall_message(run))
+            raise _Abort(
+                "stall",
+                stall_message(self.model, phase.active, self.plant.q, phase, self.plant.s),
+            )
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
         self.t = (cycle + 1) * self.Ts
@@ -360,22 +366,6 @@ class Runner:
         )
         rec.solver(t, name, solution, phase.stack.names, times)
 
-    def _stall_message(self, run: PhaseRun) -> str:
-        """Which joint is nearest to a position limit when the path has stalled."""
-        model, phase, q = self.model, run.phase, self.plant.q
-        active = phase.active
-        to_upper, to_lower = model.upper[active] - q[active], q[active] - model.lower[active]
-        k = int(np.argmin(np.minimum(to_upper, to_lower)))
-        joint = int(active[k])
-        upper = to_upper[k] <= to_lower[k]
-        side, limit = ("upper", model.upper[joint]) if upper else ("lower", model.lower[joint])
-        margin = min(to_upper[k], to_lower[k])
-        return (
-            f"phase '{phase.name}' stalled for {phase.spec.stall_timeout:g} s at s = "
-            f"{self.plant.s:.3g} (stall_timeout): {model.names[joint]} is {margin:.3g} rad "
-            f"from its {side} limit {limit:.3g} rad; the path is out of reach from here"
-        )
-
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""
         plant, model = self.plant, self.model
@@ -388,16 +378,3 @@ class Runner:
             self.t += self.Ts
             self.rec.joint_state(self.t, phase_name, plant.q, plant.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)
-
-
-def _torque_sensor(setup: SensingSetup, dynamics: RobotDynamics) -> JointTorqueSensor:
-    """The simulated joint torque sensors: the true friction, noise and bias (6.1)."""
-    tau_max = dynamics.effort_max
-    spec = setup.spec
-    return JointTorqueSensor(
-        dynamics,
-        setup.true_friction,
-        noise_std=spec.torque_noise * tau_max,
-        bias=spec.torque_bias * tau_max,
-        seed=spec.seed,
-    )

@@ -2,6 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from forcectl.model.robot import RobotModel
+    from forcectl.stack import Phase
+    from forcectl.types import Vector
+
 
 class PathWatch:
     """One warning per phase, when the tool leaves its path or the path stops progressing;
@@ -66,3 +75,19 @@ class PathWatch:
             self._stalled_since = None
         self._mark = (t, s)
         return message
+
+
+def stall_message(model: RobotModel, active: Vector, q: Vector, phase: Phase, s: float) -> str:
+    """The fault of a path stalled for its ``stall_timeout``: which joint is nearest to a
+    position limit (robot-file joint vector ``q`` [rad], phase joints ``active``)."""
+    to_upper, to_lower = model.upper[active] - q[active], q[active] - model.lower[active]
+    k = int(np.argmin(np.minimum(to_upper, to_lower)))
+    joint = int(active[k])
+    upper = to_upper[k] <= to_lower[k]
+    side, limit = ("upper", model.upper[joint]) if upper else ("lower", model.lower[joint])
+    margin = min(to_upper[k], to_lower[k])
+    return (
+        f"phase '{phase.name}' stalled for {phase.spec.stall_timeout:g} s at s = "
+        f"{s:.3g} (stall_timeout): {model.names[joint]} is {margin:.3g} rad "
+        f"from its {side} limit {limit:.3g} rad; the path is out of reach from here"
+    )

@@ -9,11 +9,16 @@ point), so that ``τ_ext = Jᵀ f_contact`` of (6.9) is what the observer should
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from forcectl.estimation.friction import FrictionModel
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.types import Matrix, Vector
+
+if TYPE_CHECKING:
+    from forcectl.estimation.sensing import SensingSetup
 
 
 class JointTorqueSensor:
@@ -35,6 +40,19 @@ class JointTorqueSensor:
         if (self.noise_std < 0).any():
             raise ValueError(f"JointTorqueSensor: noise_std must be >= 0, got {self.noise_std}")
         self.rng = np.random.default_rng(seed)
+
+    @classmethod
+    def simulating(cls, setup: SensingSetup, dynamics: RobotDynamics) -> JointTorqueSensor:
+        """The sensors a task's ``sensing: observer`` simulates: its true friction, noise
+        and bias (fractions of each joint's τ_max) and seed."""
+        tau_max, spec = dynamics.effort_max, setup.spec
+        return cls(
+            dynamics,
+            setup.true_friction,
+            noise_std=spec.torque_noise * tau_max,
+            bias=spec.torque_bias * tau_max,
+            seed=spec.seed,
+        )
 
     def true_torque(
         self,

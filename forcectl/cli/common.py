@@ -1,0 +1,126 @@
+"""What every command shares: the app, common options, errors, progress and tables."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any, NoReturn
+
+import typer
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="Run declared force-controlled robot tasks (hierarchical QP every cycle).",
+)
+
+TaskArg = Annotated[Path, typer.Argument(help="Task file (YAML).", show_default=False)]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set", help="Override a field: dotted.key=value (repeatable).", show_default=False
+    ),
+]
+
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
+ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.")]
+BackendsOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="Comma-separated backends (default: every installed one).", show_default=False
+    ),
+]
+
+EXIT_USAGE = 2
+
+
+def fail(message: str, code: int = EXIT_USAGE) -> NoReturn:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code)
+
+
+Show = Callable[[str, str, float | None], None]
+"""``show(description, detail, completed)`` updates the progress bar (``completed``: None
+keeps it)."""
+
+
+@contextmanager
+def progress_bar(quiet: bool, description: str, total: float | None) -> Iterator[Show]:
+    """The one progress bar on stderr (gone when done); ``total`` None: no known end."""
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.fields[detail]}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        disable=quiet,
+        transient=True,
+    ) as bar:
+        job = bar.add_task(description, total=total, detail="")
+
+        def show(what: str, detail: str, completed: float | None = None) -> None:
+            bar.update(job, description=what, detail=detail, completed=completed)
+
+        yield show
+
+
+def console() -> Any:
+    """Standard output; when it is not a terminal (a CI log, a pipe), as wide as the
+    tables need, so that no cell is cut at 80 columns."""
+    from rich.console import Console
+
+    return Console() if sys.stdout.isatty() else Console(width=1000, soft_wrap=True)
+
+
+def table(title: str, header: list[str], rows: list[list[str]]) -> Any:
+    """A rich table of plain text: ``[s]`` and ``[mm]`` in headers are units, not markup."""
+    from rich.table import Table
+    from rich.text import Text
+
+    table = Table(title=Text(title))
+    for h in header:
+        table.add_column(Text(h))
+    for row in rows:
+        table.add_row(*(Text(cell) for cell in row))
+    return table
+
+
+def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
+
+    from forcectl.report.document import PHASE_HEADER, phase_rows
+
+    out = console()
+    out.print(table(f"{out_dir.name}: {status}", PHASE_HEADER, phase_rows(metrics)))
+    ct = metrics["compute_time"]
+    out.print(
+        "compute per cycle [µs]: "
+        + ", ".join(
+            f"{k} median {v['median'] * 1e6:.0f} / p99 {v['p99'] * 1e6:.0f}" for k, v in ct.items()
+        )
+    )
+    for w in metrics["warnings"]:
+        out.print(f"[yellow]warning:[/] {w}")
+    if status != "completed":
+        out.print(f"[red]{status}:[/] {message}")
+    out.print(f"results: {out_dir}")
+
+
+def print_tables(
+    tables: list[tuple[str, list[str], list[list[str]]]], notes: list[str], out_dir: Path
+) -> None:
+
+    out = console()
+    for title, header, rows in tables:
+        out.print(table(title, header, rows))
+    for note in notes:
+        out.print(note)
+    out.print(f"results: {out_dir}")
+
+
+def names(backends: str | None) -> list[str] | None:
+    return [b.strip() for b in backends.split(",") if b.strip()] if backends else None

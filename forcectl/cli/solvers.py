@@ -1,0 +1,122 @@
+"""``compare solvers`` and ``bench``: solver backends side by side."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from forcectl.cli.common import (
+    BackendsOpt,
+    QuietOpt,
+    ResultsOpt,
+    SetOpt,
+    app,
+    fail,
+    names,
+    print_tables,
+    progress_bar,
+)
+
+compare_app = typer.Typer(no_args_is_help=True, help="Compare solver backends on a task.")
+app.add_typer(compare_app, name="compare")
+
+
+@compare_app.command("solvers")
+def compare_solvers(
+    target: Annotated[
+        Path,
+        typer.Argument(
+            help="A run folder recorded with --record-problems (open loop: the same problems "
+            "through every backend), or a task file (closed loop: one run per backend).",
+            show_default=False,
+        ),
+    ],
+    backends: BackendsOpt = None,
+    set_: SetOpt = None,
+    results: ResultsOpt = Path("results"),
+    stride: Annotated[
+        int | None,
+        typer.Option(
+            help="Replay every n-th recorded problem (open loop; default 1).", show_default=False
+        ),
+    ] = None,
+    quiet: QuietOpt = False,
+) -> None:
+    """Compare backends: solve time, failures, agreement with the reference, or closed-loop
+    force and path error; writes results/compare-<UTC time>/."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        with progress_bar(quiet, "compare", 1.0) as show:
+
+            def progress(what: str, value: float) -> None:
+                if what == "replay":
+                    show("replay", f"{value:.0%}", value)
+                else:
+                    show(what, f"t = {value:6.2f} s", None)
+
+            result = api.compare_solvers(
+                target, names(backends), results, stride, overrides=set_ or [], progress=progress
+            )
+    except ForcectlError as exc:
+        fail(str(exc))
+    except KeyboardInterrupt:
+        fail("interrupted; nothing written", 130)
+    title = f"{result.out_dir.name}: {result.kind.replace('_', ' ')}"
+    # the terminal gets the figures; where each backend first falls behind is in report.md
+    header, rows = result.header, result.rows
+    if result.kind == "open_loop":
+        header, rows = header[:-1], [r[:-1] for r in rows]
+    print_tables([(title, header, rows)], result.notes, result.out_dir)
+    if result.interrupted:
+        raise typer.Exit(130)
+
+
+@app.command()
+def bench(
+    tasks: Annotated[
+        list[Path] | None,
+        typer.Argument(
+            help="Task files to record (default: the shipped tasks).", show_default=False
+        ),
+    ] = None,
+    backends: BackendsOpt = None,
+    results: ResultsOpt = Path("results"),
+    max_problems: Annotated[
+        int, typer.Option(help="Recorded problems replayed per task (evenly spaced).")
+    ] = 300,
+    repeats: Annotated[
+        int, typer.Option(help="Generated stacks per point of a scaling study.")
+    ] = 20,
+    scaling_only: Annotated[bool, typer.Option(help="Skip the recorded tasks.")] = False,
+    quiet: QuietOpt = False,
+) -> None:
+    """Time every backend side by side on recorded and generated stacks (prints figures,
+    asserts nothing); writes results/bench-<UTC time>/ with bench.json, report.md, plots."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        with progress_bar(quiet, "bench", None) as show:
+
+            def progress(what: str, value: float) -> None:
+                detail = f"t = {value:6.2f} s" if what.startswith("record") else f"{value:.0%}"
+                show(what, detail, None)
+
+            result = api.bench(
+                tasks or [],
+                names(backends),
+                results,
+                max_problems=max_problems,
+                repeats=repeats,
+                scaling_only=scaling_only,
+                progress=progress,
+            )
+    except ForcectlError as exc:
+        fail(str(exc))
+    except KeyboardInterrupt:
+        fail("interrupted; nothing written", 130)
+    print_tables([(t, h, r) for t, (h, r) in result.tables.items()], result.notes, result.out_dir)

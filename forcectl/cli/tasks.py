@@ -1,0 +1,109 @@
+"""``run``, ``validate``, ``schema``, ``report``: one task or one run folder."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from forcectl.cli.common import (
+    QuietOpt,
+    ResultsOpt,
+    SetOpt,
+    TaskArg,
+    app,
+    fail,
+    print_summary,
+    progress_bar,
+)
+
+
+@app.command()
+def run(
+    task: TaskArg = Path("tasks/wipe_circle.yaml"),
+    set_: SetOpt = None,
+    results: ResultsOpt = Path("results"),
+    solver: Annotated[
+        str | None, typer.Option(help="Solver backend (default: the task's).")
+    ] = None,
+    quiet: QuietOpt = False,
+    record_problems: Annotated[
+        bool,
+        typer.Option(
+            "--record-problems",
+            help="Also log every cycle's solver problem (for 'forcectl compare solvers RUN_DIR').",
+        ),
+    ] = False,
+) -> None:
+    """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        compiled = api.load(task, set_ or [])
+        backend = api.backend(solver or compiled.task.spec.solver)
+    except ForcectlError as exc:
+        fail(str(exc))
+    for warning in compiled.warnings:
+        typer.echo(f"warning: {warning}", err=True)
+    n_phases = len(compiled.phases)
+    with progress_bar(quiet, compiled.phases[0].name, n_phases) as show:
+
+        def progress(t: float, index: int, name: str) -> None:
+            show(name, f"phase {index + 1}/{n_phases}  t = {t:6.2f} s", index + 1)
+
+        try:
+            result = api.run(
+                compiled, results, backend, progress=progress, record_problems=record_problems
+            )
+        except ForcectlError as exc:  # the results folder cannot be written
+            fail(str(exc))
+    print_summary(result.metrics, result.out_dir, result.outcome.message, result.outcome.status)
+    raise typer.Exit(result.outcome.exit_code)
+
+
+@app.command()
+def validate(task: TaskArg, set_: SetOpt = None) -> None:
+    """Check a task file (schema, robot, limits, force-loop stability) without running it."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        compiled = api.load(task, set_ or [])
+    except ForcectlError as exc:
+        fail(str(exc))
+    for warning in compiled.warnings:
+        typer.echo(f"warning: {warning}", err=True)
+    typer.echo(
+        f"{task}: ok ({len(compiled.phases)} phases: "
+        + ", ".join(p.name for p in compiled.phases)
+        + ")"
+    )
+
+
+@app.command()
+def schema(
+    sweep: Annotated[
+        bool, typer.Option("--sweep", help="The schema of sweep files instead.")
+    ] = False,
+) -> None:
+    """Print the JSON Schema of task files, or of sweep files (for editor completion)."""
+    from forcectl import api
+
+    typer.echo(json.dumps(api.sweep_schema() if sweep else api.task_schema(), indent=2))
+
+
+@app.command()
+def report(run_dir: Annotated[Path, typer.Argument(help="A run folder with log.mcap.")]) -> None:
+    """Rebuild summary.json, report.md and figures of a run from its log alone."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        metrics = api.rebuild_report(run_dir)
+    except ForcectlError as exc:
+        fail(str(exc))
+    outcome = metrics["outcome"]
+    print_summary(metrics, run_dir, outcome.get("message", ""), outcome.get("status", ""))
