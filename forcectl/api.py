@@ -40,6 +40,7 @@ __all__ = [
     "identify_friction",
     "load",
     "new_run_dir",
+    "reach",
     "rebuild_report",
     "run",
     "shipped_task",
@@ -50,6 +51,14 @@ __all__ = [
 def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
     """Load, override, validate and compile a task file (raises ``SpecError``)."""
     return compile_task(load_task(path, overrides))
+
+
+def reach(task: CompiledTask) -> str | None:
+    """``file:line: why`` if a path of the task leaves its arm's reach within the joint
+    limits (inverse kinematics along each path, ``run.reach``), else None."""
+    from forcectl.run.reach import reach_warning
+
+    return reach_warning(task)
 
 
 def backend(name: str) -> Backend:
@@ -153,6 +162,7 @@ def sweep(
     resume: str | Path | None = None,
     results: str | Path = "results",
     progress: SweepProgress | None = None,
+    run_unreachable: bool = False,
 ) -> SweepResult:
     """Run a task over a grid of parameters into ``results/sweep-<name>-<UTC time>/``.
 
@@ -164,8 +174,10 @@ def sweep(
     of them, default the number of cores; or ``ray`` at ``address``, default a local
     instance) is ready before anything is written: bad input raises ``ForcectlError``.
     Ctrl-C or SIGTERM stops the series and the tables of what ran are written
-    (``SweepResult.status``). Local workers are spawned processes: a script that calls
-    this needs ``if __name__ == "__main__":``, as with ``multiprocessing``.
+    (``SweepResult.status``). A point whose path leaves the arm's reach (``reach``) is
+    listed as ``unreachable`` and not run, unless ``run_unreachable``. Local workers are
+    spawned processes: a script that calls this needs ``if __name__ == "__main__":``, as
+    with ``multiprocessing``.
     """
     from forcectl.series.sweep import plan_sweep, resume_plan, run_sweep
 
@@ -182,7 +194,9 @@ def sweep(
     else:
         plan = plan_sweep(Path(target), grid, zip_axes, overrides, name)
         state = None
-    return run_sweep(plan, executor, workers, address, Path(results), state, progress)
+    return run_sweep(
+        plan, executor, workers, address, Path(results), state, progress, run_unreachable
+    )
 
 
 def sweep_schema() -> dict[str, Any]:

@@ -64,6 +64,14 @@ def sweep(
             show_default=False,
         ),
     ] = None,
+    run_unreachable: Annotated[
+        bool,
+        typer.Option(
+            "--run-unreachable",
+            help="Also run the points whose path the reach check finds out of reach "
+            "(listed as 'unreachable' and skipped by default).",
+        ),
+    ] = False,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,
 ) -> None:
@@ -88,6 +96,7 @@ def sweep(
                 resume=resume,
                 results=results,
                 progress=progress,
+                run_unreachable=run_unreachable,
             )
     except ForcectlError as exc:
         fail(str(exc))

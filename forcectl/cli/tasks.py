@@ -46,8 +46,9 @@ def run(
         backend = api.backend(solver or compiled.task.spec.solver)
     except ForcectlError as exc:
         fail(str(exc))
-    for warning in compiled.warnings:
-        typer.echo(f"warning: {warning}", err=True)
+    for warning in [*compiled.warnings, api.reach(compiled)]:
+        if warning is not None:
+            typer.echo(f"warning: {warning}", err=True)
     n_phases = len(compiled.phases)
     with progress_bar(quiet, compiled.phases[0].name, n_phases) as show:
 
@@ -66,7 +67,8 @@ def run(
 
 @app.command()
 def validate(task: TaskArg, set_: SetOpt = None) -> None:
-    """Check a task file (schema, robot, limits, force-loop stability) without running it."""
+    """Check a task file (schema, robot, limits, force-loop stability, paths within reach)
+    without running it."""
     from forcectl import api
     from forcectl.errors import ForcectlError
 
@@ -74,8 +76,9 @@ def validate(task: TaskArg, set_: SetOpt = None) -> None:
         compiled = api.load(task, set_ or [])
     except ForcectlError as exc:
         fail(str(exc))
-    for warning in compiled.warnings:
-        typer.echo(f"warning: {warning}", err=True)
+    for warning in [*compiled.warnings, api.reach(compiled)]:
+        if warning is not None:
+            typer.echo(f"warning: {warning}", err=True)
     typer.echo(
         f"{task}: ok ({len(compiled.phases)} phases: "
         + ", ".join(p.name for p in compiled.phases)

@@ -167,7 +167,8 @@ class Constraint(abc.ABC):
     A subclass sets ``name`` (its type tag in task files), ``Spec`` (its pydantic model)
     and ``needs``; it overrides ``from_spec`` when its parameters are not the spec's
     fields one to one, and the ``force_target`` / ``path_speed_limits`` /
-    ``tracked_position_rows`` declarations when it has something to say there.
+    ``tracked_position_rows`` / ``held_path_rows`` declarations when it has something to
+    say there.
     """
 
     name: ClassVar[str] = "constraint"
@@ -204,6 +205,12 @@ class Constraint(abc.ABC):
     def tracked_position_rows(self) -> tuple[int, ...]:
         """Path-frame position rows (0 x, 1 y, 2 z) this constraint makes the tool follow:
         the path error is measured on them."""
+        return ()
+
+    def held_path_rows(self) -> tuple[int, ...]:
+        """Path-frame rows (0–2 position x y z, 3–5 the XZX angles) this constraint holds
+        the tool to along the path: the reachability check (``run.reach``) asks the
+        inverse kinematics for them."""
         return ()
 
 

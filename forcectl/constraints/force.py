@@ -111,6 +111,10 @@ class _ForceRow(Constraint):
         check_force_loop(spec.delta1, delta2, K, env.contact_stiffness, env.Ts)
         return spec.delta1, delta2, K
 
+    def held_path_rows(self) -> tuple[int, ...]:
+        """The force holds the tool on the surface: the normal, x of a surface-frame path."""
+        return (0,)
+
     def _row(self, ctx: CycleContext, target: float) -> tuple[np.ndarray, float]:
         normal = ctx.normal
         if normal is None:

@@ -116,6 +116,9 @@ class ClosedLoopIK(Constraint):
     def tracked_position_rows(self) -> tuple[int, ...]:
         return tuple(int(i) for i in self.index if i < 3)
 
+    def held_path_rows(self) -> tuple[int, ...]:
+        return tuple(int(i) for i in self.index)
+
 
 @register
 class NormalPosition(ClosedLoopIK):

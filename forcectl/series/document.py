@@ -183,6 +183,8 @@ def _point_json(point: Point, report: RunReport | None, out_dir: Path) -> dict[s
         "overrides": list(point.overrides),
         "run_dir": f"runs/{point.label}",
     }
+    if report is not None and not report.out_dir.exists():
+        entry["run_dir"] = None  # skipped before it ran (unreachable)
     if report is None:
         not_run = {"status": "not run", "exit_code": None, "message": "", "wall_time": None}
         return {**entry, **not_run, "metrics": None}

@@ -54,8 +54,9 @@ class RunRequest:
 class RunReport:
     label: str
     status: str
-    """The run's outcome status (completed, failed, interrupted, terminated, crashed), or
-    ``error`` if it could not start."""
+    """The run's outcome status (completed, failed, interrupted, terminated, crashed),
+    ``error`` if it could not start, or ``unreachable`` if the sweep skipped it (its path
+    leaves the arm's reach, ``run.reach``)."""
     exit_code: int
     message: str
     metrics: dict[str, Any] | None

@@ -23,7 +23,7 @@ import yaml
 from forcectl.errors import ForcectlError, SpecError
 from forcectl.series.keys import check_key, nearest
 from forcectl.spec.load import LoadedTask, load_task
-from forcectl.stack import compile_task
+from forcectl.stack import CompiledTask, compile_task
 
 
 @dataclass(frozen=True)
@@ -236,14 +236,16 @@ def _check(base: LoadedTask, key: str, where: str) -> None:
         raise ForcectlError(f"{where}: {exc}") from None
 
 
-def check_points(plan: SweepPlan, points: Sequence[Point]) -> None:
+def check_points(plan: SweepPlan, points: Sequence[Point]) -> list[CompiledTask]:
     """Load, override and compile every point: the first that fails raises one line that
     names it, where its bad value was declared, and the task's field."""
+    compiled = []
     for point in points:
         try:
-            compile_task(load_task(plan.task, point.overrides))
+            compiled.append(compile_task(load_task(plan.task, point.overrides)))
         except ForcectlError as exc:
             raise ForcectlError(f"{_culprit(plan, point)}: point {point.label!r}: {exc}") from None
+    return compiled
 
 
 def _culprit(plan: SweepPlan, point: Point) -> str:

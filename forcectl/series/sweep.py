@@ -21,9 +21,11 @@ from typing import Any
 
 from forcectl.errors import ForcectlError
 from forcectl.run.loop import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED
+from forcectl.run.reach import find_unreachable
 from forcectl.run.session import new_run_dir
 from forcectl.series.document import write_sweep
 from forcectl.series.executors import (
+    EXIT_ERROR,
     RunReport,
     RunRequest,
     SeriesInterrupted,
@@ -32,6 +34,7 @@ from forcectl.series.executors import (
 )
 from forcectl.series.plan import (
     Axis,
+    Point,
     SweepPlan,
     check_points,
     digest,
@@ -45,6 +48,7 @@ from forcectl.series.plan import (
 from forcectl.series.progress import SweepProgress
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS, is_sweep_file, plan_from_file
 from forcectl.spec.yamlload import load_yaml
+from forcectl.stack import CompiledTask
 
 ENDED_BY_ITSELF = ("completed", "failed", "crashed")
 """Outcomes a resumed sweep keeps; a run stopped from outside (Ctrl-C, SIGTERM) reruns."""
@@ -126,12 +130,17 @@ def run_sweep(
     results: Path = Path("results"),
     resume: tuple[Path, dict[str, Any]] | None = None,
     progress: SweepProgress | None = None,
+    run_unreachable: bool = False,
 ) -> SweepResult:
-    """Check every point, then run them (or, ``resume``, those left in that folder)."""
+    """Check every point, then run them (or, ``resume``, those left in that folder).
+
+    A point whose path the reach check (``run.reach``) finds out of reach is not run
+    but listed as ``unreachable`` with the reason, unless ``run_unreachable``."""
     start = time.perf_counter()
     base = load_base(plan)
     points = plan.points()
-    check_points(plan, points)
+    compiled = check_points(plan, points)
+    hopeless = {} if run_unreachable else _unreachable(points, compiled)
     inputs = {str(p.resolve()): digest(p) for p in (base.path, base.robot_path)}
     if resume is not None:
         _same_inputs(resume[1].get("inputs", {}), inputs)
@@ -147,6 +156,10 @@ def run_sweep(
         }
         try:
             reports = _kept(points, out_dir, resume[1] if resume is not None else {})
+            for label, message in hopeless.items():
+                reports[label] = RunReport(
+                    label, "unreachable", EXIT_ERROR, message, None, out_dir / "runs" / label, 0.0
+                )
             write_sweep(out_dir, plan, points, reports, "running", header, final=False)
         except OSError as exc:
             if resume is None:
@@ -182,6 +195,16 @@ def run_sweep(
     return SweepResult(
         out_dir, status, code, tables.header, tables.rows, tables.notes, ordered, wall
     )
+
+
+def _unreachable(points: Sequence[Point], compiled: Sequence[CompiledTask]) -> dict[str, str]:
+    """``{label: why}`` of the points whose path leaves the arm's reach."""
+    out = {}
+    for point, task in zip(points, compiled, strict=True):
+        found = find_unreachable(task)
+        if found is not None:
+            out[point.label] = found.message()
+    return out
 
 
 def _same_inputs(stored: dict[str, str], now: dict[str, str]) -> None:

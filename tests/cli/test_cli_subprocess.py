@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests.clirun import forcectl
-from tests.locations import CORPUS
+from tests.locations import CORPUS, TASKS
 
 # (file, where the error is, line, tokens): the same expectations as the file's header
 CASES = [
@@ -58,6 +58,15 @@ def test_validate_accepts_the_valid_corpus_task():
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip().endswith("ok (2 phases: home, wipe)")
     assert proc.stderr == ""
+
+
+def test_validate_warns_of_a_path_out_of_reach_with_its_line():
+    task = TASKS / "wipe_circle.yaml"
+    proc = forcectl("validate", str(task), "--set", "phases.wipe.path.circle.radius=0.12")
+    assert proc.returncode == 0, proc.stderr
+    (warning,) = proc.stderr.splitlines()
+    line = next(i for i, text in enumerate(task.read_text().splitlines(), 1) if "circle:" in text)
+    assert warning.startswith(f"warning: {task}:{line}: phase 'wipe': the path leaves")
 
 
 def test_run_of_a_task_that_is_a_directory_is_one_line(tmp_path: Path):

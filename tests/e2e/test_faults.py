@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
 from forcectl.api import load, new_run_dir, run
+from forcectl.run.reach import find_unreachable
 from forcectl.solvers import HierarchicalProblem, Solution, SolveStatus, get_solver
 from tests.locations import TASKS
 
@@ -135,3 +138,10 @@ def test_an_out_of_reach_circle_is_a_fault_within_the_stall_timeout(tmp_path):
         e["t"] for e in result.log.events if e["kind"] == "phase_start" and "wipe" in e["message"]
     )
     assert stall["t"] - wipe < 30.0  # well before the phase timeout of 120 s
+    # the reach check, run before, foresaw where: within 5 % of the path
+    found = find_unreachable(task)
+    assert found is not None and found.phase.name == "wipe"
+    circle = task.phases[2].spec.path.circle
+    s_end = 2 * np.pi * circle.turns / circle.k
+    stalled_at = float(re.search(r"at s = ([0-9.]+)", stall["message"]).group(1))
+    assert stalled_at == pytest.approx(found.s, abs=0.05 * s_end)

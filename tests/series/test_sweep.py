@@ -190,3 +190,30 @@ def test_ctrl_c_finalises_the_runs_in_flight(tmp_path: Path) -> None:
         summary = json.loads((out_dir / "runs" / label / "summary.json").read_text())
         assert summary["outcome"]["status"] == "interrupted"
     assert "interrupted" in out
+
+
+def test_an_unreachable_point_is_listed_not_run(tmp_path: Path) -> None:
+    """A 12 cm circle leaves the Baxter arm's reach (run.reach): the sweep skips it up
+    front, lists it with the reason, and runs the other point."""
+    done = forcectl(
+        "sweep",
+        str(TASKS / "wipe_circle.yaml"),
+        "--grid",
+        "phases.wipe.path.circle.radius=0.05,0.12",
+        "--set",
+        "phases.wipe.path.circle.turns=0.3",
+        "--workers",
+        "1",
+        "--results",
+        str(tmp_path),
+        timeout=180,
+    )
+    assert done.returncode == 3, done.stderr
+    out_dir = only_folder(tmp_path)
+    points = {p["label"]: p for p in json.loads((out_dir / "sweep.json").read_text())["points"]}
+    assert points["radius=0.05"]["status"] == "completed"
+    skipped = points["radius=0.12"]
+    assert skipped["status"] == "unreachable" and skipped["run_dir"] is None
+    assert "phase 'wipe'" in skipped["message"] and "reach" in skipped["message"]
+    assert not (out_dir / "runs" / "radius=0.12").exists()
+    assert "radius=0.12: unreachable" in done.stdout
