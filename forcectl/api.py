@@ -34,9 +34,11 @@ if TYPE_CHECKING:
 __all__ = [
     "SHIPPED_TASKS",
     "RunResult",
+    "analyze_stability",
     "backend",
     "bench",
     "compare_solvers",
+    "force_loops",
     "identify_friction",
     "load",
     "new_run_dir",
@@ -59,6 +61,14 @@ def reach(task: CompiledTask) -> str | None:
     from forcectl.run.reach import reach_warning
 
     return reach_warning(task)
+
+
+def force_loops(task: CompiledTask) -> list[str]:
+    """One line per force constraint: its poles (4.27), F's bandwidth (4.29) and the δ1, K
+    that stay stable with real poles for K_amb from ×0.5 to ×2 (``analyze_stability``)."""
+    from forcectl.analyze.workflow import loop_lines
+
+    return loop_lines(task)
 
 
 def backend(name: str) -> Backend:
@@ -293,6 +303,53 @@ def identify_friction(
     with _output_dir(results, "identify") as out_dir:
         rows = write_identification(ident, out_dir, friction_file)
     return IdentifyResult(out_dir, ident, TABLE_HEADER, rows, friction_file)
+
+
+@dataclass
+class StabilityResult:
+    out_dir: Path
+    verdicts: list[Any]
+    """``forcectl.analyze.workflow.Verdict`` per loop."""
+    header: list[str]
+    rows: list[list[str]]
+    data: dict[str, Any]
+    """What ``stability.json`` holds."""
+
+
+def analyze_stability(
+    task: str | Path | None = None,
+    G: float | None = None,
+    R: float | None = None,
+    Ts: float = 0.004,
+    K_amb: float = 1000.0,
+    K_amb_range: tuple[float, float] | None = None,
+    overrides: Sequence[str] = (),
+    results: str | Path = "results",
+) -> StabilityResult:
+    """The force loop (4.27–4.30) of every force constraint of ``task``, or of ``G`` and
+    ``R`` (with ``Ts`` [s] and ``K_amb`` [N/m]); recommends δ1 and K for a contact stiffness
+    in ``K_amb_range`` [N/m] (default ×0.5 to ×2 of the declared one). Writes
+    ``results/stability-<UTC time>/`` with ``stability.json``, ``report.md`` and figures."""
+    from forcectl.analyze.document import HEADER, verdict_json, write_stability
+    from forcectl.analyze.workflow import given_loop, judge, task_loops
+
+    if task is not None:
+        if G is not None or R is not None:
+            raise ForcectlError("give a task file or --G and --R, not both")
+        loops = task_loops(load(task, overrides))
+        source = f"`{task}`" + "".join(f", `--set {o}`" for o in overrides)
+    else:
+        if G is None or R is None:
+            raise ForcectlError("give a task file, or both --G (δ1/Ts) and --R (K/K_amb)")
+        if not (G > 0 and R > 0 and Ts > 0 and K_amb > 0):
+            raise ForcectlError("--G, --R, --ts and --kamb must be positive")
+        loops = [given_loop(G, R, Ts, K_amb)]
+        source = f"G = {G:g}, R = {R:g}, Ts = {Ts:g} s, K_amb = {K_amb:g} N/m"
+    verdicts = [judge(loop, K_amb_range) for loop in loops]
+    with _output_dir(results, "stability") as out_dir:
+        rows = write_stability(verdicts, out_dir, source)
+    data = {"source": source, "loops": [verdict_json(v) for v in verdicts]}
+    return StabilityResult(out_dir, verdicts, HEADER, rows, data)
 
 
 if TYPE_CHECKING:

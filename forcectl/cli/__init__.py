@@ -8,7 +8,13 @@ import sys
 
 from forcectl.cli.common import app
 
-for _group in ("tasks", "solvers", "series", "identify"):  # in the order --help lists them
+for _group in (
+    "tasks",
+    "analyze",
+    "solvers",
+    "series",
+    "identify",
+):  # in the order --help lists them
     importlib.import_module(f"forcectl.cli.{_group}")  # defining a command registers it
 
 __all__ = ["app", "main"]

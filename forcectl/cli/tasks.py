@@ -68,7 +68,7 @@ def run(
 @app.command()
 def validate(task: TaskArg, set_: SetOpt = None) -> None:
     """Check a task file (schema, robot, limits, force-loop stability, paths within reach)
-    without running it."""
+    without running it; prints each force loop's poles and tuning advice (4.27–4.29)."""
     from forcectl import api
     from forcectl.errors import ForcectlError
 
@@ -79,6 +79,8 @@ def validate(task: TaskArg, set_: SetOpt = None) -> None:
     for warning in [*compiled.warnings, api.reach(compiled)]:
         if warning is not None:
             typer.echo(f"warning: {warning}", err=True)
+    for line in api.force_loops(compiled):
+        typer.echo(line)
     typer.echo(
         f"{task}: ok ({len(compiled.phases)} phases: "
         + ", ".join(p.name for p in compiled.phases)

@@ -86,7 +86,7 @@ def check_force_loop(delta1: float, delta2: float, K: float, K_amb: float, Ts: f
         )
 
 
-class _ForceRow(Constraint):
+class ForceRow(Constraint):
     """Shared maths of (4.16): ``δ2 δ1 K J_Δ qdd = f* − f_mis − K (δ2 J_Δ + δ2 δ1 J̇_Δ + δ1 J_Δ) q̇``.
 
     ``K`` [N/m] is the *estimated* stiffness, independent of the true K_amb of the scene;
@@ -128,7 +128,7 @@ class _ForceRow(Constraint):
 
 
 @register
-class ForceReference(_ForceRow):
+class ForceReference(ForceRow):
     """Equality ``f = f_ref`` (4.9, 4.16)."""
 
     name = "force"
@@ -156,7 +156,7 @@ class ForceReference(_ForceRow):
 
 
 @register
-class ForceBounds(_ForceRow):
+class ForceBounds(ForceRow):
     """Inequality ``f_lb <= f <= f_ub`` (4.9); converges by Grönwall's lemma (§4.1.2)."""
 
     name = "force_bounds"
