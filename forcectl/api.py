@@ -44,6 +44,7 @@ __all__ = [
     "new_run_dir",
     "reach",
     "rebuild_report",
+    "reproduce",
     "run",
     "shipped_task",
     "task_schema",
@@ -350,6 +351,26 @@ def analyze_stability(
         rows = write_stability(verdicts, out_dir, source)
     data = {"source": source, "loops": [verdict_json(v) for v in verdicts]}
     return StabilityResult(out_dir, verdicts, HEADER, rows, data)
+
+
+if TYPE_CHECKING:
+    from forcectl.reproduce.workflow import Reproduction
+
+
+def reproduce(
+    quick: bool = False,
+    only: Sequence[str] = (),
+    workers: int | None = None,
+    executor: str = "local",
+    address: str | None = None,
+    results: str | Path = "results",
+    progress: SweepProgress | None = None,
+) -> Reproduction:
+    """Run the thesis' findings (``only`` some, by name) as sweeps and judge each into
+    ``results/reproduction-<UTC time>/``; ``quick`` is the CI-sized version."""
+    from forcectl.reproduce.workflow import reproduce as run_findings
+
+    return run_findings(quick, only, workers, executor, address, Path(results), progress)
 
 
 if TYPE_CHECKING:

@@ -87,15 +87,19 @@ def stability_bound(G: float) -> float:
 def bandwidth(G: float, R: float, Ts: float, points: int = 4000) -> float | None:
     """The −3 dB frequency of F [Hz], or None when |F| stays above it up to Nyquist.
 
-    |F| is sampled on a logarithmic grid from 10⁻⁴ of Nyquist, and the crossing is
-    interpolated in log frequency."""
+    |F| is sampled on a logarithmic grid from 10⁻⁴ of Nyquist (10⁻⁸, 10⁻¹² when |F| is
+    already below −3 dB there: a slow loop, G R ≳ 3000), and the crossing is interpolated
+    in log frequency."""
     nyquist = math.pi / Ts
-    omega = np.geomspace(1e-4 * nyquist, nyquist, points)
-    gain = np.abs(frequency_response(*f_polynomials(G, R), omega, Ts))
-    below = np.nonzero(gain < 1 / math.sqrt(2))[0]
-    if below.size == 0:
-        return None
-    i = int(below[0])
+    for decades in (4, 8, 12):
+        omega = np.geomspace(10.0**-decades * nyquist, nyquist, points)
+        gain = np.abs(frequency_response(*f_polynomials(G, R), omega, Ts))
+        below = np.nonzero(gain < 1 / math.sqrt(2))[0]
+        if below.size == 0:
+            return None
+        i = int(below[0])
+        if i > 0:
+            break
     if i == 0:
         return float(omega[0] / (2 * math.pi))
     # interpolate log ω against gain between the samples around the crossing

@@ -13,6 +13,7 @@ for _group in (
     "analyze",
     "solvers",
     "series",
+    "reproduce",
     "identify",
 ):  # in the order --help lists them
     importlib.import_module(f"forcectl.cli.{_group}")  # defining a command registers it

@@ -189,10 +189,7 @@ class Runner:
 
         # planner
         c1 = time.perf_counter()
-        if phase.is_path:
-            step = run.planner.step(np.array([plant.s]), np.array([plant.sd]))
-        else:
-            step = run.planner.step(plant.q[active], plant.qd[active])
+        step = run.plan(plant)
         if run.ended(
             self.t, self.plant, step.finished, f_meas, self.spec.sensing.contact_threshold
         ):

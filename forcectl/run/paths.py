@@ -75,7 +75,49 @@ class Circle:
         return -self.radius * self.k**2 * np.array([0.0, np.cos(a), np.sin(a)])
 
 
-Path = Segment | Circle
+@dataclass(frozen=True)
+class BackAndForth:
+    """A segment from ``start`` along a unit ``direction`` and back, ``passes`` one-way
+    passes of ``length`` [m]; s is the distance travelled [m]. Each end is a stop: the
+    planner brings ṡ to 0 there (``stops``), so the tool's velocity G ṡ stays continuous
+    where G reverses (ch. 8, the back-and-forth segment)."""
+
+    start: Vector
+    direction: Vector
+    length: float
+    passes: int
+
+    @property
+    def s_end(self) -> float:
+        return self.length * self.passes
+
+    @property
+    def stops(self) -> tuple[float, ...]:
+        return tuple(self.length * (i + 1) for i in range(self.passes))
+
+    def _pass(self, s: float) -> tuple[int, float]:
+        """(pass index, distance along it) of ``s``; the end of a pass belongs to it."""
+        i = int(min(self.passes - 1, max(0.0, np.ceil(s / self.length - 1e-12) - 1)))
+        return i, s - i * self.length
+
+    def g(self, s: float) -> Vector:
+        i, u = self._pass(s)
+        return self.start + self.direction * (u if i % 2 == 0 else self.length - u)
+
+    def G(self, s: float) -> Vector:
+        i, _ = self._pass(s)
+        return self.direction if i % 2 == 0 else -self.direction
+
+    def dG(self, s: float) -> Vector:
+        return np.zeros(3)
+
+
+Path = Segment | Circle | BackAndForth
+
+
+def stops(path: Path) -> tuple[float, ...]:
+    """Abscissae where the path must be at rest: its end, and a back-and-forth's turns."""
+    return path.stops if isinstance(path, BackAndForth) else (path.s_end,)
 
 
 def path_from_spec(spec: PathSpec, start: Vector, surface_origin: Vector) -> Path:
@@ -92,6 +134,11 @@ def path_from_spec(spec: PathSpec, start: Vector, surface_origin: Vector) -> Pat
         if seg.overshoot > 0:
             path = Segment(path.start, path.direction, path.length + seg.overshoot)
         return path
+    if spec.back_and_forth is not None:
+        bf = spec.back_and_forth
+        axis = np.zeros(3)
+        axis["xyz".index(bf.axis)] = 1.0
+        return BackAndForth(np.asarray(start, dtype=float), axis, bf.length, bf.passes)
     assert spec.circle is not None
     c = spec.circle
     return Circle(np.asarray(start, dtype=float), c.radius, c.k, c.turns)

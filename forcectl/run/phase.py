@@ -16,8 +16,8 @@ import numpy as np
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose
 from forcectl.run.monitor import PathWatch
-from forcectl.run.paths import Circle, Path, path_from_spec
-from forcectl.run.planner import Planner
+from forcectl.run.paths import Circle, Path, path_from_spec, stops
+from forcectl.run.planner import PlannedStep, Planner
 from forcectl.sim.plant import Plant
 from forcectl.spec import task as ts
 from forcectl.stack import CompiledTask, Phase
@@ -36,6 +36,22 @@ class PhaseRun:
     """Waviness (5.24) applies: a circle in the surface frame."""
     watch: PathWatch | None = None
     solver_warned: bool = False
+    stops: tuple[float, ...] = ()
+    """Abscissae the path planner brings s to at rest, in turn (the last is the end)."""
+    stop_index: int = 0
+
+    def plan(self, plant: Plant) -> PlannedStep:
+        """This cycle's planner step: joints to the target, or s to the next stop; the
+        step is ``finished`` only at the last stop."""
+        if self.path is None:
+            active = self.phase.active
+            return self.planner.step(plant.q[active], plant.qd[active])
+        step = self.planner.step(np.array([plant.s]), np.array([plant.sd]))
+        if step.finished and self.stop_index + 1 < len(self.stops):
+            self.stop_index += 1
+            self.planner.retarget(np.array([self.stops[self.stop_index]]))
+            return PlannedStep(step.position, step.velocity, False)
+        return step
 
     def ended(
         self, t: float, plant: Plant, finished: bool, force: float, contact_threshold: float
@@ -78,7 +94,8 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
         phase.spec.path, frame.to_local(tool.position), frame.to_local(surface.position)
     )
     sd_max, sdd_max = phase.speed_limits
-    planner = Planner(task.Ts, np.array([path.s_end]), np.array([sd_max]), np.array([sdd_max]))
+    path_stops = stops(path)
+    planner = Planner(task.Ts, np.array(path_stops[:1]), np.array([sd_max]), np.array([sdd_max]))
     return PhaseRun(
         phase,
         t,
@@ -89,6 +106,7 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
         np.array(phase.tracked_rows, dtype=int),
         on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
         watch=PathWatch(phase.name, spec.path_error_warning, sd_max),
+        stops=path_stops,
     )
 
 

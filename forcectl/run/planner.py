@@ -41,6 +41,11 @@ class Planner:
         self._inp.current_acceleration = [0.0] * self.dofs
         self.target = target
 
+    def retarget(self, target: Vector) -> None:
+        """Plan to a new target at rest from the next ``step`` on."""
+        self.target = np.atleast_1d(np.asarray(target, dtype=float))
+        self._inp.target_position = self.target.tolist()
+
     def step(self, position: Vector, velocity: Vector) -> PlannedStep:
         """The next reference from the current state (position, velocity)."""
         self._inp.current_position = np.atleast_1d(position).tolist()

@@ -103,7 +103,7 @@ def write_sweep(
     rows = [
         [
             p.label,
-            *(yaml_text(p.params[k]) for k in keys),
+            *(param_text(plan, k, p.params[k]) for k in keys),
             reports[p.label].status,
             *(fmt(f.get(m)) if _is_number(f.get(m)) else str(f.get(m, "–")) for m in metrics),
             fmt(reports[p.label].wall_time),
@@ -144,6 +144,16 @@ def write_sweep(
             doc.figure(name, caption)
     doc.write(out_dir, "sweep.json", data)
     return SweepTables(table_header, rows, notes)
+
+
+def param_text(plan: SweepPlan, key: str, value: Any) -> str:
+    """A parameter's value as the table shows it: its label if its axis has labels (a
+    whole stack reads better as "dynamic limit"), else its YAML text."""
+    axis = next(a for a in plan.axes if a.key == key)
+    text = yaml_text(value)
+    if axis.labels:
+        return axis.labels[[yaml_text(v) for v in axis.values].index(text)]
+    return text
 
 
 def _is_number(value: Any) -> bool:
@@ -287,4 +297,5 @@ def _metric_figure(
             pairs = sorted(zip(line.x, line.y, strict=True), key=lambda xy: xy[0])
             line.x[:], line.y[:] = [x for x, _ in pairs], [y for _, y in pairs]
         panels[metric] = list(groups.values())
-    metric_figure(key, None if numeric else texts, panels, path)
+    ticks = list(axis.labels) if axis.labels else texts  # a long value reads by its label
+    metric_figure(key, None if numeric else ticks, panels, path)

@@ -65,15 +65,29 @@ class CircleSpec(Strict):
     """Angular rate per unit of s: the circle angle is k·s [rad]."""
 
 
+class BackAndForthSpec(Strict):
+    """A segment along an axis of the path frame travelled in both directions (ch. 8):
+    from the tool ``length`` along +``axis``, back, and so on, at rest at each end."""
+
+    length: Positive
+    """[m]"""
+    passes: Annotated[int, Field(ge=1, strict=True)] = 2
+    """One-way passes: 2 is there and back."""
+    axis: Literal["y", "z"] = "y"
+    """The path frame's axis the segment lies on (the surface's y in Fig. 8.1)."""
+
+
 class PathSpec(Strict):
     frame: Literal["surface", "world"] = "surface"
     segment: SegmentSpec | None = None
     circle: CircleSpec | None = None
+    back_and_forth: BackAndForthSpec | None = None
 
     @model_validator(mode="after")
     def _one_kind(self) -> PathSpec:
-        if (self.segment is None) == (self.circle is None):
-            raise ValueError("a path is exactly one of 'segment' or 'circle'")
+        kinds = [self.segment, self.circle, self.back_and_forth]
+        if sum(k is not None for k in kinds) != 1:
+            raise ValueError("a path is exactly one of 'segment', 'circle' or 'back_and_forth'")
         return self
 
 

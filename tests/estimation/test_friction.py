@@ -14,19 +14,8 @@ from forcectl.estimation.friction import (
     regressor,
     save_friction,
 )
+from forcectl.reproduce.thesis import TABLE_7_1  # 2σ [%], d_p, tc_p, d_n, tc_n of FRIDA
 from tests.locations import ROBOTS
-
-TABLE_7_1 = np.array(  # 2σ [%], d_p, tc_p, d_n, tc_n for q1…q7 of FRIDA
-    [
-        [6.1866, 0.8836, 1.1831, 1.4956, 2.1853],
-        [4.5636, 1.0068, 0.2711, 1.5461, 1.9341],
-        [5.3296, 0.5000, 1.1824, 0.6275, 0.2882],
-        [3.7623, 0.6551, 0.3625, 0.4895, 0.9251],
-        [5.5676, 0.0765, 0.2828, 0.0662, 0.3848],
-        [5.4584, 0.0528, 0.2544, 0.0656, 0.2443],
-        [4.4474, 0.0609, 0.2756, 0.0491, 0.3649],
-    ]
-)
 
 
 def thesis_6_11(qd: float, d_p: float, tc_p: float, d_n: float, tc_n: float) -> float:

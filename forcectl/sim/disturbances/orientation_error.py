@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from pydantic import field_validator
 
 from forcectl.model.euler import rot_z
 from forcectl.model.frames import FramePose
@@ -13,7 +14,18 @@ class OrientationErrorSpec(DisturbanceSpec):
     """The true surface is the declared one rotated about its own z axis (Fig. 8.1)."""
 
     z_deg: float
-    """Rotation about the surface frame's z axis [deg]; the thesis' was negative."""
+    """Rotation about the surface frame's z axis [deg], |z_deg| < 90; the thesis' was
+    negative."""
+
+    @field_validator("z_deg")
+    @classmethod
+    def _below_edge_on(cls, value: float) -> float:
+        if not (np.isfinite(value) and abs(value) < 90.0):
+            raise ValueError(
+                f"{value:g}°: a rotation of 90° or more turns the surface edge-on or "
+                "over (|z_deg| < 90)"
+            )
+        return value
 
 
 @register

@@ -1,0 +1,54 @@
+"""``reproduce``: the thesis' findings regenerated and checked."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from forcectl.cli.common import QuietOpt, ResultsOpt, app, fail, print_tables
+
+
+@app.command()
+def reproduce(
+    quick: Annotated[
+        bool, typer.Option("--quick", help="CI-sized: a quarter of each circle (minutes).")
+    ] = False,
+    only: Annotated[
+        str | None,
+        typer.Option(help="Comma-separated findings (default: all).", show_default=False),
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(help="Runs at once (default: the number of cores).", show_default=False),
+    ] = None,
+    executor: Annotated[str, typer.Option(help="local (processes) or ray.")] = "local",
+    address: Annotated[
+        str | None,
+        typer.Option(help="Ray: auto, host:port or ray://host:port.", show_default=False),
+    ] = None,
+    results: ResultsOpt = Path("results"),
+    quiet: QuietOpt = False,
+) -> None:
+    """Regenerate the thesis' figure set with sweeps and say whether each finding holds;
+    writes results/reproduction-<UTC time>/ with report.md, reproduction.json and a sweep
+    folder per study. Exit 0: every finding judged; 3: one could not be; 130/143."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+    from forcectl.series.progress import rich_progress
+
+    names = [n.strip() for n in only.split(",") if n.strip()] if only else []
+    try:
+        with rich_progress(quiet) as progress:
+            result = api.reproduce(quick, names, workers, executor, address, results, progress)
+    except ForcectlError as exc:
+        fail(str(exc))
+    except KeyboardInterrupt:
+        fail("interrupted; nothing written", 130)
+    from forcectl.reproduce.document import SUMMARY_HEADER, summary_rows
+
+    title = f"{result.out_dir.name}: {result.status} ({result.wall_time:.0f} s)"
+    notes = [f"{r.finding.name}: {r.problem}" for r in result.results if r.outcome is None]
+    print_tables([(title, SUMMARY_HEADER, summary_rows(result.results))], notes, result.out_dir)
+    raise typer.Exit(result.exit_code)

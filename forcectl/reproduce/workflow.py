@@ -1,0 +1,208 @@
+"""Run the findings' studies as one series, then judge each finding on what ran.
+
+Every point of every chosen study is loaded, overridden and compiled before anything runs
+(bad input is one line, nothing written). All runs go through one executor, so the
+workers stay busy across studies; each study then gets an ordinary sweep folder
+(``<study>/``: runs, sweep.json, sweep.csv, report.md, overlays). The friction of the
+``identify`` run is fitted to its log and compared with the simulator's true friction;
+the stability finding is analytical and writes ``stability/``.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from forcectl.analyze.document import write_stability
+from forcectl.analyze.workflow import given_loop, judge
+from forcectl.errors import ForcectlError
+from forcectl.recording.reader import RunLog, read_log
+from forcectl.reproduce.findings import FINDINGS, Evidence, Finding, Outcome, Study
+from forcectl.run.loop import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED
+from forcectl.run.session import new_run_dir
+from forcectl.series.check_friction import identification_metrics
+from forcectl.series.document import flatten, write_sweep
+from forcectl.series.executors import RunReport, RunRequest, SeriesInterrupted, open_executor
+from forcectl.series.plan import Axis, Point, SweepPlan, check_points
+from forcectl.series.progress import SweepProgress
+from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS
+
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
+"""The shipped tasks, in the checkout forcectl was installed from."""
+ROBOTS = TASKS.parent / "robots"
+IDENTIFY_TRUTH = "baxter_friction.yaml"
+IDENTIFY_EXCITED = 0.015
+
+
+@dataclass
+class FindingResult:
+    finding: Finding
+    outcome: Outcome | None
+    """None when its runs did not all complete."""
+    problem: str = ""
+
+
+@dataclass
+class Reproduction:
+    out_dir: Path
+    status: str
+    exit_code: int
+    results: list[FindingResult]
+    reports: list[RunReport]
+    wall_time: float
+    quick: bool
+
+
+def select(only: Sequence[str]) -> list[Finding]:
+    names = [f.name for f in FINDINGS]
+    unknown = [n for n in only if n not in names]
+    if unknown:
+        raise ForcectlError(
+            f"--only: unknown finding {', '.join(map(repr, unknown))}; valid: {', '.join(names)}"
+        )
+    return [f for f in FINDINGS if not only or f.name in only]
+
+
+def study_plan(study: Study, quick: bool) -> SweepPlan:
+    task = TASKS / study.task
+    if not task.is_file():
+        raise ForcectlError(f"the shipped task {task} is missing (is this a checkout?)")
+    fixed = (*study.fixed, *(study.quick if quick else ()))
+    axes = tuple(
+        Axis(key, values, labels, f"{study.name}: {key}") for key, values, labels in study.axes
+    )
+    return SweepPlan(
+        study.name,
+        task,
+        fixed,
+        axes,
+        study.mode,
+        DEFAULT_METRICS,
+        DEFAULT_FIGURES,
+        None,
+        tuple(f"{study.name}: fixed[{i}]" for i in range(len(fixed))),
+    )
+
+
+def study_points(plan: SweepPlan) -> list[Point]:
+    if not plan.axes:
+        return [Point("run", {}, plan.fixed, ())]
+    return plan.points()
+
+
+def reproduce(
+    quick: bool = False,
+    only: Sequence[str] = (),
+    workers: int | None = None,
+    executor: str = "local",
+    address: str | None = None,
+    results: Path = Path("results"),
+    progress: SweepProgress | None = None,
+) -> Reproduction:
+    start = time.perf_counter()
+    findings = select(only)
+    studies = [s for f in findings for s in f.studies]
+    plans = {s.name: study_plan(s, quick) for s in studies}
+    points = {name: study_points(plan) for name, plan in plans.items()}
+    for name, plan in plans.items():
+        check_points(plan, points[name])
+    with open_executor(executor, workers, address) as ready:
+        out_dir = new_run_dir(results, "reproduction")
+        requests = [
+            RunRequest(
+                f"{name}/{p.label}",
+                plans[name].task,
+                p.overrides,
+                out_dir / name / "runs" / p.label,
+            )
+            for name in plans
+            for p in points[name]
+        ]
+        if progress is not None:
+            progress.begin(len(requests), 0)
+        status = "completed"
+        try:
+            got = ready.run(
+                requests,
+                progress.start if progress is not None else None,
+                progress.done if progress is not None else None,
+            )
+        except SeriesInterrupted as stop:
+            got = stop.reports
+            status = "terminated" if stop.terminated else "interrupted"
+    by_study: dict[str, dict[str, RunReport]] = {name: {} for name in plans}
+    for report in got:
+        name, label = report.label.split("/", 1)
+        by_study[name][label] = report
+    header = {
+        "forcectl": "reproduce",
+        "executor": {"kind": executor, "workers": ready.workers, "address": address},
+        "started": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+    }
+    metrics: dict[str, dict[str, dict[str, Any]]] = {}
+    for name, plan in plans.items():
+        reports = by_study[name]
+        metrics[name] = {
+            label: {**flatten(r.metrics), "outcome.status": r.status}
+            for label, r in reports.items()
+        }
+        if plan.axes:
+            (out_dir / name).mkdir(exist_ok=True)
+            write_sweep(
+                out_dir / name,
+                plan,
+                points[name],
+                reports,
+                status,
+                {**header, "name": name, "plan": None},
+            )
+    if "identify" in plans and "run" in by_study["identify"]:
+        report = by_study["identify"]["run"]
+        if report.status == "completed":
+            ident = identification_metrics(
+                report.out_dir / "log.mcap",
+                ROBOTS / IDENTIFY_TRUTH,
+                IDENTIFY_EXCITED,
+                out_dir / "identify" / "identification",
+            )
+            metrics["identify"]["run"].update(flatten({"identification": ident}))
+
+    def logs(study: str, label: str) -> RunLog:
+        return read_log(by_study[study][label].out_dir / "log.mcap")
+
+    evidence = Evidence(metrics, logs)
+    out: list[FindingResult] = []
+    for finding in findings:
+        if finding.name == "stability":
+            (out_dir / "stability").mkdir()
+            write_stability(
+                [judge(given_loop(25.0, 1.0, 0.004, 1000.0))],
+                out_dir / "stability",
+                "the thesis' example, G = 25, R = 1",
+            )
+        missing = [
+            f"{s.name}/{p.label}"
+            for s in finding.studies
+            for p in points[s.name]
+            if not evidence.completed(s.name, p.label)
+        ]
+        if missing:
+            out.append(FindingResult(finding, None, "did not complete: " + ", ".join(missing)))
+            continue
+        try:
+            out.append(FindingResult(finding, finding.judge(evidence, quick)))
+        except (KeyError, ValueError, IndexError) as exc:  # a run without what it needs
+            out.append(FindingResult(finding, None, f"could not be judged: {exc}"))
+    wall = time.perf_counter() - start
+    codes = {"completed": EXIT_OK, "interrupted": EXIT_INTERRUPTED, "terminated": EXIT_TERMINATED}
+    code = codes[status]
+    if status == "completed" and any(r.outcome is None for r in out):
+        code = EXIT_FAULT
+    from forcectl.reproduce.document import write_reproduction
+
+    write_reproduction(out_dir, out, got, status, wall, quick, header)
+    return Reproduction(out_dir, status, code, out, got, wall, quick)
