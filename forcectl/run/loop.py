@@ -91,6 +91,9 @@ class Runner:
         self.scene = task.scene
         self.plant = Plant(task.q0, self.Ts)
         self.t = 0.0
+        """Simulated time [s]: the plant's steps times Ts (a cycle that only switches
+        phase does not step the plant, so it does not advance the clock)."""
+        self.steps = 0
         self.arm = self.spec.task_arm
         self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
         self.warnings: list[str] = []
@@ -250,7 +253,8 @@ class Runner:
             )
         n = len(active)
         plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
-        self.t = (cycle + 1) * self.Ts
+        self.steps += 1
+        self.t = self.steps * self.Ts
         if self.progress is not None and cycle % 50 == 0:
             self.progress(self.t, index, phase.name)
         return False, run, index

@@ -65,26 +65,58 @@ class _Live:
         self.bar.update(self.job, detail="  ".join([eta, *running]))
 
 
+class _Deferred:
+    """The progress row, shown from ``begin`` on: checks that fail before the runs start
+    leave stderr to their one-line message."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.bar: Any = None
+        self.live: _Live | None = None
+
+    def begin(self, total: int, done: int) -> None:
+        from rich.console import Console
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+        )
+
+        self.bar = Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            TextColumn("{task.fields[detail]}"),
+            console=Console(stderr=True),
+            disable=self.quiet,
+            transient=True,
+        )
+        self.bar.start()
+        self.live = _Live(self.bar)
+        self.live.begin(total, done)
+
+    def start(self, label: str) -> None:
+        if self.live is not None:
+            self.live.start(label)
+
+    def done(self, report: RunReport) -> None:
+        if self.live is not None:
+            self.live.done(report)
+
+    def stop(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
 @contextmanager
 def rich_progress(quiet: bool) -> Iterator[SweepProgress]:
-    """The progress row on stderr (gone when done); ``quiet``: nothing shown."""
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-    )
-
-    with Progress(
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("{task.fields[detail]}"),
-        console=Console(stderr=True),
-        disable=quiet,
-        transient=True,
-    ) as bar:
-        yield _Live(bar)
+    """The progress row on stderr (gone when done, shown once the runs begin); ``quiet``:
+    nothing shown."""
+    progress = _Deferred(quiet)
+    try:
+        yield progress
+    finally:
+        progress.stop()

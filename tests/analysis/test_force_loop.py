@@ -145,9 +145,11 @@ def test_g_equal_one_gives_poles_minus_one_and_one_half() -> None:
     """After (4.28): "per G = 1 ... si ottengono le radici z1 = −1, z2 = 1/2" (R = 1); also the
     eigenvalues of the simulated one-cycle map of test_stability."""
     loop = LoopAnalysis.of(1.0, 1.0)
-    np.testing.assert_allclose(np.sort(loop.poles.real), [-1.0, 0.5], atol=1e-12)
+    np.testing.assert_allclose(np.sort(loop.poles.real), [-1.0, 0.5], rtol=0, atol=1e-12)
     np.testing.assert_allclose(loop.poles.imag, 0.0, atol=1e-12)
-    np.testing.assert_allclose(np.sort(simulated_poles(1.0, 1.0).real), [-1.0, 0.5], atol=1e-12)
+    np.testing.assert_allclose(
+        np.sort(simulated_poles(1.0, 1.0).real), [-1.0, 0.5], rtol=0, atol=1e-12
+    )
     assert loop.real and not loop.stable
 
 
@@ -164,7 +166,7 @@ def test_f_has_unit_static_gain_and_is_the_simulated_reference_response(G: float
     assert printed_f(G, R, 1.0) == pytest.approx(1.0, abs=1e-12)
     n = 400
     simulated = simulated_contact(G, R, np.zeros(n), np.ones(n))
-    np.testing.assert_allclose(loop.step_response(n), simulated, atol=1e-9)
+    np.testing.assert_allclose(loop.step_response(n), simulated, rtol=0, atol=1e-9)
     assert simulated[0] == 0.0
     settle = int(np.ceil(np.log(1e-10) / np.log(loop.spectral_radius)))
     assert loop.step_response(settle)[-1] == pytest.approx(1.0, abs=1e-9)
@@ -336,8 +338,13 @@ def worst_bandwidth(G: float, K: float, K_amb_range: tuple[float, float]) -> flo
 
 @pytest.mark.parametrize(
     ("K", "K_amb_range"),
-    [(1000.0, (500.0, 2000.0)), (1000.0, (800.0, 1200.0)), (1000.0, (200.0, 5000.0))]
-    + [(3000.0, (500.0, 2000.0)), (300.0, (500.0, 2000.0))],
+    [
+        (1000.0, (500.0, 2000.0)),
+        (1000.0, (800.0, 1200.0)),
+        (1000.0, (200.0, 5000.0)),
+        (3000.0, (500.0, 2000.0)),
+        (300.0, (500.0, 2000.0)),
+    ],
 )
 def test_recommended_delta1_is_the_smallest_that_stays_well_behaved(
     K: float, K_amb_range: tuple[float, float]

@@ -43,14 +43,16 @@ def only_folder(results: Path) -> Path:
 def test_given_g_1_r_1_is_reported_unstable_with_poles_minus_one_and_one_half(tmp_path):
     """(4.28) at G = 1: poles −1 and 1/2. An unstable loop is a finding, not an error."""
     results = tmp_path / "results"
-    proc = forcectl("analyze", "stability", "--G", "1", "--R", "1", "--json", "--results", str(results))
+    proc = forcectl(
+        "analyze", "stability", "--G", "1", "--R", "1", "--json", "--results", str(results)
+    )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
     (loop,) = data["loops"]
     assert loop["stable"] is False
     assert loop["real_poles"] is True
     poles = sorted(loop["poles"])  # [re, im] pairs
-    np.testing.assert_allclose(poles, [[-1.0, 0.0], [0.5, 0.0]], atol=1e-12)
+    np.testing.assert_allclose(poles, [[-1.0, 0.0], [0.5, 0.0]], rtol=0, atol=1e-12)
     assert loop["spectral_radius"] == 1.0
     assert (loop["G"], loop["R"]) == (1.0, 1.0)
     assert Path(data["out_dir"]) == only_folder(results)
