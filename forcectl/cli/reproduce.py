@@ -28,12 +28,17 @@ def reproduce(
         str | None,
         typer.Option(help="Ray: auto, host:port or ray://host:port.", show_default=False),
     ] = None,
+    check: Annotated[
+        bool,
+        typer.Option("--check", help="Exit 1 when a finding does not hold (for CI)."),
+    ] = False,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,
 ) -> None:
     """Regenerate the thesis' figure set with sweeps and say whether each finding holds;
     writes results/reproduction-<UTC time>/ with report.md, reproduction.json and a sweep
-    folder per study. Exit 0: every finding judged; 3: one could not be; 130/143."""
+    folder per study. Exit 0: every finding judged (with --check: and holds, else 1); 3: one
+    could not be judged; 130/143: interrupted/terminated."""
     from forcectl import api
     from forcectl.errors import ForcectlError
     from forcectl.series.progress import rich_progress
@@ -51,4 +56,9 @@ def reproduce(
     title = f"{result.out_dir.name}: {result.status} ({result.wall_time:.0f} s)"
     notes = [f"{r.finding.name}: {r.problem}" for r in result.results if r.outcome is None]
     print_tables([(title, SUMMARY_HEADER, summary_rows(result.results))], notes, result.out_dir)
+    failing = [r for r in result.results if r.outcome is not None and r.outcome.holds is False]
+    if check and result.exit_code == 0 and failing:
+        which = ", ".join(r.finding.name for r in failing)
+        typer.echo(f"error: findings that do not hold: {which}", err=True)
+        raise typer.Exit(1)
     raise typer.Exit(result.exit_code)

@@ -1,5 +1,7 @@
-"""Baseline files (``results/baselines/<name>.yaml``): a task, its overrides, and the
-metrics of its run that must hold, each around a stored value or within bounds.
+"""Baseline files (``results/baselines/<name>.yaml``): a task and its overrides, or a sweep
+file, and the metrics of its runs that must hold, each around a stored value or within
+bounds. A sweep baseline holds its metrics per point (``points: {<label>: {…}}``) and
+becomes one baseline per point, named ``<file>/<label>``.
 
 A metric is a dotted path into the run's ``summary.json`` (``phases.wipe.force.error_rms``);
 a baseline with ``identify_friction`` also has ``identification.*``, the friction fitted to
@@ -9,14 +11,15 @@ the run's log against the true friction (``forcectl.series.check``). Timings
 
 from __future__ import annotations
 
+import difflib
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
 
 from pydantic import BeforeValidator, Field, model_validator
 
-from forcectl.errors import SpecError
+from forcectl.errors import ForcectlError, SpecError
 from forcectl.estimation.friction import load_friction
 from forcectl.spec.base import Strict
 from forcectl.spec.load import LoadedTask, load_task, located_error, validate
@@ -111,16 +114,36 @@ class IdentifyFrictionSpec(Strict):
 
 
 class BaselineSpec(Strict):
-    task: str
-    """The task file, relative to the baseline file."""
+    task: str | None = None
+    """The task file, relative to the baseline file (or ``sweep``)."""
+    sweep: str | None = None
+    """Or a sweep file (``forcectl schema --sweep``), relative to the baseline file."""
     overrides: tuple[str, ...] = ()
-    """``dotted.key=value`` assignments, as ``--set`` takes them."""
+    """``dotted.key=value`` assignments, as ``--set`` takes them (after a sweep's own)."""
     default: bool = True
     """In the default set (``forcectl check`` without arguments); ``false`` for a baseline
     too slow for every CI run, which runs when named."""
     identify_friction: IdentifyFrictionSpec | None = None
-    metrics: dict[str, MetricSpec] = Field(min_length=1)
-    """Dotted path into the run's summary.json -> its test."""
+    metrics: dict[str, MetricSpec] | None = Field(default=None, min_length=1)
+    """A task's: dotted path into the run's summary.json -> its test."""
+    points: dict[str, dict[str, MetricSpec]] | None = Field(default=None, min_length=1)
+    """A sweep's: point label -> its metrics, as ``metrics``."""
+
+    @model_validator(mode="after")
+    def _task_or_sweep(self) -> BaselineSpec:
+        if (self.task is None) == (self.sweep is None):
+            raise ValueError("a baseline names exactly one of 'task' or 'sweep'")
+        if self.task is not None and not self.metrics:
+            raise ValueError("a task baseline needs 'metrics'")
+        if self.sweep is not None:
+            if not self.points or self.metrics is not None:
+                raise ValueError("a sweep baseline holds its metrics per point: 'points'")
+            if self.identify_friction is not None:
+                raise ValueError("identify_friction applies to a task baseline")
+            empty = [label for label, m in self.points.items() if not m]
+            if empty:
+                raise ValueError(f"point {empty[0]!r} has no metrics")
+        return self
 
 
 @dataclass(frozen=True)
@@ -135,10 +158,60 @@ class Baseline:
     task: LoadedTask
     truth: Path | None
     """The true friction file (``identify_friction``), resolved."""
+    metrics: dict[str, MetricSpec] = field(default_factory=dict)
+    """Metric path -> its test (a sweep point's, for a sweep baseline)."""
+    overrides: tuple[str, ...] = ()
+    """Every override of its run (a sweep point's own, then the baseline's)."""
+    section: tuple[str, ...] = ("metrics",)
+    """Where ``metrics`` sit in the file (``("points", label)`` for a sweep point)."""
 
     def error(self, metric: str, message: str) -> SpecError:
         """A ``SpecError`` at the line of ``metric`` in the baseline file."""
-        return located_error(self.doc, ("metrics", metric), message)
+        return located_error(self.doc, (*self.section, metric), message)
+
+
+def load_baselines(path: Path) -> list[Baseline]:
+    """A baseline file's baselines: one for a task, one per point for a sweep. Everything
+    is loaded and compiled here (``SpecError``, one line)."""
+    doc = load_yaml(path)
+    spec = validate(BaselineSpec, doc)
+    if spec.sweep is None:
+        return [load_baseline(path)]
+    from forcectl.series.plan import check_points
+    from forcectl.series.spec import plan_from_file
+
+    sweep_path = (path.parent / spec.sweep).resolve()
+    if not sweep_path.is_file():
+        raise located_error(doc, ("sweep",), f"sweep file {sweep_path} not found")
+    try:
+        plan = plan_from_file(load_yaml(sweep_path), tuple(spec.overrides))
+        points = {p.label: p for p in plan.points()}
+        check_points(plan, list(points.values()))
+    except ForcectlError as exc:
+        raise located_error(doc, ("sweep",), f"the sweep does not load: {exc}") from None
+    assert spec.points is not None
+    out = []
+    for label, metrics in spec.points.items():
+        if label not in points:
+            near = difflib.get_close_matches(label, list(points), n=1)
+            hint = f"; did you mean {near[0]!r}?" if near else f"; its points: {', '.join(points)}"
+            raise located_error(doc, ("points", label), f"the sweep has no point {label!r}{hint}")
+        point = points[label]
+        task = load_task(plan.task, point.overrides)
+        baseline = Baseline(
+            f"{path.stem}/{label}",
+            path,
+            spec,
+            doc,
+            task,
+            None,
+            metrics,
+            point.overrides,
+            ("points", label),
+        )
+        _check_metrics(baseline, compile_task(task))
+        out.append(baseline)
+    return out
 
 
 def load_baseline(path: Path) -> Baseline:
@@ -146,6 +219,8 @@ def load_baseline(path: Path) -> Baseline:
     that every input is checked before anything runs (``SpecError``, one line)."""
     doc = load_yaml(path)
     spec = validate(BaselineSpec, doc)
+    if spec.task is None:
+        raise located_error(doc, ("sweep",), "a sweep baseline: read it with load_baselines")
     task_path = (path.parent / spec.task).resolve()
     if not task_path.is_file():
         raise located_error(doc, ("task",), f"task file {task_path} not found")
@@ -156,25 +231,7 @@ def load_baseline(path: Path) -> Baseline:
         if spec.overrides and _loads(task_path):
             raise located_error(doc, ("overrides",), f"with these overrides: {exc}") from None
         raise located_error(doc, ("task",), f"the task does not load: {exc}") from None
-    phases = [p.name for p in compiled.phases]
-    for metric in spec.metrics:
-        parts = metric.split(".")
-        if parts[0] in TIMINGS:
-            raise located_error(
-                doc,
-                ("metrics", metric),
-                "timings are never baselined as absolute numbers (the machines are noisy)",
-            )
-        if parts[0] == "phases" and (len(parts) < 3 or parts[1] not in phases):
-            raise located_error(
-                doc,
-                ("metrics", metric),
-                f"expected phases.<phase>.<metric>, <phase> one of {', '.join(phases)}",
-            )
-        if parts[0] == IDENTIFICATION and spec.identify_friction is None:
-            raise located_error(
-                doc, ("metrics", metric), "identification.* needs identify_friction: {truth: …}"
-            )
+    assert spec.metrics is not None
     truth = None
     if spec.identify_friction is not None:
         truth = (path.parent / spec.identify_friction.truth).resolve()
@@ -186,7 +243,27 @@ def load_baseline(path: Path) -> Baseline:
             load_friction(truth)
         except SpecError as exc:
             raise located_error(doc, ("identify_friction", "truth"), str(exc)) from None
-    return Baseline(path.stem, path, spec, doc, task, truth)
+    baseline = Baseline(path.stem, path, spec, doc, task, truth, spec.metrics, spec.overrides)
+    _check_metrics(baseline, compiled)
+    return baseline
+
+
+def _check_metrics(baseline: Baseline, compiled: CompiledTask) -> None:
+    """Metric paths that cannot be in the run's summary: timings, unknown phases,
+    ``identification.*`` without ``identify_friction``."""
+    phases = [p.name for p in compiled.phases]
+    for metric in baseline.metrics:
+        parts = metric.split(".")
+        if parts[0] in TIMINGS:
+            raise baseline.error(
+                metric, "timings are never baselined as absolute numbers (the machines are noisy)"
+            )
+        if parts[0] == "phases" and (len(parts) < 3 or parts[1] not in phases):
+            raise baseline.error(
+                metric, f"expected phases.<phase>.<metric>, <phase> one of {', '.join(phases)}"
+            )
+        if parts[0] == IDENTIFICATION and baseline.spec.identify_friction is None:
+            raise baseline.error(metric, "identification.* needs identify_friction: {truth: …}")
 
 
 def _loads(task: Path) -> bool:

@@ -35,13 +35,18 @@ def format_value(value: float, allowed: float) -> str:
     return mantissa
 
 
-def rewrite_values(path: Path, values: dict[str, str]) -> None:
-    """Set ``metrics.<name>.value`` to the text ``values[name]`` in the file at ``path``."""
+def rewrite_values(
+    path: Path, values: dict[str, str], section: tuple[str, ...] = ("metrics",)
+) -> None:
+    """Set ``<section>.<name>.value`` to the text ``values[name]`` in the file at ``path``
+    (``section``: ``metrics``, or ``points.<label>`` of a sweep baseline)."""
     text = path.read_text(encoding="utf-8")
     root = yaml.compose(text, Loader=yaml.SafeLoader)
-    metrics = _child(root, "metrics")
+    metrics = root
+    for key in section:
+        metrics = _child(metrics, key)
     if not isinstance(metrics, yaml.MappingNode):
-        raise ForcectlError(f"{path}: no metrics mapping to update")
+        raise ForcectlError(f"{path}: no {'.'.join(section)} mapping to update")
     edits: list[tuple[int, int, str]] = []  # (start, end, replacement) in characters
     for key, node in metrics.value:
         if key.value not in values:

@@ -21,7 +21,7 @@ from typing import Any
 from forcectl.errors import ForcectlError
 from forcectl.report.document import fmt
 from forcectl.run.session import new_run_dir
-from forcectl.series.baseline import IDENTIFICATION, Baseline, MetricSpec, load_baseline
+from forcectl.series.baseline import IDENTIFICATION, Baseline, MetricSpec, load_baselines
 from forcectl.series.baseline_update import format_value, rewrite_values
 from forcectl.series.check_friction import identification_metrics
 from forcectl.series.executors import RunReport, RunRequest, execute
@@ -59,8 +59,8 @@ def select_baselines(paths: Sequence[Path]) -> tuple[list[Baseline], list[Baseli
     chosen: list[Baseline] = []
     skipped: list[Baseline] = []
     for path, named in files:
-        baseline = load_baseline(path)
-        (chosen if named or baseline.spec.default else skipped).append(baseline)
+        for baseline in load_baselines(path):
+            (chosen if named or baseline.spec.default else skipped).append(baseline)
     seen: dict[str, Path] = {}
     for b in chosen:
         if b.name in seen:
@@ -204,7 +204,7 @@ def check_baseline(
         )
     ]
     values: dict[str, str] = {}
-    for metric, spec in baseline.spec.metrics.items():
+    for metric, spec in baseline.metrics.items():
         stored = spec.value
         try:
             now = lookup(metrics, metric) if metrics is not None else None
@@ -248,14 +248,13 @@ def run_check(
     """Run every baseline's task, test its metrics, and (``update``) store the new values."""
     if not update:
         for b in baselines:
-            for metric, spec in b.spec.metrics.items():
+            for metric, spec in b.metrics.items():
                 if spec.has_tolerance and spec.value is None:
                     raise b.error(metric, "no stored value yet: store one with --update")
     start = time.perf_counter()
     out_dir = new_run_dir(results, "check")
     requests = [
-        RunRequest(b.name, b.task.path, b.spec.overrides, out_dir / "runs" / b.name)
-        for b in baselines
+        RunRequest(b.name, b.task.path, b.overrides, out_dir / "runs" / b.name) for b in baselines
     ]
     running: list[str] = []
     done = 0
@@ -286,8 +285,9 @@ def run_check(
             updates.append((b, values))
     updated = []
     for b, values in updates:  # every baseline checked first: a bad metric writes nothing
-        rewrite_values(b.path, values)
-        updated.append(b.path)
+        rewrite_values(b.path, values, b.section)
+        if b.path not in updated:
+            updated.append(b.path)
     return CheckResult(out_dir, rows, reports, list(skipped), updated, time.perf_counter() - start)
 
 

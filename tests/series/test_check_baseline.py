@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from forcectl.errors import ForcectlError, SpecError
-from forcectl.series.baseline import MetricSpec, load_baseline
+from forcectl.series.baseline import MetricSpec, load_baseline, load_baselines
 from forcectl.series.baseline_update import format_value, rewrite_values
 from forcectl.series.check import evaluate, lookup, select_baselines
 from tests.locations import TASKS
@@ -172,3 +172,70 @@ def test_default_false_is_skipped_unless_named(tmp_path: Path) -> None:
     quick.unlink()
     with pytest.raises(ForcectlError, match="every one found is 'default: false'"):
         select_baselines([tmp_path])
+
+
+SWEEPS = TASKS.parent / "sweeps"
+
+
+def sweep_baseline(tmp_path: Path, points: str, extra: str = "") -> Path:
+    path = tmp_path / "s.yaml"
+    path.write_text(f"sweep: {SWEEPS / 'delta1.yaml'}\n{extra}points:\n{points}")
+    return path
+
+
+def test_a_sweep_baseline_is_one_baseline_per_named_point(tmp_path: Path) -> None:
+    """Each point runs the sweep's task with the sweep's fixed overrides, the point's axis
+    value and the baseline's own overrides, in that order."""
+    path = sweep_baseline(
+        tmp_path,
+        "  delta1-0.03:\n    contact_peak: {max: 5}\n  delta1-0.3:\n    contact_peak: {max: 6}\n",
+        "overrides: [phases.wipe.path.circle.turns=0.05]\n",
+    )
+    a, b = load_baselines(path)
+    assert (a.name, b.name) == ("s/delta1-0.03", "s/delta1-0.3")
+    assert a.task.path.resolve() == TASK.resolve()
+    assert a.overrides == (
+        "phases.wipe.path.circle.turns=0.1",  # the sweep file's set:
+        "scene.waviness={amplitude: 0.005, k: 2}",
+        "phases.wipe.path.circle.turns=0.05",  # the baseline's overrides
+        "phases.wipe.stack.3.force.delta1=0.03",  # the point's axis value
+    )
+    assert b.metrics["contact_peak"].max == 6
+    assert a.task.spec.phases[2].path.circle.turns == 0.05
+    assert b.task.spec.phases[2].stack[3][0].delta1 == 0.3
+
+
+@pytest.mark.parametrize(
+    ("points", "extra", "line", "tokens"),
+    [
+        ("  delta1-0.3x:\n    contact_peak: {max: 5}\n", "", 3, ("no point", "delta1-0.3")),
+        ("  delta1-0.3:\n    phases.wiping.peak: {max: 5}\n", "", 4, ("<phase> one of",)),
+        ("  delta1-0.3: {}\n", "", 3, ("no metrics",)),
+        ("  delta1-0.3:\n    contact_peak: {max: 5}\n", f"task: {TASK}\n", 1, ("exactly one",)),
+    ],
+)
+def test_bad_sweep_baselines_are_one_located_line(
+    tmp_path: Path, points: str, extra: str, line: int, tokens: tuple[str, ...]
+) -> None:
+    path = sweep_baseline(tmp_path, points, extra)
+    with pytest.raises(SpecError) as info:
+        load_baselines(path)
+    message = str(info.value)
+    assert "\n" not in message and f"{path}:" in message, message
+    for token in tokens:
+        assert token in message
+
+
+def test_update_of_a_sweep_point_edits_only_that_point(tmp_path: Path) -> None:
+    text = (
+        f"sweep: {SWEEPS / 'delta1.yaml'}\npoints:\n"
+        "  delta1-0.03:\n    contact_peak: {value: 3.0, abs: 0.01}\n"
+        "  delta1-0.3:\n    contact_peak: {value: 3.0, abs: 0.01}\n"
+    )
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    rewrite_values(path, {"contact_peak": "3.5"}, ("points", "delta1-0.3"))
+    assert path.read_text() == text.replace(
+        "  delta1-0.3:\n    contact_peak: {value: 3.0",
+        "  delta1-0.3:\n    contact_peak: {value: 3.5",
+    )
