@@ -78,10 +78,11 @@ def backend(name: str) -> Backend:
 
 
 def task_schema() -> dict[str, Any]:
-    """The JSON Schema of task files (for editors)."""
-    from forcectl.spec.task import TaskSpec
+    """The JSON Schema of task files as written (bare or one-key stack items, ``sensing:
+    ideal``), with a description and unit per field (for editors and ``jsonschema``)."""
+    from forcectl.spec.schema import task_file_schema
 
-    return TaskSpec.model_json_schema()
+    return task_file_schema()
 
 
 def rebuild_report(run_dir: str | Path) -> dict[str, Any]:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/sweep.schema.json
 # δ1 of the force reference on a wavy surface (cf. Fig. 5.8–5.17): the smaller δ1, the
 # faster the force loop (4.29) and the smaller the force error the waviness (5.24) causes.
 task: ../tasks/wipe_circle.yaml

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # SOTH1 (5.18): wipe a circle on a surface held by the right arm (Fig. 5.1), keeping the
 # normal force within 1–5 N while tracking the surface plane along the normal. Thesis
 # parameters: K = K_amb = 1000 N/m, δ1 = 0.03 s, δ2 = Ts = 4 ms,

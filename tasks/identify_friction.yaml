@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Friction identification run (ch. 6.2, 7.2.1): unloaded joint moves of both Baxter arms
 # between ten postures spread over 15–85 % of every joint's range, visited three times at
 # 100 %, 60 % and 30 % of the velocity limits, so that each joint swings both ways many

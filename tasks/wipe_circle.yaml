@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # SOTH2 (5.26): wipe a circle on a surface held by the right arm (Fig. 5.1), tracking a
 # 3 N normal force. Thesis parameters: K = K_amb = 1000 N/m, δ1 = 0.03 s, δ2 = Ts = 4 ms,
 # bounds 1–5 N, reference 3 N, Kp = Kd = 50, Qp = 0.01, Qv = 1, ṡ_max = 0.1 rad/s.

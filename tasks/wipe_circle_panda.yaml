@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # SOTH2 (5.26) on a single arm: a Panda wipes a circle on a surface fixed on the table
 # (as in ch. 7, where the surface is still). The table's normal points down, into it.
 # Thesis parameters: K = K_amb = 1000 N/m, δ1 = 0.03 s, δ2 = Ts = 4 ms, bounds 1–5 N,

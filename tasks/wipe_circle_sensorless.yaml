@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/task.schema.json
 # Sensorless SOTH2 (ch. 6, 7.2): wipe_circle.yaml with the force estimated by the momentum
 # observer from simulated joint torques (Baxter's true friction after Table 7.1, known to the
 # observer), instead of measured. SOTH2 (5.26), surface held by the right arm, 3 N, with the

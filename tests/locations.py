@@ -8,3 +8,11 @@ ROOT = Path(__file__).resolve().parents[1]
 TASKS = ROOT / "tasks"
 ROBOTS = ROOT / "robots"
 CORPUS = Path(__file__).resolve().parent / "corpus"
+
+
+def line_of(path: Path, text: str) -> int:
+    """The (1-based) number of the first line of ``path`` that contains ``text``."""
+    for number, line in enumerate(path.read_text().splitlines(), 1):
+        if text in line:
+            return number
+    raise ValueError(f"{path} has no line with {text!r}")

@@ -8,7 +8,7 @@ from forcectl.api import load
 from forcectl.constraints import CONSTRAINTS, Needs
 from forcectl.errors import SpecError
 from forcectl.spec.task import TaskSpec
-from tests.locations import TASKS
+from tests.locations import TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
 
@@ -98,4 +98,6 @@ def test_a_force_reference_outside_higher_bounds_is_warned_about() -> None:
     """Strict priority: bounds 1..5 N at level 1 win over a 6 N reference at level 3."""
     assert load(WIPE).warnings == []
     (warning,) = load(WIPE, ["phases.wipe.stack.3.force.reference=6"]).warnings
-    assert warning.startswith(f"{WIPE}:42: phase 'wipe'") and "outside the bounds 1..5 N" in warning
+    line = line_of(WIPE, "[force: {reference: 3")
+    assert warning.startswith(f"{WIPE}:{line}: phase 'wipe'")
+    assert "outside the bounds 1..5 N" in warning

@@ -32,8 +32,11 @@ class ClikSpec(ConstraintSpec):
 
     type: Literal["clik"] = "clik"
     rows: list[Row] = ["x", "y", "z", "rx", "ry", "rz"]  # noqa: RUF012  (pydantic copies it)
+    """Path-frame rows to hold: position x y z [m], orientation rx ry rz (XZX angles, rad)."""
     kp: Positive = 50.0
+    """Kp [1/s²] of ë + Kd ė + Kp e = 0 (4.53)."""
     kd: Positive = 50.0
+    """Kd [1/s] of ë + Kd ė + Kp e = 0 (4.53)."""
 
     @field_validator("rows")
     @classmethod
@@ -50,7 +53,9 @@ class NormalPositionSpec(ConstraintSpec):
 
     type: Literal["normal_position"] = "normal_position"
     kp: Positive = 50.0
+    """Kp [1/s²] of the CLIK on row x (4.53)."""
     kd: Positive = 50.0
+    """Kd [1/s] of the CLIK on row x (4.53)."""
     depth: float = 0.0
     """Reference penetration along the surface normal [m]; 0 is the nominal surface."""
 

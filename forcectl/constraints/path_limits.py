@@ -26,6 +26,7 @@ class PathLimitsSpec(ConstraintSpec):
     sd_max: Positive = 0.1
     """[unit of s per s]: m/s on segments, rad/s on circles."""
     sdd_max: Positive = 0.5
+    """[unit of s per s²]: m/s² on segments, rad/s² on circles."""
 
 
 @register

@@ -26,7 +26,9 @@ class JointReferenceSpec(ConstraintSpec):
 
     type: Literal["joint_reference"] = "joint_reference"
     qp: Positive = 0.01
+    """Qp: weight of the position rows, squared (7.14) [dimensionless]."""
     qv: Positive = 1.0
+    """Qv: weight of the velocity rows, squared (7.14) [dimensionless]."""
 
 
 class PathTrackingSpec(ConstraintSpec):
@@ -34,7 +36,9 @@ class PathTrackingSpec(ConstraintSpec):
 
     type: Literal["path_tracking"] = "path_tracking"
     qp: Positive = 0.01
+    """Qp: weight of the s row, squared (7.14); 0.01 in the experiments [dimensionless]."""
     qv: Positive = 1.0
+    """Qv: weight of the ṡ row, squared (7.14); 1 in the experiments [dimensionless]."""
 
 
 class _Tracking(Constraint):

@@ -17,4 +17,4 @@ Vec3 = tuple[float, float, float]
 class Strict(BaseModel):
     """Unknown keys are errors; validated specs are immutable."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)

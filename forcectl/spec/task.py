@@ -61,6 +61,7 @@ class CircleSpec(Strict):
     radius: Positive
     """A [m]"""
     turns: Positive = 1.0
+    """How many times round [turns]."""
     k: Positive = 1.0
     """Angular rate per unit of s: the circle angle is k·s [rad]."""
 
@@ -78,10 +79,16 @@ class BackAndForthSpec(Strict):
 
 
 class PathSpec(Strict):
+    """The geometric path g(s) of a phase, from the tool's position when it starts (4.49)."""
+
     frame: Literal["surface", "world"] = "surface"
+    """The frame the path is drawn in: the surface frame (x the normal) or the world."""
     segment: SegmentSpec | None = None
+    """A straight segment (5.7–5.8); s is its length [m]."""
     circle: CircleSpec | None = None
+    """A circle in the frame's y–z plane (5.16–5.17); s is the angle over k [rad]."""
     back_and_forth: BackAndForthSpec | None = None
+    """A segment travelled there and back (ch. 8); s is the distance travelled [m]."""
 
     @model_validator(mode="after")
     def _one_kind(self) -> PathSpec:
@@ -100,14 +107,23 @@ Until = Literal["contact", "path_done", "motion_done"] | UntilTime
 
 
 class PhaseSpec(Strict):
+    """One state of the task (§5.1): a joint move or a path, its stack, when it ends."""
+
     name: str = Field(min_length=1)
+    """Its name, in logs, reports and ``--set phases.<name>.…``."""
     joint_move: dict[str, list[float]] | None = None
     """Target posture [rad] per arm, in the robot file's joint order."""
     speed: Fraction = 1.0
     """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
+    """Or a path to follow, with a ``stack``."""
     stack: list[list[StackItem]] | None = None
+    """Levels of constraints, highest priority first; an item is a bare name
+    (``joint_limits``) or ``{name: {parameters}}``. A joint move's default: joint limits,
+    joint reference, minimum joint velocity."""
     until: Until | None = None
+    """When the phase ends: ``contact``, ``path_done``, ``motion_done`` or ``{time: s}``;
+    default ``path_done`` for paths, ``motion_done`` for joint moves."""
     timeout: Positive = 120.0
     """A phase that has not met ``until`` by then aborts the run safely [s]."""
     stall_timeout: Positive = 3.0
@@ -147,7 +163,10 @@ class PhaseSpec(Strict):
 
 
 class Pose(Strict):
+    """A fixed pose in the world."""
+
     position: Vec3
+    """[m] in the world frame."""
     rpy_deg: Vec3 = (0.0, 0.0, 0.0)
     """Roll, pitch, yaw [deg] (fixed axes x, y, z)."""
 
@@ -160,7 +179,10 @@ class SurfaceSpec(Strict):
     offset: Vec3 = (0.0, 0.0, 0.0)
     """[m] in the holding arm's tool frame."""
     rpy_deg: Vec3 = (0.0, 0.0, 0.0)
+    """Rotation of the surface frame in the holding arm's tool frame: roll, pitch, yaw
+    [deg] (fixed axes x, y, z)."""
     pose: Pose | None = None
+    """Or a surface fixed in the world (no arm holds it)."""
     stiffness: Positive = 1000.0
     """True contact stiffness K_amb [N/m] (5.6)."""
     extent: Positive = 0.2
@@ -188,7 +210,10 @@ else:
     SceneSpec = create_model(
         "SceneSpec",
         __base__=_SceneBase,
-        **{key: (cls.Spec | None, None) for key, cls in DISTURBANCES.items()},
+        **{
+            key: (cls.Spec | None, Field(None, description=cls.Spec.__doc__))
+            for key, cls in DISTURBANCES.items()
+        },
     )
 
 
@@ -255,9 +280,11 @@ class TaskSpec(Strict):
     cycle_time: Positive = 0.004
     """Ts [s]."""
     solver: str = "hqp-proxsuite"
+    """The backend that solves each cycle's stack (``forcectl bench`` lists them)."""
     sensing: SensingSpec = SensingSpec()
     scene: SceneSpec
     phases: list[PhaseSpec] = Field(min_length=1)
+    """The phases, run in order (a state machine, §5.1)."""
     path_error_warning: Positive = 0.01
     """Warn once per phase when the tool's position error on the path exceeds this [m]
     (or when the path stalls: see ``forcectl.run.monitor``)."""

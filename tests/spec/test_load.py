@@ -15,14 +15,17 @@ from forcectl import api
 from forcectl.cli import app
 from forcectl.errors import SpecError
 from forcectl.spec.load import apply_override, format_loc, load_task
-from tests.locations import ROBOTS, TASKS
+from tests.locations import ROBOTS, TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
 SHIPPED = sorted(TASKS.glob("*.yaml"))
 FORCE = "phases.wipe.stack.3.force"
-"""The force-reference constraint of wipe_circle.yaml (line 42)."""
+"""The force-reference constraint of wipe_circle.yaml."""
 BOUNDS = "phases.wipe.stack.1.force_bounds"
-"""The force-bounds constraint of wipe_circle.yaml (line 40)."""
+"""The force-bounds constraint of wipe_circle.yaml."""
+FORCE_LINE = line_of(WIPE, "[force: {reference: 3")
+BOUNDS_LINE = line_of(WIPE, "[force_bounds: {lower: 1")
+CYCLE_LINE = line_of(WIPE, "cycle_time:")
 
 runner = CliRunner()
 
@@ -68,11 +71,13 @@ def test_load_task_accepts_str_paths():
 
 def test_errors_point_at_the_field_line():
     task = load_task(WIPE)
+    lines = WIPE.read_text().splitlines()
+    line = next(i for i, text in enumerate(lines, 1) if "[force: {reference: 3" in text)
     err = task.error(("phases", 2, "stack", 3, 0, "force", "delta1"), "boom")
-    assert str(err) == f"{WIPE}:42: phases[2].stack[3][0].force.delta1: boom"
+    assert str(err) == f"{WIPE}:{line}: phases[2].stack[3][0].force.delta1: boom"
     # a field the file does not have: the line of the deepest key it does have
     err = task.error(("phases", 2, "stack", 3, 0, "force", "stiffness"), "boom")
-    assert str(err).startswith(f"{WIPE}:42: ")
+    assert str(err).startswith(f"{WIPE}:{line}: ")
     assert str(task.robot_error(("urdf", "path"), "x")).startswith(f"{task.robot_path}:6: ")
 
 
@@ -208,10 +213,10 @@ def test_load_task_applies_overrides_and_remembers_them():
 def test_an_override_that_breaks_the_task_points_at_the_file():
     with pytest.raises(SpecError) as info:
         load_task(WIPE, [f"{FORCE}.delta1=-1"])
-    assert str(info.value).startswith(f"{WIPE}:42: phases[2].stack[3][0].force.delta1: ")
+    assert str(info.value).startswith(f"{WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.delta1: ")
     with pytest.raises(SpecError) as info:
         load_task(WIPE, [f"{FORCE}.gain=2"])
-    assert str(info.value) == f"{WIPE}:42: phases[2].stack[3][0].force.gain: unknown key"
+    assert str(info.value) == f"{WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.gain: unknown key"
 
 
 def test_validate_with_set_on_the_command_line():
@@ -219,7 +224,7 @@ def test_validate_with_set_on_the_command_line():
     assert ok.exit_code == 0, ok.stderr
     bad = runner.invoke(app, ["validate", str(WIPE), "--set", "cycle_time=fast"])
     assert bad.exit_code == 2
-    assert bad.stderr.startswith(f"error: {WIPE}:6: cycle_time: ")
+    assert bad.stderr.startswith(f"error: {WIPE}:{CYCLE_LINE}: cycle_time: ")
 
 
 # --- schema -----------------------------------------------------------------------------
@@ -274,7 +279,7 @@ def test_delta1_slightly_above_ts_is_accepted(where: str):
     assert check([f"{where}.delta1=0.0041"]) is None
 
 
-@pytest.mark.parametrize(("where", "line"), [(FORCE, 42), (BOUNDS, 40)])
+@pytest.mark.parametrize(("where", "line"), [(FORCE, FORCE_LINE), (BOUNDS, BOUNDS_LINE)])
 def test_delta1_equal_to_ts_is_rejected(where: str, line: int):
     err = check([f"{where}.delta1=0.004"])
     assert err is not None
@@ -358,7 +363,7 @@ def test_stiffness_ratio_stability_follows_4_27(delta1: float, K: float, K_amb: 
     else:
         assert err is not None, f"G = {G}, R = {R}: poles {np.abs(poles(G, R))} accepted"
         message = str(err)
-        assert message.startswith(f"{WIPE}:42: phases[2].stack[3][0].force.delta1: ")
+        assert message.startswith(f"{WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.delta1: ")
         assert "K/K_amb" in message and "(4.27)" in message
 
 
@@ -367,5 +372,7 @@ def test_unstable_small_stiffness_ratio_on_the_command_line():
     assert radius(7.5, 0.01) > 1
     result = runner.invoke(app, ["validate", str(WIPE), "--set", f"{FORCE}.stiffness=10"])
     assert result.exit_code == 2
-    assert result.stderr.startswith(f"error: {WIPE}:42: phases[2].stack[3][0].force.delta1: ")
+    assert result.stderr.startswith(
+        f"error: {WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.delta1: "
+    )
     assert len(result.stderr.splitlines()) == 1

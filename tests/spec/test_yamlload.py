@@ -9,7 +9,7 @@ import yaml
 
 from forcectl.errors import SpecError
 from forcectl.spec.yamlload import load_yaml
-from tests.locations import CORPUS, ROBOTS, TASKS
+from tests.locations import CORPUS, ROBOTS, TASKS, line_of
 
 SHIPPED = sorted(TASKS.glob("*.yaml")) + sorted(ROBOTS.glob("*.yaml"))
 
@@ -113,14 +113,21 @@ def test_a_mapping_key_is_on_the_line_of_the_key_not_the_value(tmp_path: Path):
 
 
 def test_line_numbers_of_the_shipped_wipe_task():
-    doc = load_yaml(TASKS / "wipe_circle.yaml")
-    assert doc.lines[("robot",)] == 4
-    assert doc.lines[("scene", "surface", "stiffness")] == 12
-    assert doc.lines[("phases", 0, "joint_move", "right", 6)] == 20
-    assert doc.lines[("phases", 2, "stack", 1, 0, "force_bounds", "delta1")] == 40
-    assert doc.lines[("phases", 2, "stack", 1, 1, "clik", "rows", 4)] == 40
-    assert doc.lines[("phases", 2, "stack", 3, 0, "force", "delta1")] == 42
-    assert doc.lines[("phases", 3, "until")] == 56
+    path = TASKS / "wipe_circle.yaml"
+    doc = load_yaml(path)
+    # the lines, found by their text (the file's comments may change)
+    bounds = line_of(path, "[force_bounds: {lower: 1")
+    assert doc.lines[("robot",)] == line_of(path, "robot:")
+    assert doc.lines[("scene", "surface", "stiffness")] == line_of(path, "surface: {held_by")
+    assert doc.lines[("phases", 0, "joint_move", "right", 6)] == line_of(path, "right: [")
+    assert doc.lines[("phases", 2, "stack", 1, 0, "force_bounds", "delta1")] == bounds
+    assert doc.lines[("phases", 2, "stack", 1, 1, "clik", "rows", 4)] == bounds
+    assert doc.lines[("phases", 2, "stack", 3, 0, "force", "delta1")] == line_of(
+        path, "[force: {reference: 3"
+    )
+    lines = path.read_text().splitlines()
+    assert lines[doc.lines[("phases", 3, "until")] - 1].strip() == "until: path_done"
+    assert doc.lines[("phases", 3, "until")] > line_of(path, "name: retract")
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.name for p in SHIPPED])

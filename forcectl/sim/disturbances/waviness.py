@@ -13,6 +13,7 @@ class WavinessSpec(DisturbanceSpec):
     amplitude: float = 0.005
     """A [m]"""
     k: float = 2.0
+    """k [1/unit of s]: waves per unit of the path abscissa (5.24)."""
 
 
 @register
