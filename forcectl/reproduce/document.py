@@ -27,12 +27,14 @@ def summary_rows(results: Sequence[Any]) -> list[list[str]]:
     for r in results:
         checks = r.outcome.checks if r.outcome is not None else {}
         passed = f"{sum(checks.values())}/{len(checks)}" if checks else "–"
-        rows.append([r.finding.name, f"Fig. {r.finding.figures}", verdict_text(r), passed])
+        rows.append([r.finding.name, r.finding.figures, verdict_text(r), passed])
     return rows
 
 
 def _figures(finding: Finding, out_dir: Path, outcome: Any) -> list[tuple[str, str]]:
-    figures = list(outcome.figures) if outcome is not None else []
+    figures = [
+        f for f in (outcome.figures if outcome is not None else []) if (out_dir / f[0]).is_file()
+    ]
     for study in finding.studies:
         for name, caption in (
             ("force_time.png", "force against time"),
@@ -73,7 +75,7 @@ def write_reproduction(
     }
     for r in results:
         f = r.finding
-        doc.section(f"{f.title} (Fig. {f.figures}): {verdict_text(r)}")
+        doc.section(f"{f.title} ({f.figures}): {verdict_text(r)}")
         doc.paragraph(f"**The thesis:** {f.claim}")
         entry: dict[str, Any] = {
             "name": f.name,

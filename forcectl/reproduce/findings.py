@@ -86,7 +86,7 @@ class Finding:
     name: str
     title: str
     figures: str
-    """The thesis' figures it regenerates."""
+    """The thesis' figures (and tables) it regenerates."""
     claim: str
     studies: tuple[Study, ...]
     judge: Judge
@@ -414,12 +414,23 @@ def _sensorless(ev: Evidence, quick: bool) -> Outcome:
             f"simulator's true friction (Baxter, magnitudes after Table 7.1); its weighted "
             f"deadzone {_fmt(100 * dz, 4)} %"
         )
+    figures = [
+        (
+            "sensorless/runs/run/force.png",
+            "The observer's estimate and the true force (cf. Fig. 7.3).",
+        ),
+        ("identify/identification/error.png", "Identification error per joint (cf. Fig. 6.2)."),
+        (
+            "identify/identification/reconstruction.png",
+            "Measured and reconstructed torque (cf. Fig. 6.3).",
+        ),
+    ]
     note = (
         f"The printed {thesis.PRINTED_DEADZONE} % does not follow from Table 7.1's own 2σ "
         f"column, which gives {computed:.4f} % by (7.2): both are reported, the formula is "
         "what forcectl uses."
     )
-    return Outcome(all(checks.values()), measured, note, checks=checks)
+    return Outcome(all(checks.values()), measured, note, figures, checks)
 
 
 def _stack(delta1: float, sd_max: float, sdd_max: float, limit: bool) -> list[Any]:
@@ -454,7 +465,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "soth1",
         "SOTH1: force bounds and a normal position reference",
-        "5.3–5.6",
+        "Fig. 5.3–5.6",
         "With force bounds above a position reference, the force settles on the bound that "
         "lets the position track best, with and without waviness, for δ1 = 0.03 and 0.3 s.",
         (
@@ -476,7 +487,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "soth2",
         "SOTH2: the force reference and δ1",
-        "5.7–5.10",
+        "Fig. 5.7–5.10",
         "The smaller δ1 rejects waviness better; δ1 = 3 s is unacceptable.",
         (
             Study(
@@ -493,7 +504,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "stiffness",
         "Contact stiffness",
-        "5.11–5.12",
+        "Fig. 5.11–5.12",
         "With waviness, a stiffer contact (K = K_amb = 10000 against 1000 N/m) gives a larger "
         "force oscillation and a larger contact peak.",
         (
@@ -509,7 +520,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "estimate",
         "The stiffness estimate K",
-        "5.13–5.16",
+        "Fig. 5.13–5.16",
         "Under-estimating K (0.1 K_amb) is faster and may chatter; over-estimating (10 K_amb) "
         "is sluggish; how close the product δ1·K comes to being all that matters.",
         (
@@ -527,7 +538,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "speed",
         "Path speed",
-        "5.17",
+        "Fig. 5.17",
         "With waviness, a lower ṡ_max (0.2, 0.1, 0.05 rad/s) tracks the force better; force "
         "is plotted against s, not time.",
         (
@@ -549,7 +560,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "tilt",
         "A surface orientation error and the dynamic velocity limit",
-        "8.2–8.7",
+        "Fig. 8.2–8.7",
         "On a surface rotated about its z axis, the dynamic velocity limit (8.1–8.8) cuts the "
         "force error by about 50 %; on the back-and-forth segment the error is constant on "
         "each pass (a ramp disturbance, 4.30), of opposite sign there and back.",
@@ -588,7 +599,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "stability",
         "Stability of the force loop",
-        "4.2–4.6",
+        "Fig. 4.2–4.6",
         "At R = 1 the loop is stable exactly for G > 1, with poles −1 and 1/2 at G = 1 (4.28); "
         "F has unit static gain (4.29); |S| reaches 60 dB at Nyquist for K_amb = 1000 N/m, "
         "G = 25, R = 1 (Fig. 4.6).",
@@ -598,7 +609,7 @@ FINDINGS: tuple[Finding, ...] = (
     Finding(
         "sensorless",
         "Sensorless force (ch. 6–7)",
-        "7.x, Table 7.1, (7.2)",
+        "Fig. 6.2–6.3, 7.3, Table 7.1, (7.2)",
         "The observer's estimate follows the true force; friction identified from unloaded "
         "motions; the weighted deadzone of (7.2).",
         (
