@@ -6,7 +6,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-from forcectl.cli.common import app
+from forcectl.cli.common import app, tidy_help
 
 for _group in (
     "tasks",
@@ -17,6 +17,7 @@ for _group in (
     "identify",
 ):  # in the order --help lists them
     importlib.import_module(f"forcectl.cli.{_group}")  # defining a command registers it
+tidy_help(app)
 
 __all__ = ["app", "main"]
 

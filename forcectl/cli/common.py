@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+import re
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -16,11 +18,70 @@ app = typer.Typer(
     help="Run declared force-controlled robot tasks (hierarchical QP every cycle).",
 )
 
+
+def _version(show: bool) -> None:
+    if show:
+        from importlib.metadata import version
+
+        typer.echo(f"forcectl {version('forcectl')}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """Run declared force-controlled robot tasks (hierarchical QP every cycle)."""
+
+
+def _no_flag_type(display: Callable[[Any, Any], str | None]) -> Callable[[Any, Any], str | None]:
+    """typer 0.29 prints a type after every option (``--quiet <bool>``); a flag takes no
+    value, so it gets none."""
+
+    def shown(option: Any, ctx: Any) -> str | None:
+        return None if getattr(option, "is_flag", False) else display(option, ctx)
+
+    return shown
+
+
+if hasattr(typer.core, "TyperOption") and hasattr(typer.core.TyperOption, "display_type_rich"):
+    typer.core.TyperOption.display_type_rich = _no_flag_type(  # type: ignore[method-assign,assignment]
+        typer.core.TyperOption.display_type_rich
+    )
+
+
+def unwrap(text: str | None) -> str | None:
+    """A docstring as one line per paragraph: the terminal wraps help text itself, so the
+    source's line breaks must not show."""
+    if text is None:
+        return None
+    paragraphs = re.split(r"\n\s*\n", inspect.cleandoc(text))
+    return "\n\n".join(" ".join(line.strip() for line in p.splitlines()) for p in paragraphs)
+
+
+def tidy_help(typer_app: typer.Typer) -> None:
+    """Every command's help from its docstring, unwrapped (``unwrap``); groups too."""
+    for info in typer_app.registered_commands:
+        if info.help is None and info.callback is not None:
+            info.help = unwrap(info.callback.__doc__)
+    for group in typer_app.registered_groups:
+        if group.typer_instance is not None:
+            tidy_help(group.typer_instance)
+
+
 TaskArg = Annotated[Path, typer.Argument(help="Task file (YAML).", show_default=False)]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option(
-        "--set", help="Override a field: dotted.key=value (repeatable).", show_default=False
+        "--set",
+        help="Override a field: dotted.key=value (repeatable).",
+        show_default=False,
+        metavar="KEY=VALUE",
     ),
 ]
 

@@ -19,10 +19,18 @@ from forcectl.cli.common import (
     progress_bar,
 )
 
+DEFAULT_TASK = Path("tasks/wipe_circle.yaml")
+
 
 @app.command()
 def run(
-    task: TaskArg = Path("tasks/wipe_circle.yaml"),
+    task: Annotated[
+        Path | None,
+        typer.Argument(
+            help=f"Task file (YAML); default: {DEFAULT_TASK} (said when used).",
+            show_default=False,
+        ),
+    ] = None,
     set_: SetOpt = None,
     results: ResultsOpt = Path("results"),
     solver: Annotated[
@@ -41,6 +49,9 @@ def run(
     from forcectl import api
     from forcectl.errors import ForcectlError
 
+    if task is None:
+        typer.echo(f"no task given: running the default, {DEFAULT_TASK}", err=True)
+        task = DEFAULT_TASK
     try:
         compiled = api.load(task, set_ or [])
         backend = api.backend(solver or compiled.task.spec.solver)

@@ -21,7 +21,7 @@ from typing import Any
 import yaml
 
 from forcectl.errors import ForcectlError, SpecError
-from forcectl.series.keys import check_key, nearest
+from forcectl.spec.keys import check_key, nearest
 from forcectl.spec.load import LoadedTask, load_task
 from forcectl.stack import CompiledTask, compile_task
 

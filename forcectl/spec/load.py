@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -11,7 +12,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from forcectl.constraints import CONSTRAINTS
-from forcectl.errors import SpecError
+from forcectl.errors import ForcectlError, SpecError
+from forcectl.spec.keys import check_key
 from forcectl.spec.robot import RobotSpec
 from forcectl.spec.task import TaskSpec
 from forcectl.spec.yamlload import LocatedDocument, Location, format_loc, load_yaml
@@ -103,7 +105,8 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
     """Apply ``dotted.key=value`` (value parsed as YAML) to raw task data in place.
 
     List items are addressed by index, or by ``name`` for phases, or by constraint type
-    inside a stack level: ``phases.wipe.stack.3.force.reference=2``.
+    inside a stack level: ``phases.wipe.stack.3.force.reference=2`` (or ``…stack.3.0.
+    reference=2``: a stack item's fields are its parameters either way).
     """
     if "=" not in assignment:
         raise SpecError(f"--set {assignment!r}: expected dotted.key=value")
@@ -116,7 +119,10 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
     if not parts:
         raise SpecError(f"--set {assignment!r}: empty key")
     node: Any = data
+    skip = -1
     for i, part in enumerate(parts):
+        if i == skip:
+            continue
         last = i == len(parts) - 1
         where = ".".join(parts[: i + 1])
         if isinstance(node, list):
@@ -127,12 +133,16 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
                 node[index] = value
                 return
             item = node[index]
-            if isinstance(item, str):  # bare constraint name: give it a params mapping
+            if isinstance(item, str) and item in CONSTRAINTS:  # a bare name: give it params
                 node[index] = item = {item: {}}
-            if isinstance(item, dict) and len(item) == 1 and part in CONSTRAINTS:
-                if item[part] is None:
-                    item[part] = {}
-                item = item[part]
+            if isinstance(item, dict) and len(item) == 1:
+                ((tag, params),) = item.items()
+                if tag in CONSTRAINTS:  # a stack item, by type or by index: its parameters
+                    if params is None:
+                        item[tag] = params = {}
+                    item = params
+                    if i + 1 < len(parts) - 1 and parts[i + 1] == tag:
+                        skip = i + 1  # ``stack.3.0.force.reference``: the type, again
             node = item
         elif isinstance(node, dict):
             if last:
@@ -162,11 +172,30 @@ def load_robot(path: Path) -> tuple[RobotSpec, LocatedDocument]:
     return validate(RobotSpec, doc), doc
 
 
+def _check_keys(doc: LocatedDocument, overrides: Sequence[str]) -> None:
+    """Every ``--set`` key addresses something a task may hold (``spec.keys``), checked on
+    the file as written: an unknown key is the command line's error, not the file's, and
+    names the nearest valid key (or the phases). A file that does not validate by itself
+    is left to ``validate`` to report."""
+    try:
+        base = TaskSpec.model_validate(copy.deepcopy(doc.data))
+    except ValidationError:
+        return
+    for assignment in overrides:
+        key = assignment.partition("=")[0].strip()
+        try:
+            check_key(base, key)
+        except ForcectlError as exc:
+            raise SpecError(f"--set {assignment!r}: {exc}") from None
+
+
 def load_task(path: str | Path, overrides: Sequence[str] = ()) -> LoadedTask:
     """Read, override and validate a task file and the robot file it names."""
     path = Path(path)
     doc = load_yaml(path)
     data = doc.data
+    if overrides:
+        _check_keys(doc, overrides)
     for assignment in overrides:
         if not isinstance(data, dict):
             break

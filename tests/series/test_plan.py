@@ -12,7 +12,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from forcectl.errors import ForcectlError
-from forcectl.series.keys import check_key
 from forcectl.series.plan import (
     Axis,
     SweepPlan,
@@ -22,6 +21,7 @@ from forcectl.series.plan import (
     short_keys,
     yaml_text,
 )
+from forcectl.spec.keys import check_key
 from forcectl.spec.load import load_task
 from tests.locations import TASKS
 

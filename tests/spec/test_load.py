@@ -214,9 +214,21 @@ def test_an_override_that_breaks_the_task_points_at_the_file():
     with pytest.raises(SpecError) as info:
         load_task(WIPE, [f"{FORCE}.delta1=-1"])
     assert str(info.value).startswith(f"{WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.delta1: ")
+
+
+def test_an_unknown_set_key_is_the_command_lines_error_with_the_nearest_key():
+    """Not the file's: no file line; the nearest valid name at the level that failed, or
+    the names there when none is near."""
     with pytest.raises(SpecError) as info:
-        load_task(WIPE, [f"{FORCE}.gain=2"])
-    assert str(info.value) == f"{WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.gain: unknown key"
+        load_task(WIPE, [f"{FORCE}.refrence=2"])
+    assert str(info.value) == (
+        f"--set '{FORCE}.refrence=2': no key 'refrence' in {FORCE} (did you mean 'reference'?)"
+    )
+    with pytest.raises(SpecError, match=r"no item 'wip' in phases \(did you mean 'wipe'\?\)"):
+        load_task(WIPE, ["phases.wip.timeout=5"])
+    with pytest.raises(SpecError) as info:
+        load_task(WIPE, ["phases.polish.timeout=5"])
+    assert "home, approach, wipe, retract" in str(info.value)
 
 
 def test_validate_with_set_on_the_command_line():
@@ -376,3 +388,14 @@ def test_unstable_small_stiffness_ratio_on_the_command_line():
         f"error: {WIPE}:{FORCE_LINE}: phases[2].stack[3][0].force.delta1: "
     )
     assert len(result.stderr.splitlines()) == 1
+
+
+def test_a_stack_item_by_index_reaches_its_parameters():
+    """``stack.3.0.delta1``, ``stack.3.0.force.delta1`` and ``stack.3.force.delta1`` are the
+    same field (the file writes the item ``{force: {…}}``)."""
+    for key in (
+        "phases.2.stack.3.0.delta1",
+        "phases.wipe.stack.3.0.force.delta1",
+        f"{FORCE}.delta1",
+    ):
+        assert load_task(WIPE, [f"{key}=0.3"]).spec.phases[2].stack[3][0].delta1 == 0.3

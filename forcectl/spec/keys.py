@@ -32,12 +32,17 @@ def check_key(spec: BaseModel, key: str) -> None:
         if isinstance(node, list | tuple):
             item = _item(node, part)
             if item is None:
-                names = [str(k) for k in range(len(node))] + _item_names(node)
-                raise ForcectlError(f"no item {part!r} in {here}{nearest(part, names)}")
+                names = _item_names(node)
+                hint = nearest(part, [str(k) for k in range(len(node))] + names)
+                if not hint and names:
+                    hint = f" (it has {', '.join(names)})"
+                raise ForcectlError(f"no item {part!r} in {here}{hint}")
             node, model = item, type(item) if isinstance(item, BaseModel) else None
         elif isinstance(node, BaseModel) or (node is None and model is not None):
             cls = type(node) if isinstance(node, BaseModel) else model
             assert cls is not None
+            if part not in cls.model_fields and part == getattr(node, "type", None):
+                continue  # ``stack.3.0.force.reference``: the item's type, after its index
             if part not in cls.model_fields:
                 raise ForcectlError(f"no key {part!r} in {here}{nearest(part, cls.model_fields)}")
             node = getattr(node, part) if isinstance(node, BaseModel) else None
