@@ -545,7 +545,7 @@ FINDINGS: tuple[Finding, ...] = (
             Study(
                 "speed",
                 "wipe_circle.yaml",
-                (f"scene.waviness={WAVY}",),
+                (f"scene.waviness={WAVY}", "phases.wipe.timeout=300"),  # 2π/0.05 = 126 s
                 axes=(
                     (
                         "phases.wipe.stack.2.path_limits.sd_max",
