@@ -178,6 +178,17 @@ def _limit_lines(lim: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _made_by(made_by: dict[str, str]) -> str:
+    """forcectl's version and commit, and the packages', as one line."""
+    if not made_by:
+        return "made by: not recorded (a log written before forcectl recorded it)"
+    head = f"forcectl {made_by.get('forcectl', '?')}"
+    if made_by.get("commit"):
+        head += f" (commit `{made_by['commit']}`)"
+    rest = ", ".join(f"{k} {v}" for k, v in made_by.items() if k not in ("forcectl", "commit"))
+    return f"made by: {head}; {rest}"
+
+
 def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     """Compute metrics, draw figures, write summary.json and report.md; return the metrics."""
     log = log if log is not None else read_log(run_dir / "log.mcap")
@@ -187,6 +198,13 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     budget = float(config.get("cycle_time", 0.004))
     figures = all_figures(log, run_dir, budget)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
+    overrides = json.loads(task.get("overrides", "[]") or "[]")
+    made_by = dict(log.metadata.get("provenance", {}))
+    metrics["provenance"] = {
+        "solver": config.get("solver"),
+        "overrides": overrides,
+        **made_by,
+    }
     outcome = metrics["outcome"]
     doc = Document(f"forcectl run: {task.get('name', run_dir.name)}")
     doc.bullets(
@@ -196,6 +214,8 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
             + (f": {outcome['message']}" if outcome.get("message") else ""),
             f"solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
             f"contact peak: {fmt(metrics['contact_peak'])} N",
+            "overrides: " + (", ".join(f"`--set {o}`" for o in overrides) or "none"),
+            _made_by(made_by),
         ]
     )
     if outcome.get("status") not in ("completed", ""):

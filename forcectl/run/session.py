@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.errors import ForcectlError
+from forcectl.provenance import provenance
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
@@ -100,6 +101,7 @@ def run_task(
             },
         )
         log.metadata("config", {"resolved": json.dumps(resolved)})
+        log.metadata("provenance", provenance())
         log.metadata(
             "robot",
             {

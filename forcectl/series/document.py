@@ -22,7 +22,7 @@ from forcectl.series.executors import RunReport
 from forcectl.series.figures import OVERLAYS, Curve, Series, metric_figure
 from forcectl.series.plan import Point, SweepPlan, safe_name, short_keys, yaml_text
 
-SKIPPED = ("task", "events", "warnings", "outcome")
+SKIPPED = ("task", "events", "warnings", "outcome", "provenance")
 """summary.json entries that are not metrics (the outcome has its own columns)."""
 TIMINGS = ("wall_time", "compute_time.*")
 """Fields that are timings (patterns): the machine's, not the run's."""
