@@ -94,4 +94,5 @@ def summarise_run(run: BackendRun) -> dict[str, Any]:
         "limits": m.get("limits", {}),
         "solve_time": m["compute_time"]["solve"],
         "cycle_time": m["compute_time"]["cycle"],
+        "cycle_budget": float(run.log.task.get("cycle_time", 0.004)),
     }

@@ -17,27 +17,60 @@ from forcectl.solvers import backend_info, unavailable_solvers
 
 OPEN_HEADER = [
     "backend",
-    "median µs",
-    "p99 µs",
-    "max µs",
+    "median [µs]",
+    "p99 [µs]",
+    "max [µs]",
     "failed",
     "not honoured",
     "agree",
     "worse",
     "better",
-    "max |Δu|",
+    "max |Δu| [u]",
     "first worse at",
 ]
 CLOSED_HEADER = [
     "backend",
     "outcome",
-    "force err N",
-    "path err mm",
-    "q margin rad",
+    "force err [N]",
+    "path err [mm]",
+    "q margin [rad]",
     "max q̈/q̈max",
-    "solve µs med/p99",
-    "cycle µs med/p99",
+    "solve med/p99 [µs]",
+    "cycle med/p99 [µs]",
 ]
+LIMIT_SLACK = 1e-6
+"""A ratio above 1 + this is a broken limit (the QP's feasibility tolerance is below)."""
+
+
+def budget_notes(times: dict[str, dict[str, float]], budget: float, what: str) -> list[str]:
+    """A line per backend whose median or p99 ``what`` time [s] exceeds the cycle."""
+    out = []
+    for name, t in times.items():
+        over = [(k, t[k]) for k in ("median", "p99") if t.get(k) is not None and t[k] > budget]
+        if over:
+            worst = ", ".join(f"{k} {fmt_us(v)} µs" for k, v in over)
+            out.append(
+                f"`{name}`: {what} {worst} exceeds the {fmt_us(budget)} µs cycle: it could not "
+                "run in real time here"
+            )
+    return out
+
+
+def limit_notes(backends: dict[str, dict[str, Any]]) -> list[str]:
+    """A line per backend that completed its run but broke a joint limit on the way."""
+    out = []
+    for name, b in backends.items():
+        lim = b["limits"]
+        broken = [
+            f"{label} up to {fmt(lim[key], digits=3)} × its limit"
+            for key, label in (("velocity_max_ratio", "q̇"), ("acceleration_max_ratio", "q̈"))
+            if lim.get(key) is not None and lim[key] > 1 + LIMIT_SLACK
+        ]
+        if lim.get("position_min_margin") is not None and lim["position_min_margin"] < 0:
+            broken.append(f"q {fmt(-lim['position_min_margin'], digits=3)} rad past a limit")
+        if broken and b["outcome"] == "completed":
+            out.append(f"`{name}` completed but broke a limit: {'; '.join(broken)}")
+    return out
 
 
 def _semantics(doc: Document, names: Sequence[str]) -> None:
@@ -124,7 +157,15 @@ def open_loop_document(
         ]
     )
     doc.table(OPEN_HEADER, rows)
+    budget = float(summary.get("cycle_time", 0.004))
+    doc.bullets(
+        budget_notes({n: b["time"] for n, b in summary["backends"].items()}, budget, "solve")
+    )
     doc.paragraph(
+        "*not honoured*: solves whose backend reported `hierarchy_not_honoured` (it knows "
+        "its answer may break strict priority; a non-strict backend says so every time). "
+        "*max |Δu|*: the largest difference from the reference's solution over the problems, "
+        "in the units of u = [q̈; s̈] (rad/s², and the unit of s per s²). "
         "*agree*: problems where every level's residual equals the reference's. At the first "
         "level that differs, the backend is *worse* (it left the reference's hierarchy there) "
         "or *better*: the reference was not optimal there (worth a report), or the backend "
@@ -207,6 +248,14 @@ def closed_loop_document(
         "smallest distance to a joint limit; *max q̈/q̈max*: above 1, an acceleration limit "
         "was broken."
     )
+    first = summary["backends"][runs[0].backend] if runs else {}
+    budget = float(first.get("cycle_budget", 0.004))
+    warnings = limit_notes(summary["backends"]) + budget_notes(
+        {n: b["cycle_time"] for n, b in summary["backends"].items()}, budget, "cycle"
+    )
+    if warnings:
+        doc.section("Warnings")
+        doc.bullets(warnings)
     doc.bullets(_run_notes(name, b) for name, b in summary["backends"].items())
     _semantics(doc, list(summary["backends"]))
     doc.section("Figures")

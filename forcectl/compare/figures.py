@@ -52,22 +52,35 @@ def agreement_figure(stacks: Sequence[StackReplay], path: Path, tol: float) -> N
         ax.axhline(tol, color="k", lw=0.8, ls=":")
         ax.set_yscale("log")
         ax.set_ylim(bottom=1e-12)
-        ax.set_xticks(levels + 0.4 - width / 2, stack.level_names, fontsize=7)
+        labels = [name.replace(")+", ")+\n") for name in stack.level_names]  # one per line
+        ax.set_xticks(levels + 0.4 - width / 2, labels, fontsize=7)
         ax.set_title(
             f"phase '{stack.phase}': largest residual excess over the reference", fontsize=9
         )
         ax.set_ylabel("row units")
         ax.grid(alpha=0.3, axis="y")
-    axes[0, 0].legend(fontsize=7, ncol=len(stacks[0].backends) if stacks else 1)
-    save_figure(fig, path)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / fig.get_figheight()))  # 0.35 in: the legend
+    fig.legend(handles, labels, loc="upper center", ncol=max(len(labels), 1), fontsize=7)
+    fig.savefig(path, dpi=110)  # the legend above the panels, never over a bar
+    pyplot().close(fig)
+
+
+def contact_time(run: BackendRun) -> float:
+    """When the run's tool first touches (true force > 0) [s]; 0 if it never does."""
+    f = run.log.column("/force", "true")
+    touched = np.nonzero(f > 0)[0]
+    return float(run.log.column("/force", "t")[touched[0]]) if touched.size else 0.0
 
 
 def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
-    """True normal force against time for every backend on one plot, with the target."""
+    """True normal force of every backend against the time since its own first contact:
+    the backends reach the surface at different times (a slower approach, a stall), and
+    what is compared is the force control from contact on."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 3.8))
-    for run in runs:
-        t = run.log.column("/force", "t")
+    for k, run in enumerate(runs):
+        t = run.log.column("/force", "t") - contact_time(run)
         ax.plot(
             t,
             run.log.column("/force", "true"),
@@ -75,8 +88,6 @@ def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
             color=backend_info(run.backend).color,
             label=run.backend,
         )
-    for k, run in enumerate(runs):  # phases start at different times for each backend
-        t = run.log.column("/force", "t")
         first = k == 0
         ax.plot(
             t,
@@ -96,6 +107,7 @@ def force_overlay(runs: Sequence[BackendRun], path: Path) -> None:
         )
         ax.plot(t, run.log.column("/force", "upper"), color="k", lw=0.5, ls=":")
     _finish_overlay(ax, "true normal force [N]")
+    ax.set_xlabel("t − t_contact [s] (each run's first contact at 0)")
     save_figure(fig, path)
 
 

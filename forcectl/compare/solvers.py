@@ -60,7 +60,8 @@ def replay_recorded(
     """Replay every ``stride``-th problem recorded in ``target`` (a run folder or its
     ``log.mcap``) through ``names``; returns the open-loop summary and the replays."""
     log_path = target / "log.mcap" if target.is_dir() else target
-    recorded = read_log(log_path).problems()
+    log = read_log(log_path)
+    recorded = log.problems()
     if not recorded:
         raise ForcectlError(
             f"{log_path}: no /problem channel in this log; record the problems with "
@@ -75,6 +76,7 @@ def replay_recorded(
     stacks = replay(problems, names, step)
     summary = summarise(stacks)
     summary["source"] = str(log_path)
+    summary["cycle_time"] = float(log.task.get("cycle_time", 0.004))
     summary["stride"] = stride
     summary["unavailable"] = unavailable_solvers()
     return summary, stacks
