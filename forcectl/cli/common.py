@@ -153,10 +153,10 @@ def table(title: str, header: list[str], rows: list[list[str]]) -> Any:
 
 def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
 
-    from forcectl.report.document import PHASE_HEADER, phase_rows
+    from forcectl.report.document import phase_table
 
     out = console()
-    out.print(table(f"{out_dir.name}: {status}", PHASE_HEADER, phase_rows(metrics)))
+    out.print(table(f"{out_dir.name}: {status}", *phase_table(metrics)))
     ct = metrics["compute_time"]
     out.print(
         "compute per cycle [µs]: "

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from forcectl.estimation.friction import save_friction
+from forcectl.estimation.friction import FrictionModel, save_friction
 from forcectl.estimation.identification import FrictionFit
 from forcectl.identify.workflow import Identification
 from forcectl.report.document import Document, fmt
@@ -54,14 +54,29 @@ def _reconstruction_figure(ident: Identification, path: Path, joint: int) -> Non
     fig, ax = plt.subplots(figsize=(9, 3.4))
     ax.plot(t, ident.tau[stretch, joint], color="tab:blue", lw=1, label="τ measured")
     ax.plot(t, fit.tau_model[stretch, joint], color="tab:green", lw=1, label="τ reconstructed")
-    ax.set_xlabel("t − t₀ [s]")
+    ax.set_xlabel("t − t₀ [s] (t₀: the first sample used)")
     ax.set_ylabel(f"{fit.model.joints[joint]} torque [N·m]")
     twin = ax.twinx()
     twin.plot(t, ident.qd[stretch, joint], color="tab:red", lw=0.8, label="q̇")
     twin.set_ylabel("q̇ [rad/s]")
-    ax.legend(loc="upper left", fontsize=8)
+    handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+    ax.legend(handles=handles, loc="upper left", fontsize=8)  # both axes' lines
     ax.grid(alpha=0.3)
     save_figure(fig, path)
+
+
+TRUTH_HEADER = ["joint", *(f"{p} true / fitted (error)" for p in PARAMETERS)]
+
+
+def truth_rows(fitted: FrictionModel, truth: FrictionModel) -> list[list[str]]:
+    rows = []
+    for i, name in enumerate(fitted.joints):
+        cells = [name]
+        for true, got in zip(truth.theta[i], fitted.theta[i], strict=True):
+            error = f"{100 * (got - true) / abs(true):+.2f} %" if true else "–"
+            cells.append(f"{true:.4f} / {got:.4f} ({error})")
+        rows.append(cells)
+    return rows
 
 
 def _data(ident: Identification) -> dict[str, Any]:
@@ -73,6 +88,12 @@ def _data(ident: Identification) -> dict[str, Any]:
         "accelerations": ident.accelerations,
         "samples": len(ident.t),
         "deadzone_weighted": fit.deadzone,
+        "true_friction": None
+        if ident.truth is None
+        else {
+            n: dict(zip(PARAMETERS, map(float, ident.truth.theta[i]), strict=True))
+            for i, n in enumerate(ident.truth.joints)
+        },
         "joints": {
             name: {
                 "two_sigma": float(fit.two_sigma[i]),
@@ -123,6 +144,13 @@ def write_identification(
             for i, name in enumerate(fit.model.joints)
         ],
     )
+    if ident.truth is not None:
+        doc.section("Against the simulator's true friction (recorded in the log)")
+        doc.table(TRUTH_HEADER, truth_rows(fit.model, ident.truth))
+        doc.paragraph(
+            "Relative error of each parameter, fitted against true; a parameter the motions "
+            "did not excite (a large standard error above) may be far off without harm."
+        )
     doc.section("Figures")
     doc.figure(
         "error.png",

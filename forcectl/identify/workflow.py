@@ -14,12 +14,14 @@ accelerations has them differentiated from the velocities (zero phase, see
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from forcectl.estimation.friction import FrictionModel
 from forcectl.estimation.identification import (
     FrictionFit,
     IdentificationError,
@@ -43,6 +45,8 @@ class Identification:
     tau: np.ndarray
     accelerations: str
     """``logged`` or ``differentiated``."""
+    truth: FrictionModel | None = None
+    """The simulator's friction, in the fit's joint order, when the log records it."""
 
 
 def _robot_file(log_meta: dict[str, dict[str, str]], log_path: Path) -> Path:
@@ -124,4 +128,17 @@ def identify_log(
         & np.isfinite(q).all(axis=1)
     )
     fit = identify_friction(RobotDynamics(model), q[keep], qd[keep], qdd[keep], tau[keep])
-    return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how)
+    truth = _true_friction(log.metadata, list(fit.model.joints))
+    return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how, truth)
+
+
+def _true_friction(meta: dict[str, dict[str, str]], joints: list[str]) -> FrictionModel | None:
+    """The friction a simulated run used (its log's ``true_friction``), if recorded."""
+    record = meta.get("true_friction")
+    if not record:
+        return None
+    try:
+        model = FrictionModel(tuple(json.loads(record["joints"])), json.loads(record["theta"]))
+    except (KeyError, TypeError, ValueError):
+        return None
+    return model.for_joints(joints)

@@ -112,7 +112,7 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
         force = p.get("force", {})
         rows.append(
             [
-                name,
+                name if p.get("cycles", 1) else f"{name} (no cycle)",
                 fmt(p["duration"]),
                 _target(force),
                 fmt(force.get("steady_mean")),
@@ -150,16 +150,33 @@ _OBSERVER_KEYS = (
 )
 
 
+def is_observer_run(metrics: dict[str, Any]) -> bool:
+    """The force was estimated (``sensing: observer``): the summary has the true force."""
+    if metrics.get("sensing") == "observer":
+        return True
+    return any("true_steady_mean" in p.get("force", {}) for p in metrics["phases"].values())
+
+
 def phase_table(metrics: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """The report's phase table: ``PHASE_HEADER`` and ``phase_rows``, and, when the force
-    was estimated (``sensing: observer``), the true force's columns (``OBSERVER_HEADER``)."""
+    """The phase table of the report and the terminal: ``PHASE_HEADER`` and ``phase_rows``;
+    when the force was estimated (``sensing: observer``) its columns say so, and the true
+    force's columns follow (``OBSERVER_HEADER``)."""
     rows = phase_rows(metrics)
-    phases = list(metrics["phases"].values())
-    if not any("true_steady_mean" in p.get("force", {}) for p in phases):
+    if not is_observer_run(metrics):
         return PHASE_HEADER, rows
-    for row, p in zip(rows, phases, strict=True):
+    header = [
+        "phase",
+        "time [s]",
+        "f ref (bounds) [N]",
+        "est. steady f [N]",
+        "est. steady |e| [N]",
+        "est. e RMS [N]",
+        "est. f peak [N]",
+        "path err [mm]",
+    ]
+    for row, p in zip(rows, metrics["phases"].values(), strict=True):
         row += [fmt(p.get("force", {}).get(key)) for key in _OBSERVER_KEYS]
-    return PHASE_HEADER + OBSERVER_HEADER, rows
+    return header + OBSERVER_HEADER, rows
 
 
 COMPUTE_HEADER = ["part", "median [µs]", "p99 [µs]", "max [µs]"]
@@ -176,6 +193,14 @@ def _limit_lines(lim: dict[str, Any]) -> list[str]:
             f"ṡ: min {fmt(lim['sd_min'])}, largest excess over ṡ_max {fmt(lim['sd_max_excess'])}"
         )
     return lines
+
+
+def _contact_line(metrics: dict[str, Any]) -> str:
+    """The contact peak, over the phases with a force target; said plainly when none has."""
+    if not any("force" in p for p in metrics["phases"].values()):
+        return "contact peak: no phase controls the force"
+    what = " (estimated)" if is_observer_run(metrics) else ""
+    return f"contact peak{what}: {fmt(metrics['contact_peak'])} N"
 
 
 def _made_by(made_by: dict[str, str]) -> str:
@@ -213,7 +238,7 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
             f"outcome: **{outcome.get('status') or 'unknown'}** (exit {outcome.get('exit_code')})"
             + (f": {outcome['message']}" if outcome.get("message") else ""),
             f"solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
-            f"contact peak: {fmt(metrics['contact_peak'])} N",
+            _contact_line(metrics),
             "overrides: " + (", ".join(f"`--set {o}`" for o in overrides) or "none"),
             _made_by(made_by),
         ]

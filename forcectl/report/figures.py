@@ -20,26 +20,35 @@ def pyplot() -> Any:
     return plt
 
 
+MIN_LABELLED_SPAN = 0.04
+"""With many phases, only those wider than this fraction of the time axis are named."""
+
+
 def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
-    """Shade alternate phases; name each at the top, staggered so short phases stay legible."""
+    """Shade alternate phases; name each at the top, staggered so short phases stay legible
+    (with more than 8, the narrow ones go unnamed rather than overlap)."""
     if not t.size:
         return
     start = 0
     colors = ["#f2f2f2", "#ffffff"]
     k = 0
+    total = max(float(t[-1] - t[0]), 1e-9)
+    crowded = len(set(phases)) > 8
     for i in range(1, len(phases) + 1):
         if i == len(phases) or phases[i] != phases[start]:
             ax.axvspan(t[start], t[i - 1], color=colors[k % 2], zorder=0, lw=0)
-            ax.text(
-                t[start],
-                0.99 - 0.07 * (k % 3),
-                f" {phases[start]}",
-                transform=ax.get_xaxis_transform(),
-                va="top",
-                fontsize=7,
-                color="0.35",
-                clip_on=True,
-            )
+            narrow = (t[i - 1] - t[start]) / total < MIN_LABELLED_SPAN
+            if not (crowded and narrow):
+                ax.text(
+                    t[start],
+                    0.99 - 0.07 * (k % 3),
+                    f" {phases[start]}",
+                    transform=ax.get_xaxis_transform(),
+                    va="top",
+                    fontsize=7,
+                    color="0.35",
+                    clip_on=True,
+                )
             k += 1
             start = i
 
@@ -230,14 +239,25 @@ def tangential_force_figure(log: RunLog, path: Path) -> bool:
     return True
 
 
+def _has_force(log: RunLog) -> bool:
+    f = np.concatenate([log.column("/force", "measured"), log.column("/force", "true")])
+    return bool(np.any(np.abs(f[np.isfinite(f)]) > 0))
+
+
+def _has_path(log: RunLog) -> bool:
+    return bool(log.column("/path", "t").size)
+
+
 def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, str]]:
-    """Write every figure; returns (file name, caption) pairs."""
+    """Write the figures that apply to the run (no force, no path: no such figure);
+    returns (file name, caption) pairs."""
     figures = [
         (
             "force.png",
             "Normal force with reference and bounds (cf. Fig. 5.4, 5.8); with sensing: "
             "observer, the estimate the controller used and the true force.",
             force_figure,
+            _has_force,
         ),
         (
             "normal_position.png",
@@ -245,17 +265,20 @@ def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, st
             "it; in force-controlled phases, the penetration and the force it means at K_amb "
             "(cf. Fig. 5.3, 5.7).",
             normal_position_figure,
+            _has_path,
         ),
         (
             "path_speed.png",
             "Path speed ṡ against the planner's ṡ_ref and ṡ_max, and ṡ − ṡ_ref.",
             path_speed_figure,
+            _has_path,
         ),
     ]
     out = []
-    for name, caption, fn in figures:
-        fn(log, out_dir / name)
-        out.append((name, caption))
+    for name, caption, fn, applies in figures:
+        if applies(log):
+            fn(log, out_dir / name)
+            out.append((name, caption))
     if tangential_force_figure(log, out_dir / "force_tangential.png"):
         out.append(
             (

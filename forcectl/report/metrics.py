@@ -139,6 +139,22 @@ def compute_metrics(log: RunLog) -> dict[str, Any]:
     }
 
 
+def _with_empty_phases(log: RunLog, phases: dict[str, Any]) -> dict[str, Any]:
+    """Every phase of the task in its order: one that ended before its first cycle (a
+    joint move already at its target) is there too, with ``cycles`` 0."""
+    names = [p.get("name") for p in log.task.get("phases", []) if isinstance(p, dict)]
+    if not names or any(n not in names for n in phases):
+        return phases
+    started = [e["phase"] for e in log.events if e["kind"] == "phase_start"]
+    out = {}
+    for name in names:
+        if name in phases:
+            out[name] = phases[name]
+        elif name in started:  # ran, for no cycle
+            out[name] = {"duration": 0.0, "cycles": 0}
+    return out
+
+
 def run_metrics(log: RunLog) -> dict[str, Any]:
     """Everything ``summary.json`` holds, per phase and for the whole run."""
     t = log.column("/force", "t")
@@ -181,10 +197,16 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
         (p["force"]["peak"] for p in out_phases.values() if "force" in p), default=0.0
     )
     outcome = log.metadata.get("outcome", {})
+    code = str(outcome.get("exit_code", ""))
     return {
-        "outcome": {k: outcome.get(k, "") for k in ("status", "exit_code", "message")},
-        "phases": out_phases,
+        "outcome": {
+            "status": outcome.get("status", ""),
+            "exit_code": int(code) if code.lstrip("-").isdigit() else None,
+            "message": outcome.get("message", ""),
+        },
+        "phases": _with_empty_phases(log, out_phases),
         "contact_peak": contact_peak,
+        "sensing": "observer" if observer else "ideal",
         "limits": limit_margins(log),
         "solver_status": status_counts(statuses),
         "compute_time": compute_metrics(log),

@@ -102,6 +102,15 @@ def run_task(
         )
         log.metadata("config", {"resolved": json.dumps(resolved)})
         log.metadata("provenance", provenance())
+        truth = task.sensing.true_friction
+        if truth is not None:  # the simulator's friction: identify-friction compares with it
+            log.metadata(
+                "true_friction",
+                {
+                    "joints": json.dumps(list(truth.joints)),
+                    "theta": json.dumps(truth.theta.tolist()),
+                },
+            )
         log.metadata(
             "robot",
             {

@@ -233,7 +233,7 @@ def _kept(points: Sequence[Any], out_dir: Path, stored: dict[str, Any]) -> dict[
             kept[point.label] = RunReport(
                 point.label,
                 outcome["status"],
-                int(outcome.get("exit_code", 0)),
+                int(outcome.get("exit_code") or 0),
                 str(outcome.get("message", "")),
                 summary,
                 run_dir,

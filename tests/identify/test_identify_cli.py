@@ -66,6 +66,23 @@ def test_identified_parameters_and_two_sigma(identified):
         assert (out_dir / name).stat().st_size > 0
 
 
+def test_the_report_compares_with_the_true_friction_the_run_used(identified):
+    """In simulation the log records the simulator's friction; the report and identify.json
+    set it beside the fit (the truth read here independently, from the robot's file)."""
+    friction, out_dir, _ = identified
+    data = json.loads((out_dir / "identify.json").read_text())
+    truth = TRUE.for_joints(list(data["joints"]))
+    for i, name in enumerate(truth.joints):
+        recorded = data["true_friction"][name]
+        np.testing.assert_allclose(
+            [recorded[k] for k in ("d_p", "tc_p", "d_n", "tc_n")], truth.theta[i], rtol=1e-12
+        )
+    report = (out_dir / "report.md").read_text()
+    assert "## Against the simulator's true friction (recorded in the log)" in report
+    first = truth.joints[0]
+    assert f"| {first} | {truth.theta[0][0]:.4f} / " in report
+
+
 def test_sensorless_wipe_on_the_identified_friction_holds_3_n(identified, tmp_path: Path):
     friction, _, _ = identified
     task = load(

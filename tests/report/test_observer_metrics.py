@@ -110,7 +110,15 @@ def test_observer_runs_get_the_true_force_and_ideal_runs_do_not() -> None:
     header, rows = phase_table(ideal)
     assert header == PHASE_HEADER and all(len(r) == len(PHASE_HEADER) for r in rows)
     header, rows = phase_table(observer)
-    assert header == PHASE_HEADER + OBSERVER_HEADER
+    assert len(header) == len(PHASE_HEADER + OBSERVER_HEADER)
+    assert header[len(PHASE_HEADER) :] == OBSERVER_HEADER
+    # the estimate's columns say they are the estimate's
+    assert [h for h in header[: len(PHASE_HEADER)] if h.startswith("est.")] == [
+        "est. steady f [N]",
+        "est. steady |e| [N]",
+        "est. e RMS [N]",
+        "est. f peak [N]",
+    ]
     wipe_row = rows[1]
     assert wipe_row[len(PHASE_HEADER) :] == ["3", "0", "0.05", "0.05"]
     assert rows[0][len(PHASE_HEADER) :] == ["–"] * 4  # the approach has no force target
