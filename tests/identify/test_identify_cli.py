@@ -69,7 +69,7 @@ def test_identified_parameters_and_two_sigma(identified):
 def test_the_report_compares_with_the_true_friction_the_run_used(identified):
     """In simulation the log records the simulator's friction; the report and identify.json
     set it beside the fit (the truth read here independently, from the robot's file)."""
-    friction, out_dir, _ = identified
+    _, out_dir, _ = identified
     data = json.loads((out_dir / "identify.json").read_text())
     truth = TRUE.for_joints(list(data["joints"]))
     for i, name in enumerate(truth.joints):
