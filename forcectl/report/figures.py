@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -70,8 +71,11 @@ def _time_axes(ax: Any, log: RunLog, topic: str, series: list[Series], ylabel: s
 
 
 def save_figure(fig: Any, path: Path) -> None:
-    """Lay out, write at 110 dpi, close."""
-    fig.tight_layout()
+    """Lay out, write at 110 dpi, close. matplotlib's layout warnings (a legend too wide to
+    fit beside the axes) would reach the user's terminal: the figure is written anyway."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        fig.tight_layout()
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
 
