@@ -23,6 +23,7 @@ import numpy as np
 
 from forcectl.bench.stacks import generated_stack
 from forcectl.compare.replay import StackReplay, replay
+from forcectl.run.loop import RunProgress
 from forcectl.run.session import run_task
 from forcectl.solvers import HierarchicalProblem
 from forcectl.stack import CompiledTask
@@ -56,9 +57,9 @@ def recorded(
     for task in tasks:
         name = task.task.path.stem
 
-        def step(t: float, index: int, phase: str, name: str = name) -> None:
+        def step(where: RunProgress, name: str = name) -> None:
             if progress is not None:
-                progress(f"record {name}", t)
+                progress(f"record {name}", where.t)
 
         result = run_task(task, out_dir / "runs", progress=step, record_problems=True)
         problems = [(phase, problem) for _, phase, problem in result.log.problems()]

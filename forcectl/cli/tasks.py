@@ -48,6 +48,7 @@ def run(
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
     from forcectl import api
     from forcectl.errors import ForcectlError
+    from forcectl.run.loop import RunProgress
 
     if task is None:
         typer.echo(f"no task given: running the default, {DEFAULT_TASK}", err=True)
@@ -63,8 +64,17 @@ def run(
     n_phases = len(compiled.phases)
     with progress_bar(quiet, compiled.phases[0].name, n_phases) as show:
 
-        def progress(t: float, index: int, name: str) -> None:
-            show(name, f"phase {index + 1}/{n_phases}  t = {t:6.2f} s", index + 1)
+        def progress(where: RunProgress) -> None:
+            done = where.phase_index + (where.fraction or 0.0)
+            if where.stage != "simulating":
+                show(where.stage, f"t = {where.t:.2f} s simulated", n_phases)
+                return
+            share = f" {100 * where.fraction:3.0f} %" if where.fraction is not None else ""
+            show(
+                where.phase,
+                f"phase {where.phase_index + 1}/{n_phases}{share}  t = {where.t:6.2f} s",
+                done,
+            )
 
         try:
             result = api.run(

@@ -15,6 +15,7 @@ from typing import Any
 
 from forcectl.compare.replay import REFERENCE
 from forcectl.recording.reader import RunLog
+from forcectl.run.loop import RunProgress
 from forcectl.run.session import RunResult, run_task
 from forcectl.stack import CompiledTask
 from forcectl.types import StageProgress as Progress
@@ -52,9 +53,9 @@ def run_each(
     runs: dict[str, BackendRun] = {}
     for name in order:
 
-        def step(t: float, index: int, phase: str, name: str = name) -> None:
+        def step(where: RunProgress, name: str = name) -> None:
             if progress is not None:
-                progress(name, t)
+                progress(name, where.t)
 
         result = run_task(task, out_dir / "runs", solver=name, progress=step, time_limit=limit)
         runs[name] = BackendRun(name, result)

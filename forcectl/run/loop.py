@@ -46,8 +46,24 @@ EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 """128 + SIGTERM, the shell's convention."""
 
-Progress = Callable[[float, int, str], None]
-"""Called now and then with (simulated time [s], phase index, phase name)."""
+
+@dataclass(frozen=True)
+class RunProgress:
+    """Where a run is, for a progress display."""
+
+    t: float
+    """Simulated time [s]."""
+    phase_index: int
+    phase: str
+    fraction: float | None
+    """How far the phase is, 0..1: s over the path's end, the elapsed share of a timed
+    phase or of the joint move's planned duration (None: not known)."""
+    stage: str = "simulating"
+    """``simulating``, then ``writing the report`` after the loop."""
+
+
+Progress = Callable[[RunProgress], None]
+"""Called now and then (every 50 cycles, and once after the loop)."""
 
 
 @dataclass
@@ -256,7 +272,7 @@ class Runner:
         self.steps += 1
         self.t = self.steps * self.Ts
         if self.progress is not None and cycle % 50 == 0:
-            self.progress(self.t, index, phase.name)
+            self.progress(RunProgress(self.t, index, phase.name, run.fraction(self.t, plant)))
         return False, run, index
 
     def _context(

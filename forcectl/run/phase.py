@@ -36,16 +36,32 @@ class PhaseRun:
     """Waviness (5.24) applies: a circle in the surface frame."""
     watch: PathWatch | None = None
     solver_warned: bool = False
+    planned_end: float | None = None
+    """When the joint move's first plan ends [s] (for the progress display)."""
     stops: tuple[float, ...] = ()
     """Abscissae the path planner brings s to at rest, in turn (the last is the end)."""
     stop_index: int = 0
+
+    def fraction(self, t: float, plant: Plant) -> float | None:
+        """How far the phase is, 0..1 (``RunProgress.fraction``)."""
+        until = self.phase.until
+        if isinstance(until, ts.UntilTime):
+            return min(1.0, (t - self.start_t) / until.time)
+        if self.path is not None:
+            return min(1.0, plant.s / self.path.s_end)
+        if self.planned_end is not None and self.planned_end > self.start_t:
+            return min(1.0, (t - self.start_t) / (self.planned_end - self.start_t))
+        return None
 
     def plan(self, plant: Plant) -> PlannedStep:
         """This cycle's planner step: joints to the target, or s to the next stop; the
         step is ``finished`` only at the last stop."""
         if self.path is None:
             active = self.phase.active
-            return self.planner.step(plant.q[active], plant.qd[active])
+            step = self.planner.step(plant.q[active], plant.qd[active])
+            if self.planned_end is None:
+                self.planned_end = self.start_t + self.planner.remaining
+            return step
         step = self.planner.step(np.array([plant.s]), np.array([plant.sd]))
         if step.finished and self.stop_index + 1 < len(self.stops):
             self.stop_index += 1

@@ -41,6 +41,11 @@ class Planner:
         self._inp.current_acceleration = [0.0] * self.dofs
         self.target = target
 
+    @property
+    def remaining(self) -> float:
+        """Duration of the current plan from the last ``step`` [s] (0 before any)."""
+        return float(self._out.trajectory.duration)
+
     def retarget(self, target: Vector) -> None:
         """Plan to a new target at rest from the next ``step`` on."""
         self.target = np.atleast_1d(np.asarray(target, dtype=float))

@@ -19,7 +19,7 @@ from forcectl.provenance import provenance
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
-from forcectl.run.loop import Outcome, Progress, Runner
+from forcectl.run.loop import Outcome, Progress, Runner, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
 from forcectl.solvers import Backend, get_solver
 from forcectl.stack import CompiledTask
@@ -145,6 +145,9 @@ def run_task(
             log.close()
     if outcome.detail:
         (out_dir / "error.txt").write_text(outcome.detail)
+    if progress is not None:
+        last = task.phases[-1]
+        progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
     run_log = read_log(out_dir / "log.mcap")
     metrics = write_report(out_dir, run_log)
     return RunResult(out_dir, outcome, metrics, run_log)
