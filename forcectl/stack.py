@@ -24,6 +24,7 @@ from forcectl.constraints import (
 )
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import SensingSetup, load_sensing
+from forcectl.model.ik import aligned_rotation, solve_tool_pose
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
 from forcectl.sim.scene import Scene
@@ -122,6 +123,8 @@ class CompiledTask:
     """Initial posture: the neutral configuration, kept 0.05 rad inside the limits."""
     warnings: list[str] = field(default_factory=list)
     """What compiles but will not do what it seems to (``file:line: what``)."""
+    notes: list[str] = field(default_factory=list)
+    """What the compiler worked out (the posture of a ``tool_pose`` phase)."""
 
     @property
     def Ts(self) -> float:
@@ -198,6 +201,50 @@ def _joint_target(
     return np.array(active), np.array(target)
 
 
+POSE_TOL = (1e-4, np.radians(0.1))
+"""A tool pose is reached when the posture found is this close [m, rad]."""
+
+
+def _tool_pose(
+    phase: ts.PhaseSpec,
+    loc: tuple[Any, ...],
+    task: LoadedTask,
+    model: RobotModel,
+    surface: Surface,
+    q: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """Active joints, their target and a note, for a ``tool_pose`` phase: the posture,
+    from ``q`` (the one the earlier phases leave), that puts the tool at the pose."""
+    pose = phase.tool_pose
+    assert pose is not None
+    arm = pose.arm or task.spec.task_arm
+    if arm not in model.arms:
+        raise task.error(
+            (*loc, "tool_pose", "arm"), f"unknown arm {arm!r}; the robot has {list(model.arms)}"
+        )
+    kin = model.kinematics(q, np.zeros(model.n))
+    frame = surface.pose(kin) if pose.frame == "surface" else None
+    R = frame.rotation if frame is not None else np.eye(3)
+    origin = frame.position if frame is not None else np.zeros(3)
+    direction = np.asarray(pose.tool_z, dtype=float)
+    if not np.linalg.norm(direction) > 0:
+        raise task.error((*loc, "tool_pose", "tool_z"), "tool_z must be a non-zero direction")
+    target_p = origin + R @ np.asarray(pose.position, dtype=float)
+    target_R = aligned_rotation(kin.arm(arm).rotation, np.array([0.0, 0.0, 1.0]), R @ direction)
+    found = solve_tool_pose(model, arm, q, target_p, target_R)
+    if found.position_error > POSE_TOL[0] or found.angle_error > POSE_TOL[1]:
+        raise task.error(
+            (*loc, "tool_pose"),
+            f"phase {phase.name!r}: no posture within the joint limits reaches this pose from "
+            f"the one before (closest: {1000 * found.position_error:.1f} mm and "
+            f"{np.degrees(found.angle_error):.1f}° away)",
+        )
+    active = np.array(model.arms[arm].joint_indices)
+    values = ", ".join(f"{v:.4f}" for v in found.q[active])
+    note = f"phase {phase.name!r}: tool pose reached by {arm}: [{values}] rad"
+    return active, found.q[active], note
+
+
 def compile_task(task: LoadedTask) -> CompiledTask:
     """Bind the task to its robot and scene; every phase gets its stack of constraints."""
     spec = task.spec
@@ -231,6 +278,11 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     except SpecError as exc:
         raise task.error(exc.loc or ("sensing",), str(exc)) from None
     env = CompileEnv(spec.cycle_time, surface_spec.stiffness)
+    margin = np.minimum(0.05, 0.25 * (model.upper - model.lower))
+    q0 = np.clip(np.zeros(model.n), model.lower + margin, model.upper - margin)
+    surface = Surface(surface_spec)
+    posture = q0.copy()  # where the joint moves so far leave the robot (for tool poses)
+    notes: list[str] = []
     warnings: list[str] = []
     phases: list[Phase] = []
     task_joints = np.array(model.arms[spec.task_arm].joint_indices)
@@ -239,6 +291,10 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         target = None
         if ph.joint_move is not None:
             active, target = _joint_target(ph, loc, task, model)
+            kind = "joint_move"
+        elif ph.tool_pose is not None:
+            active, target, note = _tool_pose(ph, loc, task, model, surface, posture)
+            notes.append(note)
             kind = "joint_move"
         else:
             active = task_joints
@@ -272,9 +328,9 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         phase.tracked_rows = tuple(sorted(rows))
         if kind == "path":
             _check_path_phase(phase, loc, task)
+        elif target is not None:
+            posture[active] = target
         phases.append(phase)
-    margin = np.minimum(0.05, 0.25 * (model.upper - model.lower))
-    q0 = np.clip(np.zeros(model.n), model.lower + margin, model.upper - margin)
     return CompiledTask(
-        task, model, Surface(surface_spec), Scene(spec.scene), sensing, phases, q0, warnings
+        task, model, surface, Scene(spec.scene), sensing, phases, q0, warnings, notes
     )

@@ -100,7 +100,7 @@ def validate(task: TaskArg, set_: SetOpt = None) -> None:
     for warning in [*compiled.warnings, api.reach(compiled)]:
         if warning is not None:
             typer.echo(f"warning: {warning}", err=True)
-    for line in api.force_loops(compiled):
+    for line in [*compiled.notes, *api.force_loops(compiled)]:
         typer.echo(line)
     typer.echo(
         f"{task}: ok ({len(compiled.phases)} phases: "

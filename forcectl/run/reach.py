@@ -24,6 +24,7 @@ import numpy as np
 from forcectl.constraints.path_following import task_error
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose, tool_state
+from forcectl.model.ik import clamped_step
 from forcectl.run.paths import Path, path_from_spec
 from forcectl.stack import CompiledTask, Phase
 from forcectl.types import Vector
@@ -35,9 +36,6 @@ POSITION_TOL = 1e-3
 """Position error above which a point is out of reach [m]."""
 ANGLE_TOL = np.radians(1.0)
 """Orientation error above which a point is out of reach [rad]."""
-DAMPING = 1e-3
-MAX_STEP = 0.2
-"""Largest joint change of one iteration [rad]."""
 ITERATIONS = 40
 
 
@@ -174,34 +172,11 @@ def _solve(
         error = task_error(x_ref, tool.x)[rows]
         if iteration == ITERATIONS or np.max(np.abs(error)) < 1e-7:
             break
-        step = _clamped_step(tool.J[rows], error, q[active], lo, hi)
+        step = clamped_step(tool.J[rows], error, q[active], lo, hi)
         if np.max(np.abs(step)) < 1e-9:
             break  # stuck on the limits
         q[active] += step
     return error
-
-
-def _clamped_step(J: np.ndarray, e: Vector, q: Vector, lo: Vector, hi: Vector) -> Vector:
-    """Damped least squares ``Jᵀ(J Jᵀ + λ²I)⁻¹ e``; a joint the step would take past a
-    limit is put on it and the rest of the error is shared among the other joints."""
-    norm = float(np.linalg.norm(e))
-    if norm > MAX_STEP:
-        e = e * (MAX_STEP / norm)
-    step = np.zeros(len(q))
-    free = np.ones(len(q), dtype=bool)
-    residual = e
-    while free.any():
-        Jf = J[:, free]
-        trial = step.copy()
-        trial[free] = Jf.T @ np.linalg.solve(Jf @ Jf.T + DAMPING**2 * np.eye(len(e)), residual)
-        target = q + trial
-        over = free & ((target > hi) | (target < lo))
-        if not over.any():
-            return trial
-        step[over] = np.clip(target[over], lo[over], hi[over]) - q[over]
-        free &= ~over
-        residual = e - J[:, ~free] @ step[~free]
-    return step
 
 
 def _at_limits(task: CompiledTask, phase: Phase, q: Vector) -> tuple[str, ...]:

@@ -106,13 +106,32 @@ class UntilTime(Strict):
 Until = Literal["contact", "path_done", "motion_done"] | UntilTime
 
 
+class ToolPoseSpec(Strict):
+    """Move the tool to a pose: solved by inverse kinematics within the joint limits when
+    the task is compiled, then run as a joint move to the posture found."""
+
+    frame: Literal["surface", "world"] = "surface"
+    """The frame ``position`` and ``tool_z`` are given in."""
+    position: Vec3
+    """Where the tool goes [m] in the frame; in the surface frame x is the normal into the
+    surface: ``[-0.05, 0, 0]`` is 5 cm before the surface origin."""
+    tool_z: Vec3 = (1.0, 0.0, 0.0)
+    """The direction the tool's z axis points to, in the frame; default the frame's x: in
+    the surface frame, the normal into the surface (the tool perpendicular to it)."""
+    arm: str | None = None
+    """The arm that moves; default the task arm."""
+
+
 class PhaseSpec(Strict):
-    """One state of the task (§5.1): a joint move or a path, its stack, when it ends."""
+    """One state of the task (§5.1): a joint move, a tool pose or a path, its stack, when
+    it ends."""
 
     name: str = Field(min_length=1)
     """Its name, in logs, reports and ``--set phases.<name>.…``."""
     joint_move: dict[str, list[float]] | None = None
     """Target posture [rad] per arm, in the robot file's joint order."""
+    tool_pose: ToolPoseSpec | None = None
+    """Or a tool pose (a joint move to the posture inverse kinematics finds for it)."""
     speed: Fraction = 1.0
     """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
@@ -142,8 +161,11 @@ class PhaseSpec(Strict):
 
     @model_validator(mode="after")
     def _motion(self) -> PhaseSpec:
-        if (self.joint_move is None) == (self.path is None):
-            raise ValueError(f"phase {self.name!r} needs exactly one of 'joint_move' or 'path'")
+        kinds = [self.joint_move, self.tool_pose, self.path]
+        if sum(k is not None for k in kinds) != 1:
+            raise ValueError(
+                f"phase {self.name!r} needs exactly one of 'joint_move', 'tool_pose' or 'path'"
+            )
         if self.path is not None and self.speed != 1.0:
             raise ValueError(
                 f"phase {self.name!r}: speed applies to joint moves (a path's speed is "

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from forcectl.api import load, reach
+from forcectl.model.ik import DAMPING, clamped_step
 from forcectl.run import reach as rc
 from forcectl.run.paths import path_from_spec
 from tests.locations import TASKS
@@ -30,8 +31,8 @@ def test_a_free_step_is_damped_least_squares():
     J = rng.normal(size=(5, 7))
     e = 0.01 * rng.normal(size=5)
     q = np.zeros(7)
-    step = rc._clamped_step(J, e, q, q - 1.0, q + 1.0)
-    expected = J.T @ np.linalg.solve(J @ J.T + rc.DAMPING**2 * np.eye(5), e)
+    step = clamped_step(J, e, q, q - 1.0, q + 1.0)
+    expected = J.T @ np.linalg.solve(J @ J.T + DAMPING**2 * np.eye(5), e)
     np.testing.assert_allclose(step, expected, atol=1e-12)
 
 
@@ -45,7 +46,7 @@ def test_a_clamped_joint_stays_on_its_limit_and_the_others_take_its_share():
     lo, hi = np.full(7, -1.0), np.full(7, 1.0)
     limit = 0.1 * abs(free_step[j])  # joint j can move a tenth of what it would
     lo[j], hi[j] = -limit, limit
-    step = rc._clamped_step(J, e, q, lo, hi)
+    step = clamped_step(J, e, q, lo, hi)
     assert np.all(step >= lo - 1e-12) and np.all(step <= hi + 1e-12)
     assert abs(step[j]) == pytest.approx(limit)
     # the other six joints solve the rest: J_free d = e - J_j step_j (a 3 x 6 system)
