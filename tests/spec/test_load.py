@@ -40,6 +40,7 @@ def test_the_shipped_tasks_are_these():
         "wipe_circle.yaml",
         "wipe_circle_panda.yaml",
         "wipe_circle_sensorless.yaml",
+        "wipe_circle_ur5.yaml",
     ]
 
 
