@@ -37,6 +37,7 @@ __all__ = [
     "analyze_stability",
     "backend",
     "bench",
+    "check_robot",
     "compare_solvers",
     "force_loops",
     "identify_friction",
@@ -70,6 +71,33 @@ def force_loops(task: CompiledTask) -> list[str]:
     from forcectl.analyze.workflow import loop_lines
 
     return loop_lines(task)
+
+
+@dataclass
+class RobotCheckResult:
+    header: list[str]
+    rows: list[list[str]]
+    notes: list[str]
+    warnings: list[str]
+
+
+def check_robot(path: str | Path) -> RobotCheckResult:
+    """A robot file's joints, limits and tool frames, and what its URDF lacks
+    (``SpecError`` if it does not load)."""
+    from forcectl.model.inspect import HEADER
+    from forcectl.model.inspect import check_robot as inspect_robot
+    from forcectl.model.robot import RobotModel
+    from forcectl.spec.load import load_robot
+
+    robot_path = Path(path)
+    spec, doc = load_robot(robot_path)
+    try:
+        model = RobotModel(spec, robot_path.resolve())
+    except ForcectlError as exc:
+        loc = getattr(exc, "loc", None) or ()
+        raise ForcectlError(f"{robot_path}:{doc.line_of(loc)}: {exc}") from None
+    found = inspect_robot(model, robot_path)
+    return RobotCheckResult(HEADER, found.rows, found.notes, found.warnings)
 
 
 def backend(name: str) -> Backend:

@@ -172,7 +172,9 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
 
 
 def print_tables(
-    tables: list[tuple[str, list[str], list[list[str]]]], notes: list[str], out_dir: Path
+    tables: list[tuple[str, list[str], list[list[str]]]],
+    notes: list[str],
+    out_dir: Path | None,
 ) -> None:
 
     out = console()
@@ -180,7 +182,8 @@ def print_tables(
         out.print(table(title, header, rows))
     for note in notes:
         out.print(note)
-    out.print(f"results: {out_dir}")
+    if out_dir is not None:
+        out.print(f"results: {out_dir}")
 
 
 def names(backends: str | None) -> list[str] | None:

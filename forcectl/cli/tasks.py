@@ -16,6 +16,7 @@ from forcectl.cli.common import (
     app,
     fail,
     print_summary,
+    print_tables,
     progress_bar,
 )
 
@@ -133,3 +134,22 @@ def report(run_dir: Annotated[Path, typer.Argument(help="A run folder with log.m
         fail(str(exc))
     outcome = metrics["outcome"]
     print_summary(metrics, run_dir, outcome.get("message", ""), outcome.get("status", ""))
+
+
+@app.command()
+def robot(
+    robot_file: Annotated[Path, typer.Argument(help="A robot file (YAML).", show_default=False)],
+) -> None:
+    """Check a robot file: its joints and their limits (position, velocity, acceleration,
+    effort), tool frames, and what its URDF lacks. Exit 0 (with warnings), 2 if it does
+    not load."""
+    from forcectl import api
+    from forcectl.errors import ForcectlError
+
+    try:
+        found = api.check_robot(robot_file)
+    except ForcectlError as exc:
+        fail(str(exc))
+    print_tables([(f"{robot_file}", found.header, found.rows)], found.notes, None)
+    for warning in found.warnings:
+        typer.echo(f"warning: {warning}", err=True)
