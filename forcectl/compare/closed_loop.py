@@ -82,7 +82,7 @@ def summarise_run(run: BackendRun) -> dict[str, Any]:
             "force_error_rms": force.get("error_rms"),
             "force_steady_mean_abs_error": force.get("steady_mean_abs_error"),
             "force_steady_within_bounds": force.get("steady_within_bounds"),
-            "path_error_max": phase.get("path_error_max"),
+            "path_error_max_mm": phase.get("path_error_max_mm"),
             "duration": phase["duration"],
         }
     return {

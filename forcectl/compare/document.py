@@ -203,7 +203,7 @@ def _closed_rows(summary: dict[str, Any]) -> list[list[str]]:
                 name,
                 b["outcome"],
                 fmt(_worst(b["phases"], "force_steady_mean_abs_error"), digits=2),
-                fmt(_worst(b["phases"], "path_error_max"), 1e3, digits=2),
+                fmt(_worst(b["phases"], "path_error_max_mm"), digits=2),
                 fmt(lim.get("position_min_margin"), digits=2),
                 fmt(lim.get("acceleration_max_ratio"), digits=3),
                 f"{fmt_us(b['solve_time']['median'])}/{fmt_us(b['solve_time']['p99'])}",

@@ -119,7 +119,7 @@ def phase_rows(metrics: dict[str, Any]) -> list[list[str]]:
                 fmt(force.get("steady_mean_abs_error")),
                 fmt(force.get("error_rms")),
                 fmt(force.get("peak", p.get("force_peak"))),
-                fmt(p.get("path_error_max"), 1000),
+                fmt(p.get("path_error_max_mm")),
             ]
         )
     return rows

@@ -187,8 +187,9 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             entry["force_peak"] = float(np.max(f[m]))
         pe = path_error[tool_masks.get(name, np.zeros_like(tool_t, dtype=bool))]
         if _finite(pe).size:
-            entry["path_error_max"] = float(np.max(_finite(pe)))
-            entry["path_error_rms"] = float(np.sqrt(np.mean(_finite(pe) ** 2)))
+            # [mm], as the tables show it (the log keeps metres, like every position)
+            entry["path_error_max_mm"] = 1000 * float(np.max(_finite(pe)))
+            entry["path_error_rms_mm"] = 1000 * float(np.sqrt(np.mean(_finite(pe) ** 2)))
         entry["solver_status"] = status_counts(
             [s for s, p in zip(statuses, status_phases, strict=True) if p == name]
         )

@@ -38,9 +38,9 @@ metrics:
   phases.wipe.force.steady_within_bounds: {min: 1}
   # CLIK (4.52–4.56) holds the path to a fraction of a micrometre (2.9e-7 m); hqp-daqp
   # differs by 3.4e-8 m: ± 1e-7 m is three times that. Bound: 0.4 mm.
-  phases.wipe.path_error_max: {value: 2.896e-07, abs: 1.0e-7, max: 0.0004}
+  phases.wipe.path_error_max_mm: {value: 0.0002896, abs: 0.0001, max: 0.4}
   # hqp-daqp differs by 5e-9 m: ± 1.5e-8 m.
-  phases.wipe.path_error_rms: {value: 2.855e-08, abs: 1.5e-8}
+  phases.wipe.path_error_rms_mm: {value: 2.855e-05, abs: 1.5e-05}
   # Limit margins. The smallest position margin is the start posture's (left_e1 at 0,
   # 0.05 rad from its limit): ± 1e-6 rad; no joint beyond its limit. The joint move runs
   # one joint at its velocity and acceleration limits (ratio 1): the bounds allow the QP's

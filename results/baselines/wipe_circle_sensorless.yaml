@@ -34,7 +34,7 @@ metrics:
   phases.wipe.force.steady_within_bounds: {min: 1}
   # Path, limits, ṡ and solver statuses as in wipe_circle.yaml (hqp-daqp: 3.4e-8 m).
   phases.wipe.duration: {value: 15.92, abs: 0.008}
-  phases.wipe.path_error_max: {value: 2.964e-07, abs: 1.0e-7, max: 0.0004}
+  phases.wipe.path_error_max_mm: {value: 0.0002964, abs: 0.0001, max: 0.4}
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}

@@ -127,7 +127,7 @@ metrics:
     value: 0.113   # why 1 %
     rel: 0.01
   contact_peak: {{abs: 1.0e-06}}
-  phases.wipe.path_error_max:
+  phases.wipe.path_error_max_mm:
     abs: 1.0e-07   # no value yet
   limits.sd_min: {{min: 0}}
 """
@@ -142,7 +142,7 @@ def test_update_replaces_and_inserts_values_and_keeps_the_rest(tmp_path: Path) -
             "phases.wipe.force.steady_mean_abs_error": "2.0e-08",
             "phases.wipe.force.error_rms": "0.1131",
             "contact_peak": "3.0",
-            "phases.wipe.path_error_max": "2.9e-07",
+            "phases.wipe.path_error_max_mm": "2.9e-07",
         },
     )
     expected = (
@@ -154,7 +154,7 @@ def test_update_replaces_and_inserts_values_and_keeps_the_rest(tmp_path: Path) -
     )
     assert path.read_text() == expected
     metrics = load_baseline(path).spec.metrics
-    assert metrics["phases.wipe.path_error_max"].value == 2.9e-07
+    assert metrics["phases.wipe.path_error_max_mm"].value == 2.9e-07
     assert metrics["contact_peak"].value == 3.0
 
 
