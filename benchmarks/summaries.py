@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-IGNORED = {"compute_time"}
+IGNORED = {"compute_time_us"}
 
 
 def run_all(out: Path) -> None:

@@ -157,11 +157,11 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
 
     out = console()
     out.print(table(f"{out_dir.name}: {status}", *phase_table(metrics)))
-    ct = metrics["compute_time"]
+    ct = metrics["compute_time_us"]
     out.print(
         "compute per cycle [µs]: "
         + ", ".join(
-            f"{k} median {v['median'] * 1e6:.0f} / p99 {v['p99'] * 1e6:.0f}" for k, v in ct.items()
+            f"{k} median {v['median']:.0f} / p99 {v['p99']:.0f}" for k, v in ct.items()
         )
     )
     for w in metrics["warnings"]:

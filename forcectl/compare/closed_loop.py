@@ -93,7 +93,8 @@ def summarise_run(run: BackendRun) -> dict[str, Any]:
         "solver_statuses": _solver_statuses(run.log),
         "phases": phases,
         "limits": m.get("limits", {}),
-        "solve_time": m["compute_time"]["solve"],
-        "cycle_time": m["compute_time"]["cycle"],
+        # [s], as every time in compare.json (summary.json's are µs)
+        "solve_time": {k: v / 1e6 for k, v in m["compute_time_us"]["solve"].items()},
+        "cycle_time": {k: v / 1e6 for k, v in m["compute_time_us"]["cycle"].items()},
         "cycle_budget": float(run.log.task.get("cycle_time", 0.004)),
     }

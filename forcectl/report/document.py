@@ -258,8 +258,8 @@ def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
     doc.table(
         COMPUTE_HEADER,
         [
-            [part, fmt_us(st["median"]), fmt_us(st["p99"]), fmt_us(st["max"])]
-            for part, st in metrics["compute_time"].items()
+            [part, f"{st['median']:.0f}", f"{st['p99']:.0f}", f"{st['max']:.0f}"]
+            for part, st in metrics["compute_time_us"].items()
         ],
     )
     doc.section("Figures")

@@ -133,8 +133,10 @@ def limit_margins(log: RunLog) -> dict[str, Any]:
 
 
 def compute_metrics(log: RunLog) -> dict[str, Any]:
+    """Compute time per cycle and per part [µs], as every table shows it (the log keeps
+    seconds)."""
     return {
-        key: summary_stats(log.column("/solver", f"{key}_time"))
+        key: {k: 1e6 * v for k, v in summary_stats(log.column("/solver", f"{key}_time")).items()}
         for key in ("cycle", "model", "constraints", "solve")
     }
 
@@ -210,7 +212,7 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
         "sensing": "observer" if observer else "ideal",
         "limits": limit_margins(log),
         "solver_status": status_counts(statuses),
-        "compute_time": compute_metrics(log),
+        "compute_time_us": compute_metrics(log),
         "warnings": [e["message"] for e in log.events if e["kind"] == "warning"],
         "events": [
             {"t": e["t"], "phase": e["phase"], "kind": e["kind"], "message": e["message"]}

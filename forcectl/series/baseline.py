@@ -6,7 +6,7 @@ becomes one baseline per point, named ``<file>/<label>``.
 A metric is a dotted path into the run's ``summary.json`` (``phases.wipe.force.error_rms``);
 a baseline with ``identify_friction`` also has ``identification.*``, the friction fitted to
 the run's log against the true friction (``forcectl.series.check``). Timings
-(``compute_time``) are never baselined: the machines are noisy.
+(``compute_time_us``) are never baselined: the machines are noisy.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ NonNegativeNumber = Annotated[
     float, BeforeValidator(_yaml12_number), Field(ge=0, allow_inf_nan=False, strict=True)
 ]
 
-TIMINGS = ("compute_time",)
+TIMINGS = ("compute_time_us",)
 """Summary groups that are wall-clock timings: never baselined as absolute numbers."""
 IDENTIFICATION = "identification"
 """The metrics group a baseline with ``identify_friction`` adds (not in summary.json)."""

@@ -24,7 +24,7 @@ from forcectl.series.plan import Point, SweepPlan, safe_name, short_keys, yaml_t
 
 SKIPPED = ("task", "events", "warnings", "outcome", "provenance")
 """summary.json entries that are not metrics (the outcome has its own columns)."""
-TIMINGS = ("wall_time", "compute_time.*")
+TIMINGS = ("wall_time", "compute_time_us.*")
 """Fields that are timings (patterns): the machine's, not the run's."""
 RUN_COLUMNS = ["status", "exit_code", "message", "wall_time"]
 
