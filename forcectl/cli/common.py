@@ -160,9 +160,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     ct = metrics["compute_time_us"]
     out.print(
         "compute per cycle [µs]: "
-        + ", ".join(
-            f"{k} median {v['median']:.0f} / p99 {v['p99']:.0f}" for k, v in ct.items()
-        )
+        + ", ".join(f"{k} median {v['median']:.0f} / p99 {v['p99']:.0f}" for k, v in ct.items())
     )
     for w in metrics["warnings"]:
         out.print(f"[yellow]warning:[/] {w}")

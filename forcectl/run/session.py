@@ -16,6 +16,7 @@ from typing import Any
 
 from forcectl.errors import ForcectlError
 from forcectl.provenance import provenance
+from forcectl.recording import foxglove
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
@@ -150,4 +151,5 @@ def run_task(
         progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
     run_log = read_log(out_dir / "log.mcap")
     metrics = write_report(out_dir, run_log)
+    (out_dir / foxglove.FILE).write_text(json.dumps(foxglove.layout(), indent=2) + "\n")
     return RunResult(out_dir, outcome, metrics, run_log)
