@@ -14,13 +14,13 @@ overrides:
 metrics:
   # (π/2) / ṡ_max + ṡ_max / s̈_max = 15.708 + 0.2 s (+ a few cycles of ramp): the path is
   # run at its speed limit. ± 2 cycles (8 ms) of end detection; hqp-daqp: 0.
-  phases.wipe.duration: {value: 15.924, abs: 0.008}
+  phases.wipe.duration: {value: 15.92, abs: 0.008}
   # Ideal sensing and the exact stiffness: (4.19) leaves no steady error, so 3 N to the
   # solver's accuracy. hqp-daqp differs by 5e-9 N; ± 1e-6 N is 200 times that and far
   # inside the 2 % (0.06 N) settling band; the bound is 1 % of the reference.
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-6, min: 2.97, max: 3.03}
   # "near 0": 5e-9 N seen; the bound, 1 mN, is 0.03 % of the reference.
-  phases.wipe.force.steady_mean_abs_error: {value: 5.06e-09, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 5.061e-09, abs: 1.0e-6, max: 0.001}
   # The RMS is the contact transient (first order, δ1 plus two cycles of delay), averaged
   # over the phase. hqp-daqp: +0.3 %; 1 % is three times that, while a 10 % change of
   # δ1 moves it by 3 % (∫e² = e0² (2 Ts + δ1/2), as measured).
@@ -28,8 +28,9 @@ metrics:
   # 3 N minus the force when the wipe starts (contact detected while moving): one cycle
   # earlier or later moves it by K_amb·v·Ts ≈ 5 mN (0.2 %); hqp-daqp: 0.27 %.
   phases.wipe.force.error_max: {value: 2.9534, rel: 0.01}
-  # δ1·ln(e0 / 0.06 N) = 0.117 s plus the two-cycle delay; ± 2 cycles (8 ms).
-  phases.wipe.force.settling_time: {value: 0.132, abs: 0.008}
+  # δ1·ln(e0 / 0.06 N) = 0.117 s plus the cycle of delay of (4.24–4.25) and the sampling of
+  # the 2 % band (0.128 s seen); ± 2 cycles (8 ms).
+  phases.wipe.force.settling_time: {value: 0.128, abs: 0.008}
   # A first-order response does not overshoot: the peak is the reference. hqp-daqp:
   # 1.5e-9 N; the bound allows 1 %.
   phases.wipe.force.peak: {value: 3.0, abs: 1.0e-6, max: 3.03}

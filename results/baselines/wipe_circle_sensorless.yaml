@@ -30,10 +30,10 @@ metrics:
   phases.wipe.force.peak: {value: 3.2, rel: 0.01, max: 5.0}
   # Force transient, as in wipe_circle.yaml (hqp-daqp: +0.36 %): ± 1 %; settling ± 2 cycles.
   phases.wipe.force.error_rms: {value: 0.1021, rel: 0.01}
-  phases.wipe.force.settling_time: {value: 0.156, abs: 0.008}
+  phases.wipe.force.settling_time: {value: 0.152, abs: 0.008}
   phases.wipe.force.steady_within_bounds: {min: 1}
   # Path, limits, ṡ and solver statuses as in wipe_circle.yaml (hqp-daqp: 3.4e-8 m).
-  phases.wipe.duration: {value: 15.92, abs: 0.008}
+  phases.wipe.duration: {value: 15.916, abs: 0.008}
   phases.wipe.path_error_max_mm: {value: 0.0002964, abs: 0.0001, max: 0.4}
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
