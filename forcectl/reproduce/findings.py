@@ -407,8 +407,12 @@ def _sensorless(ev: Evidence, quick: bool) -> Outcome:
     )
     rel = ev.metric("identify", "run", "identification.excited_max_rel_error")
     dz = ev.metric("identify", "run", "identification.deadzone_weighted")
-    if math.isfinite(rel):
-        checks["identified friction within 5 % of the truth (excited parameters)"] = rel < 0.05
+    checks["identified friction within 5 % of the truth (excited parameters)"] = (
+        math.isfinite(rel) and rel < 0.05
+    )
+    if not math.isfinite(rel):
+        measured.append("identify_friction: the identification did not give a result")
+    else:
         measured.append(
             f"identify_friction: the worst excited parameter within {_fmt(100 * rel)} % of the "
             f"simulator's true friction (Baxter, magnitudes after Table 7.1); its weighted "

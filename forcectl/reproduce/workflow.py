@@ -104,6 +104,7 @@ def reproduce(
     progress: SweepProgress | None = None,
 ) -> Reproduction:
     start = time.perf_counter()
+    started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     findings = select(only)
     studies = [s for f in findings for s in f.studies]
     plans = {s.name: study_plan(s, quick) for s in studies}
@@ -141,7 +142,7 @@ def reproduce(
     header = {
         "forcectl": "reproduce",
         "executor": {"kind": executor, "workers": ready.workers, "address": address},
-        "started": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+        "started": started,
     }
     metrics: dict[str, dict[str, dict[str, Any]]] = {}
     for name, plan in plans.items():
@@ -163,12 +164,15 @@ def reproduce(
     if "identify" in plans and "run" in by_study["identify"]:
         report = by_study["identify"]["run"]
         if report.status == "completed":
-            ident = identification_metrics(
-                report.out_dir / "log.mcap",
-                ROBOTS / IDENTIFY_TRUTH,
-                IDENTIFY_EXCITED,
-                out_dir / "identify" / "identification",
-            )
+            try:
+                ident = identification_metrics(
+                    report.out_dir / "log.mcap",
+                    ROBOTS / IDENTIFY_TRUTH,
+                    IDENTIFY_EXCITED,
+                    out_dir / "identify" / "identification",
+                )
+            except ForcectlError:  # the finding then says the identification is missing
+                ident = {}
             metrics["identify"]["run"].update(flatten({"identification": ident}))
 
     def logs(study: str, label: str) -> RunLog:

@@ -176,7 +176,8 @@ def test_ctrl_c_finalises_the_runs_in_flight(tmp_path: Path) -> None:
     """SIGINT to the whole process group, as a terminal's Ctrl-C: the workers leave it to
     the driver, which stops both runs; each is finalised (summary, outcome interrupted),
     the tables are written, exit 130."""
-    proc = start_sweep(tmp_path, "--workers", "2")
+    # runs long enough (half a circle) that none can end before the signal on a busy machine
+    proc = start_sweep(tmp_path, "--workers", "2", "--set", "phases.wipe.path.circle.turns=0.5")
     wait_for(tmp_path, "*/runs/*/log.mcap", count=2)
     time.sleep(0.5)
     os.killpg(proc.pid, signal.SIGINT)
