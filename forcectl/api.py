@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from forcectl.bench.document import Table
     from forcectl.compare.solvers import Comparison
     from forcectl.identify.workflow import Identification
+    from forcectl.model.inspect import RobotCheck
 
 
 __all__ = [
@@ -73,18 +74,9 @@ def force_loops(task: CompiledTask) -> list[str]:
     return loop_lines(task)
 
 
-@dataclass
-class RobotCheckResult:
-    header: list[str]
-    rows: list[list[str]]
-    notes: list[str]
-    warnings: list[str]
-
-
-def check_robot(path: str | Path) -> RobotCheckResult:
+def check_robot(path: str | Path) -> RobotCheck:
     """A robot file's joints, limits and tool frames, and what its URDF lacks
     (``SpecError`` if it does not load)."""
-    from forcectl.model.inspect import HEADER
     from forcectl.model.inspect import check_robot as inspect_robot
     from forcectl.model.robot import RobotModel
     from forcectl.spec.load import load_robot
@@ -96,8 +88,7 @@ def check_robot(path: str | Path) -> RobotCheckResult:
     except ForcectlError as exc:
         loc = getattr(exc, "loc", None) or ()
         raise ForcectlError(f"{robot_path}:{doc.line_of(loc)}: {exc}") from None
-    found = inspect_robot(model, robot_path)
-    return RobotCheckResult(HEADER, found.rows, found.notes, found.warnings)
+    return inspect_robot(model, robot_path)
 
 
 def backend(name: str) -> Backend:
@@ -360,25 +351,14 @@ def analyze_stability(
     ``R`` (with ``Ts`` [s] and ``K_amb`` [N/m]); recommends δ1 and K for a contact stiffness
     in ``K_amb_range`` [N/m] (default ×0.5 to ×2 of the declared one). Writes
     ``results/stability-<UTC time>/`` with ``stability.json``, ``report.md`` and figures."""
-    from forcectl.analyze.document import HEADER, verdict_json, write_stability
-    from forcectl.analyze.workflow import given_loop, judge, task_loops
+    from forcectl.analyze.document import HEADER, write_stability
+    from forcectl.analyze.workflow import choose_loops, judge
 
-    if task is not None:
-        if G is not None or R is not None:
-            raise ForcectlError("give a task file or --G and --R, not both")
-        loops = task_loops(load(task, overrides))
-        source = f"`{task}`" + "".join(f", `--set {o}`" for o in overrides)
-    else:
-        if G is None or R is None:
-            raise ForcectlError("give a task file, or both --G (δ1/Ts) and --R (K/K_amb)")
-        if not (G > 0 and R > 0 and Ts > 0 and K_amb > 0):
-            raise ForcectlError("--G, --R, --ts and --kamb must be positive")
-        loops = [given_loop(G, R, Ts, K_amb)]
-        source = f"G = {G:g}, R = {R:g}, Ts = {Ts:g} s, K_amb = {K_amb:g} N/m"
+    compiled = load(task, overrides) if task is not None else None
+    loops, source = choose_loops(compiled, G, R, Ts, K_amb)
     verdicts = [judge(loop, K_amb_range) for loop in loops]
     with _output_dir(results, "stability") as out_dir:
-        rows = write_stability(verdicts, out_dir, source)
-    data = {"source": source, "loops": [verdict_json(v) for v in verdicts]}
+        rows, data = write_stability(verdicts, out_dir, source)
     return StabilityResult(out_dir, verdicts, HEADER, rows, data)
 
 

@@ -85,8 +85,10 @@ def verdict_json(v: Verdict) -> dict[str, Any]:
     }
 
 
-def write_stability(verdicts: list[Verdict], out_dir: Path, source: str) -> list[list[str]]:
-    """Write the folder; returns the table's rows."""
+def write_stability(
+    verdicts: list[Verdict], out_dir: Path, source: str
+) -> tuple[list[list[str]], dict[str, Any]]:
+    """Write the folder; returns the table's rows and what ``stability.json`` holds."""
     Ts = verdicts[0].loop.Ts
     figures.root_contour(out_dir / "roots_over_G.png", "G", np.geomspace(0.5, 1000, 300), 1.0)
     figures.root_contour(out_dir / "roots_over_R.png", "R", np.geomspace(0.005, 100, 300), THESIS_G)
@@ -104,7 +106,8 @@ def write_stability(verdicts: list[Verdict], out_dir: Path, source: str) -> list
         "The model is the thesis' (4.24–4.25): one cycle of delay, no sensor noise, no "
         "friction; a real robot asks for more margin (the experiments used δ1 = 0.583 s)."
     )
-    doc.table(HEADER, rows(verdicts))
+    table = rows(verdicts)
+    doc.table(HEADER, table)
     doc.bullets(
         [
             "F(1) = 1: no static error for a constant reference (4.29). A step of the surface "
@@ -146,7 +149,6 @@ def write_stability(verdicts: list[Verdict], out_dir: Path, source: str) -> list
         "Bode plot of S for K_amb = 1000 N/m, G = 25, R = 1 (cf. Fig. "
         "4.6): steps rejected (|S| → 0 at ω → 0), about 60 dB at Nyquist.",
     )
-    doc.write(
-        out_dir, "stability.json", {"source": source, "loops": [verdict_json(v) for v in verdicts]}
-    )
-    return rows(verdicts)
+    data = {"source": source, "loops": [verdict_json(v) for v in verdicts]}
+    doc.write(out_dir, "stability.json", data)
+    return table, data

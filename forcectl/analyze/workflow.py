@@ -88,6 +88,26 @@ def given_loop(G: float, R: float, Ts: float, K_amb: float) -> Loop:
     return Loop("(given)", Ts, G * Ts, Ts, R * K_amb, K_amb)
 
 
+def choose_loops(
+    task: CompiledTask | None, G: float | None, R: float | None, Ts: float, K_amb: float
+) -> tuple[list[Loop], str]:
+    """The loops to analyse, and what they come from (for the report): every force
+    constraint of ``task``, or the one loop ``G``, ``R`` (with ``Ts`` [s], ``K_amb`` [N/m])."""
+    if task is not None:
+        if G is not None or R is not None:
+            raise ForcectlError("give a task file or --G and --R, not both")
+        overrides = task.task.overrides
+        return task_loops(task), f"`{task.task.path}`" + "".join(
+            f", `--set {o}`" for o in overrides
+        )
+    if G is None or R is None:
+        raise ForcectlError("give a task file, or both --G (δ1/Ts) and --R (K/K_amb)")
+    if not (G > 0 and R > 0 and Ts > 0 and K_amb > 0):
+        raise ForcectlError("--G, --R, --ts and --kamb must be positive")
+    source = f"G = {G:g}, R = {R:g}, Ts = {Ts:g} s, K_amb = {K_amb:g} N/m"
+    return [given_loop(G, R, Ts, K_amb)], source
+
+
 def loop_lines(task: CompiledTask) -> list[str]:
     """``summary_line`` of every force constraint of the task (none: an empty list)."""
     try:

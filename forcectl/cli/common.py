@@ -85,6 +85,18 @@ SetOpt = Annotated[
     ),
 ]
 
+WorkersOpt = Annotated[
+    int | None,
+    typer.Option(help="Runs at once (default: the number of cores).", show_default=False),
+]
+ExecutorOpt = Annotated[str, typer.Option(help="local (processes) or ray.")]
+AddressOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="Ray: auto, host:port or ray://host:port (default: a local instance).",
+        show_default=False,
+    ),
+]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
 ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.")]
 BackendsOpt = Annotated[

@@ -7,7 +7,16 @@ from typing import Annotated
 
 import typer
 
-from forcectl.cli.common import QuietOpt, ResultsOpt, app, fail, print_tables
+from forcectl.cli.common import (
+    AddressOpt,
+    ExecutorOpt,
+    QuietOpt,
+    ResultsOpt,
+    WorkersOpt,
+    app,
+    fail,
+    print_tables,
+)
 
 
 @app.command()
@@ -19,15 +28,9 @@ def reproduce(
         str | None,
         typer.Option(help="Comma-separated findings (default: all).", show_default=False),
     ] = None,
-    workers: Annotated[
-        int | None,
-        typer.Option(help="Runs at once (default: the number of cores).", show_default=False),
-    ] = None,
-    executor: Annotated[str, typer.Option(help="local (processes) or ray.")] = "local",
-    address: Annotated[
-        str | None,
-        typer.Option(help="Ray: auto, host:port or ray://host:port.", show_default=False),
-    ] = None,
+    workers: WorkersOpt = None,
+    executor: ExecutorOpt = "local",
+    address: AddressOpt = None,
     check: Annotated[
         bool,
         typer.Option("--check", help="Exit 1 when a finding does not hold (for CI)."),

@@ -9,9 +9,12 @@ from typing import Annotated
 import typer
 
 from forcectl.cli.common import (
+    AddressOpt,
+    ExecutorOpt,
     QuietOpt,
     ResultsOpt,
     SetOpt,
+    WorkersOpt,
     app,
     fail,
     print_tables,
@@ -40,18 +43,9 @@ def sweep(
         bool, typer.Option("--zip", help="Pair the axes' values (equal lengths) instead.")
     ] = False,
     set_: SetOpt = None,
-    workers: Annotated[
-        int | None,
-        typer.Option(help="Runs at once (default: the number of cores).", show_default=False),
-    ] = None,
-    executor: Annotated[str, typer.Option(help="local (processes) or ray.")] = "local",
-    address: Annotated[
-        str | None,
-        typer.Option(
-            help="Ray: auto, host:port or ray://host:port (default: a local instance).",
-            show_default=False,
-        ),
-    ] = None,
+    workers: WorkersOpt = None,
+    executor: ExecutorOpt = "local",
+    address: AddressOpt = None,
     name: Annotated[
         str | None,
         typer.Option(help="Named in the folder (default: the file's).", show_default=False),

@@ -34,6 +34,7 @@ class RobotCheck:
     """What the file gives beyond the table (tool frames, the friction file)."""
     warnings: list[str] = field(default_factory=list)
     """What is missing or suspicious."""
+    header: list[str] = field(default_factory=lambda: list(HEADER))
 
 
 def check_robot(model: RobotModel, robot_path: Path) -> RobotCheck:

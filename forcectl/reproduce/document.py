@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.report.document import Document, fmt
-from forcectl.reproduce.findings import Finding
+from forcectl.reproduce.evidence import Finding
 from forcectl.series.executors import RunReport
 
 SUMMARY_HEADER = ["finding", "thesis", "verdict", "checks passed"]

@@ -21,15 +21,17 @@ from forcectl.analyze.document import write_stability
 from forcectl.analyze.workflow import given_loop, judge
 from forcectl.errors import ForcectlError
 from forcectl.recording.reader import RunLog, read_log
-from forcectl.reproduce.findings import FINDINGS, Evidence, Finding, Outcome, Study
-from forcectl.run.loop import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED
+from forcectl.reproduce.evidence import Evidence, Finding, Outcome, Study
+from forcectl.reproduce.findings import FINDINGS
+from forcectl.run.loop import EXIT_FAULT
 from forcectl.run.session import new_run_dir
 from forcectl.series.check_friction import identification_metrics
 from forcectl.series.document import flatten, write_sweep
-from forcectl.series.executors import RunReport, RunRequest, SeriesInterrupted, open_executor
+from forcectl.series.executors import RunReport, RunRequest, open_executor
 from forcectl.series.plan import Axis, Point, SweepPlan, check_points
 from forcectl.series.progress import SweepProgress
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS
+from forcectl.series.sweep import EXIT_CODES, run_series
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 """The shipped tasks, in the checkout forcectl was installed from."""
@@ -123,18 +125,7 @@ def reproduce(
             for name in plans
             for p in points[name]
         ]
-        if progress is not None:
-            progress.begin(len(requests), 0)
-        status = "completed"
-        try:
-            got = ready.run(
-                requests,
-                progress.start if progress is not None else None,
-                progress.done if progress is not None else None,
-            )
-        except SeriesInterrupted as stop:
-            got = stop.reports
-            status = "terminated" if stop.terminated else "interrupted"
+        got, status = run_series(ready, requests, progress, len(requests))
     by_study: dict[str, dict[str, RunReport]] = {name: {} for name in plans}
     for report in got:
         name, label = report.label.split("/", 1)
@@ -202,8 +193,7 @@ def reproduce(
         except (KeyError, ValueError, IndexError) as exc:  # a run without what it needs
             out.append(FindingResult(finding, None, f"could not be judged: {exc}"))
     wall = time.perf_counter() - start
-    codes = {"completed": EXIT_OK, "interrupted": EXIT_INTERRUPTED, "terminated": EXIT_TERMINATED}
-    code = codes[status]
+    code = EXIT_CODES[status]
     if status == "completed" and any(r.outcome is None for r in out):
         code = EXIT_FAULT
     from forcectl.reproduce.document import write_reproduction

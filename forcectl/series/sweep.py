@@ -26,6 +26,7 @@ from forcectl.run.session import new_run_dir
 from forcectl.series.document import write_sweep
 from forcectl.series.executors import (
     EXIT_ERROR,
+    Executor,
     RunReport,
     RunRequest,
     SeriesInterrupted,
@@ -169,18 +170,7 @@ def run_sweep(
         requests = [
             RunRequest(p.label, plan.task, p.overrides, out_dir / "runs" / p.label) for p in todo
         ]
-        if progress is not None:
-            progress.begin(len(points), len(reports))
-        status = "completed"
-        try:
-            got = ready.run(
-                requests,
-                progress.start if progress is not None else None,
-                progress.done if progress is not None else None,
-            )
-        except SeriesInterrupted as stop:
-            got = stop.reports
-            status = "terminated" if stop.terminated else "interrupted"
+        got, status = run_series(ready, requests, progress, len(points), len(reports))
     reports.update({r.label: r for r in got})
     header["wall_time"] = time.perf_counter() - start
     try:
@@ -195,6 +185,29 @@ def run_sweep(
     return SweepResult(
         out_dir, status, code, tables.header, tables.rows, tables.notes, ordered, wall
     )
+
+
+def run_series(
+    ready: Executor,
+    requests: Sequence[RunRequest],
+    progress: SweepProgress | None,
+    total: int,
+    done: int = 0,
+) -> tuple[list[RunReport], str]:
+    """Run ``requests`` on a ready executor, telling ``progress``; the reports received and
+    the series' status: ``completed``, or ``interrupted`` / ``terminated`` (Ctrl-C,
+    SIGTERM: the reports are those of the runs that ended, finalised)."""
+    if progress is not None:
+        progress.begin(total, done)
+    try:
+        got = ready.run(
+            requests,
+            progress.start if progress is not None else None,
+            progress.done if progress is not None else None,
+        )
+    except SeriesInterrupted as stop:
+        return stop.reports, "terminated" if stop.terminated else "interrupted"
+    return got, "completed"
 
 
 def _unreachable(points: Sequence[Point], compiled: Sequence[CompiledTask]) -> dict[str, str]:

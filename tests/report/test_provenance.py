@@ -16,10 +16,19 @@ from tests.locations import ROOT, TASKS
 
 
 def test_versions_are_the_installed_ones():
+    """Against the versions the imported modules report themselves (not the package
+    metadata the code reads), and every recorded package is named."""
+    import numpy
+    import pinocchio
+    import proxsuite
+    import ruckig
+
     made = provenance()
-    assert made["forcectl"] == version("forcectl")
-    for name in PACKAGES:
-        assert made[name] == version(name)
+    assert made["numpy"] == numpy.__version__
+    assert made["pin"] == pinocchio.__version__
+    assert made["proxsuite"] == proxsuite.__version__
+    assert made["ruckig"] == ruckig.__version__
+    assert set(PACKAGES) <= set(made) and made["forcectl"] == version("forcectl")
 
 
 def test_the_commit_of_a_checkout_and_none_elsewhere(tmp_path):

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from forcectl.errors import ForcectlError
-from forcectl.reproduce.findings import FINDINGS, chatter, rise_time, settle_time
+from forcectl.reproduce.evidence import chatter, rise_time, settle_time
+from forcectl.reproduce.findings import FINDINGS
 from forcectl.reproduce.workflow import select, study_plan, study_points
 from forcectl.series.plan import check_points
 from tests.clirun import forcectl
