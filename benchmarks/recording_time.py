@@ -1,0 +1,49 @@
+"""Benchmark: what recording costs a cycle (the log's messages, after the cycle's clock).
+
+Times ``Runner._record`` in-process over one run (a quarter circle by default) and prints
+the mean per cycle and the run's wall time. It asserts nothing; alternate it with the
+code before a change to compare (the machine's noise is ±15 %).
+
+    python benchmarks/recording_time.py [TASK.yaml] [--turns 0.25]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from forcectl.api import load, run, shipped_task
+from forcectl.run import loop
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("task", nargs="?", default=str(shipped_task("wipe_circle")))
+    parser.add_argument("--turns", type=float, default=0.25, help="circle turns")
+    args = parser.parse_args()
+    task = load(Path(args.task), [f"phases.wipe.path.circle.turns={args.turns}"])
+    record = loop.Runner._record
+    spent = [0.0, 0]
+
+    def timed(self: Any, *a: Any, **k: Any) -> None:
+        t = time.perf_counter()
+        record(self, *a, **k)
+        spent[0] += time.perf_counter() - t
+        spent[1] += 1
+
+    loop.Runner._record = timed  # type: ignore[method-assign]
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        run(task, results=tmp)
+        wall = time.perf_counter() - t0
+    print(
+        f"{Path(args.task).name}: recording {1e6 * spent[0] / spent[1]:.1f} µs a cycle over "
+        f"{spent[1]} cycles; run wall time {wall:.2f} s"
+    )
+
+
+if __name__ == "__main__":
+    main()
