@@ -66,6 +66,19 @@ _BACKENDS: dict[str, BackendInfo] = {
             agreement_tol=1e-6,
         ),
         BackendInfo(
+            name="hqp",
+            module="forcectl.solvers.hqp",
+            cls="StrictHQP",
+            packages=(),
+            install="pip install -e . (builds forcectl's compiled core: a C++17 compiler and CMake)",
+            strict=True,
+            color="tab:brown",
+            semantics="the reference's semantics in compiled code: strict priority, violations "
+            "in row units (7.14), least-norm tie-break; a dense active set per level, "
+            "warm-started from the previous cycle's working sets",
+            agreement_tol=1e-6,
+        ),
+        BackendInfo(
             name="hqp-daqp",
             module="forcectl.solvers.hqp_daqp",
             cls="DaqpHQP",

@@ -6,7 +6,7 @@ import pytest
 
 from forcectl.solvers.registry import available_solvers, get_solver
 
-STRICT_HQP_BACKENDS = ("hqp-proxsuite",)
+STRICT_HQP_BACKENDS = ("hqp-proxsuite", "hqp")
 """Backends that promise the exact strict-priority, least-norm semantics.
 
 A new exact backend is tested against the reference by adding its name here.
