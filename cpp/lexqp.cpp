@@ -37,8 +37,9 @@ Matrix null_basis(const Matrix& M) {
 }
 
 // The least-norm minimiser of ||B y - b||: a pivoted QR B P = Q [R1 R2] of numerical rank
-// k (numeric_rank), then the least-norm solution of [R1 R2] z = (Q^T b)_k by a QR of its
-// transpose (a complete orthogonal decomposition).
+// k (numeric_rank); at full column rank the solution is unique, else the least-norm
+// solution of [R1 R2] z = (Q^T b)_k comes from a QR of its transpose (a complete
+// orthogonal decomposition).
 Vector lstsq(const Matrix& B, const Vector& b) {
   Vector y = Vector::Zero(B.cols());
   if (B.rows() == 0 || B.cols() == 0) return y;
@@ -46,6 +47,10 @@ Vector lstsq(const Matrix& B, const Vector& b) {
   const int rank = numeric_rank(qr);
   if (rank == 0) return y;
   const Vector c = (qr.householderQ().adjoint() * b).head(rank);
+  if (rank == B.cols()) {
+    y = qr.matrixQR().topLeftCorner(rank, rank).triangularView<Eigen::Upper>().solve(c);
+    return qr.colsPermutation() * y;
+  }
   const Matrix T = qr.matrixQR().topRows(rank).triangularView<Eigen::Upper>();
   Eigen::HouseholderQR<Matrix> lq(T.transpose());  // T^T = Q2 R2, R2 (rank x rank)
   const Vector u = lq.matrixQR()
@@ -53,10 +58,55 @@ Vector lstsq(const Matrix& B, const Vector& b) {
                        .triangularView<Eigen::Upper>()
                        .transpose()
                        .solve(c);
-  Vector z = Vector::Zero(B.cols());
-  z.head(rank) = u;
-  return qr.colsPermutation() * (lq.householderQ() * z);
+  y.head(rank) = u;
+  return qr.colsPermutation() * (lq.householderQ() * y);
 }
+
+// The held rows K_W (w x r) factorised once per working set: K_W^T P = Q R. Gives the null
+// space of K_W, the least-norm point on the held bounds, and the multipliers.
+class HeldFactor {
+ public:
+  auto R() const {
+    return qr_.matrixQR().topLeftCorner(rank_, rank_).triangularView<Eigen::Upper>();
+  }
+  void compute(const Matrix& Kw) {
+    r_ = Kw.cols();
+    w_ = Kw.rows();
+    rank_ = 0;
+    if (w_ == 0) return;
+    qr_.compute(Kw.transpose());
+    rank_ = numeric_rank(qr_);
+    Q_ = qr_.householderQ();
+  }
+  // Rows numerically independent (always so in the cold method: a row is held only when
+  // the step moves it, which rows already held cannot).
+  bool independent() const { return rank_ == w_; }
+  Matrix null() const {
+    if (w_ == 0) return Matrix::Identity(r_, r_);
+    return Q_.rightCols(r_ - rank_);
+  }
+  // The least-norm d with K_W d = b: K_W = P R^T Q_1^T, so d = Q_1 R^-T P^T b.
+  Vector particular(const Vector& b) const {
+    if (w_ == 0) return Vector::Zero(r_);
+    const Vector pb = qr_.colsPermutation().transpose() * b;
+    const auto upper = R();
+    const Vector u = upper.transpose().solve(pb.head(rank_));
+    return Q_.leftCols(rank_) * u;
+  }
+  // The least-squares lambda of K_W^T lambda = -g: lambda = P R^-1 (-Q_1^T g).
+  Vector multipliers(const Vector& g) const {
+    Vector v = Vector::Zero(w_);
+    if (w_ == 0) return v;
+    v.head(rank_) = R().solve(-(Q_.leftCols(rank_).transpose() * g));
+    return qr_.colsPermutation() * v;
+  }
+
+ private:
+  QR qr_;
+  Matrix Q_;
+  Eigen::Index r_ = 0, w_ = 0;
+  int rank_ = 0;
+};
 
 bool holds(double value, double lo, double hi) {
   const double tol = kFeasTol * (1.0 + std::abs(value));
@@ -84,19 +134,26 @@ class LevelProblem {
     }
     held_.clear();
     held_side_.assign(k, 0);
+    factor_held();
     const int limit = 10 * static_cast<int>(m + k) + 50;
     for (int it = 0; it < limit; ++it) {
       ++iterations;
-      Vector p = step();
+      const Vector p = step();
       if (p.norm() <= 1e-12 * (1.0 + d_.norm())) {
-        if (release_wrong_multiplier()) continue;
+        const int wrong = wrong_multiplier();
+        if (wrong >= 0) {
+          held_side_[held_[wrong]] = 0;
+          held_.erase(held_.begin() + wrong);
+          factor_held();
+          continue;
+        }
         // the working set's own point when it passes (the one a warm start computes, so
         // that both give the same bits); else the iterate, optimal by construction
         const Vector iterate = d_;
         if (!settle() || !optimal()) d_ = iterate;
         return true;
       }
-      advance(p);
+      if (advance(p)) factor_held();
     }
     return false;
   }
@@ -122,6 +179,25 @@ class LevelProblem {
     return settle() && optimal();
   }
 
+  const Vector& d() const { return d_; }
+  const std::vector<int8_t>& side() const { return side_; }
+  const std::vector<int>& held() const { return held_; }
+  int8_t held_side(int i) const { return held_side_[i]; }
+
+ private:
+  // The point of the working set, computed from it alone (so that the same working set
+  // gives the same bits, however it was found): the least-norm point on the held rows'
+  // bounds, then the targeted rows' least squares in the held rows' null space. False
+  // when the held rows are not independent.
+  bool settle() {
+    std::sort(held_.begin(), held_.end());
+    factor_held();
+    if (!factor_.independent()) return false;
+    d_ = factor_.particular(held_bounds());
+    d_ += step();
+    return true;
+  }
+
   // The optimality conditions at d: every row on the side its model says, every kept row
   // met, no held row with a multiplier of the wrong sign.
   bool optimal() const {
@@ -134,36 +210,27 @@ class LevelProblem {
       if (side_[j] > 0 && y[j] < hi_[j] - tol) return false;
       if (side_[j] == 0 && !holds(y[j], lo_[j], hi_[j])) return false;
     }
-    const Vector kd = K_ * d_;
-    for (Eigen::Index i = 0; i < k; ++i)
-      if (!holds(kd[i], klo_[i], khi_[i])) return false;
+    if (k) {
+      const Vector kd = K_ * d_;
+      for (Eigen::Index i = 0; i < k; ++i)
+        if (!holds(kd[i], klo_[i], khi_[i])) return false;
+    }
     return wrong_multiplier() < 0;
   }
 
-  // The point of the working set, computed from it alone (so that the same working set
-  // gives the same bits, however it was found): the held rows on their bounds (least
-  // squares), then the targeted rows' least squares in the held rows' null space. False
-  // when the held rows cannot all sit on their bounds.
-  bool settle() {
-    std::sort(held_.begin(), held_.end());
-    const Matrix Kw = held_rows();
-    Vector bw(held_.size());
-    for (size_t i = 0; i < held_.size(); ++i)
-      bw[i] = held_side_[held_[i]] < 0 ? klo_[held_[i]] : khi_[held_[i]];
-    d_ = lstsq(Kw, bw);
-    if (held_.size() &&
-        (Kw * d_ - bw).lpNorm<Eigen::Infinity>() > kFeasTol * (1.0 + bw.lpNorm<Eigen::Infinity>()))
-      return false;
-    d_ += step();
-    return true;
+  void factor_held() {
+    Matrix Kw(held_.size(), K_.cols());
+    for (size_t i = 0; i < held_.size(); ++i) Kw.row(i) = K_.row(held_[i]);
+    factor_.compute(Kw);
   }
 
-  const Vector& d() const { return d_; }
-  const std::vector<int8_t>& side() const { return side_; }
-  const std::vector<int>& held() const { return held_; }
-  int8_t held_side(int i) const { return held_side_[i]; }
+  Vector held_bounds() const {
+    Vector b(held_.size());
+    for (size_t i = 0; i < held_.size(); ++i)
+      b[i] = held_side_[held_[i]] < 0 ? klo_[held_[i]] : khi_[held_[i]];
+    return b;
+  }
 
- private:
   // The targeted rows as a least-squares system: (M_T, t_T).
   void targeted(Matrix& MT, Vector& t) const {
     int count = 0;
@@ -178,19 +245,14 @@ class LevelProblem {
     }
   }
 
-  Matrix held_rows() const {
-    Matrix Kw(held_.size(), K_.cols());
-    for (size_t i = 0; i < held_.size(); ++i) Kw.row(i) = K_.row(held_[i]);
-    return Kw;
-  }
-
-  // The step p to the minimiser of the current model with the held rows fixed.
+  // The step p to the minimiser of the current model with the held rows fixed (least norm).
   Vector step() const {
     Matrix MT;
     Vector t;
     targeted(MT, t);
     if (MT.rows() == 0) return Vector::Zero(M_.cols());
-    const Matrix N = null_basis(held_rows());
+    if (held_.empty()) return lstsq(MT, t - MT * d_);
+    const Matrix N = factor_.null();
     if (N.cols() == 0) return Vector::Zero(M_.cols());
     return N * lstsq(MT * N, t - MT * d_);
   }
@@ -204,7 +266,7 @@ class LevelProblem {
     Vector t;
     targeted(MT, t);
     const Vector g = MT.transpose() * (MT * d_ - t);
-    const Vector lambda = lstsq(held_rows().transpose(), -g);
+    const Vector lambda = factor_.multipliers(g);
     const double tol =
         1e-10 * (1.0 + lambda.lpNorm<Eigen::Infinity>() + g.lpNorm<Eigen::Infinity>());
     int worst = -1;
@@ -219,31 +281,28 @@ class LevelProblem {
     return worst;
   }
 
-  bool release_wrong_multiplier() {
-    const int worst = wrong_multiplier();
-    if (worst < 0) return false;
-    held_side_[held_[worst]] = 0;
-    held_.erase(held_.begin() + worst);
-    return true;
-  }
-
   // Move along p to the first breakpoint: a kept row reaching a bound (held from then on),
   // a free row leaving its band (targeted), a targeted row entering its band (freed).
-  void advance(const Vector& p) {
+  // True when a kept row was held (the held rows' factor is then out of date).
+  bool advance(const Vector& p) {
     double alpha = 1.0;
     int kind = 0, index = -1;  // kind 1: kept row, 2: level row
     int8_t new_side = 0;
     const double pn = p.norm();
-    const Vector kp = K_ * p, kd = K_ * d_;
-    for (Eigen::Index i = 0; i < K_.rows(); ++i) {
-      if (held_side_[i] != 0) continue;
-      const double eps = 1e-13 * (1.0 + K_.row(i).norm() * pn);
-      double a = kInf;
-      int8_t s = 0;
-      if (kp[i] > eps && std::isfinite(khi_[i])) a = (khi_[i] - kd[i]) / kp[i], s = +1;
-      else if (kp[i] < -eps && std::isfinite(klo_[i])) a = (klo_[i] - kd[i]) / kp[i], s = -1;
-      a = std::max(a, 0.0);
-      if (a < alpha) alpha = a, kind = 1, index = static_cast<int>(i), new_side = s;
+    if (K_.rows()) {
+      const Vector kp = K_ * p, kd = K_ * d_;
+      for (Eigen::Index i = 0; i < K_.rows(); ++i) {
+        if (held_side_[i] != 0) continue;
+        // a row that the step barely moves is not held: it would make the held rows
+        // numerically dependent
+        const double eps = 1e-10 * K_.row(i).norm() * pn;
+        double a = kInf;
+        int8_t s = 0;
+        if (kp[i] > eps && std::isfinite(khi_[i])) a = (khi_[i] - kd[i]) / kp[i], s = +1;
+        else if (kp[i] < -eps && std::isfinite(klo_[i])) a = (klo_[i] - kd[i]) / kp[i], s = -1;
+        a = std::max(a, 0.0);
+        if (a < alpha) alpha = a, kind = 1, index = static_cast<int>(i), new_side = s;
+      }
     }
     const Vector mp = M_ * p, md = M_ * d_;
     for (Eigen::Index j = 0; j < M_.rows(); ++j) {
@@ -266,9 +325,10 @@ class LevelProblem {
     if (kind == 1) {
       held_side_[index] = new_side;
       held_.push_back(index);
-    } else if (kind == 2) {
-      side_[index] = new_side;
+      return true;
     }
+    if (kind == 2) side_[index] = new_side;
+    return false;
   }
 
   const Matrix& M_;
@@ -280,8 +340,9 @@ class LevelProblem {
   const Vector& khi_;
   Vector d_;
   std::vector<int8_t> side_;
-  std::vector<int> held_;           // local indices of held kept rows, in order held
-  std::vector<int8_t> held_side_;   // per kept row
+  std::vector<int> held_;          // local indices of held kept rows
+  std::vector<int8_t> held_side_;  // per kept row
+  HeldFactor factor_;
 };
 
 }  // namespace
@@ -343,16 +404,18 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
 
   // the kept rows that still vary in range Z, as constraints on d, widened to hold d = 0
   std::vector<int> live;
-  for (int i = 0; i < kept_.count; ++i) {
-    const double size = (kept_.C.row(i) * Z_).norm();
-    if (size > kLiveTol * (1.0 + kept_.C.row(i).norm())) live.push_back(i);
+  Matrix CZ;
+  if (kept_.count) {
+    CZ = kept_.C.topRows(kept_.count) * Z_;
+    for (int i = 0; i < kept_.count; ++i)
+      if (CZ.row(i).norm() > kLiveTol * (1.0 + kept_.C.row(i).norm())) live.push_back(i);
   }
   const Eigen::Index k = static_cast<Eigen::Index>(live.size());
   Matrix K(k, r);
   Vector klo(k), khi(k);
   for (Eigen::Index i = 0; i < k; ++i) {
     const int row = live[i];
-    K.row(i) = kept_.C.row(row) * Z_;
+    K.row(i) = CZ.row(row);
     const double value = kept_.C.row(row).dot(x_);
     klo[i] = std::min(kept_.lower[row] - value, 0.0);
     khi[i] = std::max(kept_.upper[row] - value, 0.0);

@@ -42,7 +42,7 @@ class StrictHQP:
         ends = np.cumsum([level.n_rows for level in problem.levels]).tolist()
         x = np.zeros(problem.n_variables)
         code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x)
-        stats = SolveStats(qp_solves=levels_solved)
+        stats = SolveStats(levels_solved=levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)
         return Solution(x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start, stats)

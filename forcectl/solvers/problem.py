@@ -163,6 +163,9 @@ class SolveStats:
     """``hqp-daqp``: DAQP's exit flag (``None`` when DAQP was not called)."""
     iterations: int = 0
     """``hqp-daqp``: DAQP's iterations."""
+    levels_solved: int = 0
+    """``hqp``: levels (the least-norm step counted as one) not already met at the point
+    from the levels above, so solved by the active-set method."""
 
 
 class QPFailure(Exception):

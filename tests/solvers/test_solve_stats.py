@@ -27,6 +27,7 @@ OWN_FIELDS: dict[str, set[str]] = {
     "nullspace": {"saturations", "violated_rows"},
     "weighted": {"first_level_relaxed"},
     "hqp-daqp": {"exit_flag", "iterations"},
+    "hqp": {"levels_solved"},
 }
 """The fields each shipped backend reports (``SolveStats``' docstrings); the others keep their
 defaults. A backend not listed has its stats' types checked, not which fields it fills."""
@@ -62,7 +63,7 @@ def test_a_solution_without_stats_has_the_defaults():
     problem = HierarchicalProblem([Level(np.eye(2), np.zeros(2), np.zeros(2))])
     sol = Solution(np.zeros(2), SolveStatus.OPTIMAL, problem.residuals(np.zeros(2)), 1e-6)
     assert sol.stats == SolveStats()
-    assert SolveStats() == SolveStats(0, 0, 0, 0, 0, False, None, 0)
+    assert SolveStats() == SolveStats(0, 0, 0, 0, 0, False, None, 0, 0)
 
 
 def test_a_failed_solution_carries_the_stats_it_is_given():
