@@ -62,50 +62,41 @@ Vector lstsq(const Matrix& B, const Vector& b) {
   return qr.colsPermutation() * (lq.householderQ() * y);
 }
 
-// The held rows K_W (w x r) factorised once per working set: K_W^T P = Q R. Gives the null
-// space of K_W, the least-norm point on the held bounds, and the multipliers.
-class HeldFactor {
+// The null space of the held rows K_W (w x r): an orthonormal basis N, computed from K_W
+// by a pivoted QR of K_W^T, or updated when one row is held (a Householder reflection
+// of N, O(r q) instead of a new factorisation).
+class HeldNullSpace {
  public:
-  auto R() const {
-    return qr_.matrixQR().topLeftCorner(rank_, rank_).triangularView<Eigen::Upper>();
+  // From scratch; false when the rows are not numerically independent.
+  bool compute(const Matrix& Kw) {
+    const Eigen::Index r = Kw.cols();
+    if (Kw.rows() == 0) {
+      N_ = Matrix::Identity(r, r);
+      return true;
+    }
+    QR qr(Kw.transpose());
+    const int rank = numeric_rank(qr);
+    Matrix Q = qr.householderQ();
+    N_ = Q.rightCols(r - rank);
+    return rank == Kw.rows();
   }
-  void compute(const Matrix& Kw) {
-    r_ = Kw.cols();
-    w_ = Kw.rows();
-    rank_ = 0;
-    if (w_ == 0) return;
-    qr_.compute(Kw.transpose());
-    rank_ = numeric_rank(qr_);
-    Q_ = qr_.householderQ();
+  // One more held row k: reflect N so that its first column carries k's part in range N,
+  // and drop that column.
+  void add(const Eigen::Ref<const Vector>& k) {
+    const Eigen::Index q = N_.cols();
+    if (q == 0) return;
+    Vector u = N_.transpose() * k;
+    const double norm = u.norm();
+    if (norm == 0.0) return;
+    u[0] += u[0] >= 0.0 ? norm : -norm;
+    const Vector Nu = N_ * u;
+    N_.noalias() -= Nu * (u.transpose() * (2.0 / u.squaredNorm()));
+    N_ = N_.rightCols(q - 1).eval();
   }
-  // Rows numerically independent (always so in the cold method: a row is held only when
-  // the step moves it, which rows already held cannot).
-  bool independent() const { return rank_ == w_; }
-  Matrix null() const {
-    if (w_ == 0) return Matrix::Identity(r_, r_);
-    return Q_.rightCols(r_ - rank_);
-  }
-  // The least-norm d with K_W d = b: K_W = P R^T Q_1^T, so d = Q_1 R^-T P^T b.
-  Vector particular(const Vector& b) const {
-    if (w_ == 0) return Vector::Zero(r_);
-    const Vector pb = qr_.colsPermutation().transpose() * b;
-    const auto upper = R();
-    const Vector u = upper.transpose().solve(pb.head(rank_));
-    return Q_.leftCols(rank_) * u;
-  }
-  // The least-squares lambda of K_W^T lambda = -g: lambda = P R^-1 (-Q_1^T g).
-  Vector multipliers(const Vector& g) const {
-    Vector v = Vector::Zero(w_);
-    if (w_ == 0) return v;
-    v.head(rank_) = R().solve(-(Q_.leftCols(rank_).transpose() * g));
-    return qr_.colsPermutation() * v;
-  }
+  const Matrix& basis() const { return N_; }
 
  private:
-  QR qr_;
-  Matrix Q_;
-  Eigen::Index r_ = 0, w_ = 0;
-  int rank_ = 0;
+  Matrix N_;
 };
 
 bool holds(double value, double lo, double hi) {
@@ -136,9 +127,11 @@ class LevelProblem {
     held_side_.assign(k, 0);
     factor_held();
     const int limit = 10 * static_cast<int>(m + k) + 50;
+    bool at_minimiser = false;  // a full step with no breakpoint lands on the model's minimiser
     for (int it = 0; it < limit; ++it) {
       ++iterations;
-      const Vector p = step();
+      const Vector p = at_minimiser ? Vector::Zero(d_.size()) : step();
+      at_minimiser = false;
       if (p.norm() <= 1e-12 * (1.0 + d_.norm())) {
         const int wrong = wrong_multiplier();
         if (wrong >= 0) {
@@ -153,7 +146,9 @@ class LevelProblem {
         if (!settle() || !optimal()) d_ = iterate;
         return true;
       }
-      if (advance(p)) factor_held();
+      const int blocked = advance(p);
+      if (blocked == 1) null_.add(K_.row(held_.back()).transpose());
+      at_minimiser = blocked == 0;
     }
     return false;
   }
@@ -191,9 +186,8 @@ class LevelProblem {
   // when the held rows are not independent.
   bool settle() {
     std::sort(held_.begin(), held_.end());
-    factor_held();
-    if (!factor_.independent()) return false;
-    d_ = factor_.particular(held_bounds());
+    if (!factor_held()) return false;
+    d_ = lstsq(held_rows(), held_bounds());
     d_ += step();
     return true;
   }
@@ -218,11 +212,13 @@ class LevelProblem {
     return wrong_multiplier() < 0;
   }
 
-  void factor_held() {
+  Matrix held_rows() const {
     Matrix Kw(held_.size(), K_.cols());
     for (size_t i = 0; i < held_.size(); ++i) Kw.row(i) = K_.row(held_[i]);
-    factor_.compute(Kw);
+    return Kw;
   }
+
+  bool factor_held() { return null_.compute(held_rows()); }
 
   Vector held_bounds() const {
     Vector b(held_.size());
@@ -252,7 +248,7 @@ class LevelProblem {
     targeted(MT, t);
     if (MT.rows() == 0) return Vector::Zero(M_.cols());
     if (held_.empty()) return lstsq(MT, t - MT * d_);
-    const Matrix N = factor_.null();
+    const Matrix& N = null_.basis();
     if (N.cols() == 0) return Vector::Zero(M_.cols());
     return N * lstsq(MT * N, t - MT * d_);
   }
@@ -266,7 +262,7 @@ class LevelProblem {
     Vector t;
     targeted(MT, t);
     const Vector g = MT.transpose() * (MT * d_ - t);
-    const Vector lambda = factor_.multipliers(g);
+    const Vector lambda = lstsq(held_rows().transpose(), -g);
     const double tol =
         1e-10 * (1.0 + lambda.lpNorm<Eigen::Infinity>() + g.lpNorm<Eigen::Infinity>());
     int worst = -1;
@@ -283,8 +279,9 @@ class LevelProblem {
 
   // Move along p to the first breakpoint: a kept row reaching a bound (held from then on),
   // a free row leaving its band (targeted), a targeted row entering its band (freed).
-  // True when a kept row was held (the held rows' factor is then out of date).
-  bool advance(const Vector& p) {
+  // Returns 1 when a kept row was held (the held rows' factor is then out of date), 2 when
+  // a level row changed side, 0 when the full step was taken.
+  int advance(const Vector& p) {
     double alpha = 1.0;
     int kind = 0, index = -1;  // kind 1: kept row, 2: level row
     int8_t new_side = 0;
@@ -325,10 +322,10 @@ class LevelProblem {
     if (kind == 1) {
       held_side_[index] = new_side;
       held_.push_back(index);
-      return true;
+    } else if (kind == 2) {
+      side_[index] = new_side;
     }
-    if (kind == 2) side_[index] = new_side;
-    return false;
+    return kind;
   }
 
   const Matrix& M_;
@@ -342,7 +339,7 @@ class LevelProblem {
   std::vector<int8_t> side_;
   std::vector<int> held_;          // local indices of held kept rows
   std::vector<int8_t> held_side_;  // per kept row
-  HeldFactor factor_;
+  HeldNullSpace null_;
 };
 
 }  // namespace
