@@ -36,7 +36,7 @@ from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.sim.plant import Plant
 from forcectl.sim.torques import JointTorqueSensor
-from forcectl.solvers import Backend, Solution, SolveStatus
+from forcectl.solvers import Backend, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
 
 EXIT_OK = 0
@@ -227,7 +227,13 @@ class Runner:
                 f"{phase.spec.timeout:g} s",
             )
         ctx, tool = self._context(run, step, f_meas, normal, tool_arm)
-        problem = phase.stack.problem(ctx)
+        try:
+            problem = phase.stack.problem(ctx)
+        except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
+            raise _Abort(
+                "invalid_rows",
+                f"phase '{phase.name}' at t = {self.t:.3f} s built rows no solver can take: {exc}",
+            ) from exc
         t_constraints = time.perf_counter() - c1
 
         solution = self.solver.solve(problem)

@@ -1,6 +1,13 @@
 """Public solver API: ``get_solver(name).solve(HierarchicalProblem([...]))``."""
 
-from forcectl.solvers.problem import HierarchicalProblem, Level, Solution, SolveStats, SolveStatus
+from forcectl.solvers.problem import (
+    HierarchicalProblem,
+    InvalidLevel,
+    Level,
+    Solution,
+    SolveStats,
+    SolveStatus,
+)
 from forcectl.solvers.registry import (
     Backend,
     BackendInfo,
@@ -14,6 +21,7 @@ __all__ = [
     "Backend",
     "BackendInfo",
     "HierarchicalProblem",
+    "InvalidLevel",
     "Level",
     "Solution",
     "SolveStats",

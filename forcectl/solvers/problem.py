@@ -17,6 +17,7 @@ from forcectl.types import Matrix, Vector
 
 __all__ = [
     "HierarchicalProblem",
+    "InvalidLevel",
     "Level",
     "Matrix",
     "QPFailure",
@@ -25,6 +26,49 @@ __all__ = [
     "SolveStatus",
     "Vector",
 ]
+
+
+class InvalidLevel(ValueError):
+    """A level that no backend can take: NaN, ``lower > upper``, a ``+inf`` lower or ``-inf``
+    upper bound, a non-finite entry of ``A``, or shapes that do not match. Raised when the
+    level is built, so that every backend refuses the same input the same way."""
+
+
+def _first(bad: NDArray[np.bool_]) -> int:
+    return int(np.flatnonzero(bad)[0])
+
+
+def _check_rows(name: str, A: Matrix, lower: Vector, upper: Vector) -> None:
+    """Raise ``InvalidLevel`` naming the level, the first bad row and its values."""
+    where = f"level {name!r}" if name else "level"
+    if A.ndim != 2:
+        raise InvalidLevel(f"{where}: A must be a matrix, got {A.ndim} dimensions")
+    for label, bound in (("lower", lower), ("upper", upper)):
+        if bound.shape[0] != A.shape[0]:
+            raise InvalidLevel(
+                f"{where}: A has {A.shape[0]} rows but {label} has {bound.shape[0]} values"
+            )
+    bad_a = ~np.isfinite(A)
+    if bad_a.any():
+        row, col = np.argwhere(bad_a)[0]
+        raise InvalidLevel(
+            f"{where}, row {row}: A[{row}, {col}] = {A[row, col]} (every entry must be finite)"
+        )
+    for label, bound in (("lower", lower), ("upper", upper)):
+        if np.isnan(bound).any():
+            row = _first(np.isnan(bound))
+            raise InvalidLevel(f"{where}, row {row}: {label} is NaN (use ±inf for no bound)")
+    if (lower == np.inf).any():
+        row = _first(lower == np.inf)
+        raise InvalidLevel(f"{where}, row {row}: lower = +inf (no x can meet it)")
+    if (upper == -np.inf).any():
+        row = _first(upper == -np.inf)
+        raise InvalidLevel(f"{where}, row {row}: upper = -inf (no x can meet it)")
+    if (lower > upper).any():
+        row = _first(lower > upper)
+        raise InvalidLevel(
+            f"{where}, row {row}: lower {lower[row]:g} > upper {upper[row]:g} (an empty band)"
+        )
 
 
 def _as_matrix(a: object) -> Matrix:
@@ -56,11 +100,17 @@ class Level:
         A = _as_matrix(self.A)
         lower = _as_vector(self.lower)
         upper = _as_vector(self.upper)
-        if A.shape[0] != lower.shape[0] or A.shape[0] != upper.shape[0]:
-            raise ValueError(
-                f"Level {self.name!r}: A has {A.shape[0]} rows but lower/upper have "
-                f"{lower.shape[0]}/{upper.shape[0]}"
-            )
+        # a cheap test for the usual case (about 4 µs a level): lower <= upper is false for NaN and
+        # for an empty band; lower = +inf or upper = -inf are the only infinite bounds left
+        if not (
+            A.ndim == 2
+            and A.shape[0] == lower.shape[0] == upper.shape[0]
+            and bool((lower <= upper).all())
+            and lower.max(initial=-np.inf) < np.inf
+            and upper.min(initial=np.inf) > -np.inf
+            and bool(np.isfinite(A).all())
+        ):
+            _check_rows(self.name, A, lower, upper)
         object.__setattr__(self, "A", A)
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
@@ -95,8 +145,9 @@ class HierarchicalProblem:
         n = levels[0].A.shape[1]
         for level in levels:
             if level.A.shape[1] != n:
-                raise ValueError(
-                    f"Level {level.name!r} has {level.A.shape[1]} columns, expected {n}"
+                raise InvalidLevel(
+                    f"level {level.name!r} has {level.A.shape[1]} columns, but the first "
+                    f"level has {n}: every level is over the same decision vector"
                 )
         object.__setattr__(self, "levels", levels)
 
