@@ -45,4 +45,6 @@ class StrictHQP:
         stats = SolveStats(levels_solved=levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)
-        return Solution(x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start, stats)
+        return Solution(
+            x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start, stats
+        )

@@ -70,7 +70,8 @@ _BACKENDS: dict[str, BackendInfo] = {
             module="forcectl.solvers.hqp",
             cls="StrictHQP",
             packages=(),
-            install="pip install -e . (builds forcectl's compiled core: a C++17 compiler and CMake)",
+            # built with forcectl itself (cpp/): needs a C++17 compiler and CMake
+            install="pip install -e . (with a C++17 compiler and CMake on the machine)",
             strict=True,
             color="tab:brown",
             semantics="the reference's semantics in compiled code: strict priority, violations "

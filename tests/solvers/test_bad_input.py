@@ -48,7 +48,9 @@ def test_a_bad_level_is_refused_with_the_level_row_and_values(case: str):
 
 def test_levels_over_different_variables_are_refused():
     with pytest.raises(InvalidLevel, match="'second' has 3 columns, but the first level has 2"):
-        HierarchicalProblem([Level(np.eye(2), [0, 0], [1, 1]), Level(np.eye(3), [0] * 3, [1] * 3, "second")])
+        HierarchicalProblem(
+            [Level(np.eye(2), [0, 0], [1, 1]), Level(np.eye(3), [0] * 3, [1] * 3, "second")]
+        )
 
 
 def test_an_empty_stack_is_refused():

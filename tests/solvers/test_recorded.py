@@ -40,7 +40,7 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[str, Hierar
 
 
 @pytest.mark.parametrize(
-    "name", [n for n in ("hqp-proxsuite", "hqp-daqp") if n in available_solvers()]
+    "name", [n for n in ("hqp-proxsuite", "hqp", "hqp-daqp") if n in available_solvers()]
 )
 def test_dedicated_hqps_match_the_reference(name: str, recorded):
     """``hqp-daqp`` is checked on the row-normalised problem, the one it answers."""
@@ -48,7 +48,7 @@ def test_dedicated_hqps_match_the_reference(name: str, recorded):
     for k, (phase, problem) in enumerate(recorded):
         sol = solver.solve(problem)
         expected = expected_problem(name, problem)
-        if name == "hqp-proxsuite":
+        if name != "hqp-daqp":
             assert sol.status is SolveStatus.OPTIMAL, f"{phase} #{k}"
         else:  # DAQP says OPTIMAL exactly where every level is met
             met = bool((expected.residuals(reference_solve(expected).x) <= 1e-8).all())
