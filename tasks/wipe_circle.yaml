@@ -5,7 +5,7 @@
 robot: ../robots/baxter.yaml
 task_arm: left
 cycle_time: 0.004
-solver: hqp-proxsuite
+solver: hqp
 sensing: ideal
 scene:
   # The surface frame is the right tool frame: its x axis is the normal (into the surface),

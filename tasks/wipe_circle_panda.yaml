@@ -6,7 +6,7 @@
 robot: ../robots/panda.yaml
 task_arm: arm
 cycle_time: 0.004
-solver: hqp-proxsuite
+solver: hqp
 sensing: ideal
 scene:
   # Surface frame 0.5 m ahead, 0.1 m above the base; rpy (0, 90°, 0) turns its x axis

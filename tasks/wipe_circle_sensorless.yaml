@@ -8,7 +8,7 @@
 robot: ../robots/baxter.yaml
 task_arm: left
 cycle_time: 0.004
-solver: hqp-proxsuite
+solver: hqp
 sensing:
   mode: observer                 # force estimated from joint torques (ch. 6)
   contact_threshold: 0.5         # [N]: above the estimate's noise

@@ -8,7 +8,7 @@
 robot: ../robots/ur5.yaml
 task_arm: arm
 cycle_time: 0.004
-solver: hqp-proxsuite
+solver: hqp
 sensing: ideal
 scene:
   # Surface frame 0.4 m ahead and 0.2 m to the left, 0.1 m above the base; rpy (0, 90°, 0) turns its x axis

@@ -62,11 +62,29 @@ class _Cdr:
         self.buf += data
 
     def doubles(self, values: Vector | None) -> None:
-        arr = [] if values is None else [float(v) for v in values]
-        self.u32(len(arr))
-        if arr:
+        arr = np.zeros(0) if values is None else np.asarray(values, dtype="<f8")
+        self.u32(arr.size)
+        if arr.size:
             self._align(8)
-            self.buf += struct.pack(f"<{len(arr)}d", *arr)
+            self.buf += arr.tobytes()
+
+
+_NAMES: dict[tuple[str, tuple[str, ...]], bytes] = {}
+"""The CDR of ``frame_id`` and the joint names, per (frame_id, names): the same every cycle."""
+
+
+def _names_block(frame_id: str, names: list[str]) -> bytes:
+    key = (frame_id, tuple(names))
+    block = _NAMES.get(key)
+    if block is None:
+        w = _Cdr()
+        w.buf += bytes(8)  # the stamp: fixed size, so the block's alignment is fixed too
+        w.string(frame_id)
+        w.u32(len(names))
+        for name in names:
+            w.string(name)
+        block = _NAMES[key] = bytes(w.buf[12:])
+    return block
 
 
 def encode_joint_state(
@@ -80,12 +98,8 @@ def encode_joint_state(
     """CDR bytes of a ``sensor_msgs/msg/JointState`` stamped ``t`` [s]."""
     w = _Cdr()
     ns = round(t * 1e9)
-    w.i32(ns // 1_000_000_000)
-    w.u32(ns % 1_000_000_000)
-    w.string(frame_id)
-    w.u32(len(names))
-    for name in names:
-        w.string(name)
+    w.buf += struct.pack("<iI", ns // 1_000_000_000, ns % 1_000_000_000)
+    w.buf += _names_block(frame_id, names)
     w.doubles(position)
     w.doubles(velocity)
     w.doubles(effort)

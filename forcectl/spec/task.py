@@ -301,7 +301,7 @@ class TaskSpec(Strict):
     """The arm that follows the paths and touches the surface."""
     cycle_time: Positive = 0.004
     """Ts [s]."""
-    solver: str = "hqp-proxsuite"
+    solver: str = "hqp"
     """The backend that solves each cycle's stack (``forcectl bench`` lists them)."""
     sensing: SensingSpec = SensingSpec()
     scene: SceneSpec
