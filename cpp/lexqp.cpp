@@ -126,6 +126,18 @@ class LevelProblem {
     held_.clear();
     held_side_.assign(k, 0);
     factor_held();
+    // start with the kept rows that sit on a bound at d = 0 held (those the level above
+    // pushed there), as long as they are independent: a legal working set of a primal
+    // active-set method, and usually most of the final one; a wrong one is released below
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const int8_t s = klo_[i] == 0.0 ? -1 : (khi_[i] == 0.0 ? +1 : 0);
+      if (s == 0 || null_.basis().cols() == 0) continue;
+      const double inside = (null_.basis().transpose() * K_.row(i).transpose()).norm();
+      if (inside <= 1e-9 * K_.row(i).norm()) continue;
+      null_.add(K_.row(i).transpose());
+      held_side_[i] = s;
+      held_.push_back(static_cast<int>(i));
+    }
     const int limit = 10 * static_cast<int>(m + k) + 50;
     bool at_minimiser = false;  // a full step with no breakpoint lands on the model's minimiser
     for (int it = 0; it < limit; ++it) {
@@ -263,8 +275,10 @@ class LevelProblem {
     targeted(MT, t);
     const Vector g = MT.transpose() * (MT * d_ - t);
     const Vector lambda = lstsq(held_rows().transpose(), -g);
+    // relative to the level's own gradient: rows weighted small (7.14) have small
+    // multipliers, and an absolute floor would accept a wrong sign on them
     const double tol =
-        1e-10 * (1.0 + lambda.lpNorm<Eigen::Infinity>() + g.lpNorm<Eigen::Infinity>());
+        1e-9 * std::max(lambda.lpNorm<Eigen::Infinity>(), g.lpNorm<Eigen::Infinity>());
     int worst = -1;
     double worst_value = tol;
     for (size_t i = 0; i < held_.size(); ++i) {

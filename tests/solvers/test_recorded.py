@@ -31,7 +31,15 @@ SAMPLES = 36
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[str, HierarchicalProblem]]:
     task = load(TASK, ["phases.wipe.path.circle.turns=0.02"])
-    result = run(task, results=tmp_path_factory.mktemp("recorded"), record_problems=True)
+    # recorded under hqp-proxsuite, the run these problems and the reference's measured
+    # accuracy on them were chosen from (the task's default is hqp, whose run differs in
+    # the last digits, and with it the problems)
+    result = run(
+        task,
+        results=tmp_path_factory.mktemp("recorded"),
+        record_problems=True,
+        solver="hqp-proxsuite",
+    )
     problems = result.log.problems()
     keep = np.linspace(0, len(problems) - 1, SAMPLES).astype(int)
     sample = [(problems[i][1], problems[i][2]) for i in keep]
