@@ -20,7 +20,7 @@ metrics:
   # inside the 2 % (0.06 N) settling band; the bound is 1 % of the reference.
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-6, min: 2.97, max: 3.03}
   # "near 0": 5e-9 N seen; the bound, 1 mN, is 0.03 % of the reference.
-  phases.wipe.force.steady_mean_abs_error: {value: 5.061e-09, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 1.395e-09, abs: 1.0e-6, max: 0.001}
   # The RMS is the contact transient (first order, δ1 plus two cycles of delay), averaged
   # over the phase. hqp-daqp: +0.3 %; 1 % is three times that, while a 10 % change of
   # δ1 moves it by 3 % (∫e² = e0² (2 Ts + δ1/2), as measured).

@@ -18,7 +18,7 @@ metrics:
   phases.wipe.force.true_steady_mean_abs_error: {value: 0.000245, abs: 1.0e-5, max: 0.09}
   # The estimate is held at 3 N as with ideal sensing (hqp-daqp: 5e-9 N).
   phases.wipe.force.steady_mean: {value: 3.0000004, abs: 1.0e-6, min: 2.97, max: 3.03}
-  phases.wipe.force.steady_mean_abs_error: {value: 6.717e-07, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 6.754e-07, abs: 1.0e-6, max: 0.001}
   # Estimate − truth over the wipe: the observer's first-order lag (1/K_o = 20 ms) at
   # contact, then the small bias. hqp-daqp: +0.25 % (RMS), +0.26 % (max); ± 1 %.
   phases.wipe.force.estimate_error_rms: {value: 0.043545, rel: 0.01}

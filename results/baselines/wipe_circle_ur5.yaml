@@ -13,7 +13,7 @@ metrics:
   phases.wipe.duration: {value: 15.916, abs: 0.008}
   # Ideal sensing, the exact stiffness: 3 N to the solver's accuracy; bound 1 %.
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-6, min: 2.97, max: 3.03}
-  phases.wipe.force.steady_mean_abs_error: {value: 1.811e-09, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 1.268e-09, abs: 1.0e-6, max: 0.001}
   phases.wipe.force.error_rms: {value: 0.11472, rel: 0.01}
   phases.wipe.force.settling_time: {value: 0.128, abs: 0.008}
   phases.wipe.force.peak: {value: 3.0, abs: 1.0e-6, max: 3.03}
