@@ -28,7 +28,7 @@ from forcectl.model.ik import aligned_rotation, solve_tool_pose
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
 from forcectl.sim.scene import Scene
-from forcectl.solvers import HierarchicalProblem, Level
+from forcectl.solvers import HierarchicalProblem
 from forcectl.solvers.registry import known_solvers
 from forcectl.spec import task as ts
 from forcectl.spec.load import LoadedTask
@@ -53,22 +53,21 @@ class Stack:
     levels: list[CompiledLevel]
 
     def problem(self, ctx: CycleContext) -> HierarchicalProblem:
-        out = []
+        """This cycle's rows, every level's stacked in one block (checked once)."""
+        rows, ends, end = [], [], 0
         for level in self.levels:
-            if len(level.constraints) == 1:
-                r = level.constraints[0].rows(ctx)
-                out.append(Level(r.A, r.lower, r.upper, level.name))
-                continue
-            rows = [c.rows(ctx) for c in level.constraints]
-            out.append(
-                Level(
-                    np.vstack([r.A for r in rows]),
-                    np.concatenate([r.lower for r in rows]),
-                    np.concatenate([r.upper for r in rows]),
-                    level.name,
-                )
-            )
-        return HierarchicalProblem(out)
+            for constraint in level.constraints:
+                r = constraint.rows(ctx)
+                rows.append(r)
+                end += r.A.shape[0]
+            ends.append(end)
+        return HierarchicalProblem.from_stacked(
+            np.vstack([r.A for r in rows]),
+            np.concatenate([r.lower for r in rows]),
+            np.concatenate([r.upper for r in rows]),
+            ends,
+            self.names,
+        )
 
     @property
     def names(self) -> list[str]:

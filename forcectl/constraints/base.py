@@ -237,6 +237,7 @@ def constraint_specs() -> tuple[type[ConstraintSpec], ...]:
 
 
 @functools.lru_cache(maxsize=64)
+@functools.lru_cache(maxsize=64)
 def identity_rows(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
     """``scale · [I 0]`` over ``u = [qdd; sdd]`` (shared, read-only: built once per shape)."""
     A = np.hstack([scale * np.eye(n_joints), np.zeros((n_joints, n_paths))])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -17,7 +18,7 @@ from forcectl.constraints.base import (
 from forcectl.types import Vector
 
 
-def position_upper_bound(q: Vector, qd: Vector, q_sup: Vector, a: Vector, Ts: float) -> Vector:
+def position_upper_bound(q: float, qd: float, q_sup: float, a: float, Ts: float) -> float:
     """Largest qdd keeping ``q[k+1] + max(qd[k+1], 0)² / (2 a) <= q_sup`` (4.38, 4.43).
 
     The braking parabola (4.36) matters only when moving towards the limit, so it is applied
@@ -26,16 +27,20 @@ def position_upper_bound(q: Vector, qd: Vector, q_sup: Vector, a: Vector, Ts: fl
     (``q + Ts qd / 2 <= q_sup``), else the linear bound ``q[k+1] <= q_sup``. The smaller
     root of the symmetric (4.43) would forbid moving *away* from the limit quickly, which
     is not meant. Past the parabola, the acceleration bound (4.47) then brakes fully.
+
+    Scalar code: on the 7 joints of an arm, plain floats cost a third of numpy's per-call
+    overhead on 7-element arrays.
     """
-    A2 = Ts**2 / (2.0 * a)
-    B = Ts * qd / a + Ts**2 / 2.0
-    C = q - q_sup + Ts * qd + qd**2 / (2.0 * a)
-    disc = np.maximum(B**2 - 4.0 * A2 * C, 0.0)
-    sq = np.sqrt(disc)
+    if q + 0.5 * Ts * qd > q_sup:
+        return 2.0 * (q_sup - q - Ts * qd) / (Ts * Ts)
+    A2 = Ts * Ts / (2.0 * a)
+    B = Ts * qd / a + Ts * Ts / 2.0
+    C = q - q_sup + Ts * qd + qd * qd / (2.0 * a)
+    sq = math.sqrt(max(B * B - 4.0 * A2 * C, 0.0))
     # the larger root, in the form without cancellation for either sign of B
-    root = np.where(B >= 0.0, -2.0 * C / np.maximum(B + sq, 1e-300), (-B + sq) / (2.0 * A2))
-    linear = 2.0 * (q_sup - q - Ts * qd) / Ts**2
-    return np.where(q + 0.5 * Ts * qd <= q_sup, root, linear)
+    if B >= 0.0:
+        return -2.0 * C / max(B + sq, 1e-300)
+    return (-B + sq) / (2.0 * A2)
 
 
 def braking_bounds(
@@ -47,31 +52,25 @@ def braking_bounds(
     that cannot be saved in one cycle), the acceleration bound wins and the row is pinned
     to the admissible acceleration nearest to the position/velocity interval.
     """
-    n = q.shape[0]
-    # (4.43) for the upper limit and, mirrored, (4.44) for the lower one, in one pass
-    both = position_upper_bound(
-        np.concatenate([q, -q]),
-        np.concatenate([qd, -qd]),
-        np.concatenate([upper, -lower]),
-        np.concatenate([a_max, a_max]),
-        Ts,
-    )
-    ub1, lb2 = both[:n], -both[n:]
-    ub3 = (v_max - qd) / Ts  # (4.45)
-    lb3 = -(v_max + qd) / Ts  # (4.46)
-    lo_pv = np.maximum(lb2, lb3)
-    hi_pv = np.minimum(ub1, ub3)
-    lo = np.maximum(lo_pv, -a_max)  # (4.48)
-    hi = np.minimum(hi_pv, a_max)
-    empty = lo > hi
-    if np.any(empty):
-        target = np.where(
-            hi_pv < lo_pv, 0.5 * (lo_pv + hi_pv), np.where(lo_pv > a_max, lo_pv, hi_pv)
-        )
-        pinned = np.clip(target, -a_max, a_max)
-        lo = np.where(empty, pinned, lo)
-        hi = np.where(empty, pinned, hi)
-    return lo, hi
+    lo_out, hi_out = [], []
+    for qi, qdi, q_inf, q_sup, v, a in zip(
+        q.tolist(), qd.tolist(), lower.tolist(), upper.tolist(), v_max.tolist(), a_max.tolist(),
+        strict=True,
+    ):  # fmt: skip
+        ub1 = position_upper_bound(qi, qdi, q_sup, a, Ts)  # (4.43)
+        lb2 = -position_upper_bound(-qi, -qdi, -q_inf, a, Ts)  # (4.44), mirrored
+        ub3 = (v - qdi) / Ts  # (4.45)
+        lb3 = -(v + qdi) / Ts  # (4.46)
+        lo_pv, hi_pv = max(lb2, lb3), min(ub1, ub3)
+        lo, hi = max(lo_pv, -a), min(hi_pv, a)  # (4.48)
+        if lo > hi:
+            # pinned to the admissible acceleration nearest to the (maybe empty) interval
+            nearest = lo_pv if lo_pv > a else hi_pv
+            target = 0.5 * (lo_pv + hi_pv) if hi_pv < lo_pv else nearest
+            lo = hi = min(max(target, -a), a)
+        lo_out.append(lo)
+        hi_out.append(hi)
+    return np.array(lo_out), np.array(hi_out)
 
 
 class JointLimitsSpec(ConstraintSpec):

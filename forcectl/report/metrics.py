@@ -110,9 +110,9 @@ def status_counts(statuses: list[str]) -> dict[str, int]:
 
 def limit_margins(log: RunLog) -> dict[str, Any]:
     robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
-    if not robot:
-        return {}
     q = log.matrix("/joint_state", "position")
+    if not robot or not q.size:  # no robot, or a run that ended before its first cycle
+        return {}
     qd = log.matrix("/joint_state", "velocity")
     qdd = log.matrix("/joint_state", "acceleration")
     lower, upper = np.array(robot["lower"]), np.array(robot["upper"])

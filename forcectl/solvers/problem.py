@@ -7,6 +7,7 @@ They meet here.
 from __future__ import annotations
 
 import enum
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -71,6 +72,29 @@ def _check_rows(name: str, A: Matrix, lower: Vector, upper: Vector) -> None:
         )
 
 
+def _usual(A: Matrix, lower: Vector, upper: Vector) -> bool:
+    """The cheap test that passes every valid level (about 4 µs): ``lower <= upper`` is
+    false for NaN and for an empty band; lower = +inf or upper = -inf are the only infinite
+    bounds it leaves, and the next two catch them; then A finite."""
+    return (
+        A.ndim == 2
+        and A.shape[0] == lower.shape[0] == upper.shape[0]
+        and bool((lower <= upper).all())
+        and lower.max(initial=-np.inf) < np.inf
+        and upper.min(initial=np.inf) > -np.inf
+        and bool(np.isfinite(A).all())
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def _row_levels(ends: tuple[int, ...]) -> NDArray[np.intp]:
+    """The level index of each row of a stacked block (read-only: shared by every cycle
+    whose levels have the same sizes)."""
+    index = np.repeat(np.arange(len(ends)), np.diff(np.asarray((0, *ends))))
+    index.setflags(write=False)
+    return index
+
+
 def _as_matrix(a: object) -> Matrix:
     if type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 2:
         return a
@@ -100,16 +124,7 @@ class Level:
         A = _as_matrix(self.A)
         lower = _as_vector(self.lower)
         upper = _as_vector(self.upper)
-        # a cheap test for the usual case (about 4 µs a level): lower <= upper is false for NaN and
-        # for an empty band; lower = +inf or upper = -inf are the only infinite bounds left
-        if not (
-            A.ndim == 2
-            and A.shape[0] == lower.shape[0] == upper.shape[0]
-            and bool((lower <= upper).all())
-            and lower.max(initial=-np.inf) < np.inf
-            and upper.min(initial=np.inf) > -np.inf
-            and bool(np.isfinite(A).all())
-        ):
+        if not _usual(A, lower, upper):
             _check_rows(self.name, A, lower, upper)
         object.__setattr__(self, "A", A)
         object.__setattr__(self, "lower", lower)
@@ -150,6 +165,49 @@ class HierarchicalProblem:
                     f"level has {n}: every level is over the same decision vector"
                 )
         object.__setattr__(self, "levels", levels)
+
+    @classmethod
+    def from_stacked(
+        cls,
+        A: Matrix,
+        lower: Vector,
+        upper: Vector,
+        ends: Sequence[int],
+        names: Sequence[str],
+    ) -> HierarchicalProblem:
+        """The problem whose level ``i`` is rows ``ends[i-1]:ends[i]`` of one stacked block.
+
+        What a controller builds every cycle: one check of the whole block instead of one
+        per level (a bad row still raises ``InvalidLevel`` naming its level and row), the
+        levels are views of the block, and ``stacked()`` is the block itself.
+        """
+        A = _as_matrix(A)
+        lower, upper = _as_vector(lower), _as_vector(upper)
+        bounds = [0, *ends]
+        if len(names) != len(ends) or bounds[-1] != A.shape[0]:
+            raise InvalidLevel(
+                f"from_stacked: {len(ends)} level ends (the last {bounds[-1]}) and "
+                f"{len(names)} names for {A.shape[0]} rows"
+            )
+        if not _usual(A, lower, upper):
+            for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
+                _check_rows(name, A[a:b], lower[a:b], upper[a:b])
+        eq = lower == upper
+        levels = []
+        for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
+            level = object.__new__(Level)  # checked above, as one block
+            for field, value in (
+                ("A", A[a:b]),
+                ("lower", lower[a:b]),
+                ("upper", upper[a:b]),
+                ("name", name),
+                ("_eq", eq[a:b]),
+            ):
+                object.__setattr__(level, field, value)
+            levels.append(level)
+        problem = cls(levels)
+        object.__setattr__(problem, "_stacked", (A, lower, upper, _row_levels(tuple(ends))))
+        return problem
 
     @property
     def n_variables(self) -> int:
