@@ -20,6 +20,7 @@ from forcectl.constraints import (
     Constraint,
     CycleContext,
     ForceTarget,
+    Needs,
     SpecProblem,
 )
 from forcectl.errors import SpecError
@@ -94,6 +95,19 @@ class Phase:
         return [c for level in self.stack.levels for c in level.constraints]
 
     @property
+    def needs_dynamics(self) -> bool:
+        """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
+        return any(Needs.DYNAMICS in c.needs for c in self.constraints)
+
+    @property
+    def torque_level(self) -> int | None:
+        """The index of the level that holds ``torque_limits``, if any."""
+        for i, level in enumerate(self.stack.levels):
+            if any(c.name == "torque_limits" for c in level.constraints):
+                return i
+        return None
+
+    @property
     def name(self) -> str:
         return self.spec.name
 
@@ -153,6 +167,19 @@ def _conflicting_force(above: ForceTarget, c: Constraint, phase: str) -> str | N
         f"{above.lower:g}..{above.upper:g} N of a higher level; the bounds win and the "
         "reference is never reached"
     )
+
+
+def _check_torque_limits(
+    model: RobotModel, active: np.ndarray, task: LoadedTask, loc: tuple[Any, ...]
+) -> None:
+    """Every active joint needs a τ_max > 0 (the URDF may give none: 0)."""
+    missing = [model.names[i] for i in active if model.tau_max[i] <= 0.0]
+    if missing:
+        raise task.error(
+            loc,
+            f"torque limits need τ_max > 0 on every active joint; {missing} have none in the "
+            "URDF: set torque_limits for their arm in the robot file",
+        )
 
 
 def _check_path_phase(phase: Phase, loc: tuple[Any, ...], task: LoadedTask) -> None:
@@ -316,6 +343,8 @@ def compile_task(task: LoadedTask) -> CompiledTask:
                     env, force_target=phase.force_target, speed_limits=phase.speed_limits
                 )
                 obj = _constraint(c, cloc, task, phase_env)
+                if Needs.DYNAMICS in obj.needs:
+                    _check_torque_limits(model, active, task, cloc)
                 objs.append(obj)
                 warning = _conflicting_force(phase.force_target, obj, ph.name)
                 if warning is not None:

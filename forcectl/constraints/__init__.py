@@ -12,6 +12,7 @@ from forcectl.constraints import (  # noqa: F401  (importing a module registers 
     path_following,
     path_limits,
     regularization,
+    torque_limits,
     tracking,
 )
 from forcectl.constraints.base import (
@@ -22,6 +23,7 @@ from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
     ForceTarget,
+    JointDynamics,
     JointTarget,
     Needs,
     PathState,
@@ -38,6 +40,7 @@ __all__ = [
     "ConstraintSpec",
     "CycleContext",
     "ForceTarget",
+    "JointDynamics",
     "JointTarget",
     "Needs",
     "PathState",

@@ -49,6 +49,28 @@ class Rows:
 
 
 @dataclass(frozen=True)
+class JointDynamics:
+    """(6.1) over the active joints, with the contact: ``τ = B q̈ + h − τ_ext``.
+
+    The inactive joints are held (q̈ = 0), so the active rows of B q̈ need only B's active
+    block."""
+
+    B: Matrix
+    """B(q), active rows and columns."""
+    bias: Vector
+    """h = C(q, q̇) q̇ + g(q) [N·m] (RNEA with q̈ = 0)."""
+    external: Vector
+    """τ_ext = J_toolᵀ [f; 0] [N·m]: the joint torques of the contact force on the tool (the
+    measured or estimated normal force, along the surface normal)."""
+    tau_max: Vector
+    """τ_max [N·m] (the robot file's ``torque_limits``, else the URDF's)."""
+
+    def torques(self, qdd: Vector) -> Vector:
+        """τ that the accelerations ``qdd`` (active joints) ask of the motors [N·m]."""
+        return np.asarray(self.B @ qdd + self.bias - self.external)
+
+
+@dataclass(frozen=True)
 class PathState:
     """The path abscissa now and the planner's next reference (§1 of the digest)."""
 
@@ -89,6 +111,7 @@ class CycleContext:
     force: float = 0.0
     """Measured (or estimated) normal force f_mis [N]."""
     joint_target: JointTarget | None = None
+    dynamics: JointDynamics | None = None
 
     @property
     def n_joints(self) -> int:
@@ -110,9 +133,14 @@ class Needs(enum.Enum):
     """``ctx.path``, ``ctx.tool`` and ``ctx.normal``: path phases."""
     JOINT_TARGET = "a joint move"
     """``ctx.joint_target``: joint moves."""
+    DYNAMICS = "the joint dynamics"
+    """``ctx.dynamics``: every phase, computed only where a constraint needs it."""
 
 
-PHASE_PROVIDES = {"path": frozenset({Needs.PATH}), "joint_move": frozenset({Needs.JOINT_TARGET})}
+PHASE_PROVIDES = {
+    "path": frozenset({Needs.PATH, Needs.DYNAMICS}),
+    "joint_move": frozenset({Needs.JOINT_TARGET, Needs.DYNAMICS}),
+}
 """What each kind of phase puts in the cycle context."""
 
 

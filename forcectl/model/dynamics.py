@@ -32,6 +32,10 @@ class RobotDynamics:
         tau = pin.rnea(self.robot.model, self.data, self._pin(q), self._pin(qd), self._pin(qdd))
         return np.asarray(tau)[self._perm]
 
+    def bias(self, q: Vector, qd: Vector) -> Vector:
+        """h = C(q, q̇) q̇ + g(q) [N·m]: RNEA with q̈ = 0."""
+        return self.inverse_dynamics(q, qd, np.zeros_like(np.asarray(qd, dtype=float)))
+
     def mass_matrix(self, q: Vector) -> Matrix:
         """B(q), symmetric (pin 4.1 fills both triangles)."""
         B = pin.crba(self.robot.model, self.data, self._pin(q))
@@ -50,3 +54,10 @@ class RobotDynamics:
     def momentum(self, q: Vector, qd: Vector) -> Vector:
         """p = B(q) q̇ (6.2)."""
         return self.mass_matrix(q) @ np.asarray(qd, dtype=float)
+
+
+def contact_torques(J: Matrix, force: Vector) -> Vector:
+    """τ_ext = Jᵀ [f; 0] [N·m]: the joint torques of a force ``f`` [N] (world frame) applied
+    at the point whose world-aligned geometric Jacobian is ``J`` (6 × n), as it enters (6.1):
+    B q̈ + C q̇ + g = τ + τ_ext."""
+    return np.asarray(J[:3].T @ np.asarray(force, dtype=float))

@@ -117,6 +117,7 @@ class RobotModel:
         perm: list[int] = []
         acc: list[float] = []
         vel: list[float] = []
+        tau: list[float] = []
         arms: dict[str, Arm] = {}
         for arm_name, arm in spec.arms.items():
             indices = []
@@ -139,6 +140,11 @@ class RobotModel:
                     arm.velocity_limits[k]
                     if arm.velocity_limits is not None
                     else float(model.velocityLimit[jmodel.idx_v])
+                )
+                tau.append(
+                    arm.torque_limits[k]
+                    if arm.torque_limits is not None
+                    else float(model.effortLimit[jmodel.idx_v])
                 )
             if not model.existFrame(arm.flange):
                 raise SpecError(
@@ -168,6 +174,9 @@ class RobotModel:
         self.upper = np.asarray(model.upperPositionLimit)[self._perm].copy()
         self.vel_max = np.array(vel)
         self.acc_max = np.array(acc)
+        self.tau_max = np.array(tau)
+        """Joint torque limits τ_max [N·m]: the robot file's, else the URDF's effort limits
+        (0 where the URDF gives none)."""
         self._zero = np.zeros(self.n)
         self.generation = 0
         """Counts ``update`` calls, so a stale ``Kinematics`` snapshot is noticed."""

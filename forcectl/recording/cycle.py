@@ -31,6 +31,7 @@ class CycleRecorder:
         qd: Vector,
         qdd: Vector,
         effort: Vector | None = None,
+        torque: Vector | None = None,
     ) -> None:
         self.log.write(
             "/joint_state",
@@ -43,6 +44,7 @@ class CycleRecorder:
                 "velocity": qd.tolist(),
                 "acceleration": qdd.tolist(),
                 "effort": None if effort is None else effort.tolist(),
+                "torque": None if torque is None else torque.tolist(),
             },
         )
         self.log.write_raw(

@@ -34,6 +34,13 @@ TOPICS: dict[str, dict[str, Any]] = {
                 "description": "measured joint torques [N·m] (sensing: observer), which "
                 "reflect the previous cycle's acceleration; null otherwise",
             },
+            "torque": {
+                "type": ["array", "null"],
+                "items": _NUM,
+                "description": "the joint torques the cycle's acceleration asks of the motors "
+                "[N·m]: B q̈ + C q̇ + g − J_toolᵀ f with the true contact force (6.1); null "
+                "while braking",
+            },
         },
     ),
     "/path": _obj(

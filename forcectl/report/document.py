@@ -192,6 +192,12 @@ def _limit_lines(lim: dict[str, Any]) -> list[str]:
         lines.append(
             f"ṡ: min {fmt(lim['sd_min'])}, largest excess over ṡ_max {fmt(lim['sd_max_excess'])}"
         )
+    if "torque_max_ratio" in lim:
+        by_joint = ", ".join(f"{n} {fmt(r)}" for n, r in lim["torque_ratio_by_joint"].items())
+        lines.append(
+            f"largest |τ|/τ_max: {fmt(lim['torque_max_ratio'])} "
+            f"({lim['torque_max_ratio_joint']}); per joint: {by_joint}"
+        )
     return lines
 
 

@@ -108,6 +108,24 @@ def status_counts(statuses: list[str]) -> dict[str, int]:
     return counts
 
 
+def torque_ratios(log: RunLog, robot: dict[str, Any]) -> dict[str, Any]:
+    """The largest |τ|/τ_max of the run, overall and per joint (joints with a τ_max), from
+    /joint_state's ``torque`` (6.1 with the true contact); {} for logs without it."""
+    tau = log.matrix("/joint_state", "torque", full_rows_only=True)
+    tau_max = np.asarray(robot.get("torque", []), dtype=float)
+    if not tau.size or tau.shape[1] != tau_max.size or np.isnan(tau).all():
+        return {}
+    known = tau_max > 0.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.nanmax(np.abs(tau[:, known]), axis=0) / tau_max[known]
+    names = [n for n, k in zip(robot["names"], known, strict=True) if k]
+    return {
+        "torque_max_ratio": float(np.max(ratio)),
+        "torque_max_ratio_joint": names[int(np.argmax(ratio))],
+        "torque_ratio_by_joint": {n: float(r) for n, r in zip(names, ratio, strict=True)},
+    }
+
+
 def limit_margins(log: RunLog) -> dict[str, Any]:
     robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
     q = log.matrix("/joint_state", "position")
@@ -124,6 +142,7 @@ def limit_margins(log: RunLog) -> dict[str, Any]:
         "velocity_max_ratio": float(np.max(np.abs(qd) / vmax)),
         "acceleration_max_ratio": float(np.max(np.abs(qdd) / amax)),
     }
+    out.update(torque_ratios(log, robot))
     sd = log.column("/path", "sd")
     sd_max = log.column("/path", "sd_max")
     if sd.size:

@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forcectl.constraints import CycleContext, JointTarget, PathState
+from forcectl.constraints import CycleContext, JointDynamics, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
-from forcectl.model.dynamics import RobotDynamics
+from forcectl.model.dynamics import RobotDynamics, contact_torques
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
     FramePose,
@@ -38,6 +38,7 @@ from forcectl.sim.plant import Plant
 from forcectl.sim.torques import JointTorqueSensor
 from forcectl.solvers import Backend, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
+from forcectl.types import Vector
 
 EXIT_OK = 0
 EXIT_CRASH = 1
@@ -119,6 +120,8 @@ class Runner:
             None if dynamics is None else JointTorqueSensor.simulating(task.sensing, dynamics)
         )
         self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
+        self.dynamics = RobotDynamics(self.model)
+        """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
 
@@ -226,7 +229,7 @@ class Runner:
                 f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
                 f"{phase.spec.timeout:g} s",
             )
-        ctx, tool = self._context(run, step, f_meas, normal, tool_arm)
+        ctx, tool = self._context(run, step, f_meas, normal, tool_arm, surface)
         try:
             problem = phase.stack.problem(ctx)
         except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
@@ -257,8 +260,9 @@ class Runner:
             )
             times = (t_model, t_constraints, solution.solve_time, t_total)
             self._record(
-                run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface
-            )
+                run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface,
+                -f_true * contact.normal,
+            )  # fmt: skip
             raise _Abort(
                 "solver_failure",
                 f"solver {self.solver.name} failed at t = {self.t:.3f} s "
@@ -266,8 +270,11 @@ class Runner:
             )
         times = (t_model, t_constraints, solution.solve_time, t_total)
         self._record(
-            run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface
-        )
+            run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface,
+            -f_true * contact.normal,
+        )  # fmt: skip
+        if phase.torque_level is not None:
+            self._check_torques(phase, ctx, solution)
         if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
             raise _Abort(
                 "stall",
@@ -288,9 +295,21 @@ class Runner:
         f_meas: float,
         normal: NormalKinematics,
         tool_arm: ArmKinematics,
+        surface: FramePose,
     ) -> tuple[CycleContext, ToolState | None]:
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
+        dynamics = None
+        if phase.needs_dynamics:
+            # the contact as the controller knows it: the measured (or estimated) force,
+            # against the nominal surface normal (x of the surface frame), on the tool
+            force = -f_meas * surface.rotation[:, 0]
+            dynamics = JointDynamics(
+                B=self.dynamics.mass_matrix(plant.q)[np.ix_(active, active)],
+                bias=self.dynamics.bias(plant.q, plant.qd)[active],
+                external=contact_torques(tool_arm.J, force)[active],
+                tau_max=model.tau_max[active],
+            )
         common = dict(
             Ts=self.Ts,
             q=plant.q[active],
@@ -300,6 +319,7 @@ class Runner:
             qd_max=model.vel_max[active],
             qdd_max=model.acc_max[active],
             force=f_meas,
+            dynamics=dynamics,
         )
         if not phase.is_path:
             return CycleContext(
@@ -316,6 +336,22 @@ class Runner:
             run.orientation_ref,
         )
         return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
+
+    def _check_torques(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
+        """The torque rows met, or a fault: no admissible acceleration keeps every motor
+        within τ_max (a posture that loads a joint beyond it, or a contact too strong)."""
+        assert phase.torque_level is not None and ctx.dynamics is not None
+        if solution.residuals[phase.torque_level] <= 1e-6:
+            return
+        n = ctx.n_joints
+        ratio = np.abs(ctx.dynamics.torques(solution.x[:n])) / ctx.dynamics.tau_max
+        worst = int(np.argmax(ratio))
+        joint = self.model.names[int(phase.active[worst])]
+        raise _Abort(
+            "torque_limits",
+            f"phase '{phase.name}' at t = {self.t:.3f} s: the torque limits cannot be met; "
+            f"{joint} needs {ratio[worst]:.2f} τ_max",
+        )
 
     # --- monitoring and recording --------------------------------------------------
 
@@ -339,12 +375,16 @@ class Runner:
         depth: float,
         times: tuple[float, float, float, float],
         surface: FramePose,
+        contact_force: Vector,
     ) -> None:
         t, name, plant, phase, rec = self.t, run.phase.name, self.plant, run.phase, self.rec
         n = len(phase.active)
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
-        rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques)
+        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_torques(
+            tool_arm.J, contact_force
+        )
+        rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques, torque)
         p_tool, R_tool = tool_arm.position, tool_arm.rotation
         ref_s = None
         path_error = None

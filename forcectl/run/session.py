@@ -124,6 +124,7 @@ def run_task(
                         "upper": model.upper.tolist(),
                         "velocity": model.vel_max.tolist(),
                         "acceleration": model.acc_max.tolist(),
+                        "torque": model.tau_max.tolist(),
                     }
                 ),
             },

@@ -30,6 +30,9 @@ class ArmSpec(Strict):
     """Joint acceleration limits [rad/s²], one per joint (URDFs carry none)."""
     velocity_limits: list[Positive] | None = None
     """Overrides the URDF's velocity limits [rad/s] when given."""
+    torque_limits: list[Positive] | None = None
+    """Overrides the URDF's effort limits τ_max [N·m] when given (``torque_limits`` rows and
+    the report's |τ|/τ_max)."""
 
     @model_validator(mode="after")
     def _lengths(self) -> ArmSpec:
@@ -38,10 +41,10 @@ class ArmSpec(Strict):
             raise ValueError(
                 f"acceleration_limits has {len(self.acceleration_limits)} values for {n} joints"
             )
-        if self.velocity_limits is not None and len(self.velocity_limits) != n:
-            raise ValueError(
-                f"velocity_limits has {len(self.velocity_limits)} values for {n} joints"
-            )
+        for name in ("velocity_limits", "torque_limits"):
+            values = getattr(self, name)
+            if values is not None and len(values) != n:
+                raise ValueError(f"{name} has {len(values)} values for {n} joints")
         return self
 
 
