@@ -106,7 +106,8 @@ def test_a_run_with_torque_limits_keeps_every_motor_within_tau_max(tmp_path):
     phase the largest |τ|/τ_max is 1, and the run still completes."""
     plain = run(load(TASKS / "wipe_circle.yaml", SHORT), results=tmp_path / "plain")
     assert plain.metrics["limits"]["torque_max_ratio"] > 1.05
-    limited = SHORT + [
+    limited = [
+        *SHORT,
         "phases.home.stack=[[joint_limits, torque_limits], [joint_reference]]",
         "phases.approach.stack.0=[joint_limits, torque_limits]",
         "phases.wipe.stack.0=[joint_limits, torque_limits]",
