@@ -50,6 +50,12 @@ def offset_frame(
     return ArmKinematics(frame.position + arm, frame.rotation @ rotation, J, bias)
 
 
+def point_jacobian(frame: ArmKinematics, point: Vector) -> Matrix:
+    """3 × n: the velocity of the world point ``point`` [m] moving with ``frame``'s body,
+    ``v + ω × (p − p_frame)``."""
+    return np.asarray(frame.J[:3] - _skew(point - frame.position) @ frame.J[3:])
+
+
 @dataclass(frozen=True)
 class RelativeMotion:
     """The tool in the moving surface frame, over every joint of the robot (robot order)."""

@@ -27,7 +27,8 @@ from forcectl.model.frames import (
     normal_kinematics,
     tool_state,
 )
-from forcectl.model.kinematics import ArmKinematics
+from forcectl.model.kinematics import ArmKinematics, Kinematics
+from forcectl.model.relative import point_jacobian
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.monitor import stall_message
@@ -38,7 +39,7 @@ from forcectl.sim.plant import Plant
 from forcectl.sim.torques import JointTorqueSensor
 from forcectl.solvers import Backend, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
-from forcectl.types import Vector
+from forcectl.types import Matrix, Vector
 
 EXIT_OK = 0
 EXIT_CRASH = 1
@@ -195,15 +196,16 @@ class Runner:
             tool_arm.position, surface, self.t, plant.s, run.on_surface
         )
         f_true = contact.force
+        contact_force = -f_true * contact.normal  # the surface's force on the tool [N]
+        contact_J = self._contact_jacobian(kin, tool_arm) if f_true else tool_arm.J[:3]
         # the torques read now reflect the acceleration of the cycle just ended; a cycle
         # that only switches phase does not step the plant, so the state is read once
         if self._read_at != self.t:
             torques = None
-            if self.torque_sensor is not None:  # the surface's wrench on the tool (6.1)
-                wrench = np.concatenate([-f_true * contact.normal, np.zeros(3)])
-                torques = self.torque_sensor.measure(
-                    plant.q, plant.qd, plant.qdd, tool_arm.J, wrench
-                )
+            if self.torque_sensor is not None:  # the contact's torques on both arms (6.1)
+                J6 = np.vstack([contact_J, np.zeros_like(contact_J)])
+                wrench = np.concatenate([contact_force, np.zeros(3)])
+                torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, J6, wrench)
             self.reading = self.sensing.read(kin, f_true, torques, surface)
             self._read_at = self.t
         f_meas = self.reading.normal
@@ -261,7 +263,7 @@ class Runner:
             times = (t_model, t_constraints, solution.solve_time, t_total)
             self._record(
                 run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface,
-                -f_true * contact.normal,
+                contact_torques(contact_J, contact_force),
             )  # fmt: skip
             raise _Abort(
                 "solver_failure",
@@ -271,7 +273,7 @@ class Runner:
         times = (t_model, t_constraints, solution.solve_time, t_total)
         self._record(
             run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface,
-            -f_true * contact.normal,
+            contact_torques(contact_J, contact_force),
         )  # fmt: skip
         if phase.torque_level is not None:
             self._check_torques(phase, ctx, solution)
@@ -337,6 +339,15 @@ class Runner:
         )
         return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
 
+    def _contact_jacobian(self, kin: Kinematics, tool_arm: ArmKinematics) -> Matrix:
+        """3 × n: the tool point's velocity relative to the surface point it touches. Its
+        transpose maps the surface's force f on the tool to the contact's joint torques on
+        both arms, ``τ_ext = J_cᵀ f``: the arm that holds the surface feels −f there."""
+        holder = self.task.surface.spec.held_by
+        if holder is None or holder == self.arm:
+            return tool_arm.J[:3]
+        return tool_arm.J[:3] - point_jacobian(kin.arm(holder), tool_arm.position)
+
     def _check_torques(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """The torque rows met, or a fault: no admissible acceleration keeps every motor
         within τ_max (a posture that loads a joint beyond it, or a contact too strong)."""
@@ -375,15 +386,13 @@ class Runner:
         depth: float,
         times: tuple[float, float, float, float],
         surface: FramePose,
-        contact_force: Vector,
+        contact_external: Vector,
     ) -> None:
         t, name, plant, phase, rec = self.t, run.phase.name, self.plant, run.phase, self.rec
         n = len(phase.active)
         qdd = np.zeros(self.model.n)
         qdd[phase.active] = solution.x[:n]
-        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_torques(
-            tool_arm.J, contact_force
-        )
+        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_external
         rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques, torque)
         p_tool, R_tool = tool_arm.position, tool_arm.rotation
         ref_s = None

@@ -186,3 +186,46 @@ def test_a_fraction_outside_0_1_is_a_located_error(tmp_path):
     )  # fmt: skip
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert "fraction" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def _rnea_with_both_arms(robot: RobotModel, q, qd, qdd, f_tool: np.ndarray) -> np.ndarray:
+    """τ by RNEA with ``f_tool`` on the left tool and its reaction −f_tool on the right
+    arm's body at the same world point (the surface it holds)."""
+    model, data = robot.model, robot.model.createData()
+    q_pin = robot.to_pin(q)
+    pin.forwardKinematics(model, data, q_pin)
+    pin.updateFramePlacements(model, data)
+    tool = robot.arms["left"].tool_frame
+    point = data.oMf[tool].translation
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    for frame, force in ((tool, f_tool), (robot.arms["right"].tool_frame, -f_tool)):
+        joint = model.frames[frame].parentJoint
+        fext[joint] = data.oMi[joint].actInv(pin.Force(force, np.cross(point, force)))
+    tau = pin.rnea(model, data, q_pin, robot.to_pin(qd), robot.to_pin(qdd), fext)
+    return robot.from_pin(np.asarray(tau))
+
+
+@pytest.mark.slow
+def test_the_logged_torques_carry_the_contact_on_both_arms(tmp_path, baxter: RobotModel):
+    """In contact, /joint_state.torque is RNEA's with the force on the tool and its reaction
+    on the holding arm (the surface is the right tool frame in wipe_circle, its normal x)."""
+    result = run(load(TASKS / "wipe_circle.yaml", SHORT), results=tmp_path)
+    log = result.log
+    phases = log.strings("/joint_state", "phase")
+    force = log.column("/force", "true")
+    assert len(force) == len(phases)
+    Q, QD, QDD, TAU = (
+        log.matrix("/joint_state", key)
+        for key in ("position", "velocity", "acceleration", "torque")
+    )
+    checked = 0
+    for k in np.flatnonzero((force > 1.0) & np.array([p == "wipe" for p in phases]))[::50]:
+        q, qd, qdd, logged = Q[k], QD[k], QDD[k], TAU[k]
+        normal = baxter.kinematics(q, qd).pose("right")[1][:, 0]
+        expected = _rnea_with_both_arms(baxter, q, qd, qdd, -force[k] * normal)
+        np.testing.assert_allclose(logged, expected, atol=1e-8)
+        right = np.array(baxter.arms["right"].joint_indices)
+        still = _rnea_with_both_arms(baxter, q, qd, qdd, np.zeros(3))
+        assert np.abs(logged[right] - still[right]).max() > 0.01  # the reaction is there
+        checked += 1
+    assert checked >= 5
