@@ -89,6 +89,9 @@ class Phase:
     """The force reference and bounds the phase's constraints impose (for the log)."""
     tracked_rows: tuple[int, ...] = ()
     """Path-frame position rows the tool follows (the path error is measured on them)."""
+    moving_surface: bool = False
+    """The arm that holds the surface is in the problem: the tool is followed in the
+    moving surface frame (``forcectl.model.relative``)."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -167,6 +170,27 @@ def _conflicting_force(above: ForceTarget, c: Constraint, phase: str) -> str | N
         f"{above.lower:g}..{above.upper:g} N of a higher level; the bounds win and the "
         "reference is never reached"
     )
+
+
+def _path_joints(
+    ph: ts.PhaseSpec, loc: tuple[Any, ...], task: LoadedTask, model: RobotModel
+) -> np.ndarray:
+    """The joints of a path phase's arms, the task arm's first (``arms``, default it alone)."""
+    spec = task.spec
+    arms = ph.arms or [spec.task_arm]
+    for k, arm in enumerate(arms):
+        if arm not in model.arms:
+            raise task.error(
+                (*loc, "arms", k), f"no arm {arm!r}; the robot has {sorted(model.arms)}"
+            )
+        if arm in arms[:k]:
+            raise task.error((*loc, "arms", k), f"arm {arm!r} is named twice")
+    if spec.task_arm not in arms:
+        raise task.error(
+            (*loc, "arms"), f"the task arm {spec.task_arm!r} must be in the problem of a path phase"
+        )
+    ordered = [spec.task_arm] + [a for a in arms if a != spec.task_arm]
+    return np.array([j for arm in ordered for j in model.arms[arm].joint_indices])
 
 
 def _check_torque_limits(
@@ -311,7 +335,6 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     notes: list[str] = []
     warnings: list[str] = []
     phases: list[Phase] = []
-    task_joints = np.array(model.arms[spec.task_arm].joint_indices)
     for i, ph in enumerate(spec.phases):
         loc: tuple[Any, ...] = ("phases", i)
         target = None
@@ -323,18 +346,23 @@ def compile_task(task: LoadedTask) -> CompiledTask:
             notes.append(note)
             kind = "joint_move"
         else:
-            active = task_joints
+            active = _path_joints(ph, loc, task, model)
             kind = "path"
+        holder = surface_spec.held_by
+        moving = (
+            kind == "path" and holder is not None and bool(ph.arms) and holder in (ph.arms or [])
+        )
+        provides = PHASE_PROVIDES[kind] | ({Needs.SURFACE} if moving else set())
         levels_spec = ph.stack if ph.stack is not None else DEFAULT_JOINT_MOVE_STACK
         levels: list[CompiledLevel] = []
-        phase = Phase(i, ph, Stack(levels), active, target)
+        phase = Phase(i, ph, Stack(levels), active, target, moving_surface=moving)
         for j, level in enumerate(levels_spec):
             if not level:
                 raise task.error((*loc, "stack", j), "a level needs at least one constraint")
             objs = []
             for k, c in enumerate(level):
                 cloc = (*loc, "stack", j, k, c.type)
-                missing = CONSTRAINTS[c.type].needs - PHASE_PROVIDES[kind]
+                missing = CONSTRAINTS[c.type].needs - provides
                 if missing:
                     what = " and ".join(sorted(n.value for n in missing))
                     this = "a joint move" if kind == "joint_move" else "a path phase"

@@ -12,6 +12,7 @@ from forcectl.constraints import (  # noqa: F401  (importing a module registers 
     path_following,
     path_limits,
     regularization,
+    surface_motion,
     torque_limits,
     tracking,
 )
@@ -29,6 +30,7 @@ from forcectl.constraints.base import (
     PathState,
     Rows,
     SpecProblem,
+    SurfaceMotion,
     constraint_specs,
 )
 
@@ -46,5 +48,6 @@ __all__ = [
     "PathState",
     "Rows",
     "SpecProblem",
+    "SurfaceMotion",
     "constraint_specs",
 ]

@@ -16,7 +16,7 @@ from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
-from forcectl.model.frames import NormalKinematics, ToolState
+from forcectl.model.frames import FramePose, NormalKinematics, ToolState
 from forcectl.spec.base import Strict
 from forcectl.types import Matrix, Vector
 
@@ -71,6 +71,24 @@ class JointDynamics:
 
 
 @dataclass(frozen=True)
+class SurfaceMotion:
+    """The surface frame as its holding arm (in the problem) moves it, world-aligned."""
+
+    position: Vector
+    rotation: Matrix
+    J: Matrix
+    """6 × active joints: ``[v; ω]`` of the frame."""
+    bias: Vector
+    """6: its classical acceleration at q̈ = 0 (J̇ q̇)."""
+    velocity: Vector
+    """6: ``[v; ω]`` now."""
+    start: FramePose
+    """Its pose when the phase started."""
+    t: float
+    """Time since the phase started [s]."""
+
+
+@dataclass(frozen=True)
 class PathState:
     """The path abscissa now and the planner's next reference (§1 of the digest)."""
 
@@ -112,6 +130,9 @@ class CycleContext:
     """Measured (or estimated) normal force f_mis [N]."""
     joint_target: JointTarget | None = None
     dynamics: JointDynamics | None = None
+    surface: SurfaceMotion | None = None
+    posture: Vector | None = None
+    """The active joints' positions when the phase started [rad]."""
 
     @property
     def n_joints(self) -> int:
@@ -135,6 +156,8 @@ class Needs(enum.Enum):
     """``ctx.joint_target``: joint moves."""
     DYNAMICS = "the joint dynamics"
     """``ctx.dynamics``: every phase, computed only where a constraint needs it."""
+    SURFACE = "the arm that holds the surface in the problem (the phase's arms)"
+    """``ctx.surface``: path phases whose ``arms`` include the surface's holding arm."""
 
 
 PHASE_PROVIDES = {

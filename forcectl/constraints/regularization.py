@@ -1,4 +1,5 @@
-"""Joint-velocity minimisation as the lowest level: ``Ts qdd = −q̇`` (4.71–4.72)."""
+"""The lowest levels: joint-velocity minimisation ``Ts qdd = −q̇`` (4.71–4.72), or the same
+with a pull back to the phase's starting posture."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from forcectl.constraints.base import (
     identity_rows,
     register,
 )
+from forcectl.spec.base import Positive
 
 
 class MinJointVelocitySpec(ConstraintSpec):
@@ -27,3 +29,31 @@ class MinJointVelocity(Constraint):
 
     def rows(self, ctx: CycleContext) -> Rows:
         return Rows.equality(identity_rows(ctx.n_joints, ctx.n_paths, ctx.Ts), -ctx.qd)
+
+
+class JointPostureSpec(ConstraintSpec):
+    """Lowest level for a redundant problem: ``q̇[k+1] = −gain (q − q_start)``."""
+
+    type: Literal["joint_posture"] = "joint_posture"
+    gain: Positive = 1.0
+    """[1/s]: the joint velocity asked per radian away from the phase's starting posture."""
+
+
+@register
+class JointPosture(Constraint):
+    """``Ts q̈ = −gain (q − q_start) − q̇``: (4.71–4.72) with a target velocity that pulls the
+    joints back to where the phase started. Where the levels above leave a self-motion (an
+    arm of 7 joints under 6 rows, the holding arm under ``present``), velocity minimisation
+    alone lets it drift from cycle to cycle, on Baxter into the elbow's limit; this keeps
+    the posture instead."""
+
+    name = "joint_posture"
+    Spec = JointPostureSpec
+
+    def __init__(self, gain: float = 1.0) -> None:
+        self.gain = gain
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        assert ctx.posture is not None
+        target = -self.gain * (ctx.q - ctx.posture)
+        return Rows.equality(identity_rows(ctx.n_joints, ctx.n_paths, ctx.Ts), target - ctx.qd)

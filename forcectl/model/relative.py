@@ -1,4 +1,4 @@
-"""The tool's motion in a moving frame: the surface that the other arm holds (issue 12).
+"""The tool's motion in a moving frame: the surface that the other arm holds.
 
 The digest's rows (4.7, 4.52–4.56, 5.13) take the surface frame as still. When the arm that
 holds the surface is in the problem, the tool's position ``r = R_sᵀ (p_t − p_s)`` and its

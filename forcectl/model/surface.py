@@ -6,7 +6,8 @@ import numpy as np
 
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
-from forcectl.model.kinematics import Kinematics
+from forcectl.model.kinematics import ArmKinematics, Kinematics
+from forcectl.model.relative import offset_frame
 from forcectl.spec.task import SurfaceSpec
 
 
@@ -23,6 +24,12 @@ class Surface:
             self._fixed = None
         self._offset = np.array(spec.offset)
         self._offset_rot = rpy_matrix(np.radians(spec.rpy_deg))
+
+    def motion(self, kin: Kinematics) -> ArmKinematics:
+        """The frame's pose, Jacobian (all joints) and J̇q̇, from its holding arm's tool
+        (an arm must hold it)."""
+        assert self.spec.held_by is not None
+        return offset_frame(kin.arm(self.spec.held_by), self._offset, self._offset_rot, kin.qd)
 
     def pose(self, kin: Kinematics) -> FramePose:
         """Current pose, from this cycle's kinematics when an arm holds the surface."""

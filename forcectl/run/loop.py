@@ -16,7 +16,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forcectl.constraints import CycleContext, JointDynamics, JointTarget, PathState
+from forcectl.constraints import (
+    CycleContext,
+    JointDynamics,
+    JointTarget,
+    PathState,
+    SurfaceMotion,
+)
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics, contact_torques
 from forcectl.model.euler import xzx_from_matrix
@@ -28,7 +34,7 @@ from forcectl.model.frames import (
     tool_state,
 )
 from forcectl.model.kinematics import ArmKinematics, Kinematics
-from forcectl.model.relative import point_jacobian
+from forcectl.model.relative import point_jacobian, relative_motion
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.monitor import stall_message
@@ -78,6 +84,9 @@ class Outcome:
     warnings: list[str] = field(default_factory=list)
     detail: str = ""
     """Traceback of a crash, for error.txt."""
+
+
+_WORLD = FramePose(np.zeros(3), np.eye(3))
 
 
 class _Abort(Exception):
@@ -191,7 +200,19 @@ class Runner:
         surface = self.task.surface.pose(kin)  # nominal: what the controller is told
         active = phase.active
         tool_arm = kin.arm(self.arm)
-        normal = normal_kinematics(tool_arm, self.task_joints, surface)
+        frame_motion = self.task.surface.motion(kin) if phase.moving_surface else None
+        track: tuple[ArmKinematics, FramePose] | None = None
+        if frame_motion is None:
+            normal = normal_kinematics(tool_arm, active, surface)
+        else:  # the tool in the moving surface frame (forcectl.model.relative)
+            seen = frame_motion
+            if not phase.spec.relative_terms:  # as if still at its current pose
+                seen = ArmKinematics(
+                    frame_motion.position, frame_motion.rotation, 0 * frame_motion.J, np.zeros(6)
+                )
+            rel = relative_motion(tool_arm, seen, plant.qd)
+            normal = NormalKinematics(float(rel.position[0]), rel.J[0, active], float(rel.bias[0]))
+            track = (ArmKinematics(rel.position, rel.rotation, rel.J, rel.bias), _WORLD)
         contact = self.scene.true_contact(
             tool_arm.position, surface, self.t, plant.s, run.on_surface
         )
@@ -231,7 +252,7 @@ class Runner:
                 f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
                 f"{phase.spec.timeout:g} s",
             )
-        ctx, tool = self._context(run, step, f_meas, normal, tool_arm, surface)
+        ctx, tool = self._context(run, step, f_meas, normal, tool_arm, surface, track, frame_motion)
         try:
             problem = phase.stack.problem(ctx)
         except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
@@ -298,7 +319,11 @@ class Runner:
         normal: NormalKinematics,
         tool_arm: ArmKinematics,
         surface: FramePose,
+        track: tuple[ArmKinematics, FramePose] | None = None,
+        frame_motion: ArmKinematics | None = None,
     ) -> tuple[CycleContext, ToolState | None]:
+        """This cycle's context; ``track`` replaces (the tool, the path frame) when the tool
+        is followed in the moving surface frame, ``frame_motion`` is that frame's motion."""
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
         dynamics = None
@@ -322,13 +347,28 @@ class Runner:
             qdd_max=model.acc_max[active],
             force=f_meas,
             dynamics=dynamics,
+            posture=run.posture,
         )
         if not phase.is_path:
             return CycleContext(
                 **common, joint_target=JointTarget(step.position, step.velocity)
             ), None
         assert run.path is not None and run.frame is not None and run.orientation_ref is not None
-        tool = tool_state(tool_arm, active, run.frame, plant.qd[active])
+        arm, frame = track if track is not None else (tool_arm, run.frame)
+        tool = tool_state(arm, active, frame, plant.qd[active])
+        moving = None
+        if frame_motion is not None:
+            assert run.surface_start is not None
+            J = frame_motion.J[:, active]
+            moving = SurfaceMotion(
+                frame_motion.position,
+                frame_motion.rotation,
+                J,
+                frame_motion.bias,
+                J @ plant.qd[active],
+                run.surface_start,
+                self.t - run.start_t,
+            )
         path_state = PathState(
             run.path,
             plant.s,
@@ -337,7 +377,9 @@ class Runner:
             float(step.velocity[0]),
             run.orientation_ref,
         )
-        return CycleContext(**common, n_paths=1, path=path_state, tool=tool, normal=normal), tool
+        return CycleContext(
+            **common, n_paths=1, path=path_state, tool=tool, normal=normal, surface=moving
+        ), tool
 
     def _contact_jacobian(self, kin: Kinematics, tool_arm: ArmKinematics) -> Matrix:
         """3 × n: the tool point's velocity relative to the surface point it touches. Its
@@ -400,7 +442,8 @@ class Runner:
         if ctx.path is not None:
             assert run.frame is not None and run.path is not None and tool is not None
             assert run.watch is not None and phase.speed_limits is not None
-            ref_world = run.frame.rotation @ run.path.g(plant.s) + run.frame.position
+            frame = surface if phase.moving_surface else run.frame  # the path's frame now
+            ref_world = frame.rotation @ run.path.g(plant.s) + frame.position
             ref_s = surface.to_local(ref_world)
             path_error = self._path_error(run, tool)
             message = run.watch.update(t, plant.s, path_error, run.path.s_end)

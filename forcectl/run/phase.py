@@ -41,6 +41,10 @@ class PhaseRun:
     stops: tuple[float, ...] = ()
     """Abscissae the path planner brings s to at rest, in turn (the last is the end)."""
     stop_index: int = 0
+    surface_start: FramePose | None = None
+    """The surface frame's pose when the phase started (``hold``, ``present``)."""
+    posture: np.ndarray | None = None
+    """The active joints' positions when the phase started [rad] (``joint_posture``)."""
 
     def fraction(self, t: float, plant: Plant) -> float | None:
         """How far the phase is, 0..1 (``RunProgress.fraction``)."""
@@ -99,7 +103,7 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
             phase.spec.speed * model.vel_max[phase.active],
             model.acc_max[phase.active],
         )
-        return PhaseRun(phase, t, planner)
+        return PhaseRun(phase, t, planner, posture=plant.q[phase.active].copy())
     assert phase.spec.path is not None and phase.speed_limits is not None
     spec = task.task.spec
     kin = model.kinematics(plant.q, plant.qd)
@@ -123,6 +127,8 @@ def enter_phase(task: CompiledTask, phase: Phase, plant: Plant, t: float) -> Pha
         on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
         watch=PathWatch(phase.name, spec.path_error_warning, sd_max),
         stops=path_stops,
+        surface_start=surface,
+        posture=plant.q[phase.active].copy(),
     )
 
 

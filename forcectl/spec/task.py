@@ -136,6 +136,15 @@ class PhaseSpec(Strict):
     """A joint move's planner runs at this fraction of the joints' velocity limits."""
     path: PathSpec | None = None
     """Or a path to follow, with a ``stack``."""
+    arms: list[str] | None = None
+    """A path phase's arms in the problem (default: the task arm alone). Naming the arm
+    that holds the surface puts its joints in the decision vector beside the task arm's:
+    the tool is then followed in the moving surface frame, and ``hold`` or ``present`` rows
+    say what the surface does."""
+    relative_terms: bool = True
+    """With the holding arm in the problem: the rows take the surface frame's motion into
+    account (false: as if the frame were still at its current pose, the still-frame J_Δ,
+    for comparison)."""
     stack: list[list[StackItem]] | None = None
     """Levels of constraints, highest priority first; an item is a bare name
     (``joint_limits``) or ``{name: {parameters}}``. A joint move's default: joint limits,

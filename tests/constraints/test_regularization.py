@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -30,3 +32,23 @@ def test_residual_is_the_next_velocity() -> None:
     np.testing.assert_allclose(rows.A @ u - rows.lower, ctx.qd + TS * u[:7], atol=1e-15)
     stop = np.concatenate([-ctx.qd / TS, [0.0]])
     np.testing.assert_allclose(rows.A @ stop - rows.lower, 0.0, atol=1e-15)
+
+
+def test_joint_posture_asks_a_velocity_back_to_the_start() -> None:
+    """The row residual is q̇[k+1] + gain (q − q_start): zero when the next velocity points
+    back at the phase's starting posture; at the start posture it is (4.72)."""
+    from forcectl.constraints.regularization import JointPosture
+
+    rng = np.random.default_rng(3)
+    ctx = random_context(rng)
+    start = ctx.q + rng.normal(scale=0.1, size=ctx.n_joints)
+    ctx = dataclasses.replace(ctx, posture=start)
+    rows = JointPosture(gain=2.0).rows(ctx)
+    u = rng.normal(size=ctx.n_u)
+    next_velocity = ctx.qd + TS * u[: ctx.n_joints]
+    np.testing.assert_allclose(
+        rows.A @ u - rows.lower, next_velocity + 2.0 * (ctx.q - start), atol=1e-14
+    )
+    at_start = JointPosture(gain=2.0).rows(dataclasses.replace(ctx, posture=ctx.q))
+    plain = MinJointVelocity().rows(ctx)
+    np.testing.assert_allclose(at_start.lower, plain.lower, atol=1e-15)
