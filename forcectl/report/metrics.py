@@ -176,6 +176,17 @@ def _with_empty_phases(log: RunLog, phases: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _position_margins(log: RunLog) -> tuple[np.ndarray, list[str]] | None:
+    """Per cycle and joint, the distance to the nearer position limit [rad], with the
+    joints' names; None without the robot's limits."""
+    robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
+    q = log.matrix("/joint_state", "position", full_rows_only=True)
+    if not robot or not q.size or q.shape[1] != len(robot["lower"]):
+        return None
+    lower, upper = np.array(robot["lower"]), np.array(robot["upper"])
+    return np.minimum(q - lower, upper - q), list(robot["names"])
+
+
 def run_metrics(log: RunLog) -> dict[str, Any]:
     """Everything ``summary.json`` holds, per phase and for the whole run."""
     t = log.column("/force", "t")
@@ -191,6 +202,8 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
     statuses = log.strings("/solver", "status")
     status_phases = log.strings("/solver", "phase")
     observer = log.task.get("sensing", {}).get("mode") == "observer"
+    margins = _position_margins(log)
+    joint_masks = _phase_masks(log.strings("/joint_state", "phase"))
     out_phases: dict[str, Any] = {}
     tool_masks = _phase_masks(tool_phases)
     for name, m in _phase_masks(phases).items():
@@ -211,6 +224,11 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             # [mm], as the tables show it (the log keeps metres, like every position)
             entry["path_error_max_mm"] = 1000 * float(np.max(_finite(pe)))
             entry["path_error_rms_mm"] = 1000 * float(np.sqrt(np.mean(_finite(pe) ** 2)))
+        if margins is not None and name in joint_masks and joint_masks[name].any():
+            margin, names = margins
+            in_phase = margin[joint_masks[name]].min(axis=0)
+            entry["position_min_margin"] = float(in_phase.min())
+            entry["position_min_margin_joint"] = names[int(np.argmin(in_phase))]
         entry["solver_status"] = status_counts(
             [s for s, p in zip(statuses, status_phases, strict=True) if p == name]
         )
