@@ -60,8 +60,10 @@ class JointDynamics:
     bias: Vector
     """h = C(q, q̇) q̇ + g(q) [N·m] (RNEA with q̈ = 0)."""
     external: Vector
-    """τ_ext = J_toolᵀ [f; 0] [N·m]: the joint torques of the contact force on the tool (the
-    measured or estimated normal force, along the surface normal)."""
+    """τ_ext = J_cᵀ f [N·m]: the joint torques of the contact force f on the tool (the
+    measured or estimated normal force, along the surface normal) and of its reaction −f on
+    the arm that holds the surface (J_c: the tool point's velocity relative to the surface
+    point it touches)."""
     tau_max: Vector
     """τ_max [N·m] (the robot file's ``torque_limits``, else the URDF's)."""
 

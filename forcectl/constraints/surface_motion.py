@@ -95,7 +95,9 @@ class PresentSpec(ConstraintSpec):
     period: Positive
     """T [s]."""
     kp: Positive = 50.0
+    """Position/orientation gain [1/s²]."""
     kd: Positive = 50.0
+    """Velocity gain [1/s]."""
 
 
 @register

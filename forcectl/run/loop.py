@@ -218,7 +218,8 @@ class Runner:
         )
         f_true = contact.force
         contact_force = -f_true * contact.normal  # the surface's force on the tool [N]
-        contact_J = self._contact_jacobian(kin, tool_arm) if f_true else tool_arm.J[:3]
+        needs_J = f_true or phase.needs_dynamics
+        contact_J = self._contact_jacobian(kin, tool_arm) if needs_J else tool_arm.J[:3]
         # the torques read now reflect the acceleration of the cycle just ended; a cycle
         # that only switches phase does not step the plant, so the state is read once
         if self._read_at != self.t:
@@ -252,7 +253,9 @@ class Runner:
                 f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
                 f"{phase.spec.timeout:g} s",
             )
-        ctx, tool = self._context(run, step, f_meas, normal, tool_arm, surface, track, frame_motion)
+        ctx, tool = self._context(
+            run, step, f_meas, normal, tool_arm, surface, contact_J, track, frame_motion
+        )
         try:
             problem = phase.stack.problem(ctx)
         except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
@@ -319,11 +322,14 @@ class Runner:
         normal: NormalKinematics,
         tool_arm: ArmKinematics,
         surface: FramePose,
+        contact_J: Matrix,
         track: tuple[ArmKinematics, FramePose] | None = None,
         frame_motion: ArmKinematics | None = None,
     ) -> tuple[CycleContext, ToolState | None]:
-        """This cycle's context; ``track`` replaces (the tool, the path frame) when the tool
-        is followed in the moving surface frame, ``frame_motion`` is that frame's motion."""
+        """This cycle's context; ``contact_J`` maps the contact force to both arms' joint
+        torques (``_contact_jacobian``), ``track`` replaces (the tool, the path frame) when
+        the tool is followed in the moving surface frame, ``frame_motion`` is that frame's
+        motion."""
         model, plant, phase = self.model, self.plant, run.phase
         active = phase.active
         dynamics = None
@@ -334,7 +340,7 @@ class Runner:
             dynamics = JointDynamics(
                 B=self.dynamics.mass_matrix(plant.q)[np.ix_(active, active)],
                 bias=self.dynamics.bias(plant.q, plant.qd)[active],
-                external=contact_torques(tool_arm.J, force)[active],
+                external=contact_torques(contact_J, force)[active],
                 tau_max=model.tau_max[active],
             )
         common = dict(

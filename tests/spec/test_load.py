@@ -37,10 +37,13 @@ def test_the_shipped_tasks_are_these():
     assert [p.name for p in SHIPPED] == [
         "force_bounds_circle.yaml",
         "identify_friction.yaml",
+        "petri_dish.yaml",
         "wipe_circle.yaml",
         "wipe_circle_panda.yaml",
         "wipe_circle_sensorless.yaml",
         "wipe_circle_ur5.yaml",
+        "wipe_cooperative.yaml",
+        "wipe_moving_surface.yaml",
     ]
 
 

@@ -122,7 +122,11 @@ def test_each_constraint_in_its_file_forms(spec, validator) -> None:
     parameter refused, as the loader does."""
     name = spec.model_fields["type"].default
     required = [k for k, f in spec.model_fields.items() if f.is_required() and k != "type"]
-    sample = {"force": {"reference": 3}, "force_bounds": {"lower": 1, "upper": 5}}
+    sample = {
+        "force": {"reference": 3},
+        "force_bounds": {"lower": 1, "upper": 5},
+        "present": {"tilt_deg": 10, "period": 10},
+    }
     params = sample.get(name, {})
     assert set(required) <= set(params)
     base = _load(TASKS / "wipe_circle.yaml")
