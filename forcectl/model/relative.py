@@ -29,6 +29,13 @@ from forcectl.model.kinematics import ArmKinematics
 from forcectl.types import Matrix, Vector
 
 
+def _cross(a: Vector, b: Vector) -> Vector:
+    """a × b of two 3-vectors (numpy's ``cross`` costs about 15 µs a call on them)."""
+    ax, ay, az = a.tolist()
+    bx, by, bz = b.tolist()
+    return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
+
+
 def _skew(v: Vector) -> Matrix:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
@@ -44,9 +51,7 @@ def offset_frame(
     J[:3] = frame.J[:3] - _skew(arm) @ frame.J[3:]  # v_o = v + ω × (R o)
     bias = frame.bias.copy()
     # a_o = a + α × (R o) + ω × (ω × R o), at q̈ = 0
-    bias[:3] = (
-        frame.bias[:3] + np.cross(frame.bias[3:], arm) + np.cross(omega, np.cross(omega, arm))
-    )
+    bias[:3] = frame.bias[:3] + _cross(frame.bias[3:], arm) + _cross(omega, _cross(omega, arm))
     return ArmKinematics(frame.position + arm, frame.rotation @ rotation, J, bias)
 
 
@@ -83,10 +88,10 @@ def relative_motion(tool: ArmKinematics, surface: ArmKinematics, qd: Vector) -> 
     b_lin = (
         tool.bias[:3]
         - surface.bias[:3]
-        + np.cross(d, surface.bias[3:])
-        - 2.0 * np.cross(w_s, dd)
-        + np.cross(w_s, np.cross(w_s, d))
+        + _cross(d, surface.bias[3:])
+        - 2.0 * _cross(w_s, dd)
+        + _cross(w_s, _cross(w_s, d))
     )
-    b_ang = tool.bias[3:] - surface.bias[3:] - np.cross(w_s, w_t - w_s)
+    b_ang = tool.bias[3:] - surface.bias[3:] - _cross(w_s, w_t - w_s)
     bias = np.concatenate([Rt @ b_lin, Rt @ b_ang])
     return RelativeMotion(Rt @ d, Rt @ tool.rotation, J, bias)
