@@ -16,13 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from forcectl.constraints import (
-    CycleContext,
-    JointDynamics,
-    JointTarget,
-    PathState,
-    SurfaceMotion,
-)
+from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics, contact_torques
 from forcectl.model.euler import xzx_from_matrix
@@ -30,13 +24,12 @@ from forcectl.model.frames import (
     FramePose,
     NormalKinematics,
     ToolState,
-    normal_kinematics,
     tool_state,
 )
-from forcectl.model.kinematics import ArmKinematics, Kinematics
-from forcectl.model.relative import point_jacobian, relative_motion
+from forcectl.model.kinematics import ArmKinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
+from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.monitor import stall_message
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
@@ -86,9 +79,6 @@ class Outcome:
     """Traceback of a crash, for error.txt."""
 
 
-_WORLD = FramePose(np.zeros(3), np.eye(3))
-
-
 class _Abort(Exception):
     def __init__(self, kind: str, message: str) -> None:
         super().__init__(message)
@@ -122,7 +112,9 @@ class Runner:
         phase does not step the plant, so it does not advance the clock)."""
         self.steps = 0
         self.arm = self.spec.task_arm
-        self.task_joints = np.array(self.model.arms[self.arm].joint_indices)
+        holder = task.surface.spec.held_by
+        self.holder = None if holder == self.arm else holder
+        """The arm that holds the surface (None: a fixed surface), which feels −f."""
         self.warnings: list[str] = []
         self.rec = CycleRecorder(log, self.model.names)
         dynamics = RobotDynamics(self.model) if task.sensing.needs_torques else None
@@ -201,25 +193,16 @@ class Runner:
         active = phase.active
         tool_arm = kin.arm(self.arm)
         frame_motion = self.task.surface.motion(kin) if phase.moving_surface else None
-        track: tuple[ArmKinematics, FramePose] | None = None
-        if frame_motion is None:
-            normal = normal_kinematics(tool_arm, active, surface)
-        else:  # the tool in the moving surface frame (forcectl.model.relative)
-            seen = frame_motion
-            if not phase.spec.relative_terms:  # as if still at its current pose
-                seen = ArmKinematics(
-                    frame_motion.position, frame_motion.rotation, 0 * frame_motion.J, np.zeros(6)
-                )
-            rel = relative_motion(tool_arm, seen, plant.qd)
-            normal = NormalKinematics(float(rel.position[0]), rel.J[0, active], float(rel.bias[0]))
-            track = (ArmKinematics(rel.position, rel.rotation, rel.J, rel.bias), _WORLD)
+        normal, track = tracked_tool(
+            tool_arm, surface, frame_motion, phase.spec.relative_terms, active, plant.qd
+        )
         contact = self.scene.true_contact(
             tool_arm.position, surface, self.t, plant.s, run.on_surface
         )
         f_true = contact.force
         contact_force = -f_true * contact.normal  # the surface's force on the tool [N]
         needs_J = f_true or phase.needs_dynamics
-        contact_J = self._contact_jacobian(kin, tool_arm) if needs_J else tool_arm.J[:3]
+        contact_J = contact_jacobian(kin, tool_arm, self.holder) if needs_J else tool_arm.J[:3]
         # the torques read now reflect the acceleration of the cycle just ended; a cycle
         # that only switches phase does not step the plant, so the state is read once
         if self._read_at != self.t:
@@ -337,11 +320,8 @@ class Runner:
             # the contact as the controller knows it: the measured (or estimated) force,
             # against the nominal surface normal (x of the surface frame), on the tool
             force = -f_meas * surface.rotation[:, 0]
-            dynamics = JointDynamics(
-                B=self.dynamics.mass_matrix(plant.q)[np.ix_(active, active)],
-                bias=self.dynamics.bias(plant.q, plant.qd)[active],
-                external=contact_torques(contact_J, force)[active],
-                tau_max=model.tau_max[active],
+            dynamics = joint_dynamics(
+                self.dynamics, plant.q, plant.qd, active, contact_J, force, model.tau_max
             )
         common = dict(
             Ts=self.Ts,
@@ -365,16 +345,8 @@ class Runner:
         moving = None
         if frame_motion is not None:
             assert run.surface_start is not None
-            J = frame_motion.J[:, active]
-            moving = SurfaceMotion(
-                frame_motion.position,
-                frame_motion.rotation,
-                J,
-                frame_motion.bias,
-                J @ plant.qd[active],
-                run.surface_start,
-                self.t - run.start_t,
-            )
+            t_phase = self.t - run.start_t
+            moving = surface_motion(frame_motion, active, plant.qd, run.surface_start, t_phase)
         path_state = PathState(
             run.path,
             plant.s,
@@ -386,15 +358,6 @@ class Runner:
         return CycleContext(
             **common, n_paths=1, path=path_state, tool=tool, normal=normal, surface=moving
         ), tool
-
-    def _contact_jacobian(self, kin: Kinematics, tool_arm: ArmKinematics) -> Matrix:
-        """3 × n: the tool point's velocity relative to the surface point it touches. Its
-        transpose maps the surface's force f on the tool to the contact's joint torques on
-        both arms, ``τ_ext = J_cᵀ f``: the arm that holds the surface feels −f there."""
-        holder = self.task.surface.spec.held_by
-        if holder is None or holder == self.arm:
-            return tool_arm.J[:3]
-        return tool_arm.J[:3] - point_jacobian(kin.arm(holder), tool_arm.position)
 
     def _check_torques(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """The torque rows met, or a fault: no admissible acceleration keeps every motor
