@@ -39,9 +39,8 @@ class StrictHQP:
         used: what warm-starts this backend is the working sets of its previous solve."""
         start = time.perf_counter()
         A, lower, upper, _ = problem.stacked()
-        ends = np.cumsum([level.n_rows for level in problem.levels]).tolist()
         x = np.zeros(problem.n_variables)
-        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x)
+        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, problem.level_ends, x)
         stats = SolveStats(levels_solved=levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)

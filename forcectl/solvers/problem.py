@@ -207,11 +207,21 @@ class HierarchicalProblem:
             levels.append(level)
         problem = cls(levels)
         object.__setattr__(problem, "_stacked", (A, lower, upper, _row_levels(tuple(ends))))
+        object.__setattr__(problem, "_ends", list(ends))
         return problem
 
     @property
     def n_variables(self) -> int:
         return int(self.levels[0].A.shape[1])
+
+    @property
+    def level_ends(self) -> list[int]:
+        """One past each level's last row in ``stacked()`` (computed once)."""
+        ends = self.__dict__.get("_ends")
+        if ends is None:
+            ends = np.cumsum([level.n_rows for level in self.levels]).tolist()
+            object.__setattr__(self, "_ends", ends)
+        return list(ends)
 
     def stacked(self) -> tuple[Matrix, Vector, Vector, NDArray[np.intp]]:
         """Every level's rows in one block: ``(A, lower, upper, level index of each row)``.
