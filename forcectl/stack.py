@@ -92,23 +92,26 @@ class Phase:
     moving_surface: bool = False
     """The arm that holds the surface is in the problem: the tool is followed in the
     moving surface frame (``forcectl.model.relative``)."""
+    needs_dynamics: bool = False
+    """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
+    torque_level: int | None = None
+    """The index of the level that holds ``torque_limits``, if any."""
 
     @property
     def constraints(self) -> list[Constraint]:
         return [c for level in self.stack.levels for c in level.constraints]
 
-    @property
-    def needs_dynamics(self) -> bool:
-        """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
-        return any(Needs.DYNAMICS in c.needs for c in self.constraints)
-
-    @property
-    def torque_level(self) -> int | None:
-        """The index of the level that holds ``torque_limits``, if any."""
-        for i, level in enumerate(self.stack.levels):
-            if any(c.name == "torque_limits" for c in level.constraints):
-                return i
-        return None
+    def finish(self) -> None:
+        """Once the stack is built: what the loop asks of it every cycle, computed once."""
+        self.needs_dynamics = any(Needs.DYNAMICS in c.needs for c in self.constraints)
+        self.torque_level = next(
+            (
+                i
+                for i, level in enumerate(self.stack.levels)
+                if any(c.name == "torque_limits" for c in level.constraints)
+            ),
+            None,
+        )
 
     @property
     def name(self) -> str:
@@ -380,6 +383,7 @@ def compile_task(task: LoadedTask) -> CompiledTask:
                 phase.force_target = phase.force_target.merged(obj.force_target() or ForceTarget())
                 phase.speed_limits = obj.path_speed_limits() or phase.speed_limits
             levels.append(CompiledLevel("+".join(o.describe() for o in objs), tuple(objs)))
+        phase.finish()
         rows = {r for c in phase.constraints for r in c.tracked_position_rows()}
         phase.tracked_rows = tuple(sorted(rows))
         if kind == "path":

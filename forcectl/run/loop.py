@@ -26,7 +26,7 @@ from forcectl.model.frames import (
     ToolState,
     tool_state,
 )
-from forcectl.model.kinematics import ArmKinematics
+from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
@@ -201,14 +201,17 @@ class Runner:
         )
         f_true = contact.force
         contact_force = -f_true * contact.normal  # the surface's force on the tool [N]
-        needs_J = f_true or phase.needs_dynamics
-        contact_J = contact_jacobian(kin, tool_arm, self.holder) if needs_J else tool_arm.J[:3]
+        # both arms' share of the contact (the holding arm's Jacobian): where the torques
+        # are simulated or constrained; the log's τ gets it after the cycle's clock
+        needs_J = (f_true and self.torque_sensor is not None) or phase.needs_dynamics
+        contact_J = contact_jacobian(kin, tool_arm, self.holder) if needs_J else None
         # the torques read now reflect the acceleration of the cycle just ended; a cycle
         # that only switches phase does not step the plant, so the state is read once
         if self._read_at != self.t:
             torques = None
             if self.torque_sensor is not None:  # the contact's torques on both arms (6.1)
-                J6 = np.vstack([contact_J, np.zeros_like(contact_J)])
+                J_c = contact_J if contact_J is not None else tool_arm.J[:3]
+                J6 = np.vstack([J_c, np.zeros_like(J_c)])
                 wrench = np.concatenate([contact_force, np.zeros(3)])
                 torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, J6, wrench)
             self.reading = self.sensing.read(kin, f_true, torques, surface)
@@ -270,7 +273,7 @@ class Runner:
             times = (t_model, t_constraints, solution.solve_time, t_total)
             self._record(
                 run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface,
-                contact_torques(contact_J, contact_force),
+                self._contact_external(kin, tool_arm, contact_J, contact_force),
             )  # fmt: skip
             raise _Abort(
                 "solver_failure",
@@ -280,7 +283,7 @@ class Runner:
         times = (t_model, t_constraints, solution.solve_time, t_total)
         self._record(
             run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface,
-            contact_torques(contact_J, contact_force),
+            self._contact_external(kin, tool_arm, contact_J, contact_force),
         )  # fmt: skip
         if phase.torque_level is not None:
             self._check_torques(phase, ctx, solution)
@@ -305,7 +308,7 @@ class Runner:
         normal: NormalKinematics,
         tool_arm: ArmKinematics,
         surface: FramePose,
-        contact_J: Matrix,
+        contact_J: Matrix | None,
         track: tuple[ArmKinematics, FramePose] | None = None,
         frame_motion: ArmKinematics | None = None,
     ) -> tuple[CycleContext, ToolState | None]:
@@ -317,6 +320,7 @@ class Runner:
         active = phase.active
         dynamics = None
         if phase.needs_dynamics:
+            assert contact_J is not None  # computed for a phase that needs the dynamics
             # the contact as the controller knows it: the measured (or estimated) force,
             # against the nominal surface normal (x of the surface frame), on the tool
             force = -f_meas * surface.rotation[:, 0]
@@ -358,6 +362,15 @@ class Runner:
         return CycleContext(
             **common, n_paths=1, path=path_state, tool=tool, normal=normal, surface=moving
         ), tool
+
+    def _contact_external(
+        self, kin: Kinematics, tool: ArmKinematics, contact_J: Matrix | None, force: Vector
+    ) -> Vector:
+        """τ_ext of the contact force ``force`` on the tool and its reaction (6.1)."""
+        if not force.any():
+            return np.zeros(self.model.n)
+        J = contact_J if contact_J is not None else contact_jacobian(kin, tool, self.holder)
+        return contact_torques(J, force)
 
     def _check_torques(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """The torque rows met, or a fault: no admissible acceleration keeps every motor
