@@ -94,8 +94,8 @@ class Phase:
     moving surface frame (``forcectl.model.relative``)."""
     needs_dynamics: bool = False
     """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
-    torque_level: int | None = None
-    """The index of the level that holds ``torque_limits``, if any."""
+    limit_levels: tuple[tuple[int, tuple[Constraint, ...]], ...] = ()
+    """The levels holding a hardware limit (``Constraint.fault``), with their constraints."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -104,13 +104,10 @@ class Phase:
     def finish(self) -> None:
         """Once the stack is built: what the loop asks of it every cycle, computed once."""
         self.needs_dynamics = any(Needs.DYNAMICS in c.needs for c in self.constraints)
-        self.torque_level = next(
-            (
-                i
-                for i, level in enumerate(self.stack.levels)
-                if any(c.name == "torque_limits" for c in level.constraints)
-            ),
-            None,
+        self.limit_levels = tuple(
+            (i, level.constraints)
+            for i, level in enumerate(self.stack.levels)
+            if any(type(c).fault is not Constraint.fault for c in level.constraints)
         )
 
     @property

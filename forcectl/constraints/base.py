@@ -11,6 +11,7 @@ from __future__ import annotations
 import abc
 import enum
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, TypeVar
 
@@ -265,6 +266,12 @@ class Constraint(abc.ABC):
         the tool to along the path: the reachability check (``run.reach``) asks the
         inverse kinematics for them."""
         return ()
+
+    def fault(self, ctx: CycleContext, u: Vector, joints: Sequence[str]) -> str | None:
+        """For a limit of the hardware, which a cycle must meet or stop the run: why the
+        answer ``u`` leaves it (``joints``: the active joints' names), else None. Called
+        only when the level that holds it was not met; the default is no such limit."""
+        return None
 
 
 C = TypeVar("C", bound=type[Constraint])

@@ -56,14 +56,19 @@ def _rows(
     return Rows.equality(A, a_des - s.bias)
 
 
-class HoldSpec(ConstraintSpec):
-    """Keep the surface frame at its pose of the phase's start (6 rows)."""
+class _SurfaceTaskSpec(ConstraintSpec):
+    """The gains of a task on the surface frame's pose (as the CLIK's)."""
 
-    type: Literal["hold"] = "hold"
     kp: Positive = 50.0
     """Position/orientation gain [1/s²]."""
     kd: Positive = 50.0
     """Velocity gain [1/s]."""
+
+
+class HoldSpec(_SurfaceTaskSpec):
+    """Keep the surface frame at its pose of the phase's start (6 rows)."""
+
+    type: Literal["hold"] = "hold"
 
 
 @register
@@ -84,7 +89,7 @@ class Hold(Constraint):
         )
 
 
-class PresentSpec(ConstraintSpec):
+class PresentSpec(_SurfaceTaskSpec):
     """Tilt the surface frame by ``θ0 sin(2π t / period)`` about one of its axes."""
 
     type: Literal["present"] = "present"
@@ -94,10 +99,6 @@ class PresentSpec(ConstraintSpec):
     """θ0 [deg]: the largest tilt (below 90°)."""
     period: Positive
     """T [s]."""
-    kp: Positive = 50.0
-    """Position/orientation gain [1/s²]."""
-    kd: Positive = 50.0
-    """Velocity gain [1/s]."""
 
 
 @register

@@ -4,11 +4,12 @@ Over the active joints of the phase, with the measured (or estimated) contact fo
 the tool, and τ_max from the robot file (``torque_limits``) or else the URDF's effort
 limits. The rows are ``B_a q̈_a`` between ``∓τ_max − h + τ_ext``; as a limit of the motors
 they belong on the first level, where a cycle that cannot meet them stops the run as a
-fault (``forcectl.run.loop``).
+fault (``Constraint.fault``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -22,6 +23,7 @@ from forcectl.constraints.base import (
     Rows,
     register,
 )
+from forcectl.types import Vector
 
 
 class TorqueLimitsSpec(ConstraintSpec):
@@ -48,6 +50,15 @@ class TorqueLimits(Constraint):
         offset = dyn.external - dyn.bias  # τ = B q̈ − offset
         A = np.hstack([dyn.B, np.zeros((ctx.n_joints, ctx.n_paths))])
         return Rows(A, -limit + offset, limit + offset)
+
+    def fault(self, ctx: CycleContext, u: Vector, joints: Sequence[str]) -> str | None:
+        dyn = ctx.dynamics
+        assert dyn is not None
+        ratio = np.abs(dyn.torques(u[: ctx.n_joints])) / dyn.tau_max
+        worst = int(np.argmax(ratio))
+        if ratio[worst] <= self.fraction * (1.0 + 1e-6):
+            return None
+        return f"the torque limits cannot be met; {joints[worst]} needs {ratio[worst]:.2f} τ_max"
 
     def describe(self) -> str:
         return self.name if self.fraction == 1.0 else f"{self.name}({self.fraction:g} τ_max)"

@@ -128,15 +128,14 @@ def torque_ratios(log: RunLog, robot: dict[str, Any]) -> dict[str, Any]:
 
 def limit_margins(log: RunLog) -> dict[str, Any]:
     robot = json.loads(log.metadata.get("robot", {}).get("limits", "{}"))
-    q = log.matrix("/joint_state", "position")
-    if not robot or not q.size:  # no robot, or a run that ended before its first cycle
+    margins = _position_margins(log)
+    if margins is None:  # no robot, or a run that ended before its first cycle
         return {}
     qd = log.matrix("/joint_state", "velocity")
     qdd = log.matrix("/joint_state", "acceleration")
-    lower, upper = np.array(robot["lower"]), np.array(robot["upper"])
     vmax, amax = np.array(robot["velocity"]), np.array(robot["acceleration"])
     out = {
-        "position_min_margin": float(np.min(np.minimum(q - lower, upper - q))),
+        "position_min_margin": float(np.min(margins[0])),
         "velocity_min_margin": float(np.min(vmax - np.abs(qd))),
         "acceleration_min_margin": float(np.min(amax - np.abs(qdd))),
         "velocity_max_ratio": float(np.max(np.abs(qd) / vmax)),

@@ -208,19 +208,23 @@ def _segment_passes(log: RunLog) -> list[float]:
     return out
 
 
+def _with_and_without(ev: Evidence, study: str) -> tuple[dict[str, float], float]:
+    """A tilt study's e RMS without and with the dynamic limit, and their ratio."""
+    key = "phases.wipe.force.error_rms"
+    errors = {lab: ev.metric(study, lab, key) for lab in ("no limit", "dynamic limit")}
+    return errors, errors["dynamic limit"] / errors["no limit"]
+
+
 def tilt(ev: Evidence, quick: bool) -> Outcome:
     measured, checks = [], {}
-    key = "phases.wipe.force.error_rms"
-    circle = {lab: ev.metric("tilt_circle", lab, key) for lab in ("no limit", "dynamic limit")}
-    ratio = circle["dynamic limit"] / circle["no limit"]
+    circle, ratio = _with_and_without(ev, "tilt_circle")
     checks["the dynamic limit lowers the force error (circle)"] = ratio < 1
     measured.append(
         f"circle on the surface rotated {TILT_DEG:g}° about z: e RMS {fmt(circle['no limit'])} N "
         f"without, {fmt(circle['dynamic limit'])} N with the dynamic limit: ratio "
         f"{fmt(ratio)} (the thesis: about {thesis.DVL_ERROR_REDUCTION:g})"
     )
-    seg = {lab: ev.metric("tilt_segment", lab, key) for lab in ("no limit", "dynamic limit")}
-    seg_ratio = seg["dynamic limit"] / seg["no limit"]
+    seg, seg_ratio = _with_and_without(ev, "tilt_segment")
     checks["the dynamic limit lowers the force error (segment)"] = seg_ratio < 1
     measured.append(
         f"segment: e RMS {fmt(seg['no limit'])} N without, {fmt(seg['dynamic limit'])} N "

@@ -285,8 +285,8 @@ class Runner:
             run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface,
             self._contact_external(kin, tool_arm, contact_J, contact_force),
         )  # fmt: skip
-        if phase.torque_level is not None:
-            self._check_torques(phase, ctx, solution)
+        if phase.limit_levels:
+            self._check_limits(phase, ctx, solution)
         if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
             raise _Abort(
                 "stall",
@@ -372,21 +372,19 @@ class Runner:
         J = contact_J if contact_J is not None else contact_jacobian(kin, tool, self.holder)
         return contact_torques(J, force)
 
-    def _check_torques(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
-        """The torque rows met, or a fault: no admissible acceleration keeps every motor
-        within τ_max (a posture that loads a joint beyond it, or a contact too strong)."""
-        assert phase.torque_level is not None and ctx.dynamics is not None
-        if solution.residuals[phase.torque_level] <= 1e-6:
-            return
-        n = ctx.n_joints
-        ratio = np.abs(ctx.dynamics.torques(solution.x[:n])) / ctx.dynamics.tau_max
-        worst = int(np.argmax(ratio))
-        joint = self.model.names[int(phase.active[worst])]
-        raise _Abort(
-            "torque_limits",
-            f"phase '{phase.name}' at t = {self.t:.3f} s: the torque limits cannot be met; "
-            f"{joint} needs {ratio[worst]:.2f} τ_max",
-        )
+    def _check_limits(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
+        """Every hardware limit of the stack met, or a fault: no admissible acceleration
+        keeps within it (a posture that loads a motor beyond τ_max, a contact too strong)."""
+        joints = [self.model.names[int(i)] for i in phase.active]
+        for index, constraints in phase.limit_levels:
+            if solution.residuals[index] <= 1e-6:
+                continue
+            for constraint in constraints:
+                why = constraint.fault(ctx, solution.x, joints)
+                if why is not None:
+                    raise _Abort(
+                        constraint.name, f"phase '{phase.name}' at t = {self.t:.3f} s: {why}"
+                    )
 
     # --- monitoring and recording --------------------------------------------------
 

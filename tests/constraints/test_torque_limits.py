@@ -33,20 +33,21 @@ def baxter() -> RobotModel:
     return RobotModel(spec, path.resolve())
 
 
-def _rnea_with_contact(
-    robot: RobotModel, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, arm: str, f: np.ndarray
+def _rnea_with_forces(
+    robot: RobotModel, q, qd, qdd, forces: list[tuple[str, np.ndarray]]
 ) -> np.ndarray:
-    """τ by Pinocchio's RNEA with the force ``f`` [N] (world) on the arm's tool point."""
+    """τ by Pinocchio's RNEA with each (arm, f [N], world) applied to that arm's body at the
+    left tool's point (the contact point)."""
     model, data = robot.model, robot.model.createData()
-    q_pin, v_pin, a_pin = robot.to_pin(q), robot.to_pin(qd), robot.to_pin(qdd)
+    q_pin = robot.to_pin(q)
     pin.forwardKinematics(model, data, q_pin)
     pin.updateFramePlacements(model, data)
-    frame = model.frames[robot.arms[arm].tool_frame]
-    point = data.oMf[robot.arms[arm].tool_frame].translation
-    world = pin.Force(f, np.cross(point, f))  # about the world origin
+    point = data.oMf[robot.arms["left"].tool_frame].translation
     fext = [pin.Force.Zero() for _ in range(model.njoints)]
-    fext[frame.parentJoint] = data.oMi[frame.parentJoint].actInv(world)
-    tau = pin.rnea(model, data, q_pin, v_pin, a_pin, fext)
+    for arm, force in forces:
+        joint = model.frames[robot.arms[arm].tool_frame].parentJoint
+        fext[joint] = data.oMi[joint].actInv(pin.Force(force, np.cross(point, force)))
+    tau = pin.rnea(model, data, q_pin, robot.to_pin(qd), robot.to_pin(qdd), fext)
     return robot.from_pin(np.asarray(tau))
 
 
@@ -62,7 +63,7 @@ def test_the_rows_give_the_torques_of_rnea_with_the_contact(baxter: RobotModel, 
     qd_held = qd.copy()
     qd_held[np.setdiff1d(np.arange(robot.n), active)] = 0.0  # the other arm is still
     f = rng.normal(size=3) * 10.0  # the surface's force on the tool [N]
-    expected = _rnea_with_contact(robot, q, qd_held, qdd, "left", f)[active]
+    expected = _rnea_with_forces(robot, q, qd_held, qdd, [("left", f)])[active]
 
     dyn = RobotDynamics(robot)
     kin = robot.kinematics(q, qd_held)
@@ -188,23 +189,6 @@ def test_a_fraction_outside_0_1_is_a_located_error(tmp_path):
     assert "fraction" in proc.stderr and "Traceback" not in proc.stderr
 
 
-def _rnea_with_both_arms(robot: RobotModel, q, qd, qdd, f_tool: np.ndarray) -> np.ndarray:
-    """τ by RNEA with ``f_tool`` on the left tool and its reaction −f_tool on the right
-    arm's body at the same world point (the surface it holds)."""
-    model, data = robot.model, robot.model.createData()
-    q_pin = robot.to_pin(q)
-    pin.forwardKinematics(model, data, q_pin)
-    pin.updateFramePlacements(model, data)
-    tool = robot.arms["left"].tool_frame
-    point = data.oMf[tool].translation
-    fext = [pin.Force.Zero() for _ in range(model.njoints)]
-    for frame, force in ((tool, f_tool), (robot.arms["right"].tool_frame, -f_tool)):
-        joint = model.frames[frame].parentJoint
-        fext[joint] = data.oMi[joint].actInv(pin.Force(force, np.cross(point, force)))
-    tau = pin.rnea(model, data, q_pin, robot.to_pin(qd), robot.to_pin(qdd), fext)
-    return robot.from_pin(np.asarray(tau))
-
-
 @pytest.mark.slow
 def test_the_logged_torques_carry_the_contact_on_both_arms(tmp_path, baxter: RobotModel):
     """In contact, /joint_state.torque is RNEA's with the force on the tool and its reaction
@@ -222,10 +206,11 @@ def test_the_logged_torques_carry_the_contact_on_both_arms(tmp_path, baxter: Rob
     for k in np.flatnonzero((force > 1.0) & np.array([p == "wipe" for p in phases]))[::50]:
         q, qd, qdd, logged = Q[k], QD[k], QDD[k], TAU[k]
         normal = baxter.kinematics(q, qd).pose("right")[1][:, 0]
-        expected = _rnea_with_both_arms(baxter, q, qd, qdd, -force[k] * normal)
+        f_tool = -force[k] * normal
+        expected = _rnea_with_forces(baxter, q, qd, qdd, [("left", f_tool), ("right", -f_tool)])
         np.testing.assert_allclose(logged, expected, atol=1e-8)
         right = np.array(baxter.arms["right"].joint_indices)
-        still = _rnea_with_both_arms(baxter, q, qd, qdd, np.zeros(3))
+        still = _rnea_with_forces(baxter, q, qd, qdd, [])
         assert np.abs(logged[right] - still[right]).max() > 0.01  # the reaction is there
         checked += 1
     assert checked >= 5
