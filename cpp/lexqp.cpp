@@ -36,67 +36,170 @@ Matrix null_basis(const Matrix& M) {
   return Q.rightCols(r - rank);
 }
 
-// The least-norm minimiser of ||B y - b||: a pivoted QR B P = Q [R1 R2] of numerical rank
-// k (numeric_rank); at full column rank the solution is unique, else the least-norm
-// solution of [R1 R2] z = (Q^T b)_k comes from a QR of its transpose (a complete
-// orthogonal decomposition).
-Vector lstsq(const Matrix& B, const Vector& b) {
-  Vector y = Vector::Zero(B.cols());
-  if (B.rows() == 0 || B.cols() == 0) return y;
-  QR qr(B);
-  const int rank = numeric_rank(qr);
-  if (rank == 0) return y;
-  const Vector c = (qr.householderQ().adjoint() * b).head(rank);
-  if (rank == B.cols()) {
-    y = qr.matrixQR().topLeftCorner(rank, rank).triangularView<Eigen::Upper>().solve(c);
-    return qr.colsPermutation() * y;
-  }
-  const Matrix T = qr.matrixQR().topRows(rank).triangularView<Eigen::Upper>();
-  Eigen::HouseholderQR<Matrix> lq(T.transpose());  // T^T = Q2 R2, R2 (rank x rank)
-  const Vector u = lq.matrixQR()
-                       .topLeftCorner(rank, rank)
-                       .triangularView<Eigen::Upper>()
-                       .transpose()
-                       .solve(c);
-  y.head(rank) = u;
-  return qr.colsPermutation() * (lq.householderQ() * y);
-}
-
-// The null space of the held rows K_W (w x r): an orthonormal basis N, computed from K_W
-// by a pivoted QR of K_W^T, or updated when one row is held (a Householder reflection
-// of N, O(r q) instead of a new factorisation).
-class HeldNullSpace {
+// The least-norm minimiser of ||B y - b||, B (t x q), with storage kept between calls (the
+// active-set loop calls it every step). A Householder QR with column pivoting B P = Q R,
+// stopped at numerical rank k (numeric_rank's rule, pivots above kRankRtol * max(1, |R00|));
+// at full column rank the solution is unique, else the least-norm solution of the
+// trapezoid [R1 R2] z = (Q^T b)_k comes from a QR of its transpose (a complete orthogonal
+// decomposition).
+class LeastSquares {
  public:
-  // From scratch; false when the rows are not numerically independent.
-  bool compute(const Matrix& Kw) {
-    const Eigen::Index r = Kw.cols();
-    if (Kw.rows() == 0) {
-      N_ = Matrix::Identity(r, r);
-      return true;
+  // B and b are overwritten; y (q) receives the solution.
+  void solve(Eigen::Ref<Matrix> B, Eigen::Ref<Vector> b, Eigen::Ref<Vector> y) {
+    const Eigen::Index t = B.rows(), q = B.cols(), p = std::min(t, q);
+    y.setZero();
+    if (p == 0) return;
+    if (norms_.size() < q) perm_.resize(q), norms_.resize(q), direct_.resize(q);
+    if (work_.size() <= std::max(t, q)) work_.resize(std::max(t, q) + 1);
+    for (Eigen::Index j = 0; j < q; ++j)
+      perm_[j] = j, norms_[j] = direct_[j] = B.col(j).squaredNorm();
+    Eigen::Index rank = 0;
+    double tol = 0.0;
+    for (; rank < p; ++rank) {
+      const Eigen::Index k = rank;
+      Eigen::Index best;
+      norms_.segment(k, q - k).maxCoeff(&best);
+      best += k;
+      if (best != k) {
+        B.col(k).swap(B.col(best));
+        std::swap(perm_[k], perm_[best]);
+        std::swap(norms_[k], norms_[best]);
+        std::swap(direct_[k], direct_[best]);
+      }
+      double tau = 0.0, beta = 0.0;
+      auto column = B.col(k).tail(t - k);
+      column.makeHouseholderInPlace(tau, beta);
+      if (k == 0) tol = LexQP::kRankRtol * std::max(1.0, std::abs(beta));
+      if (std::abs(beta) <= tol) break;
+      const auto essential = column.tail(t - k - 1);
+      if (k + 1 < q)
+        B.bottomRightCorner(t - k, q - k - 1).applyHouseholderOnTheLeft(essential, tau, work_.data());
+      b.tail(t - k).applyHouseholderOnTheLeft(essential, tau, work_.data());
+      B(k, k) = beta;
+      for (Eigen::Index j = k + 1; j < q; ++j) {  // the columns' norms below row k, updated
+        norms_[j] -= B(k, j) * B(k, j);             // (computed again after cancellation)
+        if (norms_[j] <= 1e-8 * direct_[j])
+          norms_[j] = direct_[j] = B.col(j).tail(t - k - 1).squaredNorm();
+      }
     }
-    QR qr(Kw.transpose());
-    const int rank = numeric_rank(qr);
-    Matrix Q = qr.householderQ();
-    N_ = Q.rightCols(r - rank);
-    return rank == Kw.rows();
+    if (rank == 0) return;
+    z_.resize(q);
+    z_.head(rank) = b.head(rank);
+    if (rank == q) {
+      B.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(z_);
+    } else {
+      // T = [R1 R2] (rank x q); T^T = Q2 R2: z = Q2 R2^{-T} c
+      T_.resize(q, rank);
+      T_ = B.topRows(rank).transpose();
+      T_.triangularView<Eigen::StrictlyUpper>().setZero();
+      hcoeffs_.resize(rank);
+      for (Eigen::Index k = 0; k < rank; ++k) {
+        double beta = 0.0;
+        auto column = T_.col(k).tail(q - k);
+        column.makeHouseholderInPlace(hcoeffs_[k], beta);
+        if (k + 1 < rank)
+          T_.bottomRightCorner(q - k, rank - k - 1)
+              .applyHouseholderOnTheLeft(column.tail(q - k - 1), hcoeffs_[k], work_.data());
+        T_(k, k) = beta;
+      }
+      T_.topLeftCorner(rank, rank).triangularView<Eigen::Upper>().transpose().solveInPlace(
+          z_.head(rank));
+      z_.tail(q - rank).setZero();
+      for (Eigen::Index k = rank - 1; k >= 0; --k)
+        z_.tail(q - k).applyHouseholderOnTheLeft(T_.col(k).tail(q - k - 1), hcoeffs_[k],
+                                                 work_.data());
+    }
+    for (Eigen::Index j = 0; j < q; ++j) y[perm_[j]] = z_[j];
   }
-  // One more held row k: reflect N so that its first column carries k's part in range N,
-  // and drop that column.
-  void add(const Eigen::Ref<const Vector>& k) {
-    const Eigen::Index q = N_.cols();
-    if (q == 0) return;
-    Vector u = N_.transpose() * k;
-    const double norm = u.norm();
-    if (norm == 0.0) return;
-    u[0] += u[0] >= 0.0 ? norm : -norm;
-    const Vector Nu = N_ * u;
-    N_.noalias() -= Nu * (u.transpose() * (2.0 / u.squaredNorm()));
-    N_ = N_.rightCols(q - 1).eval();
-  }
-  const Matrix& basis() const { return N_; }
 
  private:
-  Matrix N_;
+  std::vector<Eigen::Index> perm_;
+  Vector norms_, direct_, work_, z_, hcoeffs_;
+  Matrix T_;
+};
+
+// The held rows K_W (w x r) as an updated factorisation K_W^T = Q [R; 0], Q (r x r)
+// orthogonal, R (w x w) upper triangular: Q's last r - w columns are an orthonormal basis
+// N of null(K_W). Holding one more row is one Householder reflection of Q's trailing
+// columns, O(r (r - w)); releasing one is w Givens rotations, O(r w); the multipliers and
+// the least-norm point on the held bounds are triangular solves. Nothing is refactorised
+// from scratch while the active set moves.
+class HeldFactor {
+ public:
+  void reset(Eigen::Index r) {
+    Q_.setIdentity(r, r);
+    R_.setZero(r, r);
+    work_.resize(r);
+    w_ = 0;
+    ++version_;
+  }
+  // From scratch, the rows of Kw in order; false when they are not numerically independent.
+  bool compute(const Matrix& Kw) {
+    reset(Kw.cols());
+    for (Eigen::Index i = 0; i < Kw.rows(); ++i)
+      if (!add(Kw.row(i).transpose())) return false;
+    return true;
+  }
+  // Hold row k (appended last); false (and nothing changes) when k's part in range N is
+  // not above `rtol` times |k|: it would make the held rows dependent. The rank rule's
+  // tolerance by default; a row the active-set step ran into has a part there by
+  // construction, and is taken whenever that part is not zero.
+  bool add(const Eigen::Ref<const Vector>& k, double rtol = LexQP::kRankRtol) {
+    const Eigen::Index r = Q_.rows(), q = r - w_;
+    if (q == 0) return false;
+    v_.noalias() = Q_.transpose() * k;
+    auto tail = v_.tail(q);
+    const double part = tail.norm();
+    if (part == 0.0 || part <= rtol * k.norm()) return false;
+    double tau = 0.0, beta = 0.0;
+    tail.makeHouseholderInPlace(tau, beta);
+    Q_.rightCols(q).applyHouseholderOnTheRight(tail.tail(q - 1), tau, work_.data());
+    R_.col(w_).head(w_) = v_.head(w_);
+    R_(w_, w_) = beta;
+    ++w_;
+    ++version_;
+    return true;
+  }
+  // Release held row i (of the order they were held in): its column leaves R, and Givens
+  // rotations bring R back to triangular, Q rotated alike.
+  void remove(Eigen::Index i) {
+    for (Eigen::Index j = i; j + 1 < w_; ++j) R_.col(j).head(j + 2) = R_.col(j + 1).head(j + 2);
+    R_.col(w_ - 1).setZero();
+    for (Eigen::Index j = i; j + 1 < w_; ++j) {
+      Eigen::JacobiRotation<double> G;
+      G.makeGivens(R_(j, j), R_(j + 1, j));
+      R_.block(0, j, w_, w_ - j).applyOnTheLeft(j, j + 1, G.adjoint());
+      Q_.applyOnTheRight(j, j + 1, G);
+      R_(j + 1, j) = 0.0;
+    }
+    --w_;
+    ++version_;
+  }
+  // N: orthonormal basis of null(K_W).
+  auto basis() const { return Q_.rightCols(Q_.cols() - w_); }
+  Eigen::Index held() const { return w_; }
+  // Changes whenever N does.
+  int version() const { return version_; }
+  // The least-squares multipliers of K_W^T lambda = b.
+  Vector multipliers(const Vector& b) const {
+    const auto R = R_.topLeftCorner(w_, w_).triangularView<Eigen::Upper>();
+    Vector y = Q_.leftCols(w_).transpose() * b;
+    R.solveInPlace(y);
+    return y;
+  }
+  // The least-norm d with K_W d = b.
+  Vector least_norm(const Vector& b) const {
+    const auto R = R_.topLeftCorner(w_, w_).triangularView<Eigen::Upper>();
+    Vector y = b;
+    R.transpose().solveInPlace(y);
+    return Q_.leftCols(w_) * y;
+  }
+
+ private:
+  Matrix Q_, R_;
+  Vector v_, work_;
+  Eigen::Index w_ = 0;
+  int version_ = 0;
 };
 
 bool holds(double value, double lo, double hi) {
@@ -125,16 +228,13 @@ class LevelProblem {
     }
     held_.clear();
     held_side_.assign(k, 0);
-    factor_held();
+    null_.reset(M_.cols());
     // start with the kept rows that sit on a bound at d = 0 held (those the level above
     // pushed there), as long as they are independent: a legal working set of a primal
     // active-set method, and usually most of the final one; a wrong one is released below
     for (Eigen::Index i = 0; i < k; ++i) {
       const int8_t s = klo_[i] == 0.0 ? -1 : (khi_[i] == 0.0 ? +1 : 0);
-      if (s == 0 || null_.basis().cols() == 0) continue;
-      const double inside = (null_.basis().transpose() * K_.row(i).transpose()).norm();
-      if (inside <= 1e-9 * K_.row(i).norm()) continue;
-      null_.add(K_.row(i).transpose());
+      if (s == 0 || !null_.add(K_.row(i).transpose())) continue;
       held_side_[i] = s;
       held_.push_back(static_cast<int>(i));
     }
@@ -142,14 +242,15 @@ class LevelProblem {
     bool at_minimiser = false;  // a full step with no breakpoint lands on the model's minimiser
     for (int it = 0; it < limit; ++it) {
       ++iterations;
-      const Vector p = at_minimiser ? Vector::Zero(d_.size()) : step();
+      if (at_minimiser) p_.setZero(d_.size());
+      const Vector& p = at_minimiser ? p_ : step();
       at_minimiser = false;
       if (p.norm() <= 1e-12 * (1.0 + d_.norm())) {
         const int wrong = wrong_multiplier();
         if (wrong >= 0) {
           held_side_[held_[wrong]] = 0;
           held_.erase(held_.begin() + wrong);
-          factor_held();
+          null_.remove(wrong);
           continue;
         }
         // the working set's own point when it passes (the one a warm start computes, so
@@ -159,7 +260,10 @@ class LevelProblem {
         return true;
       }
       const int blocked = advance(p);
-      if (blocked == 1) null_.add(K_.row(held_.back()).transpose());
+      if (blocked == 1 && !null_.add(K_.row(held_.back()).transpose(), 0.0)) {
+        held_side_[held_.back()] = 0;  // dependent on the held rows: already met by the step
+        held_.pop_back();
+      }
       at_minimiser = blocked == 0;
     }
     return false;
@@ -199,16 +303,17 @@ class LevelProblem {
   bool settle() {
     std::sort(held_.begin(), held_.end());
     if (!factor_held()) return false;
-    d_ = lstsq(held_rows(), held_bounds());
+    d_ = null_.least_norm(held_bounds());
     d_ += step();
     return true;
   }
 
   // The optimality conditions at d: every row on the side its model says, every kept row
   // met, no held row with a multiplier of the wrong sign.
-  bool optimal() const {
+  bool optimal() {
     const Eigen::Index m = M_.rows(), k = K_.rows();
-    const Vector y = M_ * d_;
+    y_.noalias() = M_ * d_;
+    const Vector& y = y_;
     for (Eigen::Index j = 0; j < m; ++j) {
       if (eq_[j]) continue;
       const double tol = kFeasTol * (1.0 + std::abs(y[j]));
@@ -217,9 +322,9 @@ class LevelProblem {
       if (side_[j] == 0 && !holds(y[j], lo_[j], hi_[j])) return false;
     }
     if (k) {
-      const Vector kd = K_ * d_;
+      kd_.noalias() = K_ * d_;
       for (Eigen::Index i = 0; i < k; ++i)
-        if (!holds(kd[i], klo_[i], khi_[i])) return false;
+        if (!holds(kd_[i], klo_[i], khi_[i])) return false;
     }
     return wrong_multiplier() < 0;
   }
@@ -239,42 +344,44 @@ class LevelProblem {
     return b;
   }
 
-  // The targeted rows as a least-squares system: (M_T, t_T).
-  void targeted(Matrix& MT, Vector& t) const {
-    int count = 0;
-    for (int8_t s : side_) count += s != 0;
-    MT.resize(count, M_.cols());
-    t.resize(count);
-    int i = 0;
-    for (Eigen::Index j = 0; j < M_.rows(); ++j) {
-      if (side_[j] == 0) continue;
-      MT.row(i) = M_.row(j);
-      t[i++] = side_[j] < 0 ? lo_[j] : hi_[j];
-    }
-  }
+  // The bound row j's model targets (side_[j] != 0).
+  double target(Eigen::Index j) const { return side_[j] < 0 ? lo_[j] : hi_[j]; }
 
-  // The step p to the minimiser of the current model with the held rows fixed (least norm).
-  Vector step() const {
-    Matrix MT;
-    Vector t;
-    targeted(MT, t);
-    if (MT.rows() == 0) return Vector::Zero(M_.cols());
-    if (held_.empty()) return lstsq(MT, t - MT * d_);
-    const Matrix& N = null_.basis();
-    if (N.cols() == 0) return Vector::Zero(M_.cols());
-    return N * lstsq(MT * N, t - MT * d_);
+  // The step p to the minimiser of the current model with the held rows fixed (least
+  // norm): p = N z, z = argmin ||M_T N z - (t_T - M_T d)||. M N is kept until the held
+  // rows change; the targeted rows are a selection of it.
+  const Vector& step() {
+    const auto N = null_.basis();
+    const Eigen::Index m = M_.rows(), q = N.cols();
+    p_.setZero(M_.cols());
+    if (q == 0) return p_;
+    if (mn_version_ != null_.version()) {
+      MN_.noalias() = M_ * N;
+      mn_version_ = null_.version();
+    }
+    if (B_.rows() < m || B_.cols() < M_.cols()) B_.resize(m, M_.cols()), c_.resize(m), z_.resize(M_.cols());
+    Eigen::Index count = 0;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (side_[j] == 0) continue;
+      B_.row(count).head(q) = MN_.row(j);
+      c_[count++] = target(j) - M_.row(j).dot(d_);
+    }
+    if (count == 0) return p_;
+    ls_.solve(B_.topLeftCorner(count, q), c_.head(count), z_.head(q));
+    p_.noalias() = N * z_.head(q);
+    return p_;
   }
 
   // At the model's minimiser: the held row whose multiplier has the wrong sign (the
   // largest), or -1. Stationarity: M_T^T (M_T d - t) + K_W^T lambda = 0; a row held at its
   // upper bound needs lambda >= 0, at its lower bound lambda <= 0.
-  int wrong_multiplier() const {
+  int wrong_multiplier() {
     if (held_.empty()) return -1;
-    Matrix MT;
-    Vector t;
-    targeted(MT, t);
-    const Vector g = MT.transpose() * (MT * d_ - t);
-    const Vector lambda = lstsq(held_rows().transpose(), -g);
+    g_.setZero(M_.cols());
+    for (Eigen::Index j = 0; j < M_.rows(); ++j)
+      if (side_[j] != 0) g_ += (M_.row(j).dot(d_) - target(j)) * M_.row(j).transpose();
+    const Vector lambda = null_.multipliers(-g_);
+    const Vector& g = g_;
     // relative to the level's own gradient: rows weighted small (7.14) have small
     // multipliers, and an absolute floor would accept a wrong sign on them
     const double tol =
@@ -301,7 +408,9 @@ class LevelProblem {
     int8_t new_side = 0;
     const double pn = p.norm();
     if (K_.rows()) {
-      const Vector kp = K_ * p, kd = K_ * d_;
+      kp_.noalias() = K_ * p;
+      kd_.noalias() = K_ * d_;
+      const Vector &kp = kp_, &kd = kd_;
       for (Eigen::Index i = 0; i < K_.rows(); ++i) {
         if (held_side_[i] != 0) continue;
         // a row that the step barely moves is not held: it would make the held rows
@@ -315,7 +424,9 @@ class LevelProblem {
         if (a < alpha) alpha = a, kind = 1, index = static_cast<int>(i), new_side = s;
       }
     }
-    const Vector mp = M_ * p, md = M_ * d_;
+    mp_.noalias() = M_ * p;
+    y_.noalias() = M_ * d_;
+    const Vector &mp = mp_, &md = y_;
     for (Eigen::Index j = 0; j < M_.rows(); ++j) {
       if (eq_[j]) continue;
       const double eps = 1e-13 * (1.0 + M_.row(j).norm() * pn);
@@ -353,7 +464,11 @@ class LevelProblem {
   std::vector<int8_t> side_;
   std::vector<int> held_;          // local indices of held kept rows
   std::vector<int8_t> held_side_;  // per kept row
-  HeldNullSpace null_;
+  HeldFactor null_;
+  LeastSquares ls_;
+  int mn_version_ = -1;
+  Matrix MN_, B_;                      // M N; the targeted rows of it (capacity m x r)
+  Vector p_, c_, z_, g_, y_, mp_, kp_, kd_;  // workspaces of the active-set loop
 };
 
 }  // namespace
