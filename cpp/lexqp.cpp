@@ -123,15 +123,17 @@ class LeastSquares {
 // N of null(K_W). Holding one more row is one Householder reflection of Q's trailing
 // columns, O(r (r - w)); releasing one is w Givens rotations, O(r w); the multipliers and
 // the least-norm point on the held bounds are triangular solves. Nothing is refactorised
-// from scratch while the active set moves.
+// from scratch while the active set moves. The level's rows M are carried along as M Q, so
+// that M N (the step's matrix) is updated by the same reflections and rotations.
 class HeldFactor {
  public:
+  explicit HeldFactor(const Matrix& M) : M_(M) {}
   void reset(Eigen::Index r) {
     Q_.setIdentity(r, r);
     R_.setZero(r, r);
-    work_.resize(r);
+    MQ_ = M_;
+    work_.resize(std::max(r, M_.rows()));
     w_ = 0;
-    ++version_;
   }
   // From scratch, the rows of Kw in order; false when they are not numerically independent.
   bool compute(const Matrix& Kw) {
@@ -154,10 +156,10 @@ class HeldFactor {
     double tau = 0.0, beta = 0.0;
     tail.makeHouseholderInPlace(tau, beta);
     Q_.rightCols(q).applyHouseholderOnTheRight(tail.tail(q - 1), tau, work_.data());
+    MQ_.rightCols(q).applyHouseholderOnTheRight(tail.tail(q - 1), tau, work_.data());
     R_.col(w_).head(w_) = v_.head(w_);
     R_(w_, w_) = beta;
     ++w_;
-    ++version_;
     return true;
   }
   // Release held row i (of the order they were held in): its column leaves R, and Givens
@@ -170,16 +172,15 @@ class HeldFactor {
       G.makeGivens(R_(j, j), R_(j + 1, j));
       R_.block(0, j, w_, w_ - j).applyOnTheLeft(j, j + 1, G.adjoint());
       Q_.applyOnTheRight(j, j + 1, G);
+      MQ_.applyOnTheRight(j, j + 1, G);
       R_(j + 1, j) = 0.0;
     }
     --w_;
-    ++version_;
   }
   // N: orthonormal basis of null(K_W).
   auto basis() const { return Q_.rightCols(Q_.cols() - w_); }
-  Eigen::Index held() const { return w_; }
-  // Changes whenever N does.
-  int version() const { return version_; }
+  // M N, the level's rows in range N.
+  auto rows_in_basis() const { return MQ_.rightCols(MQ_.cols() - w_); }
   // The least-squares multipliers of K_W^T lambda = b.
   Vector multipliers(const Vector& b) const {
     const auto R = R_.topLeftCorner(w_, w_).triangularView<Eigen::Upper>();
@@ -196,10 +197,10 @@ class HeldFactor {
   }
 
  private:
-  Matrix Q_, R_;
+  const Matrix& M_;
+  Matrix Q_, R_, MQ_;
   Vector v_, work_;
   Eigen::Index w_ = 0;
-  int version_ = 0;
 };
 
 bool holds(double value, double lo, double hi) {
@@ -215,7 +216,7 @@ class LevelProblem {
  public:
   LevelProblem(const Matrix& M, const Vector& lo, const Vector& hi, const std::vector<char>& eq,
                const Matrix& K, const Vector& klo, const Vector& khi)
-      : M_(M), lo_(lo), hi_(hi), eq_(eq), K_(K), klo_(klo), khi_(khi) {}
+      : M_(M), lo_(lo), hi_(hi), eq_(eq), K_(K), klo_(klo), khi_(khi), null_(M) {}
 
   // The cold primal active-set method from d = 0. Returns false at the iteration limit.
   bool solve_cold(int& iterations) {
@@ -348,22 +349,19 @@ class LevelProblem {
   double target(Eigen::Index j) const { return side_[j] < 0 ? lo_[j] : hi_[j]; }
 
   // The step p to the minimiser of the current model with the held rows fixed (least
-  // norm): p = N z, z = argmin ||M_T N z - (t_T - M_T d)||. M N is kept until the held
-  // rows change; the targeted rows are a selection of it.
+  // norm): p = N z, z = argmin ||M_T N z - (t_T - M_T d)||; M_T N is a selection of the
+  // rows of M N, which the held rows' factor keeps up to date.
   const Vector& step() {
     const auto N = null_.basis();
-    const Eigen::Index m = M_.rows(), q = N.cols();
-    p_.setZero(M_.cols());
+    const auto MN = null_.rows_in_basis();
+    const Eigen::Index m = M_.rows(), r = M_.cols(), q = N.cols();
+    p_.setZero(r);
     if (q == 0) return p_;
-    if (mn_version_ != null_.version()) {
-      MN_.noalias() = M_ * N;
-      mn_version_ = null_.version();
-    }
-    if (B_.rows() < m || B_.cols() < M_.cols()) B_.resize(m, M_.cols()), c_.resize(m), z_.resize(M_.cols());
+    if (B_.rows() < m || B_.cols() < r) B_.resize(m, r), c_.resize(m), z_.resize(r);
     Eigen::Index count = 0;
     for (Eigen::Index j = 0; j < m; ++j) {
       if (side_[j] == 0) continue;
-      B_.row(count).head(q) = MN_.row(j);
+      B_.row(count).head(q) = MN.row(j);
       c_[count++] = target(j) - M_.row(j).dot(d_);
     }
     if (count == 0) return p_;
@@ -466,8 +464,7 @@ class LevelProblem {
   std::vector<int8_t> held_side_;  // per kept row
   HeldFactor null_;
   LeastSquares ls_;
-  int mn_version_ = -1;
-  Matrix MN_, B_;                      // M N; the targeted rows of it (capacity m x r)
+  Matrix B_;  // the targeted rows of M N (capacity m x r)
   Vector p_, c_, z_, g_, y_, mp_, kp_, kd_;  // workspaces of the active-set loop
 };
 
