@@ -553,7 +553,11 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
   if (!met) {
     ++counters_.levels_solved;
     bool solved = false;
-    if (warm_start && memory.valid && static_cast<Eigen::Index>(memory.side.size()) == m) {
+    const bool remembered =
+        warm_start && memory.valid && static_cast<Eigen::Index>(memory.side.size()) == m;
+    if (remembered && memory.skip > 0) {
+      --memory.skip;
+    } else if (remembered) {
       // the remembered working set, its kept rows found by their global row index
       std::vector<int> held_local;
       std::vector<int8_t> held_sides;
@@ -570,6 +574,8 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
       }
       solved = found && problem.solve_warm(memory.side, held_local, held_sides);
       ++(solved ? counters_.warm_accepted : counters_.warm_rejected);
+      memory.misses = solved ? 0 : memory.misses + 1;
+      if (memory.misses >= 2) memory.skip = 1 << std::min(memory.misses - 1, 5);
     }
     if (!solved && !problem.solve_cold(counters_.iterations)) return Status::kIterationLimit;
     d = problem.d();

@@ -45,6 +45,11 @@ struct LevelMemory {
   std::vector<int8_t> side;                   // per row: -1 at lower, +1 at upper, 0 free
   std::vector<std::pair<int, int8_t>> held;   // kept rows held (global row, side)
   bool valid = false;
+  // Back-off when the problems change faster than the working sets (a bench of unrelated
+  // stacks, a jump of the reference): after two rejections in a row, the next 2^(misses-1)
+  // solves (at most 32) go straight to the cold method. A choice of method, never of answer.
+  int misses = 0;
+  int skip = 0;
 };
 
 class LexQP {
