@@ -522,6 +522,7 @@ Status LexQP::solve(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
   x_ = Vector::Zero(n);
   Z_ = Matrix::Identity(n, n);
   kept_.C.resize(m, n);
+  kept_.CZ.resize(m, n);
   kept_.lower.resize(m);
   kept_.upper.resize(m);
   kept_.id.assign(m, -1);
@@ -561,9 +562,8 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
 
   // the kept rows that still vary in range Z, as constraints on d, widened to hold d = 0
   std::vector<int> live;
-  Matrix CZ;
+  const auto CZ = kept_.CZ.topLeftCorner(kept_.count, r);
   if (kept_.count) {
-    CZ = kept_.C.topRows(kept_.count) * Z_;
     for (int i = 0; i < kept_.count; ++i)
       if (CZ.row(i).norm() > kLiveTol * (1.0 + kept_.C.row(i).norm())) live.push_back(i);
   }
@@ -633,6 +633,7 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
     } else if (std::isfinite(lower[j]) || std::isfinite(upper[j])) {
       const int at = kept_.count++;
       kept_.C.row(at) = A.row(j);
+      kept_.CZ.row(at).head(r) = M.row(j);
       kept_.lower[at] = lower[j];
       kept_.upper[at] = upper[j];
       kept_.id[at] = first_row + static_cast<int>(j);
@@ -641,7 +642,10 @@ Status LexQP::level(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const
   if (!frozen.empty()) {
     Matrix F(frozen.size(), r);
     for (size_t i = 0; i < frozen.size(); ++i) F.row(i) = M.row(frozen[i]);
-    Z_ = Z_ * null_basis(F);
+    const Matrix basis = null_basis(F);
+    Z_ = Z_ * basis;  // and the kept rows into the new coordinates, r x r' instead of n x r'
+    kept_.CZ.topLeftCorner(kept_.count, basis.cols()) =
+        (kept_.CZ.topLeftCorner(kept_.count, r) * basis).eval();
   }
   return Status::kOptimal;
 }

@@ -71,6 +71,7 @@ class LexQP {
  private:
   struct Kept {
     RowMatrix C;           // full-space rows (capacity m)
+    Matrix CZ;             // the same rows in the coordinates of the current Z
     Vector lower, upper;
     std::vector<int> id;   // global row index
     int count = 0;
