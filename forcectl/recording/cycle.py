@@ -40,11 +40,11 @@ class CycleRecorder:
                 "t": t,
                 "phase": phase,
                 "name": self.joint_names,
-                "position": q.tolist(),
-                "velocity": qd.tolist(),
-                "acceleration": qdd.tolist(),
-                "effort": None if effort is None else effort.tolist(),
-                "torque": None if torque is None else torque.tolist(),
+                "position": q,
+                "velocity": qd,
+                "acceleration": qdd,
+                "effort": effort,
+                "torque": torque,
             },
         )
         self.log.write_raw(
@@ -94,9 +94,9 @@ class CycleRecorder:
             {
                 "t": t,
                 "phase": phase,
-                "position": position.tolist(),
-                "orientation_xzx": orientation_xzx.tolist(),
-                "position_ref": None if position_ref is None else position_ref.tolist(),
+                "position": position,
+                "orientation_xzx": orientation_xzx,
+                "position_ref": position_ref,
                 "path_error": path_error,
             },
         )
@@ -125,7 +125,7 @@ class CycleRecorder:
                 "lower": lower,
                 "upper": upper,
                 "depth": depth,
-                "tangential": None if tangential is None else tangential.tolist(),
+                "tangential": tangential,
             },
         )
 
@@ -139,6 +139,7 @@ class CycleRecorder:
     ) -> None:
         """``times``: model, constraints (with the planner), solve and the whole cycle [s]."""
         t_model, t_constraints, t_solve, t_total = times
+        residuals = solution.residuals
         self.log.write(
             "/solver",
             t,
@@ -147,7 +148,7 @@ class CycleRecorder:
                 "phase": phase,
                 "status": solution.status.value,
                 "levels": list(levels),
-                "residuals": [float(r) if np.isfinite(r) else -1.0 for r in solution.residuals],
+                "residuals": np.where(np.isfinite(residuals), residuals, -1.0),
                 "model_time": t_model,
                 "constraints_time": t_constraints,
                 "solve_time": t_solve,

@@ -52,21 +52,10 @@ class _Cdr:
         self._align(4)
         self.buf += struct.pack("<I", v)
 
-    def i32(self, v: int) -> None:
-        self._align(4)
-        self.buf += struct.pack("<i", v)
-
     def string(self, s: str) -> None:
         data = s.encode() + b"\x00"
         self.u32(len(data))
         self.buf += data
-
-    def doubles(self, values: Vector | None) -> None:
-        arr = np.zeros(0) if values is None else np.asarray(values, dtype="<f8")
-        self.u32(arr.size)
-        if arr.size:
-            self._align(8)
-            self.buf += arr.tobytes()
 
 
 _NAMES: dict[tuple[str, tuple[str, ...]], bytes] = {}
@@ -96,14 +85,41 @@ def encode_joint_state(
     frame_id: str = "",
 ) -> bytes:
     """CDR bytes of a ``sensor_msgs/msg/JointState`` stamped ``t`` [s]."""
-    w = _Cdr()
+    arrays = (position, velocity, effort)
+    sizes = tuple(0 if a is None else len(a) for a in arrays)
+    template, offsets = _layout(frame_id, names, sizes)
+    buf = bytearray(template)
     ns = round(t * 1e9)
-    w.buf += struct.pack("<iI", ns // 1_000_000_000, ns % 1_000_000_000)
-    w.buf += _names_block(frame_id, names)
-    w.doubles(position)
-    w.doubles(velocity)
-    w.doubles(effort)
-    return bytes(w.buf)
+    struct.pack_into("<iI", buf, 4, ns // 1_000_000_000, ns % 1_000_000_000)
+    for offset, size, values in zip(offsets, sizes, arrays, strict=True):
+        if size:
+            buf[offset : offset + 8 * size] = np.asarray(values, dtype="<f8").tobytes()
+    return bytes(buf)
+
+
+_LAYOUTS: dict[tuple[str, tuple[str, ...], tuple[int, ...]], tuple[bytes, tuple[int, ...]]] = {}
+"""Per (frame_id, names, array sizes): the message's bytes with zero stamp and values, and
+where each array's doubles start. Only the values change from cycle to cycle."""
+
+
+def _layout(
+    frame_id: str, names: list[str], sizes: tuple[int, ...]
+) -> tuple[bytes, tuple[int, ...]]:
+    key = (frame_id, tuple(names), sizes)
+    layout = _LAYOUTS.get(key)
+    if layout is None:
+        w = _Cdr()
+        w.buf += bytes(8)  # the stamp
+        w.buf += _names_block(frame_id, names)
+        offsets = []
+        for size in sizes:
+            w.u32(size)
+            if size:
+                w._align(8)
+            offsets.append(len(w.buf))
+            w.buf += bytes(8 * size)
+        layout = _LAYOUTS[key] = (bytes(w.buf), tuple(offsets))
+    return layout
 
 
 @dataclass(frozen=True)

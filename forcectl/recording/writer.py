@@ -1,6 +1,12 @@
 """MCAP log writer: JSON-encoded channels with JSON Schemas, written incrementally, and a
 standard ROS 2 ``/joint_states`` channel (CDR).
 
+The file is written by Foxglove's own SDK (``foxglove-sdk``: the Rust ``mcap`` crate behind
+a Python binding, no further dependencies): about 1.3 µs a message against 5 µs for the
+pure-Python ``mcap`` writer, which the recording of every 4 ms cycle (six messages) felt.
+Reading stays with the ``mcap`` package (``forcectl.recording.reader``); both follow the
+same specification, and the tests read every log back with it.
+
 Messages are encoded with orjson: the five JSON messages of a cycle take 2.4 µs instead of
 the standard library's 43 µs (measured on this 2-core machine). JSON has no NaN or
 infinity: orjson writes them as null, which the reader reads back as NaN (the standard
@@ -10,10 +16,12 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, BinaryIO
+from typing import Any
 
+import foxglove
+import numpy as np
 import orjson
-from mcap.writer import CompressionType, Writer
+from foxglove.mcap import MCAPWriteOptions
 
 from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
 from forcectl.recording.schemas import TOPICS
@@ -23,59 +31,74 @@ ROS_JOINT_STATES = "/joint_states"
 
 PROFILE = "forcectl"
 
+CHUNK_SIZE = 256 * 1024
+"""Uncompressed bytes of a chunk (zstd-compressed, indexed): about 3 s of a run's messages."""
+
+
+def _plain(value: Any) -> Any:
+    """What orjson's numpy path does not take (a non-contiguous or integer array, a numpy
+    scalar) as plain Python values."""
+    if isinstance(value, np.ndarray):
+        return value.astype(float).tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"cannot write a {type(value).__name__} to the log")
+
 
 class LogWriter:
-    """Writes messages as they come; ``close()`` (idempotent) finalises the file's index."""
+    """Writes messages as they come; ``close()`` (idempotent) finalises the file's index.
+
+    Each writer has its own SDK context, so that several logs can be open in one process
+    (a series runs many) without sharing channels."""
 
     def __init__(self, path: Path) -> None:
         self.path = path
-        self._file: BinaryIO = path.open("wb")
-        self._writer = Writer(self._file, chunk_size=256 * 1024, compression=CompressionType.ZSTD)
-        self._writer.start(profile=PROFILE, library="forcectl")
-        self._channels: dict[str, int] = {}
+        self._context = foxglove.Context()
+        self._writer = foxglove.open_mcap(
+            path,
+            allow_overwrite=True,
+            context=self._context,
+            writer_options=MCAPWriteOptions(
+                profile=PROFILE, chunk_size=CHUNK_SIZE, compression_threads=0
+            ),
+        )
+        self._channels: dict[str, foxglove.Channel] = {}
         for topic, schema in TOPICS.items():
-            sid = self._writer.register_schema(
-                name=str(schema["title"]), encoding="jsonschema", data=json.dumps(schema).encode()
+            self._channels[topic] = foxglove.Channel(
+                topic,
+                schema=foxglove.Schema(
+                    name=str(schema["title"]),
+                    encoding="jsonschema",
+                    data=json.dumps(schema).encode(),
+                ),
+                message_encoding="json",
+                context=self._context,
             )
-            self._channels[topic] = self._writer.register_channel(
-                topic=topic, message_encoding="json", schema_id=sid
-            )
-        ros_schema = self._writer.register_schema(
-            name=JOINT_STATE, encoding="ros2msg", data=JOINT_STATE_MSGDEF.encode()
+        self._channels[ROS_JOINT_STATES] = foxglove.Channel(
+            ROS_JOINT_STATES,
+            schema=foxglove.Schema(
+                name=JOINT_STATE, encoding="ros2msg", data=JOINT_STATE_MSGDEF.encode()
+            ),
+            message_encoding="cdr",
+            context=self._context,
         )
-        self._channels[ROS_JOINT_STATES] = self._writer.register_channel(
-            topic=ROS_JOINT_STATES, message_encoding="cdr", schema_id=ros_schema
-        )
-        self._seq = 0
         self._closed = False
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
-        stamp = round(t * 1e9)
-        self._seq += 1
-        self._writer.add_message(
-            self._channels[topic],
-            log_time=stamp,
-            publish_time=stamp,
-            data=orjson.dumps(message),
-            sequence=self._seq,
-        )
+        """``message``'s values: JSON types, or float64 numpy arrays and scalars as they are
+        (orjson writes them without a ``tolist()``)."""
+        data = orjson.dumps(message, default=_plain, option=orjson.OPT_SERIALIZE_NUMPY)
+        self._channels[topic].log(data, log_time=round(t * 1e9))
 
     def write_raw(self, topic: str, t: float, data: bytes) -> None:
         """An already encoded message (the CDR ``/joint_states``)."""
-        stamp = round(t * 1e9)
-        self._seq += 1
-        self._writer.add_message(
-            self._channels[topic], log_time=stamp, publish_time=stamp, data=data, sequence=self._seq
-        )
+        self._channels[topic].log(data, log_time=round(t * 1e9))
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
-        self._writer.add_metadata(name, data)
+        self._writer.write_metadata(name, data)
 
     def close(self) -> None:
         if self._closed:
             return
         self._closed = True
-        try:
-            self._writer.finish()
-        finally:
-            self._file.close()
+        self._writer.close()
