@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import make_reader
 from mcap.records import Channel, Message, Metadata
@@ -102,12 +103,16 @@ def _read_indexed(path: Path) -> RunLog:
     """A finished log, through its summary and index."""
     messages = _empty()
     metadata: dict[str, dict[str, str]] = {}
+    payloads: dict[str, list[bytes]] = {}
     with path.open("rb") as f:
         reader = make_reader(f)
         for _schema, channel, message in reader.iter_messages(log_time_order=False):
-            if channel.message_encoding != "json":
-                continue
-            messages.setdefault(channel.topic, []).append(json.loads(message.data))
+            if channel.message_encoding == "json":
+                payloads.setdefault(channel.topic, []).append(message.data)
+        # one parse per topic, of its messages as one JSON array (a third of the time of
+        # one parse per message)
+        for topic, data in payloads.items():
+            messages[topic] = orjson.loads(b"[" + b",".join(data) + b"]")
         f.seek(0)
         reader = make_reader(f)
         for record in reader.iter_metadata():
@@ -130,7 +135,7 @@ def _read_stream(path: Path) -> RunLog:
                 elif isinstance(record, Message):
                     topic, encoding = topics.get(record.channel_id, ("", ""))
                     if encoding == "json":
-                        messages.setdefault(topic, []).append(json.loads(record.data))
+                        messages.setdefault(topic, []).append(orjson.loads(record.data))
                         last_t = record.log_time * 1e-9
                 elif isinstance(record, Metadata):
                     metadata[record.name] = dict(record.metadata)

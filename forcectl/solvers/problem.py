@@ -192,22 +192,23 @@ class HierarchicalProblem:
         if not _usual(A, lower, upper):
             for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
                 _check_rows(name, A[a:b], lower[a:b], upper[a:b])
+        if not names:
+            raise ValueError("HierarchicalProblem needs at least one level")
         eq = lower == upper
         levels = []
         for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
-            level = object.__new__(Level)  # checked above, as one block
-            for field, value in (
-                ("A", A[a:b]),
-                ("lower", lower[a:b]),
-                ("upper", upper[a:b]),
-                ("name", name),
-                ("_eq", eq[a:b]),
-            ):
-                object.__setattr__(level, field, value)
+            # checked above, as one block; views of it, so every level has A's columns
+            level = object.__new__(Level)
+            level.__dict__.update(
+                A=A[a:b], lower=lower[a:b], upper=upper[a:b], name=name, _eq=eq[a:b]
+            )
             levels.append(level)
-        problem = cls(levels)
-        object.__setattr__(problem, "_stacked", (A, lower, upper, _row_levels(tuple(ends))))
-        object.__setattr__(problem, "_ends", list(ends))
+        problem = object.__new__(cls)
+        problem.__dict__.update(
+            levels=tuple(levels),
+            _stacked=(A, lower, upper, _row_levels(tuple(ends))),
+            _ends=list(ends),
+        )
         return problem
 
     @property
