@@ -310,12 +310,14 @@ class LevelProblem {
  public:
   LevelProblem(const Matrix& M, const Vector& lo, const Vector& hi, const std::vector<char>& eq,
                const Matrix& K, const Vector& klo, const Vector& khi)
-      : M_(M), lo_(lo), hi_(hi), eq_(eq), K_(K), klo_(klo), khi_(khi), null_(M) {}
+      : M_(M), lo_(lo), hi_(hi), eq_(eq), K_(K), klo_(klo), khi_(khi), null_(M),
+        m_norm_(M.rowwise().norm()), k_norm_(K.rowwise().norm()) {}
 
   // The cold primal active-set method from d = 0. Returns false at the iteration limit.
   bool solve_cold(int& iterations) {
     const Eigen::Index m = M_.rows(), k = K_.rows();
     d_ = Vector::Zero(M_.cols());
+    refresh();
     side_.assign(m, 0);
     for (Eigen::Index j = 0; j < m; ++j) {
       if (eq_[j] || lo_[j] > 0.0) side_[j] = -1;
@@ -399,7 +401,9 @@ class LevelProblem {
     std::sort(held_.begin(), held_.end());
     if (!factor_held()) return false;
     d_ = null_.least_norm(held_bounds());
+    refresh();
     d_ += step();
+    refresh();
     return true;
   }
 
@@ -439,6 +443,12 @@ class LevelProblem {
     return b;
   }
 
+  // M d and K d from d (after d is set other than by a step).
+  void refresh() {
+    md_.noalias() = M_ * d_;
+    kd_.noalias() = K_ * d_;
+  }
+
   // The bound row j's model targets (side_[j] != 0).
   double target(Eigen::Index j) const { return side_[j] < 0 ? lo_[j] : hi_[j]; }
 
@@ -456,7 +466,7 @@ class LevelProblem {
     for (Eigen::Index j = 0; j < m; ++j) {
       if (side_[j] == 0) continue;
       B_.row(count).head(q) = MN.row(j);
-      c_[count++] = target(j) - M_.row(j).dot(d_);
+      c_[count++] = target(j) - md_[j];
     }
     if (count == 0) return p_;
     ls_.solve(B_.topLeftCorner(count, q), c_.head(count), z_.head(q));
@@ -471,7 +481,7 @@ class LevelProblem {
     if (held_.empty()) return -1;
     g_.setZero(M_.cols());
     for (Eigen::Index j = 0; j < M_.rows(); ++j)
-      if (side_[j] != 0) g_ += (M_.row(j).dot(d_) - target(j)) * M_.row(j).transpose();
+      if (side_[j] != 0) g_ += (md_[j] - target(j)) * M_.row(j).transpose();
     const Vector lambda = null_.multipliers(-g_);
     const Vector& g = g_;
     // relative to the level's own gradient: rows weighted small (7.14) have small
@@ -501,13 +511,12 @@ class LevelProblem {
     const double pn = p.norm();
     if (K_.rows()) {
       kp_.noalias() = K_ * p;
-      kd_.noalias() = K_ * d_;
       const Vector &kp = kp_, &kd = kd_;
       for (Eigen::Index i = 0; i < K_.rows(); ++i) {
         if (held_side_[i] != 0) continue;
         // a row that the step barely moves is not held: it would make the held rows
         // numerically dependent
-        const double eps = 1e-10 * K_.row(i).norm() * pn;
+        const double eps = 1e-10 * k_norm_[i] * pn;
         double a = kInf;
         int8_t s = 0;
         if (kp[i] > eps && std::isfinite(khi_[i])) a = (khi_[i] - kd[i]) / kp[i], s = +1;
@@ -517,11 +526,10 @@ class LevelProblem {
       }
     }
     mp_.noalias() = M_ * p;
-    y_.noalias() = M_ * d_;
-    const Vector &mp = mp_, &md = y_;
+    const Vector &mp = mp_, &md = md_;
     for (Eigen::Index j = 0; j < M_.rows(); ++j) {
       if (eq_[j]) continue;
-      const double eps = 1e-13 * (1.0 + M_.row(j).norm() * pn);
+      const double eps = 1e-13 * (1.0 + m_norm_[j] * pn);
       double a = kInf;
       int8_t s = 0;
       if (side_[j] == 0) {
@@ -536,6 +544,8 @@ class LevelProblem {
       if (a < alpha) alpha = a, kind = 2, index = static_cast<int>(j), new_side = s;
     }
     d_ += alpha * p;
+    md_ += alpha * mp_;  // M d and K d follow d
+    if (K_.rows()) kd_ += alpha * kp_;
     if (kind == 1) {
       held_side_[index] = new_side;
       held_.push_back(index);
@@ -559,7 +569,9 @@ class LevelProblem {
   HeldFactor null_;
   LeastSquares ls_;
   Matrix B_;  // the targeted rows of M N (capacity m x r)
-  Vector p_, c_, z_, g_, y_, mp_, kp_, kd_;  // workspaces of the active-set loop
+  const Vector m_norm_, k_norm_;             // the rows' norms
+  Vector md_, kd_;                           // M d and K d, kept with d
+  Vector p_, c_, z_, g_, y_, mp_, kp_;       // workspaces of the active-set loop
 };
 
 }  // namespace
