@@ -32,8 +32,10 @@ Matrix null_basis(const Matrix& M) {
   if (M.rows() == 0) return Matrix::Identity(r, r);
   QR qr(M.transpose());
   const int rank = numeric_rank(qr);
-  Matrix Q = qr.householderQ();
-  return Q.rightCols(r - rank);
+  Matrix N = Matrix::Zero(r, r - rank);  // Q's last r - rank columns, Q never formed
+  N.bottomRows(r - rank).setIdentity();
+  qr.householderQ().applyThisOnTheLeft(N);
+  return N;
 }
 
 // The least-norm minimiser of ||B y - b||, B (t x q), with storage kept between calls (the
