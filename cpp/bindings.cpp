@@ -40,5 +40,25 @@ NB_MODULE(_lexqp, m) {
           nb::arg("A"), nb::arg("lower"), nb::arg("upper"), nb::arg("ends"), nb::arg("x"),
           "Solve into x. Returns (status, levels solved, active-set iterations, warm starts "
           "accepted, warm starts rejected); status 0 optimal, 1 iteration limit, 2 non-finite.")
-      .def("forget", &LexQP::forget, "Drop the remembered working sets.");
+      .def("forget", &LexQP::forget, "Drop the remembered working sets.")
+      .def_static(
+          "residuals",
+          [](Eigen::Ref<const RowMatrix> A, Eigen::Ref<const Vector> lower,
+             Eigen::Ref<const Vector> upper, const std::vector<int>& ends,
+             Eigen::Ref<const Vector> x, Eigen::Ref<Vector> out) {
+            const auto rows = A.rows();
+            if (lower.size() != rows || upper.size() != rows || x.size() != A.cols() ||
+                out.size() != static_cast<Eigen::Index>(ends.size()))
+              throw nb::value_error("residuals: shapes of A, lower, upper, x, out disagree");
+            int previous = 0;
+            for (int end : ends) {
+              if (end < previous || end > rows)
+                throw nb::value_error("level ends must be non-decreasing and within A's rows");
+              previous = end;
+            }
+            LexQP::residuals(A, lower, upper, ends, x, out);
+          },
+          nb::arg("A"), nb::arg("lower"), nb::arg("upper"), nb::arg("ends"), nb::arg("x"),
+          nb::arg("out"),
+          "Each level's violation norm at x, in row units, into out (one per level).");
 }

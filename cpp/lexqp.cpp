@@ -578,6 +578,22 @@ class LevelProblem {
 
 }  // namespace
 
+void LexQP::residuals(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const Vector>& lower,
+                      const Eigen::Ref<const Vector>& upper, const std::vector<int>& ends,
+                      const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> out) {
+  const Vector y = A * x;
+  int first = 0;
+  for (size_t i = 0; i < ends.size(); ++i) {
+    double sum = 0.0;
+    for (int j = first; j < ends[i]; ++j) {
+      const double v = std::max(lower[j] - y[j], 0.0) + std::max(y[j] - upper[j], 0.0);
+      sum += v * v;
+    }
+    out[static_cast<Eigen::Index>(i)] = std::sqrt(sum);
+    first = ends[i];
+  }
+}
+
 bool LexQP::same_shape(int n, const std::vector<int>& ends) const {
   return memory_n_ == n && memory_ends_ == ends && memory_.size() == ends.size() + 1;
 }

@@ -65,6 +65,12 @@ class LexQP {
                Eigen::Ref<Vector> x);
 
   const SolveCounters& counters() const { return counters_; }
+
+  // Each level's violation norm at x, in row units (HierarchicalProblem.residuals):
+  // sqrt(sum over its rows of dist(a_j x, [l_j, u_j])^2), into out (one per level).
+  static void residuals(const Eigen::Ref<const RowMatrix>& A, const Eigen::Ref<const Vector>& lower,
+                        const Eigen::Ref<const Vector>& upper, const std::vector<int>& ends,
+                        const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> out);
   void forget() { memory_.clear(); }
   bool warm_start = true;
 

@@ -17,3 +17,12 @@ class LexQP:
         x: NDArray[np.float64],
     ) -> tuple[int, int, int, int, int]: ...
     def forget(self) -> None: ...
+    @staticmethod
+    def residuals(
+        A: NDArray[np.float64],
+        lower: NDArray[np.float64],
+        upper: NDArray[np.float64],
+        ends: list[int],
+        x: NDArray[np.float64],
+        out: NDArray[np.float64],
+    ) -> None: ...

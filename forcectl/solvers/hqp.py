@@ -39,11 +39,12 @@ class StrictHQP:
         used: what warm-starts this backend is the working sets of its previous solve."""
         start = time.perf_counter()
         A, lower, upper, _ = problem.stacked()
-        x = np.zeros(problem.n_variables)
-        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, problem.level_ends, x)
+        ends = problem.level_ends
+        x = np.zeros(A.shape[1])
+        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x)
         stats = SolveStats(levels_solved=levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)
-        return Solution(
-            x, SolveStatus.OPTIMAL, problem.residuals(x), time.perf_counter() - start, stats
-        )
+        residuals = np.empty(len(ends))  # problem.residuals(x), in the compiled core
+        LexQP.residuals(A, lower, upper, ends, x, residuals)
+        return Solution(x, SolveStatus.OPTIMAL, residuals, time.perf_counter() - start, stats)
