@@ -302,6 +302,8 @@ class Solution:
     x: Vector
     status: SolveStatus
     residuals: Vector
+    """Each level's violation norm at ``x``: ``problem.residuals(x)``, to rounding (a
+    backend may compute it in its own code)."""
     solve_time: float
     """Wall time of the solve [s]."""
     stats: SolveStats = SolveStats()

@@ -214,7 +214,10 @@ def assert_contract(problem: HierarchicalProblem, sol: Solution, context: str = 
     assert sol.x.shape == (problem.n_variables,), context
     assert np.isfinite(sol.x).all(), f"{context}x is not finite: {sol.x}"
     assert sol.solve_time > 0.0, context
-    np.testing.assert_array_equal(sol.residuals, problem.residuals(sol.x), err_msg=context)
+    # the problem's own measure at x, to rounding (hqp computes it in its compiled core)
+    np.testing.assert_allclose(
+        sol.residuals, problem.residuals(sol.x), rtol=1e-12, atol=1e-12, err_msg=context
+    )
     if sol.status is SolveStatus.FAILED:
         np.testing.assert_array_equal(sol.x, np.zeros(problem.n_variables), err_msg=context)
 

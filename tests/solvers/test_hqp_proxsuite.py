@@ -206,7 +206,8 @@ def test_solution_contract(backend, make):
     assert sol.ok
     assert sol.solve_time > 0.0
     assert sol.residuals.shape == (len(problem.levels),)
-    np.testing.assert_allclose(sol.residuals, problem.residuals(sol.x), rtol=0, atol=0)
+    # the problem's own measure at x, to rounding (hqp computes it in its compiled core)
+    np.testing.assert_allclose(sol.residuals, problem.residuals(sol.x), rtol=1e-12, atol=1e-12)
 
 
 def test_backend_name_matches_registry(backend):

@@ -131,7 +131,7 @@ def _within_noise(got: Solution, alone: Solution, problem: HierarchicalProblem) 
         got.status is alone.status
         and got.stats == alone.stats
         and dx <= X_NOISE * (1.0 + float(np.linalg.norm(alone.x)))
-        and np.array_equal(got.residuals, problem.residuals(got.x))
+        and np.allclose(got.residuals, problem.residuals(got.x), rtol=1e-12, atol=1e-12)
     )
 
 
