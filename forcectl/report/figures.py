@@ -56,13 +56,52 @@ def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
 
 Series = tuple[np.ndarray, dict[str, Any]]
 
+ENVELOPE_BINS = 1500
+"""A curve of more samples than four per bin is drawn as its envelope over this many bins
+along the axis (each bin's first, lowest, highest and last sample): about two bins a pixel
+column at the figures' width, so the picture is the same while the drawing, and the
+legend's search for a free place, see a fraction of a 70 s run's 17,500 points."""
 
-def _time_axes(ax: Any, log: RunLog, topic: str, series: list[Series], ylabel: str) -> None:
+
+def envelope(n: int, y: np.ndarray, bins: int = ENVELOPE_BINS) -> np.ndarray:
+    """Indices (sorted) of the samples that draw ``y[:n]`` as its per-bin envelope; all of
+    them when there are few. Non-finite samples are kept where a bin has nothing else
+    (a gap in the curve stays a gap)."""
+    if n <= 4 * bins:
+        return np.arange(n)
+    k = -(-n // bins)  # samples a bin
+    padded = np.full(bins * k, np.nan)
+    padded[:n] = y[:n]
+    rows = padded.reshape(bins, k)
+    finite = np.isfinite(rows)
+    low = np.where(finite, rows, np.inf).argmin(axis=1)
+    high = np.where(finite, rows, -np.inf).argmax(axis=1)
+    base = np.arange(bins) * k
+    picks = np.concatenate([base, base + low, base + high, np.minimum(base + k, n) - 1])
+    return np.unique(picks[picks < n])
+
+
+def _time_axes(
+    ax: Any,
+    log: RunLog,
+    topic: str,
+    series: list[Series],
+    ylabel: str,
+    window: tuple[float, float] | None = None,
+) -> None:
+    """The series against the topic's time, phases shaded; ``window``: only that span of
+    time (a zoom, drawn at full resolution)."""
     t = log.column(topic, "t")
     _phase_spans(ax, t, log.strings(topic, "phase"))
+    inside = slice(None)
+    if window is not None:
+        inside = slice(*np.searchsorted(t, window))
+        ax.set_xlim(*window)
     for values, style in series:
         if values.size:
-            ax.plot(t, values, **style)
+            tw, vw = t[inside], values[inside]
+            keep = envelope(tw.size, vw)
+            ax.plot(tw[keep], vw[keep], **style)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(ylabel)
     if ax.get_legend_handles_labels()[0]:  # a run stopped before any path has nothing to list
@@ -119,8 +158,7 @@ def force_figure(log: RunLog, path: Path) -> None:
             1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]}
         )
         _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
-        _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]")
-        zoom.set_xlim(*window)
+        _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]", window)
         zoom.set_title("contact transient", fontsize=9)
     save_figure(fig, path)
 
@@ -160,7 +198,8 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
     _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
     t = log.column("/tool", "t")
     depth = np.where(forced, pos[:, 0], np.nan) * 1000
-    zoom.plot(t, depth, color="tab:blue", lw=1.2)
+    keep = envelope(t.size, depth)
+    zoom.plot(t[keep], depth[keep], color="tab:blue", lw=1.2)
     zoom.axhline(0.0, color="0.5", lw=0.8, ls=":")
     zoom.set_xlim(float(np.min(t[forced])), float(np.max(t[forced])))
     zoom.set_xlabel("t [s]")
