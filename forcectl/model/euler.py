@@ -7,6 +7,8 @@ The map ``T(Φ)`` turns an angular velocity ω (in the reference frame) into Eul
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from forcectl.types import Matrix, Vector
@@ -27,11 +29,12 @@ def matrix_from_xzx(phi: Vector) -> Matrix:
 
 
 def xzx_from_matrix(R: Matrix) -> Vector:
-    """Angles with θ in [0, π]."""
-    theta = np.arctan2(np.hypot(R[1, 0], R[2, 0]), R[0, 0])
-    phi = np.arctan2(R[2, 0], R[1, 0])
-    psi = np.arctan2(R[0, 2], -R[0, 1])
-    return np.array([phi, theta, psi])
+    """Angles with θ in [0, π]. (Scalar math on Python floats: every cycle calls it, and
+    numpy's ufuncs cost a microsecond each on a scalar.)"""
+    r00, r01, r02 = float(R[0, 0]), float(R[0, 1]), float(R[0, 2])
+    r10, r20 = float(R[1, 0]), float(R[2, 0])
+    theta = math.atan2(math.hypot(r10, r20), r00)
+    return np.array([math.atan2(r20, r10), theta, math.atan2(r02, -r01)])
 
 
 def rate_matrix(phi: Vector) -> Matrix:
@@ -41,21 +44,30 @@ def rate_matrix(phi: Vector) -> Matrix:
     return np.array([[1.0, 0.0, ct], [0.0, -sf, cf * st], [0.0, cf, sf * st]])
 
 
+def _trig(phi: Vector) -> tuple[float, float, float, float]:
+    f, t = float(phi[0]), float(phi[1])
+    return math.cos(f), math.sin(f), math.cos(t), math.sin(t)
+
+
 def analytic_map(phi: Vector) -> Matrix:
     """T(Φ) of (5.3): Φ̇ = T ω."""
-    cf, sf = np.cos(phi[0]), np.sin(phi[0])
-    ct, st = np.cos(phi[1]), np.sin(phi[1])
+    cf, sf, ct, st = _trig(phi)
     return np.array([[1.0, -cf * ct / st, -sf * ct / st], [0.0, -sf, cf], [0.0, cf / st, sf / st]])
 
 
-def analytic_map_rate(phi: Vector, phi_dot: Vector) -> Matrix:
-    """Ṫ = −T Ė T, with Ė = ∂E/∂φ φ̇ + ∂E/∂θ θ̇."""
-    cf, sf = np.cos(phi[0]), np.sin(phi[0])
-    ct, st = np.cos(phi[1]), np.sin(phi[1])
-    dE = phi_dot[0] * np.array(
-        [[0.0, 0.0, 0.0], [0.0, -cf, -sf * st], [0.0, -sf, cf * st]]
-    ) + phi_dot[1] * np.array([[0.0, 0.0, -st], [0.0, 0.0, cf * ct], [0.0, 0.0, sf * ct]])
-    T = analytic_map(phi)
+def analytic_map_rate(phi: Vector, phi_dot: Vector, T: Matrix | None = None) -> Matrix:
+    """Ṫ = −T Ė T, with Ė = ∂E/∂φ φ̇ + ∂E/∂θ θ̇; ``T``: T(Φ) when the caller has it."""
+    cf, sf, ct, st = _trig(phi)
+    df, dt = float(phi_dot[0]), float(phi_dot[1])
+    dE = np.array(
+        [
+            [0.0, 0.0, -st * dt],
+            [0.0, -cf * df, -sf * st * df + cf * ct * dt],
+            [0.0, -sf * df, cf * st * df + sf * ct * dt],
+        ]
+    )
+    if T is None:
+        T = analytic_map(phi)
     return -T @ dE @ T
 
 

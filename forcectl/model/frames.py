@@ -55,7 +55,8 @@ def tool_state(
     omega = Jw @ qd_active
     phi_dot = T @ omega
     J_A = np.vstack([Jv, T @ Jw])  # (5.4), (5.15)
-    bias = np.concatenate([Rf @ a[:3], T @ (Rf @ a[3:]) + analytic_map_rate(phi, phi_dot) @ omega])
+    T_dot = analytic_map_rate(phi, phi_dot, T)
+    bias = np.concatenate([Rf @ a[:3], T @ (Rf @ a[3:]) + T_dot @ omega])
     x = np.concatenate([frame.to_local(p), phi])
     return ToolState(x=x, xd=J_A @ qd_active, J=J_A, bias=bias, rotation=R_rel)
 
