@@ -6,6 +6,8 @@ when the phase starts, as in (5.7) and (5.16).
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,7 +56,7 @@ class Circle:
     k: float
     turns: float
 
-    @property
+    @functools.cached_property
     def center(self) -> Vector:
         return self.start - np.array([0.0, self.radius, 0.0])
 
@@ -62,17 +64,20 @@ class Circle:
     def s_end(self) -> float:
         return 2.0 * np.pi * self.turns / self.k
 
+    # g, G, dG run every cycle: scalar trigonometry on Python floats (a numpy ufunc costs
+    # a microsecond on a scalar)
     def g(self, s: float) -> Vector:
-        a = self.k * s
-        return self.center + self.radius * np.array([0.0, np.cos(a), np.sin(a)])
+        a = self.k * float(s)
+        x0, y0, z0 = self.center
+        return np.array([x0, y0 + self.radius * math.cos(a), z0 + self.radius * math.sin(a)])
 
     def G(self, s: float) -> Vector:
-        a = self.k * s
-        return self.radius * self.k * np.array([0.0, -np.sin(a), np.cos(a)])
+        a, v = self.k * float(s), self.radius * self.k
+        return np.array([0.0, -v * math.sin(a), v * math.cos(a)])
 
     def dG(self, s: float) -> Vector:
-        a = self.k * s
-        return -self.radius * self.k**2 * np.array([0.0, np.cos(a), np.sin(a)])
+        a, w = self.k * float(s), self.radius * self.k**2
+        return np.array([0.0, -w * math.cos(a), -w * math.sin(a)])
 
 
 @dataclass(frozen=True)
