@@ -18,6 +18,7 @@ the cycle just ended (the previous command), as a real sensor's reading does.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -37,6 +38,7 @@ from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose
 from forcectl.model.kinematics import Kinematics
 from forcectl.model.robot import RobotModel
+from forcectl.model.vectors import cross
 from forcectl.spec.task import CorrectionSpec, SensingSpec
 from forcectl.types import Vector
 
@@ -77,17 +79,17 @@ def correct_onto_normal(f: Vector, correction: CorrectionSpec) -> Vector:
     fx = float(f[0])
     f_old = np.array([fx, correction.alpha_y * fx, correction.alpha_z * fx])  # (7.18)
     x = np.array([1.0, 0.0, 0.0]) * (1.0 if fx >= 0 else -1.0)
-    axis = np.cross(f_old, x)
-    s, c = np.linalg.norm(axis), float(f_old @ x)
+    axis = cross(f_old, x)
+    s, c = math.hypot(*axis.tolist()), float(f_old @ x)
     if s > 0:
         w = axis / s
-        theta = np.arctan2(s, c)
+        theta = math.atan2(s, c)
         # (7.19) with the rotation taking f_old onto x (the sign convention of the thesis'
         # −sin θ (ω × f) is that of a rotation by −θ about −ω, the same rotation)
         f_new = (
-            np.cos(theta) * f_old
-            + np.sin(theta) * np.cross(w, f_old)
-            + (1 - np.cos(theta)) * (w @ f_old) * w
+            math.cos(theta) * f_old
+            + math.sin(theta) * cross(w, f_old)
+            + (1 - math.cos(theta)) * float(w @ f_old) * w
         )
     else:
         f_new = f_old

@@ -26,18 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from forcectl.model.kinematics import ArmKinematics
+from forcectl.model.vectors import cross, skew
 from forcectl.types import Matrix, Vector
-
-
-def _cross(a: Vector, b: Vector) -> Vector:
-    """a × b of two 3-vectors (numpy's ``cross`` costs about 15 µs a call on them)."""
-    ax, ay, az = a.tolist()
-    bx, by, bz = b.tolist()
-    return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
-
-
-def _skew(v: Vector) -> Matrix:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def offset_frame(
@@ -48,17 +38,17 @@ def offset_frame(
     arm = np.asarray(frame.rotation @ offset)  # the offset in world axes
     omega = frame.J[3:] @ qd
     J = frame.J.copy()
-    J[:3] = frame.J[:3] - _skew(arm) @ frame.J[3:]  # v_o = v + ω × (R o)
+    J[:3] = frame.J[:3] - skew(arm) @ frame.J[3:]  # v_o = v + ω × (R o)
     bias = frame.bias.copy()
     # a_o = a + α × (R o) + ω × (ω × R o), at q̈ = 0
-    bias[:3] = frame.bias[:3] + _cross(frame.bias[3:], arm) + _cross(omega, _cross(omega, arm))
+    bias[:3] = frame.bias[:3] + cross(frame.bias[3:], arm) + cross(omega, cross(omega, arm))
     return ArmKinematics(frame.position + arm, frame.rotation @ rotation, J, bias)
 
 
 def point_jacobian(frame: ArmKinematics, point: Vector) -> Matrix:
     """3 × n: the velocity of the world point ``point`` [m] moving with ``frame``'s body,
     ``v + ω × (p − p_frame)``."""
-    return np.asarray(frame.J[:3] - _skew(point - frame.position) @ frame.J[3:])
+    return np.asarray(frame.J[:3] - skew(point - frame.position) @ frame.J[3:])
 
 
 @dataclass(frozen=True)
@@ -83,15 +73,15 @@ def relative_motion(tool: ArmKinematics, surface: ArmKinematics, qd: Vector) -> 
     v_s, w_s = surface.J[:3] @ qd, surface.J[3:] @ qd
     dd = v_t - v_s
     J = np.empty_like(tool.J)
-    J[:3] = Rt @ (tool.J[:3] - surface.J[:3] + _skew(d) @ surface.J[3:])
+    J[:3] = Rt @ (tool.J[:3] - surface.J[:3] + skew(d) @ surface.J[3:])
     J[3:] = Rt @ (tool.J[3:] - surface.J[3:])
     b_lin = (
         tool.bias[:3]
         - surface.bias[:3]
-        + _cross(d, surface.bias[3:])
-        - 2.0 * _cross(w_s, dd)
-        + _cross(w_s, _cross(w_s, d))
+        + cross(d, surface.bias[3:])
+        - 2.0 * cross(w_s, dd)
+        + cross(w_s, cross(w_s, d))
     )
-    b_ang = tool.bias[3:] - surface.bias[3:] - _cross(w_s, w_t - w_s)
+    b_ang = tool.bias[3:] - surface.bias[3:] - cross(w_s, w_t - w_s)
     bias = np.concatenate([Rt @ b_lin, Rt @ b_ang])
     return RelativeMotion(Rt @ d, Rt @ tool.rotation, J, bias)
