@@ -20,15 +20,12 @@
 // answer is therefore the same either way; only the time differs.
 #pragma once
 
-#include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
 
-namespace forcectl {
+#include "linalg.hpp"
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using Matrix = Eigen::MatrixXd;
-using Vector = Eigen::VectorXd;
+namespace forcectl {
 
 enum class Status : int { kOptimal = 0, kIterationLimit = 1, kNonFinite = 2 };
 
@@ -54,9 +51,7 @@ struct LevelMemory {
 
 class LexQP {
  public:
-  // Rank decisions: a pivot below kRankRtol * max(1, largest pivot) counts as zero (the
-  // same rule as forcectl.solvers.linalg.RANK_RTOL).
-  static constexpr double kRankRtol = 1e-9;
+  static constexpr double kRankRtol = forcectl::kRankRtol;  // the rank rule (linalg.hpp)
 
   // A: all rows of all levels, stacked (m x n); ends[i]: one past the last row of level i.
   // x: output (n). Returns the status; counters() tells what the solve did.
