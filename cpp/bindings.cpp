@@ -10,6 +10,21 @@ using forcectl::LexQP;
 using forcectl::RowMatrix;
 using forcectl::Vector;
 
+namespace {
+
+// Level ends as LexQP needs them: non-decreasing, the last at A's last row.
+void check_ends(const std::vector<int>& ends, Eigen::Index rows) {
+  int previous = 0;
+  for (int end : ends) {
+    if (end < previous || end > rows)
+      throw nb::value_error("level ends must be non-decreasing and within A's rows");
+    previous = end;
+  }
+  if (previous != rows) throw nb::value_error("the last level must end at A's last row");
+}
+
+}  // namespace
+
 NB_MODULE(_lexqp, m) {
   m.doc() = "The compiled core of the `hqp` backend: a strict hierarchical least-squares "
             "solver (dense primal active set per level, in shrinking null spaces).";
@@ -25,13 +40,7 @@ NB_MODULE(_lexqp, m) {
             const auto n = A.cols(), rows = A.rows();
             if (lower.size() != rows || upper.size() != rows || x.size() != n)
               throw nb::value_error("lower, upper must have A's rows and x A's columns");
-            int previous = 0;
-            for (int end : ends) {
-              if (end < previous || end > rows)
-                throw nb::value_error("level ends must be non-decreasing and within A's rows");
-              previous = end;
-            }
-            if (previous != rows) throw nb::value_error("the last level must end at A's last row");
+            check_ends(ends, rows);
             const int status = static_cast<int>(self.solve(A, lower, upper, ends, x));
             const auto& c = self.counters();
             return nb::make_tuple(status, c.levels_solved, c.iterations, c.warm_accepted,
@@ -50,12 +59,7 @@ NB_MODULE(_lexqp, m) {
             if (lower.size() != rows || upper.size() != rows || x.size() != A.cols() ||
                 out.size() != static_cast<Eigen::Index>(ends.size()))
               throw nb::value_error("residuals: shapes of A, lower, upper, x, out disagree");
-            int previous = 0;
-            for (int end : ends) {
-              if (end < previous || end > rows)
-                throw nb::value_error("level ends must be non-decreasing and within A's rows");
-              previous = end;
-            }
+            check_ends(ends, rows);
             LexQP::residuals(A, lower, upper, ends, x, out);
           },
           nb::arg("A"), nb::arg("lower"), nb::arg("upper"), nb::arg("ends"), nb::arg("x"),

@@ -58,24 +58,6 @@ class _Cdr:
         self.buf += data
 
 
-_NAMES: dict[tuple[str, tuple[str, ...]], bytes] = {}
-"""The CDR of ``frame_id`` and the joint names, per (frame_id, names): the same every cycle."""
-
-
-def _names_block(frame_id: str, names: list[str]) -> bytes:
-    key = (frame_id, tuple(names))
-    block = _NAMES.get(key)
-    if block is None:
-        w = _Cdr()
-        w.buf += bytes(8)  # the stamp: fixed size, so the block's alignment is fixed too
-        w.string(frame_id)
-        w.u32(len(names))
-        for name in names:
-            w.string(name)
-        block = _NAMES[key] = bytes(w.buf[12:])
-    return block
-
-
 def encode_joint_state(
     t: float,
     names: list[str],
@@ -109,8 +91,11 @@ def _layout(
     layout = _LAYOUTS.get(key)
     if layout is None:
         w = _Cdr()
-        w.buf += bytes(8)  # the stamp
-        w.buf += _names_block(frame_id, names)
+        w.buf += bytes(8)  # the stamp, then the header's frame_id and the joint names
+        w.string(frame_id)
+        w.u32(len(names))
+        for name in names:
+            w.string(name)
         offsets = []
         for size in sizes:
             w.u32(size)

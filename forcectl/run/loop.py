@@ -19,7 +19,6 @@ import numpy as np
 from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics, contact_torques
-from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import (
     FramePose,
     NormalKinematics,
@@ -30,6 +29,7 @@ from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
+from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
@@ -124,6 +124,7 @@ class Runner:
         self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.dynamics = RobotDynamics(self.model)
         """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
+        self.cycle_log = CycleLog(self.rec, self.dynamics, self.model.n)
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
 
@@ -262,6 +263,14 @@ class Runner:
                 f"t = {self.t:.2f} s (used within ProxSuite's tolerances)",
                 phase.name,
             )
+        times = (t_model, t_constraints, solution.solve_time, t_total)
+
+        def record(answer: Solution) -> None:
+            self._record(
+                run, ctx, tool, tool_arm, answer, (f_meas, f_true, normal.depth), times,
+                surface, self._contact_external(kin, tool_arm, contact_J, contact_force),
+            )  # fmt: skip
+
         if not solution.ok or not np.all(np.isfinite(solution.x)):
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(
@@ -270,21 +279,13 @@ class Runner:
                 status=SolveStatus.FAILED,
                 residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
             )
-            times = (t_model, t_constraints, solution.solve_time, t_total)
-            self._record(
-                run, ctx, tool, tool_arm, failed, f_meas, f_true, normal.depth, times, surface,
-                self._contact_external(kin, tool_arm, contact_J, contact_force),
-            )  # fmt: skip
+            record(failed)
             raise _Abort(
                 "solver_failure",
                 f"solver {self.solver.name} failed at t = {self.t:.3f} s "
                 f"in phase '{phase.name}' ({solution.status.value})",
             )
-        times = (t_model, t_constraints, solution.solve_time, t_total)
-        self._record(
-            run, ctx, tool, tool_arm, solution, f_meas, f_true, normal.depth, times, surface,
-            self._contact_external(kin, tool_arm, contact_J, contact_force),
-        )  # fmt: skip
+        record(solution)
         if phase.limit_levels:
             self._check_limits(phase, ctx, solution)
         if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
@@ -388,14 +389,6 @@ class Runner:
 
     # --- monitoring and recording --------------------------------------------------
 
-    def _path_error(self, run: PhaseRun, tool: ToolState) -> float | None:
-        """‖g(s) − p‖ over the phase's tracked position rows [m] (None when it has none)."""
-        assert run.path is not None and run.tracked_rows is not None
-        if not run.tracked_rows.size:
-            return None
-        err = (run.path.g(self.plant.s) - tool.x[:3])[run.tracked_rows]
-        return float(np.linalg.norm(err))
-
     def _record(
         self,
         run: PhaseRun,
@@ -403,63 +396,23 @@ class Runner:
         tool: ToolState | None,
         tool_arm: ArmKinematics,
         solution: Solution,
-        f_meas: float,
-        f_true: float,
-        depth: float,
+        force: tuple[float, float, float],
         times: tuple[float, float, float, float],
         surface: FramePose,
         contact_external: Vector,
     ) -> None:
-        t, name, plant, phase, rec = self.t, run.phase.name, self.plant, run.phase, self.rec
-        n = len(phase.active)
-        qdd = np.zeros(self.model.n)
-        qdd[phase.active] = solution.x[:n]
-        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_external
-        rec.joint_state(t, name, plant.q, plant.qd, qdd, self.reading.torques, torque)
-        p_tool, R_tool = tool_arm.position, tool_arm.rotation
-        ref_s = None
-        path_error = None
+        """The cycle's messages (``CycleLog``), and the stall watch on the path error."""
+        error = None
         if ctx.path is not None:
-            assert run.frame is not None and run.path is not None and tool is not None
-            assert run.watch is not None and phase.speed_limits is not None
-            frame = surface if phase.moving_surface else run.frame  # the path's frame now
-            ref_world = frame.rotation @ run.path.g(plant.s) + frame.position
-            ref_s = surface.to_local(ref_world)
-            path_error = self._path_error(run, tool)
-            message = run.watch.update(t, plant.s, path_error, run.path.s_end)
+            assert tool is not None and run.path is not None and run.watch is not None
+            error = path_error(run, tool, self.plant.s)
+            message = run.watch.update(self.t, self.plant.s, error, run.path.s_end)
             if message is not None:
-                self._warn(message, name)
-            rec.path(
-                t,
-                name,
-                plant.s,
-                plant.sd,
-                float(solution.x[n]),
-                ctx.path.s_ref,
-                ctx.path.sd_ref,
-                phase.speed_limits[0],
-                run.path.s_end,
-            )
-        rec.tool(
-            t,
-            name,
-            surface.to_local(p_tool),
-            xzx_from_matrix(surface.rotation.T @ R_tool),
-            ref_s,
-            path_error,
-        )
-        rec.force(
-            t,
-            name,
-            f_meas,
-            f_true,
-            phase.force_target.reference,
-            phase.force_target.lower,
-            phase.force_target.upper,
-            depth,
-            self.reading.tangential,
-        )
-        rec.solver(t, name, solution, phase.stack.names, times)
+                self._warn(message, run.phase.name)
+        self.cycle_log.write(
+            self.t, self.plant, run, ctx, tool_arm, solution, self.reading, force, times,
+            surface, contact_external, error,
+        )  # fmt: skip
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""

@@ -86,6 +86,11 @@ def _usual(A: Matrix, lower: Vector, upper: Vector) -> bool:
     )
 
 
+def _need_levels(levels: Sequence[object]) -> None:
+    if not levels:
+        raise ValueError("HierarchicalProblem needs at least one level")
+
+
 @functools.lru_cache(maxsize=256)
 def _row_levels(ends: tuple[int, ...]) -> NDArray[np.intp]:
     """The level index of each row of a stacked block (read-only: shared by every cycle
@@ -155,8 +160,7 @@ class HierarchicalProblem:
 
     def __post_init__(self) -> None:
         levels = tuple(self.levels)
-        if not levels:
-            raise ValueError("HierarchicalProblem needs at least one level")
+        _need_levels(levels)
         n = levels[0].A.shape[1]
         for level in levels:
             if level.A.shape[1] != n:
@@ -192,8 +196,7 @@ class HierarchicalProblem:
         if not _usual(A, lower, upper):
             for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
                 _check_rows(name, A[a:b], lower[a:b], upper[a:b])
-        if not names:
-            raise ValueError("HierarchicalProblem needs at least one level")
+        _need_levels(names)
         eq = lower == upper
         levels = []
         for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):

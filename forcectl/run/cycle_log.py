@@ -1,0 +1,92 @@
+"""What one control cycle writes to the log: the joint state with the motor torques (6.1),
+the path state, the tool in the surface frame with its reference and path error, the force
+and the solver's figures (channels in ``forcectl.recording.schemas``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forcectl.constraints import CycleContext
+from forcectl.estimation.sensing import ForceReading
+from forcectl.model.dynamics import RobotDynamics
+from forcectl.model.euler import xzx_from_matrix
+from forcectl.model.frames import FramePose, ToolState
+from forcectl.model.kinematics import ArmKinematics
+from forcectl.recording.cycle import CycleRecorder
+from forcectl.run.phase import PhaseRun
+from forcectl.sim.plant import Plant
+from forcectl.solvers import Solution
+
+
+def path_error(run: PhaseRun, tool: ToolState, s: float) -> float | None:
+    """‖g(s) − p‖ over the phase's tracked position rows [m] (None when it has none)."""
+    assert run.path is not None and run.tracked_rows is not None
+    if not run.tracked_rows.size:
+        return None
+    err = (run.path.g(s) - tool.x[:3])[run.tracked_rows]
+    return float(np.linalg.norm(err))
+
+
+class CycleLog:
+    """Writes a cycle's messages through the recorder; τ from the applied acceleration."""
+
+    def __init__(self, rec: CycleRecorder, dynamics: RobotDynamics, n_joints: int) -> None:
+        self.rec = rec
+        self.dynamics = dynamics
+        self.n_joints = n_joints
+
+    def write(
+        self,
+        t: float,
+        plant: Plant,
+        run: PhaseRun,
+        ctx: CycleContext,
+        tool_arm: ArmKinematics,
+        solution: Solution,
+        reading: ForceReading,
+        force: tuple[float, float, float],
+        times: tuple[float, float, float, float],
+        surface: FramePose,
+        contact_external: np.ndarray,
+        error: float | None,
+    ) -> None:
+        """``force``: (measured, true, depth along the normal); ``contact_external``: the
+        true contact's joint torques; ``error``: the path error (``path_error``)."""
+        name, phase, rec = run.phase.name, run.phase, self.rec
+        n = len(phase.active)
+        qdd = np.zeros(self.n_joints)
+        qdd[phase.active] = solution.x[:n]
+        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_external
+        rec.joint_state(t, name, plant.q, plant.qd, qdd, reading.torques, torque)
+        ref_s = None
+        if ctx.path is not None:
+            assert run.frame is not None and run.path is not None
+            assert phase.speed_limits is not None
+            frame = surface if phase.moving_surface else run.frame  # the path's frame now
+            ref_s = surface.to_local(frame.rotation @ run.path.g(plant.s) + frame.position)
+            rec.path(
+                t,
+                name,
+                plant.s,
+                plant.sd,
+                float(solution.x[n]),
+                ctx.path.s_ref,
+                ctx.path.sd_ref,
+                phase.speed_limits[0],
+                run.path.s_end,
+            )
+        rec.tool(
+            t,
+            name,
+            surface.to_local(tool_arm.position),
+            xzx_from_matrix(surface.rotation.T @ tool_arm.rotation),
+            ref_s,
+            error,
+        )
+        f_meas, f_true, depth = force
+        target = phase.force_target
+        rec.force(
+            t, name, f_meas, f_true, target.reference, target.lower, target.upper, depth,
+            reading.tangential,
+        )  # fmt: skip
+        rec.solver(t, name, solution, phase.stack.names, times)
