@@ -1,7 +1,8 @@
-# The compiled core of the `hqp` solver backend (cpp/), built by scikit-build-core during
-# `pip install`: a C++17 compiler, Eigen (headers from the cmeel-eigen wheel) and nanobind.
+# The compiled core of the `hqp` solver backend (cpp/) and the control cycle's kernels
+# (cpp/kernels/), built by scikit-build-core during `pip install`: a C++17 compiler, Eigen
+# (headers from the cmeel-eigen wheel) and nanobind.
 cmake_minimum_required(VERSION 3.18...3.30)
-project(forcectl_lexqp LANGUAGES CXX)
+project(forcectl_native LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,3 +27,9 @@ nanobind_add_module(_lexqp NB_STATIC cpp/lexqp.cpp cpp/bindings.cpp)
 target_link_libraries(_lexqp PRIVATE Eigen3::Eigen)
 target_compile_options(_lexqp PRIVATE -O2)
 install(TARGETS _lexqp LIBRARY DESTINATION forcectl/solvers)
+
+# the control cycle's kernels (cpp/kernels/): tool state, braking bounds
+nanobind_add_module(_kernels NB_STATIC cpp/kernels/bindings.cpp)
+target_link_libraries(_kernels PRIVATE Eigen3::Eigen)
+target_compile_options(_kernels PRIVATE -O2)
+install(TARGETS _kernels LIBRARY DESTINATION forcectl)

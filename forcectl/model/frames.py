@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcectl.model.euler import analytic_map, analytic_map_rate, xzx_from_matrix
+from forcectl import _kernels
 from forcectl.model.kinematics import ArmKinematics
 from forcectl.types import Matrix, Vector
 
@@ -42,23 +42,18 @@ class ToolState:
 def tool_state(
     arm: ArmKinematics, active: Vector, frame: FramePose, qd_active: Vector
 ) -> ToolState:
-    """Analytic Jacobian in ``frame`` (5.14–5.15) and its J̇_A q̇, columns ``active``."""
-    p, R = arm.position, arm.rotation
-    J = arm.J[:, active]
-    a = arm.bias
-    Rf = frame.rotation.T
-    R_rel = Rf @ R  # (5.14)
-    phi = xzx_from_matrix(R_rel)
-    T = analytic_map(phi)
-    Jv = Rf @ J[:3]
-    Jw = Rf @ J[3:]
-    omega = Jw @ qd_active
-    phi_dot = T @ omega
-    J_A = np.vstack([Jv, T @ Jw])  # (5.4), (5.15)
-    T_dot = analytic_map_rate(phi, phi_dot, T)
-    bias = np.concatenate([Rf @ a[:3], T @ (Rf @ a[3:]) + T_dot @ omega])
-    x = np.concatenate([frame.to_local(p), phi])
-    return ToolState(x=x, xd=J_A @ qd_active, J=J_A, bias=bias, rotation=R_rel)
+    """Analytic Jacobian in ``frame`` (5.14–5.15) and its J̇_A q̇, columns ``active``.
+
+    Compiled (``cpp/kernels/tool_state.hpp``): R_rel = R_fᵀ R, Φ = XZX(R_rel), J_A =
+    [R_fᵀ J_v; T(Φ) R_fᵀ J_ω], J̇_A q̇ = [R_fᵀ a_v; T R_fᵀ a_ω + Ṫ ω] with ω = R_fᵀ J_ω q̇
+    and x = [R_fᵀ (p − p_f); Φ]. In numpy these are about 40 calls on 3- to 14-element
+    arrays, 39 µs a cycle; compiled, one call of about 3 µs.
+    """
+    x, xd, J, bias, rotation = _kernels.tool_state(
+        arm.position, arm.rotation, arm.J, active, arm.bias, frame.position, frame.rotation,
+        qd_active,
+    )  # fmt: skip
+    return ToolState(x=x, xd=xd, J=J, bias=bias, rotation=rotation)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,60 @@
+// Python bindings of the cycle's compiled kernels (module forcectl._kernels): the per-cycle
+// arithmetic on 3- to 14-element arrays that costs about 1 µs a numpy call in Python.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+
+#include "braking.hpp"
+#include "tool_state.hpp"
+
+namespace nb = nanobind;
+namespace k = forcectl::kernels;
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+
+void check(bool ok, const char* what) {
+  if (!ok) throw nb::value_error(what);
+}
+
+}  // namespace
+
+NB_MODULE(_kernels, m) {
+  m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15) "
+            "and the joint limits' braking bounds (4.43-4.48).";
+  m.def(
+      "tool_state",
+      [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
+         const k::Vec6& a, const k::Vec3& frame_p, const k::Mat3& frame_R,
+         const k::StridedVector& qd) {
+        check(J.rows() == 6, "tool_state: J must have 6 rows");
+        check(qd.size() == active.size(), "tool_state: qd must have one value per active joint");
+        for (Eigen::Index i = 0; i < active.size(); ++i)
+          check(active[i] >= 0 && active[i] < J.cols(), "tool_state: an active joint is not a column of J");
+        k::ToolState s = k::tool_state(p, R, J, active, a, frame_p, frame_R, qd);
+        return nb::make_tuple(s.x, s.xd, s.J, s.bias, s.rotation);
+      },
+      nb::arg("p"), nb::arg("R"), nb::arg("J"), nb::arg("active"), nb::arg("a"),
+      nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("qd"),
+      "(x, xd, J_A, bias, rotation) of the tool in the frame: the columns of J named by "
+      "active, a = J̇ q̇ (6), qd the active joints' velocities.");
+  m.def(
+      "braking_bounds",
+      [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,
+         const k::StridedVector& upper, const k::StridedVector& v_max,
+         const k::StridedVector& a_max, double Ts) {
+        const Eigen::Index n = q.size();
+        check(qd.size() == n && lower.size() == n && upper.size() == n && v_max.size() == n &&
+                  a_max.size() == n,
+              "braking_bounds: q, qd, lower, upper, v_max, a_max must have the same length");
+        Vector lo(n), hi(n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const k::Band b = k::braking_band(q[i], qd[i], lower[i], upper[i], v_max[i], a_max[i], Ts);
+          lo[i] = b.lower;
+          hi[i] = b.upper;
+        }
+        return nb::make_tuple(lo, hi);
+      },
+      nb::arg("q"), nb::arg("qd"), nb::arg("lower"), nb::arg("upper"), nb::arg("v_max"),
+      nb::arg("a_max"), nb::arg("Ts"), "(lower, upper) bounds on qdd, one per joint (4.48).");
+}
