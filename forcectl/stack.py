@@ -21,6 +21,7 @@ from forcectl.constraints import (
     CycleContext,
     ForceTarget,
     Needs,
+    RowBlock,
     SpecProblem,
 )
 from forcectl.errors import SpecError
@@ -52,27 +53,51 @@ class Stack:
     """Levels of constraints, highest priority first."""
 
     levels: list[CompiledLevel]
+    _layout: _Layout | None = field(default=None, init=False, repr=False)
 
     def problem(self, ctx: CycleContext) -> HierarchicalProblem:
-        """This cycle's rows, every level's stacked in one block (checked once)."""
-        rows, ends, end = [], [], 0
-        for level in self.levels:
-            for constraint in level.constraints:
-                r = constraint.rows(ctx)
-                rows.append(r)
-                end += r.A.shape[0]
-            ends.append(end)
+        """This cycle's rows, every level's stacked in one block (checked once).
+
+        Each constraint writes its rows in place into the phase's block (``write``); the
+        problem gets a copy of it, so that it stays valid after the next cycle."""
+        layout = self._layout
+        if layout is None or layout.n_u != ctx.n_u:
+            layout = self._layout = _Layout.of(self.levels, ctx)
+        for constraint, out in layout.blocks:
+            constraint.write(ctx, out)
         return HierarchicalProblem.from_stacked(
-            np.vstack([r.A for r in rows]),
-            np.concatenate([r.lower for r in rows]),
-            np.concatenate([r.upper for r in rows]),
-            ends,
-            self.names,
+            layout.A.copy(), layout.lower.copy(), layout.upper.copy(), layout.ends, self.names
         )
 
     @property
     def names(self) -> list[str]:
         return [level.name for level in self.levels]
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """A phase's block of rows over ``u`` and each constraint's rows in it (its views)."""
+
+    n_u: int
+    A: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    blocks: tuple[tuple[Constraint, RowBlock], ...]
+    ends: tuple[int, ...]
+
+    @classmethod
+    def of(cls, levels: list[CompiledLevel], ctx: CycleContext) -> _Layout:
+        counts = [[c.row_count(ctx) for c in level.constraints] for level in levels]
+        m = sum(map(sum, counts))
+        A, lower, upper = np.zeros((m, ctx.n_u)), np.empty(m), np.empty(m)
+        blocks, ends, end = [], [], 0
+        for level, level_counts in zip(levels, counts, strict=True):
+            for constraint, rows in zip(level.constraints, level_counts, strict=True):
+                view = slice(end, end + rows)
+                blocks.append((constraint, RowBlock(A[view], lower[view], upper[view])))
+                end += rows
+            ends.append(end)
+        return cls(ctx.n_u, A, lower, upper, tuple(blocks), tuple(ends))
 
 
 @dataclass

@@ -4,6 +4,7 @@
 #include <nanobind/nanobind.h>
 
 #include "braking.hpp"
+#include "clik.hpp"
 #include "tool_state.hpp"
 
 namespace nb = nanobind;
@@ -20,8 +21,8 @@ void check(bool ok, const char* what) {
 }  // namespace
 
 NB_MODULE(_kernels, m) {
-  m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15) "
-            "and the joint limits' braking bounds (4.43-4.48).";
+  m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15), "
+            "the closed-loop IK rows (4.55-4.56) and the joint limits' braking bounds (4.43-4.48).";
   m.def(
       "tool_state",
       [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
@@ -38,6 +39,29 @@ NB_MODULE(_kernels, m) {
       nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("qd"),
       "(x, xd, J_A, bias, rotation) of the tool in the frame: the columns of J named by "
       "active, a = J̇ q̇ (6), qd the active joints' velocities.");
+  m.def(
+      "clik_rows",
+      [](const k::StridedMatrix& J, const k::Vec6& bias, const k::Vec6& x, const k::Vec6& xd,
+         const k::Vec3& g, const k::Vec3& G, const k::Vec3& dG, double sd, const k::Vec3& phi_ref,
+         double kp, double kd, double depth, const k::Indices& rows, k::RowBlock A,
+         k::Bounds b) {
+        check(J.rows() == 6, "clik_rows: J must have 6 rows");
+        check(A.rows() == rows.size() && b.size() == rows.size() && A.cols() == J.cols() + 1,
+              "clik_rows: A must be rows x (J's columns + 1) and b one value a row");
+        for (Eigen::Index r = 0; r < rows.size(); ++r)
+          check(rows[r] >= 0 && rows[r] < 6, "clik_rows: a row is not among 0..5");
+        k::ToolState tool;
+        tool.J = J;
+        tool.bias = bias;
+        tool.x = x;
+        tool.xd = xd;
+        k::clik_rows(tool, k::PathPoint{g, G, dG, sd}, phi_ref, kp, kd, depth, rows, A, b);
+      },
+      nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"), nb::arg("g"), nb::arg("G"),
+      nb::arg("dG"), nb::arg("sd"), nb::arg("phi_ref"), nb::arg("kp"), nb::arg("kd"),
+      nb::arg("depth"), nb::arg("rows"), nb::arg("A").noconvert(), nb::arg("b").noconvert(),
+      "The CLIK's chosen rows of the tool state (J_A, J̇_A q̇, x, ẋ) on the path point "
+      "(g, G, dG at s; ṡ) into A (in place: rows x active joints + 1) and b.");
   m.def(
       "braking_bounds",
       [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,

@@ -49,6 +49,34 @@ class Rows:
         return cls(np.atleast_2d(A), b, b.copy())
 
 
+class RowBlock:
+    """Where a constraint writes its rows in a cycle: views of the stacked block of the
+    problem's rows over ``u = [qdd; sdd]`` (``Stack.problem``), or a block of its own
+    (``Constraint.rows``). ``A`` starts at zero; a constraint sets every entry it may make
+    non-zero, every cycle, and every bound."""
+
+    __slots__ = ("A", "lower", "upper")
+
+    def __init__(self, A: Matrix, lower: Vector, upper: Vector) -> None:
+        self.A = A
+        self.lower = lower
+        self.upper = upper
+
+    @classmethod
+    def zeros(cls, rows: int, n_u: int) -> RowBlock:
+        return cls(np.zeros((rows, n_u)), np.empty(rows), np.empty(rows))
+
+    def set(self, A_joints: Matrix, lower: Vector | float, upper: Vector | float) -> None:
+        """Rows over the joints (the path columns stay zero) and their bounds."""
+        self.A[:, : A_joints.shape[-1]] = A_joints
+        self.lower[:] = lower
+        self.upper[:] = upper
+
+    def equal(self, A_joints: Matrix, b: Vector | float) -> None:
+        """Equality rows ``A_joints qdd = b`` (the path columns stay zero)."""
+        self.set(A_joints, b, b)
+
+
 @dataclass(frozen=True)
 class JointDynamics:
     """(6.1) over the active joints, with the contact: ``τ = B q̈ + h − τ_ext``.
@@ -219,10 +247,10 @@ class Constraint(abc.ABC):
     """A small object turning a cycle's state into rows over ``u``.
 
     A subclass sets ``name`` (its type tag in task files), ``Spec`` (its pydantic model)
-    and ``needs``; it overrides ``from_spec`` when its parameters are not the spec's
-    fields one to one, and the ``force_target`` / ``path_speed_limits`` /
-    ``tracked_position_rows`` / ``held_path_rows`` declarations when it has something to
-    say there.
+    and ``needs``, and writes its rows (``row_count``, ``write``); it overrides
+    ``from_spec`` when its parameters are not the spec's fields one to one, and the
+    ``force_target`` / ``path_speed_limits`` / ``tracked_position_rows`` /
+    ``held_path_rows`` declarations when it has something to say there.
     """
 
     name: ClassVar[str] = "constraint"
@@ -240,7 +268,20 @@ class Constraint(abc.ABC):
         return cls(**spec.model_dump(exclude={"type"}))
 
     @abc.abstractmethod
-    def rows(self, ctx: CycleContext) -> Rows: ...
+    def row_count(self, ctx: CycleContext) -> int:
+        """How many rows ``write`` writes (the same every cycle of a phase)."""
+
+    @abc.abstractmethod
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
+        """This cycle's rows into ``out`` (``row_count`` rows over ``ctx.n_u`` columns):
+        in place, so that a cycle's rows are one block with no copies and no per-row
+        objects (``Stack.problem``)."""
+
+    def rows(self, ctx: CycleContext) -> Rows:
+        """This cycle's rows in a block of their own (``write`` into fresh arrays)."""
+        out = RowBlock.zeros(self.row_count(ctx), ctx.n_u)
+        self.write(ctx, out)
+        return Rows(out.A, out.lower, out.upper)
 
     def describe(self) -> str:
         return self.name
@@ -297,26 +338,11 @@ def constraint_specs() -> tuple[type[ConstraintSpec], ...]:
 
 
 @functools.lru_cache(maxsize=64)
-@functools.lru_cache(maxsize=64)
-def identity_rows(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
-    """``scale · [I 0]`` over ``u = [qdd; sdd]`` (shared, read-only: built once per shape)."""
-    A = np.hstack([scale * np.eye(n_joints), np.zeros((n_joints, n_paths))])
-    A.setflags(write=False)
-    return A
-
-
-@functools.lru_cache(maxsize=64)
-def path_acceleration_row(n_joints: int, n_paths: int, scale: float = 1.0) -> Matrix:
-    """``scale · s̈`` of the first path as one row over ``u`` (shared, read-only)."""
-    A = np.zeros((1, n_joints + n_paths))
-    A[0, n_joints] = scale
-    A.setflags(write=False)
-    return A
-
-
-def joint_rows(ctx: CycleContext, A_joints: Matrix) -> Matrix:
-    """Pad joint-space rows with zero columns for the path accelerations."""
-    return np.hstack([A_joints, np.zeros((A_joints.shape[0], ctx.n_paths))])
+def identity(n: int, scale: float = 1.0) -> Matrix:
+    """``scale · I`` (n × n; shared, read-only: built once per size)."""
+    eye = scale * np.eye(n)
+    eye.setflags(write=False)
+    return eye
 
 
 def require_path(ctx: CycleContext, who: str) -> PathState:

@@ -11,8 +11,7 @@ from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
-    joint_rows,
+    RowBlock,
     register,
     require_path,
 )
@@ -45,7 +44,10 @@ class CartesianLimits(Constraint):
         self.v_max = v_max
         self.a_max = a_max
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 3
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         require_path(ctx, self.name)
         tool = ctx.tool
         assert tool is not None
@@ -66,4 +68,4 @@ class CartesianLimits(Constraint):
             brake = np.where(xd > 0.0, lb2, ub2)
             lo = np.where(empty, brake, lo)
             hi = np.where(empty, brake, hi)
-        return Rows(joint_rows(ctx, J), lo, hi)
+        out.set(J, lo, hi)

@@ -28,9 +28,8 @@ from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
+    RowBlock,
     SpecProblem,
-    path_acceleration_row,
     register,
     require_path,
 )
@@ -94,7 +93,10 @@ class DynamicVelocityLimit(Constraint):
         self.f_filtered: float | None = None
         self._abs_error: float | None = None
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 1
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         path = require_path(ctx, self.name)
         f = ctx.force
         lam = self.lam
@@ -105,8 +107,9 @@ class DynamicVelocityLimit(Constraint):
         self._abs_error = abs_error
         relative = self.alpha * self.sd_max / abs(self.f_ref)
         b = self.sd_max - path.sd - relative * (abs_error + self.delta_s * rate)  # (8.7)
-        A = path_acceleration_row(ctx.n_joints, ctx.n_paths, self.delta_s)  # (8.6)
-        return Rows(A, np.array([-np.inf]), np.array([b]))
+        out.A[0, ctx.n_joints] = self.delta_s  # (8.6), on s̈ of the first path
+        out.lower[0] = -np.inf
+        out.upper[0] = b
 
     def describe(self) -> str:
         return f"{self.name}(α={self.alpha:g})"

@@ -16,9 +16,8 @@ from forcectl.constraints.base import (
     CycleContext,
     ForceTarget,
     Needs,
-    Rows,
+    RowBlock,
     SpecProblem,
-    joint_rows,
     register,
 )
 from forcectl.spec.base import Finite, Positive
@@ -115,16 +114,20 @@ class ForceRow(Constraint):
         """The force holds the tool on the surface: the normal, x of a surface-frame path."""
         return (0,)
 
-    def _row(self, ctx: CycleContext, target: float) -> tuple[np.ndarray, float]:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 1
+
+    def _row(self, ctx: CycleContext, out: RowBlock) -> float:
+        """``A`` of (4.18) into ``out``; returns b − f* of (4.19), what the bounds add to the
+        force they ask for."""
         normal = ctx.normal
         if normal is None:
             raise ContextError(f"{self.name} needs the surface normal kinematics")
         d1, d2, K = self.delta1, self.delta2, self.stiffness
-        A = d2 * d1 * K * normal.J  # (4.18)
+        out.A[0, : ctx.n_joints] = (d2 * d1 * K) * normal.J  # (4.18)
         Jqd = float(normal.J @ ctx.qd)
         # J̇_Δ q̇ is the normal bias acceleration (frame still, 4.7)
-        b = target - ctx.force - K * (d2 * Jqd + d2 * d1 * normal.bias + d1 * Jqd)  # (4.19)
-        return A, b
+        return -ctx.force - K * (d2 * Jqd + d2 * d1 * normal.bias + d1 * Jqd)  # (4.19)
 
 
 @register
@@ -144,9 +147,8 @@ class ForceReference(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
         return cls(spec.reference, *cls.loop_parameters(spec, env))
 
-    def rows(self, ctx: CycleContext) -> Rows:
-        A, b = self._row(ctx, self.reference)
-        return Rows.equality(joint_rows(ctx, A[None, :]), np.array([b]))
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
+        out.lower[0] = out.upper[0] = self.reference + self._row(ctx, out)
 
     def describe(self) -> str:
         return f"force({self.reference:g} N)"
@@ -177,10 +179,10 @@ class ForceBounds(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceBounds:
         return cls(spec.lower, spec.upper, *cls.loop_parameters(spec, env))
 
-    def rows(self, ctx: CycleContext) -> Rows:
-        A, b_lo = self._row(ctx, self.lower)
-        _, b_hi = self._row(ctx, self.upper)
-        return Rows(joint_rows(ctx, A[None, :]), np.array([b_lo]), np.array([b_hi]))
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
+        offset = self._row(ctx, out)
+        out.lower[0] = self.lower + offset
+        out.upper[0] = self.upper + offset
 
     def describe(self) -> str:
         return f"force_bounds({self.lower:g}..{self.upper:g} N)"

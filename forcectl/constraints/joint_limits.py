@@ -9,8 +9,8 @@ from forcectl.constraints.base import (
     Constraint,
     ConstraintSpec,
     CycleContext,
-    Rows,
-    identity_rows,
+    RowBlock,
+    identity,
     register,
 )
 from forcectl.types import Vector
@@ -53,8 +53,11 @@ class JointLimits(Constraint):
     name = "joint_limits"
     Spec = JointLimitsSpec
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return ctx.n_joints
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         lo, hi = braking_bounds(
             ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max, ctx.Ts
         )
-        return Rows(identity_rows(ctx.n_joints, ctx.n_paths), lo, hi)
+        out.set(identity(ctx.n_joints), lo, hi)

@@ -8,12 +8,13 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from pydantic import field_validator
 
+from forcectl import _kernels
 from forcectl.constraints.base import (
     Constraint,
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
+    RowBlock,
     register,
     require_path,
 )
@@ -60,15 +61,6 @@ class NormalPositionSpec(ConstraintSpec):
     """Reference penetration along the surface normal [m]; 0 is the nominal surface."""
 
 
-def path_reference(ctx: CycleContext) -> tuple[Vector, Vector, Vector]:
-    """x_ref = g(s) with the constant orientation; G (6) and Ġ ṡ = ∂G/∂s ṡ² (6) (4.49–4.51)."""
-    path = require_path(ctx, "path reference")
-    x_ref = np.concatenate([path.path.g(path.s), path.orientation_ref])
-    G = np.concatenate([path.path.G(path.s), np.zeros(3)])
-    dG_sd = np.concatenate([path.path.dG(path.s) * path.sd**2, np.zeros(3)])
-    return x_ref, G, dG_sd
-
-
 def task_error(x_ref: Vector, x: Vector) -> Vector:
     """e = x_ref − x, orientation components wrapped to (−π, π]."""
     e = x_ref - x
@@ -98,22 +90,26 @@ class ClosedLoopIK(Constraint):
         self.index = np.array([ROW_INDEX[r] for r in rows])
         self.kp = kp
         self.kd = kd
+        self.depth = 0.0
+        """Added to the reference of row x, the normal [m] (``NormalPosition``)."""
 
-    def reference(self, ctx: CycleContext) -> tuple[Vector, Vector, Vector]:
-        return path_reference(ctx)
+    def row_count(self, ctx: CycleContext) -> int:
+        return len(self.index)
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         path = require_path(ctx, self.name)
         tool = ctx.tool
         assert tool is not None
-        x_ref, G, dG_sd = self.reference(ctx)
-        e = task_error(x_ref, tool.x)
-        b = dG_sd - tool.bias + self.kd * (G * path.sd - tool.xd) + self.kp * e  # (4.56)
-        A = np.hstack([tool.J, -G[:, None]])  # (4.55)
         if ctx.n_paths != 1:
             raise ValueError("ClosedLoopIK needs exactly one path variable")
-        i = self.index
-        return Rows.equality(A[i], b[i])
+        # x_ref = [g(s); Φ_ref], G = [∂g/∂s; 0], Ġṡ = [∂G/∂s ṡ²; 0] (4.49–4.51), compiled
+        # (cpp/kernels/clik.hpp): about 25 numpy calls on 6-vectors in Python
+        curve, s = path.path, path.s
+        _kernels.clik_rows(
+            tool.J, tool.bias, tool.x, tool.xd, curve.g(s), curve.G(s), curve.dG(s), path.sd,
+            path.orientation_ref, self.kp, self.kd, self.depth, self.index, out.A, out.lower,
+        )  # fmt: skip
+        out.upper[:] = out.lower
 
     def describe(self) -> str:
         return f"{self.name}({','.join(self.row_names)})"
@@ -138,12 +134,6 @@ class NormalPosition(ClosedLoopIK):
     def __init__(self, kp: float = 50.0, kd: float = 50.0, depth: float = 0.0) -> None:
         super().__init__(["x"], kp, kd)
         self.depth = depth
-
-    def reference(self, ctx: CycleContext) -> tuple[Vector, Vector, Vector]:
-        x_ref, G, dG_sd = path_reference(ctx)
-        x_ref = x_ref.copy()
-        x_ref[0] += self.depth
-        return x_ref, G, dG_sd
 
     def describe(self) -> str:
         return self.name

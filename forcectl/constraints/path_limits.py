@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from typing import Literal
 
-import numpy as np
-
 from forcectl.constraints.base import (
     Constraint,
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
-    path_acceleration_row,
+    RowBlock,
     register,
     require_path,
 )
@@ -45,7 +42,10 @@ class PathLimits(Constraint):
         self.sd_max = sd_max
         self.sdd_max = sdd_max
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 1
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         path = require_path(ctx, self.name)
         lb3 = -path.sd / ctx.Ts  # (4.67)
         ub3 = (self.sd_max - path.sd) / ctx.Ts
@@ -53,8 +53,9 @@ class PathLimits(Constraint):
         hi = min(ub3, self.sdd_max)
         if lo > hi:  # ṡ outside [0, ṡ_max] by more than a cycle: the nearest allowed s̈
             lo = hi = self.sdd_max if path.sd < 0.0 else -self.sdd_max
-        A = path_acceleration_row(ctx.n_joints, ctx.n_paths)
-        return Rows(A, np.array([lo]), np.array([hi]))
+        out.A[0, ctx.n_joints] = 1.0  # s̈ of the first path
+        out.lower[0] = lo
+        out.upper[0] = hi
 
     def path_speed_limits(self) -> tuple[float, float]:
         return self.sd_max, self.sdd_max

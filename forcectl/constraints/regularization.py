@@ -9,8 +9,8 @@ from forcectl.constraints.base import (
     Constraint,
     ConstraintSpec,
     CycleContext,
-    Rows,
-    identity_rows,
+    RowBlock,
+    identity,
     register,
 )
 from forcectl.spec.base import Positive
@@ -27,8 +27,11 @@ class MinJointVelocity(Constraint):
     name = "min_joint_velocity"
     Spec = MinJointVelocitySpec
 
-    def rows(self, ctx: CycleContext) -> Rows:
-        return Rows.equality(identity_rows(ctx.n_joints, ctx.n_paths, ctx.Ts), -ctx.qd)
+    def row_count(self, ctx: CycleContext) -> int:
+        return ctx.n_joints
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
+        out.equal(identity(ctx.n_joints, ctx.Ts), -ctx.qd)
 
 
 class JointPostureSpec(ConstraintSpec):
@@ -53,7 +56,10 @@ class JointPosture(Constraint):
     def __init__(self, gain: float = 1.0) -> None:
         self.gain = gain
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return ctx.n_joints
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         assert ctx.posture is not None
         target = -self.gain * (ctx.q - ctx.posture)
-        return Rows.equality(identity_rows(ctx.n_joints, ctx.n_paths, ctx.Ts), target - ctx.qd)
+        out.equal(identity(ctx.n_joints, ctx.Ts), target - ctx.qd)

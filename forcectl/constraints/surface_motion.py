@@ -30,7 +30,7 @@ from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
+    RowBlock,
     SurfaceMotion,
     register,
 )
@@ -40,20 +40,20 @@ from forcectl.types import Matrix, Vector
 _AXES = {"x": 0, "y": 1, "z": 2}
 
 
-def _rows(
+def _write(
+    out: RowBlock,
     s: SurfaceMotion,
-    n_paths: int,
     p_des: Vector,
     R_des: Matrix,
     v_des: Vector,
     a_ff: Vector,
     kp: float,
     kd: float,
-) -> Rows:
+) -> None:
+    """The surface frame's CLIK rows, ``J_s q̈ = a_des − J̇_s q̇`` (6, as 4.55–4.56)."""
     error = np.concatenate([p_des - s.position, pin.log3(R_des @ s.rotation.T)])
     a_des = a_ff + kd * (v_des - s.velocity) + kp * error
-    A = np.hstack([s.J, np.zeros((6, n_paths))])
-    return Rows.equality(A, a_des - s.bias)
+    out.equal(s.J, a_des - s.bias)
 
 
 class _SurfaceTaskSpec(ConstraintSpec):
@@ -80,13 +80,14 @@ class Hold(Constraint):
     def __init__(self, kp: float = 50.0, kd: float = 50.0) -> None:
         self.kp, self.kd = kp, kd
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 6
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         s = ctx.surface
         assert s is not None
         zero = np.zeros(6)
-        return _rows(
-            s, ctx.n_paths, s.start.position, s.start.rotation, zero, zero, self.kp, self.kd
-        )
+        _write(out, s, s.start.position, s.start.rotation, zero, zero, self.kp, self.kd)
 
 
 class PresentSpec(_SurfaceTaskSpec):
@@ -113,7 +114,10 @@ class Present(Constraint):
         self.axis, self.theta0, self.period = axis, math.radians(tilt_deg), period
         self.kp, self.kd = kp, kd
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 6
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         s = ctx.surface
         assert s is not None
         theta, theta_d, theta_dd = self.tilt(s.t)
@@ -124,7 +128,7 @@ class Present(Constraint):
         zero = np.zeros(3)
         v_des = np.concatenate([zero, u * theta_d])
         a_ff = np.concatenate([zero, u * theta_dd])
-        return _rows(s, ctx.n_paths, s.start.position, R_des, v_des, a_ff, self.kp, self.kd)
+        _write(out, s, s.start.position, R_des, v_des, a_ff, self.kp, self.kd)
 
     def tilt(self, t: float) -> tuple[float, float, float]:
         """θ, θ̇, θ̈ at ``t`` [s] since the phase started."""

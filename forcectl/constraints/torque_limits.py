@@ -20,7 +20,7 @@ from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
     Needs,
-    Rows,
+    RowBlock,
     register,
 )
 from forcectl.types import Vector
@@ -43,13 +43,15 @@ class TorqueLimits(Constraint):
     def __init__(self, fraction: float = 1.0) -> None:
         self.fraction = fraction
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return ctx.n_joints
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         dyn = ctx.dynamics
         assert dyn is not None, "the loop computes the dynamics for a phase that needs them"
         limit = self.fraction * dyn.tau_max
         offset = dyn.external - dyn.bias  # τ = B q̈ − offset
-        A = np.hstack([dyn.B, np.zeros((ctx.n_joints, ctx.n_paths))])
-        return Rows(A, -limit + offset, limit + offset)
+        out.set(dyn.B, -limit + offset, limit + offset)
 
     def fault(self, ctx: CycleContext, u: Vector, joints: Sequence[str]) -> str | None:
         dyn = ctx.dynamics

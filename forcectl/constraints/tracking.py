@@ -12,13 +12,15 @@ from forcectl.constraints.base import (
     ContextError,
     CycleContext,
     Needs,
-    Rows,
-    identity_rows,
-    path_acceleration_row,
+    RowBlock,
+    identity,
     register,
     require_path,
 )
 from forcectl.spec.base import Positive
+
+_ONE = np.ones((1, 1))
+"""The map of the path's s̈ onto itself, for the tracking rows' ``A``."""
 
 
 class JointReferenceSpec(ConstraintSpec):
@@ -50,21 +52,25 @@ class _Tracking(Constraint):
         self.wp = float(np.sqrt(qp))
         self.wv = float(np.sqrt(qv))
 
-    def _stack(
+    def _write(
         self,
+        out: RowBlock,
         Ts: float,
+        columns: slice,
         A: np.ndarray,
-        x: np.ndarray,
-        xd: np.ndarray,
-        x_ref: np.ndarray,
-        xd_ref: np.ndarray,
-    ) -> Rows:
+        x: np.ndarray | float,
+        xd: np.ndarray | float,
+        x_ref: np.ndarray | float,
+        xd_ref: np.ndarray | float,
+    ) -> None:
+        """The velocity rows, then the position rows, of ``ẍ = A u[columns]``."""
         # ẋ[k+1] = ẋ + Ts ẍ ;  x[k+1] = x + Ts ẋ + Ts²/2 ẍ
-        Av = self.wv * Ts * A
-        bv = self.wv * (xd_ref - xd)
-        Ap = self.wp * 0.5 * Ts**2 * A
-        bp = self.wp * (x_ref - x - Ts * xd)
-        return Rows.equality(np.vstack([Av, Ap]), np.concatenate([bv, bp]))
+        k = A.shape[0]
+        out.A[:k, columns] = self.wv * Ts * A
+        out.A[k:, columns] = self.wp * 0.5 * Ts**2 * A
+        out.lower[:k] = self.wv * (xd_ref - xd)
+        out.lower[k:] = self.wp * (x_ref - x - Ts * xd)
+        out.upper[:] = out.lower
 
 
 @register
@@ -76,17 +82,13 @@ class PathTracking(_Tracking):
     needs = frozenset({Needs.PATH})
     follows_planner = True
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 2
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         path = require_path(ctx, self.name)
-        A = path_acceleration_row(ctx.n_joints, ctx.n_paths)
-        return self._stack(
-            ctx.Ts,
-            A,
-            np.array([path.s]),
-            np.array([path.sd]),
-            np.array([path.s_ref]),
-            np.array([path.sd_ref]),
-        )
+        n = ctx.n_joints  # s̈ of the first path
+        self._write(out, ctx.Ts, slice(n, n + 1), _ONE, path.s, path.sd, path.s_ref, path.sd_ref)
 
 
 @register
@@ -97,9 +99,14 @@ class JointReference(_Tracking):
     Spec = JointReferenceSpec
     needs = frozenset({Needs.JOINT_TARGET})
 
-    def rows(self, ctx: CycleContext) -> Rows:
+    def row_count(self, ctx: CycleContext) -> int:
+        return 2 * ctx.n_joints
+
+    def write(self, ctx: CycleContext, out: RowBlock) -> None:
         target = ctx.joint_target
         if target is None:
             raise ContextError("joint_reference needs a joint move")
-        A = identity_rows(ctx.n_joints, ctx.n_paths)
-        return self._stack(ctx.Ts, A, ctx.q, ctx.qd, target.q_ref, target.qd_ref)
+        n = ctx.n_joints
+        self._write(
+            out, ctx.Ts, slice(0, n), identity(n), ctx.q, ctx.qd, target.q_ref, target.qd_ref
+        )
