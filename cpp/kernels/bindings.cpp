@@ -27,18 +27,24 @@ NB_MODULE(_kernels, m) {
       "tool_state",
       [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
          const k::Vec6& a, const k::Vec3& frame_p, const k::Mat3& frame_R,
-         const k::StridedVector& qd) {
+         const k::StridedVector& qd, Eigen::Ref<k::Vec6> x, Eigen::Ref<k::Vec6> xd,
+         Eigen::Ref<k::Jacobian> J_A, Eigen::Ref<k::Vec6> bias,
+         Eigen::Ref<k::RowMatrix3> rotation) {
         check(J.rows() == 6, "tool_state: J must have 6 rows");
-        check(qd.size() == active.size(), "tool_state: qd must have one value per active joint");
+        check(qd.size() == active.size() && J_A.cols() == active.size(),
+              "tool_state: qd and J_A need one value, one column, per active joint");
         for (Eigen::Index i = 0; i < active.size(); ++i)
-          check(active[i] >= 0 && active[i] < J.cols(), "tool_state: an active joint is not a column of J");
-        k::ToolState s = k::tool_state(p, R, J, active, a, frame_p, frame_R, qd);
-        return nb::make_tuple(s.x, s.xd, s.J, s.bias, s.rotation);
+          check(active[i] >= 0 && active[i] < J.cols(),
+                "tool_state: an active joint is not a column of J");
+        k::tool_state(p, R, J, active, a, frame_p, frame_R, qd, {x, xd, J_A, bias, rotation});
       },
       nb::arg("p"), nb::arg("R"), nb::arg("J"), nb::arg("active"), nb::arg("a"),
-      nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("qd"),
-      "(x, xd, J_A, bias, rotation) of the tool in the frame: the columns of J named by "
-      "active, a = J̇ q̇ (6), qd the active joints' velocities.");
+      nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("qd"), nb::arg("x").noconvert(),
+      nb::arg("xd").noconvert(), nb::arg("J_A").noconvert(), nb::arg("bias").noconvert(),
+      nb::arg("rotation").noconvert(),
+      "The tool in the frame into x, xd, J_A, bias, rotation (the caller's arrays: returning "
+      "new ones costs 1.3 µs each): the columns of J named by active, a = J̇ q̇ (6), qd the "
+      "active joints' velocities.");
   m.def(
       "clik_rows",
       [](const k::StridedMatrix& J, const k::Vec6& bias, const k::Vec6& x, const k::Vec6& xd,
@@ -50,12 +56,8 @@ NB_MODULE(_kernels, m) {
               "clik_rows: A must be rows x (J's columns + 1) and b one value a row");
         for (Eigen::Index r = 0; r < rows.size(); ++r)
           check(rows[r] >= 0 && rows[r] < 6, "clik_rows: a row is not among 0..5");
-        k::ToolState tool;
-        tool.J = J;
-        tool.bias = bias;
-        tool.x = x;
-        tool.xd = xd;
-        k::clik_rows(tool, k::PathPoint{g, G, dG, sd}, phi_ref, kp, kd, depth, rows, A, b);
+        k::clik_rows({J, bias, x, xd}, k::PathPoint{g, G, dG, sd}, phi_ref, kp, kd, depth, rows,
+                     A, b);
       },
       nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"), nb::arg("g"), nb::arg("G"),
       nb::arg("dG"), nb::arg("sd"), nb::arg("phi_ref"), nb::arg("kp"), nb::arg("kd"),
@@ -66,19 +68,19 @@ NB_MODULE(_kernels, m) {
       "braking_bounds",
       [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,
          const k::StridedVector& upper, const k::StridedVector& v_max,
-         const k::StridedVector& a_max, double Ts) {
+         const k::StridedVector& a_max, double Ts, k::Bounds lo, k::Bounds hi) {
         const Eigen::Index n = q.size();
         check(qd.size() == n && lower.size() == n && upper.size() == n && v_max.size() == n &&
-                  a_max.size() == n,
-              "braking_bounds: q, qd, lower, upper, v_max, a_max must have the same length");
-        Vector lo(n), hi(n);
+                  a_max.size() == n && lo.size() == n && hi.size() == n,
+              "braking_bounds: every array must have one value per joint");
         for (Eigen::Index i = 0; i < n; ++i) {
-          const k::Band b = k::braking_band(q[i], qd[i], lower[i], upper[i], v_max[i], a_max[i], Ts);
+          const k::Band b =
+              k::braking_band(q[i], qd[i], lower[i], upper[i], v_max[i], a_max[i], Ts);
           lo[i] = b.lower;
           hi[i] = b.upper;
         }
-        return nb::make_tuple(lo, hi);
       },
       nb::arg("q"), nb::arg("qd"), nb::arg("lower"), nb::arg("upper"), nb::arg("v_max"),
-      nb::arg("a_max"), nb::arg("Ts"), "(lower, upper) bounds on qdd, one per joint (4.48).");
+      nb::arg("a_max"), nb::arg("Ts"), nb::arg("lo").noconvert(), nb::arg("hi").noconvert(),
+      "The bounds on qdd (4.48), one pair per joint, into lo and hi.");
 }

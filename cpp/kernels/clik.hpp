@@ -30,7 +30,13 @@ struct PathPoint {
 
 // The chosen rows (0–2 x y z, 3–5 the XZX angles) into A (rows × n+1: the active joints,
 // then s̈) and b; `depth` is added to the reference of row x (the normal).
-inline void clik_rows(const ToolState& tool, const PathPoint& path, const Vec3& phi_ref,
+// The tool's state in the path's frame (ToolStateOut's fields, read).
+struct ToolRead {
+  const StridedMatrix& J;
+  const Vec6 &bias, &x, &xd;
+};
+
+inline void clik_rows(const ToolRead& tool, const PathPoint& path, const Vec3& phi_ref,
                       double kp, double kd, double depth, const Indices& rows, RowBlock A,
                       Bounds b) {
   const Eigen::Index n = tool.J.cols();

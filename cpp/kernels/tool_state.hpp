@@ -16,28 +16,30 @@ using Indices = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
 using StridedMatrix = Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
 using StridedVector = Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
 
-struct ToolState {
-  Vec6 x;        // position in the frame [m], then the XZX angles [rad]
-  Vec6 xd;       // J_A q̇
-  Jacobian J;    // J_A, 6 × active joints (5.15)
-  Vec6 bias;     // J̇_A q̇: the rate of x with q̈ = 0
-  Mat3 rotation; // the tool's rotation in the frame (5.14)
+using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+// Where a ToolState is written: the caller's arrays (row-major, as numpy makes them).
+struct ToolStateOut {
+  Eigen::Ref<Vec6> x;              // position in the frame [m], then the XZX angles [rad]
+  Eigen::Ref<Vec6> xd;             // J_A q̇
+  Eigen::Ref<Jacobian> J;          // J_A, 6 × active joints (5.15)
+  Eigen::Ref<Vec6> bias;           // J̇_A q̇: the rate of x with q̈ = 0
+  Eigen::Ref<RowMatrix3> rotation; // the tool's rotation in the frame (5.14)
 };
 
 // From the tool's world pose (p, R), its geometric Jacobian J (6 × all joints, world-
 // aligned), J̇ q̇ (`a`), the frame's world pose and the active joints' velocities.
-inline ToolState tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J,
-                            const Indices& active, const Vec6& a, const Vec3& frame_p,
-                            const Mat3& frame_R, const StridedVector& qd) {
+inline void tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J,
+                       const Indices& active, const Vec6& a, const Vec3& frame_p,
+                       const Mat3& frame_R, const StridedVector& qd, ToolStateOut out) {
   const Eigen::Index n = active.size();
   const Mat3 Rf = frame_R.transpose();
-  ToolState out;
-  out.rotation = Rf * R;  // (5.14)
-  const Vec3 phi = xzx_from_matrix(out.rotation);
+  const Mat3 R_rel = Rf * R;  // (5.14)
+  out.rotation = R_rel;
+  const Vec3 phi = xzx_from_matrix(R_rel);
   const Mat3 T = analytic_map(phi);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J_active(6, n);
   for (Eigen::Index k = 0; k < n; ++k) J_active.col(k) = J.col(active[k]);
-  out.J.resize(6, n);
   out.J.topRows<3>() = Rf * J_active.topRows<3>();
   const Eigen::Matrix<double, 3, Eigen::Dynamic> Jw = Rf * J_active.bottomRows<3>();
   out.J.bottomRows<3>() = T * Jw;  // (5.4), (5.15)
@@ -48,7 +50,6 @@ inline ToolState tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J
   out.x.head<3>() = Rf * (p - frame_p);
   out.x.tail<3>() = phi;
   out.xd = out.J * qd;
-  return out;
 }
 
 }  // namespace forcectl::kernels

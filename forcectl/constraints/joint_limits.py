@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Literal
 
+import numpy as np
+
 from forcectl import _kernels
 from forcectl.constraints.base import (
     Constraint,
@@ -36,7 +38,8 @@ def braking_bounds(
       that cannot be saved in one cycle), the acceleration bound wins and the row is pinned
       to the admissible acceleration nearest to the position/velocity band.
     """
-    lo, hi = _kernels.braking_bounds(q, qd, lower, upper, v_max, a_max, Ts)
+    lo, hi = np.empty(len(q)), np.empty(len(q))
+    _kernels.braking_bounds(q, qd, lower, upper, v_max, a_max, Ts, lo, hi)
     return lo, hi
 
 
@@ -57,7 +60,8 @@ class JointLimits(Constraint):
         return ctx.n_joints
 
     def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        lo, hi = braking_bounds(
-            ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max, ctx.Ts
-        )
-        out.set(identity(ctx.n_joints), lo, hi)
+        out.A[:, : ctx.n_joints] = identity(ctx.n_joints)
+        _kernels.braking_bounds(
+            ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max, ctx.Ts,
+            out.lower, out.upper,
+        )  # fmt: skip

@@ -49,9 +49,11 @@ def tool_state(
     and x = [R_fᵀ (p − p_f); Φ]. In numpy these are about 40 calls on 3- to 14-element
     arrays, 39 µs a cycle; compiled, one call of about 3 µs.
     """
-    x, xd, J, bias, rotation = _kernels.tool_state(
+    x, xd, bias = np.empty(6), np.empty(6), np.empty(6)
+    J, rotation = np.empty((6, len(active))), np.empty((3, 3))
+    _kernels.tool_state(
         arm.position, arm.rotation, arm.J, active, arm.bias, frame.position, frame.rotation,
-        qd_active,
+        qd_active, x, xd, J, bias, rotation,
     )  # fmt: skip
     return ToolState(x=x, xd=xd, J=J, bias=bias, rotation=rotation)
 
