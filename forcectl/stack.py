@@ -121,6 +121,9 @@ class Phase:
     """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
     limit_levels: tuple[tuple[int, tuple[Constraint, ...]], ...] = ()
     """The levels holding a hardware limit (``Constraint.fault``), with their constraints."""
+    joint_limits: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+    """The active joints' position limits (lower, upper) [rad], velocity [rad/s] and
+    acceleration [rad/s²] limits, as every cycle's context carries them."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -381,6 +384,9 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         levels_spec = ph.stack if ph.stack is not None else DEFAULT_JOINT_MOVE_STACK
         levels: list[CompiledLevel] = []
         phase = Phase(i, ph, Stack(levels), active, target, moving_surface=moving)
+        phase.joint_limits = tuple(
+            limit[active] for limit in (model.lower, model.upper, model.vel_max, model.acc_max)
+        )
         for j, level in enumerate(levels_spec):
             if not level:
                 raise task.error((*loc, "stack", j), "a level needs at least one constraint")

@@ -24,6 +24,8 @@ class Surface:
             self._fixed = None
         self._offset = np.array(spec.offset)
         self._offset_rot = rpy_matrix(np.radians(spec.rpy_deg))
+        self._at_tool = not self._offset.any() and not any(spec.rpy_deg)
+        """The frame is the holding arm's tool frame itself (no offset, the default)."""
 
     def motion(self, kin: Kinematics) -> ArmKinematics:
         """The frame's pose, Jacobian (all joints) and J̇q̇, from its holding arm's tool
@@ -37,4 +39,6 @@ class Surface:
             return self._fixed
         assert self.spec.held_by is not None
         p, R = kin.pose(self.spec.held_by)
+        if self._at_tool:
+            return FramePose(p, R)
         return FramePose(p + R @ self._offset, R @ self._offset_rot)

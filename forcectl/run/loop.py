@@ -328,14 +328,16 @@ class Runner:
             dynamics = joint_dynamics(
                 self.dynamics, plant.q, plant.qd, active, contact_J, force, model.tau_max
             )
+        assert phase.joint_limits is not None
+        q_lower, q_upper, qd_max, qdd_max = phase.joint_limits
         common = dict(
             Ts=self.Ts,
             q=plant.q[active],
             qd=plant.qd[active],
-            q_lower=model.lower[active],
-            q_upper=model.upper[active],
-            qd_max=model.vel_max[active],
-            qdd_max=model.acc_max[active],
+            q_lower=q_lower,
+            q_upper=q_upper,
+            qd_max=qd_max,
+            qdd_max=qdd_max,
             force=f_meas,
             dynamics=dynamics,
             posture=run.posture,

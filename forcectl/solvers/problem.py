@@ -191,26 +191,40 @@ class HierarchicalProblem:
             for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
                 _check_rows(name, A[a:b], lower[a:b], upper[a:b])
         _need_levels(names)
-        eq = lower == upper
-        levels = []
-        for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
-            # checked above, as one block; views of it, so every level has A's columns
-            level = object.__new__(Level)
-            level.__dict__.update(
-                A=A[a:b], lower=lower[a:b], upper=upper[a:b], name=name, _eq=eq[a:b]
-            )
-            levels.append(level)
         problem = object.__new__(cls)
+        # ``levels`` is made from the block when first read (``__getattr__``): a backend
+        # that takes the block (``hqp``, every cycle of a run) never needs them
         problem.__dict__.update(
-            levels=tuple(levels),
             _stacked=(A, lower, upper, _row_levels(tuple(ends))),
             _ends=list(ends),
+            _names=tuple(names),
         )
         return problem
 
+    def __getattr__(self, name: str) -> object:
+        """``levels`` of a problem made by ``from_stacked``: views of its block (checked
+        there as one block), so every level has A's columns."""
+        names = self.__dict__.get("_names")
+        if name != "levels" or names is None:
+            raise AttributeError(name)
+        A, lower, upper, _ = self.__dict__["_stacked"]
+        eq = lower == upper
+        bounds = [0, *self.__dict__["_ends"]]
+        levels = []
+        for level_name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
+            level = object.__new__(Level)
+            level.__dict__.update(
+                A=A[a:b], lower=lower[a:b], upper=upper[a:b], name=level_name, _eq=eq[a:b]
+            )
+            levels.append(level)
+        self.__dict__["levels"] = tuple(levels)
+        return self.__dict__["levels"]
+
     @property
     def n_variables(self) -> int:
-        return int(self.levels[0].A.shape[1])
+        stacked = self.__dict__.get("_stacked")
+        A = stacked[0] if stacked is not None else self.levels[0].A
+        return int(A.shape[1])
 
     @property
     def level_ends(self) -> list[int]:
