@@ -5,6 +5,7 @@
 
 #include "braking.hpp"
 #include "clik.hpp"
+#include "estimation.hpp"
 #include "tool_state.hpp"
 
 namespace nb = nanobind;
@@ -22,7 +23,8 @@ void check(bool ok, const char* what) {
 
 NB_MODULE(_kernels, m) {
   m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15), "
-            "the closed-loop IK rows (4.55-4.56) and the joint limits' braking bounds (4.43-4.48).";
+            "the closed-loop IK rows (4.55-4.56), the joint limits' braking bounds (4.43-4.48), "
+            "joint friction (6.11) and the observer's damped wrench (6.10).";
   m.def(
       "tool_state",
       [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
@@ -83,4 +85,28 @@ NB_MODULE(_kernels, m) {
       nb::arg("q"), nb::arg("qd"), nb::arg("lower"), nb::arg("upper"), nb::arg("v_max"),
       nb::arg("a_max"), nb::arg("Ts"), nb::arg("lo").noconvert(), nb::arg("hi").noconvert(),
       "The bounds on qdd (4.48), one pair per joint, into lo and hi.");
+  m.def(
+      "friction_torque",
+      [](const k::StridedVector& qd, nb::DRef<const Eigen::MatrixXd> theta, double band,
+         k::Bounds out) {
+        check(theta.rows() == qd.size() && theta.cols() == 4 && out.size() == qd.size(),
+              "friction_torque: theta must be joints x 4 and out one value per joint");
+        check(band > 0.0, "friction_torque: band must be > 0");
+        for (Eigen::Index i = 0; i < qd.size(); ++i) {
+          const double row[4] = {theta(i, 0), theta(i, 1), theta(i, 2), theta(i, 3)};
+          out[i] = k::friction_torque(qd[i], row, band);
+        }
+      },
+      nb::arg("qd"), nb::arg("theta"), nb::arg("band"), nb::arg("out").noconvert(),
+      "fr(qd) per joint (6.11) into out; theta's rows (d_p, tc_p, d_n, tc_n).");
+  m.def(
+      "external_wrench",
+      [](nb::DRef<const Eigen::MatrixXd> J, const k::StridedVector& r, double sigma_min,
+         k::Bounds f) {
+        check(r.size() == J.cols() && f.size() == J.rows(),
+              "external_wrench: r needs one value a column of J, f one a row");
+        k::external_wrench(J, r, sigma_min, f);
+      },
+      nb::arg("J"), nb::arg("r"), nb::arg("sigma_min"), nb::arg("f").noconvert(),
+      "The damped least-squares f with J^T f = r (6.10) into f.");
 }

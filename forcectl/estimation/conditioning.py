@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from forcectl import _kernels
 from forcectl.types import Matrix, Vector
 
 SIGMA_MIN = 1e-2
@@ -24,12 +25,14 @@ SIGMA_MIN = 1e-2
 
 
 def external_wrench(J: Matrix, r: Vector, sigma_min: float = SIGMA_MIN) -> Vector:
-    """The wrench ``f`` with ``Jᵀ f ≈ r`` in least squares (6.10), damped near singularities."""
-    U, s, Vt = np.linalg.svd(J, full_matrices=False)
-    damp2 = np.maximum(sigma_min**2 - s**2, 0.0)
-    gain = np.where(s > 0, s / (s**2 + damp2), 0.0)
-    # Jᵀ = V S Uᵀ, so its (damped) pseudo-inverse is U S⁺ Vᵀ
-    return U @ (gain * (Vt @ np.asarray(r, dtype=float)))
+    """The wrench ``f`` with ``Jᵀ f ≈ r`` in least squares (6.10), damped near singularities.
+
+    Jᵀ = V S Uᵀ, so its damped pseudo-inverse is U S⁺ Vᵀ. Compiled
+    (``cpp/kernels/estimation.hpp``, Eigen's Jacobi SVD): numpy's SVD of a 6 × 7 matrix
+    costs 25 µs a call, most of it overhead."""
+    f = np.empty(J.shape[0])
+    _kernels.external_wrench(J, np.asarray(r, dtype=float), sigma_min, f)
+    return f
 
 
 def weighted_norm(r: Vector, tau_max: Vector) -> float:

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from forcectl import _kernels
 from forcectl.errors import SpecError
 from forcectl.types import Matrix, Vector
 
@@ -70,9 +71,12 @@ class FrictionModel:
             raise ValueError(f"FrictionModel: band must be > 0, got {self.band}")
 
     def torque(self, qd: Vector) -> Vector:
-        """fr(q̇) per joint [N·m] (6.11); ``qd`` in ``joints`` order."""
-        phi = regressor(np.asarray(qd, dtype=float), self.band)
-        return np.einsum("ij,ij->i", phi, self.theta)
+        """fr(q̇) per joint [N·m] (6.11); ``qd`` in ``joints`` order. Compiled
+        (``cpp/kernels/estimation.hpp``): the regressor's masks cost 17 µs a call, and
+        the simulated sensor and the observer each call it every cycle."""
+        out = np.empty(len(self.joints))
+        _kernels.friction_torque(np.asarray(qd, dtype=float), self.theta, self.band, out)
+        return out
 
     def for_joints(self, names: list[str]) -> FrictionModel:
         """The same model in another joint order; joints it does not name get no friction."""

@@ -21,6 +21,8 @@ class RobotDynamics:
         self.data = robot.model.createData()
         perm = robot.from_pin(np.arange(robot.n))
         self._perm = perm.astype(int)
+        self._square = np.ix_(self._perm, self._perm)
+        """Rows and columns of a Pinocchio matrix in the robot file's order."""
         self.effort_max = np.asarray(robot.model.effortLimit, dtype=float)[self._perm].copy()
         """Joint torque limits from the URDF [N·m] (τ_i,max of 6.13, 6.15)."""
 
@@ -39,12 +41,12 @@ class RobotDynamics:
     def mass_matrix(self, q: Vector) -> Matrix:
         """B(q), symmetric (pin 4.1 fills both triangles)."""
         B = pin.crba(self.robot.model, self.data, self._pin(q))
-        return np.asarray(B)[np.ix_(self._perm, self._perm)]
+        return np.asarray(B)[self._square]
 
     def coriolis_matrix(self, q: Vector, qd: Vector) -> Matrix:
         """C(q, q̇) with Ḃ − 2C skew-symmetric (6.4), as the observer's Cᵀ q̇ needs."""
         C = pin.computeCoriolisMatrix(self.robot.model, self.data, self._pin(q), self._pin(qd))
-        return np.asarray(C)[np.ix_(self._perm, self._perm)]
+        return np.asarray(C)[self._square]
 
     def gravity(self, q: Vector) -> Vector:
         """g(q) [N·m]."""

@@ -40,6 +40,18 @@ def test_torque_is_the_printed_formula_on_both_sides_and_in_the_band():
         )
 
 
+def test_torque_of_many_joints_is_the_regressor_times_theta():
+    """The compiled per-joint torque against the identification's regressor (6.12),
+    every joint with its own parameters, in and out of the band."""
+    rng = np.random.default_rng(7)
+    theta = rng.uniform(0.1, 3.0, size=(14, 4))
+    model = FrictionModel(tuple(f"j{i}" for i in range(14)), theta, band=0.02)
+    for _ in range(20):
+        qd = rng.uniform(-0.05, 0.05, size=14)
+        expected = np.einsum("ij,ij->i", regressor(qd, 0.02), theta)
+        np.testing.assert_allclose(model.torque(qd), expected, rtol=1e-12, atol=1e-12)
+
+
 def test_continuous_at_the_band_edges():
     model = FrictionModel(("j",), TABLE_7_1[:1, 1:], band=0.02)
     for edge in (-0.02, 0.02):
