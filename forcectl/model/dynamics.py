@@ -23,6 +23,9 @@ class RobotDynamics:
         self._perm = perm.astype(int)
         self._square = np.ix_(self._perm, self._perm)
         """Rows and columns of a Pinocchio matrix in the robot file's order."""
+        self._in_order = robot.in_pin_order
+        # Pinocchio's functions return arrays of their own (pin 4.1; tests/model asserts
+        # it), so in the robot file's order a result is passed on as it is
         self.effort_max = np.asarray(robot.model.effortLimit, dtype=float)[self._perm].copy()
         """Joint torque limits from the URDF [N·m] (τ_i,max of 6.13, 6.15)."""
 
@@ -32,7 +35,10 @@ class RobotDynamics:
     def inverse_dynamics(self, q: Vector, qd: Vector, qdd: Vector) -> Vector:
         """τ = B(q) q̈ + C(q, q̇) q̇ + g(q) [N·m] (6.1 without friction and contact)."""
         tau = pin.rnea(self.robot.model, self.data, self._pin(q), self._pin(qd), self._pin(qdd))
-        return np.asarray(tau)[self._perm]
+        return self.robot.from_pin(tau)
+
+    def _matrix(self, X: Matrix) -> Matrix:
+        return np.asarray(X) if self._in_order else np.asarray(X)[self._square]
 
     def bias(self, q: Vector, qd: Vector) -> Vector:
         """h = C(q, q̇) q̇ + g(q) [N·m]: RNEA with q̈ = 0."""
@@ -41,17 +47,17 @@ class RobotDynamics:
     def mass_matrix(self, q: Vector) -> Matrix:
         """B(q), symmetric (pin 4.1 fills both triangles)."""
         B = pin.crba(self.robot.model, self.data, self._pin(q))
-        return np.asarray(B)[self._square]
+        return self._matrix(B)
 
     def coriolis_matrix(self, q: Vector, qd: Vector) -> Matrix:
         """C(q, q̇) with Ḃ − 2C skew-symmetric (6.4), as the observer's Cᵀ q̇ needs."""
         C = pin.computeCoriolisMatrix(self.robot.model, self.data, self._pin(q), self._pin(qd))
-        return np.asarray(C)[self._square]
+        return self._matrix(C)
 
     def gravity(self, q: Vector) -> Vector:
         """g(q) [N·m]."""
         g = pin.computeGeneralizedGravity(self.robot.model, self.data, self._pin(q))
-        return np.asarray(g)[self._perm]
+        return self.robot.from_pin(g)
 
     def momentum(self, q: Vector, qd: Vector) -> Vector:
         """p = B(q) q̇ (6.2)."""

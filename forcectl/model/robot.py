@@ -170,6 +170,9 @@ class RobotModel:
         self.arms = arms
         self._perm = np.array(perm)
         self.n = model.nv
+        self.in_pin_order = bool(np.array_equal(self._perm, np.arange(self.n)))
+        """The robot file's joint order is Pinocchio's (Baxter, Panda): vectors and
+        matrices pass without a permutation (about 1.5 µs a fancy index)."""
         self.lower = np.asarray(model.lowerPositionLimit)[self._perm].copy()
         self.upper = np.asarray(model.upperPositionLimit)[self._perm].copy()
         self.vel_max = np.array(vel)
@@ -182,12 +185,17 @@ class RobotModel:
         """Counts ``update`` calls, so a stale ``Kinematics`` snapshot is noticed."""
 
     def to_pin(self, x: Vector) -> Vector:
+        """``x`` in Pinocchio's joint order, for reading (``x`` itself when the orders agree)."""
+        if self.in_pin_order:
+            return np.asarray(x, dtype=float)
         out = np.empty(self.n)
         out[self._perm] = x
         return out
 
     def from_pin(self, x: Vector) -> Vector:
-        return np.asarray(x)[self._perm]
+        """A vector of Pinocchio's (a result it returned, its own array) in the robot file's
+        order."""
+        return np.asarray(x) if self.in_pin_order else np.asarray(x)[self._perm]
 
     def update(self, q: Vector, qd: Vector) -> None:
         """Kinematics at (q, qd): placements, Jacobians and the bias (qdd = 0) accelerations."""
@@ -204,17 +212,17 @@ class RobotModel:
 
     def tool_pose(self, arm: str) -> tuple[Vector, Matrix]:
         """World position [m] and rotation of the arm's tool frame (after ``update``)."""
-        oMf = self.data.oMf[self.arms[arm].tool_frame]
-        return np.array(oMf.translation), np.array(oMf.rotation)
+        H = self.data.oMf[self.arms[arm].tool_frame].homogeneous  # one call, not two
+        return H[:3, 3].copy(), H[:3, :3].copy()
 
     def tool_jacobian(self, arm: str) -> Matrix:
         """Geometric Jacobian (6 × n, robot-file column order), world-aligned at the tool (5.2)."""
         J = pin.getFrameJacobian(self.model, self.data, self.arms[arm].tool_frame, _LWA)
-        return J[:, self._perm]
+        return J if self.in_pin_order else J[:, self._perm]
 
     def tool_bias_acceleration(self, arm: str) -> Vector:
         """J̇ q̇ (6): the tool's classical acceleration with qdd = 0, world-aligned."""
         a = pin.getFrameClassicalAcceleration(
             self.model, self.data, self.arms[arm].tool_frame, _LWA
         )
-        return np.concatenate([a.linear, a.angular])
+        return np.array(a.vector)  # [linear; angular]

@@ -48,3 +48,33 @@ def test_effort_limits_are_the_urdfs(baxter: RobotModel):
     # Baxter's URDF: shoulder and elbow joints 50 N·m, wrist joints 15 N·m
     assert limits["left_s0"] == 50.0 and limits["right_e1"] == 50.0
     assert limits["left_w0"] == 15.0 and limits["right_w2"] == 15.0
+
+
+def test_results_are_not_overwritten_by_the_next_call(robot: RobotModel):
+    """Each term is the caller's own array: Pinocchio's next computation (another state)
+    leaves an earlier result as it was (the robot file's order passes Pinocchio's arrays
+    on without a copy when the orders agree)."""
+    dyn = RobotDynamics(robot)
+    q, qd, qdd = _state(robot, 11)
+    first = {
+        "tau": dyn.inverse_dynamics(q, qd, qdd),
+        "B": dyn.mass_matrix(q),
+        "C": dyn.coriolis_matrix(q, qd),
+        "g": dyn.gravity(q),
+    }
+    kept = {k: v.copy() for k, v in first.items()}
+    q2, qd2, qdd2 = _state(robot, 12)
+    dyn.inverse_dynamics(q2, qd2, qdd2)
+    dyn.mass_matrix(q2)
+    dyn.coriolis_matrix(q2, qd2)
+    dyn.gravity(q2)
+    for key, value in first.items():
+        assert np.array_equal(value, kept[key]), key
+    robot.update(q, qd)
+    arm = next(iter(robot.arms))
+    J, (p, R), a = robot.tool_jacobian(arm), robot.tool_pose(arm), robot.tool_bias_acceleration(arm)
+    saved = [x.copy() for x in (J, p, R, a)]
+    robot.update(q2, qd2)
+    robot.tool_jacobian(arm), robot.tool_pose(arm), robot.tool_bias_acceleration(arm)
+    for now, then in zip((J, p, R, a), saved, strict=True):
+        assert np.array_equal(now, then)
