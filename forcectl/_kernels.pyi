@@ -23,6 +23,9 @@ def tool_state(
     bias: _F,
     rotation: _F,
 ) -> None: ...
+def normal_kinematics(
+    p: _F, n: _F, surface_p: _F, J: _F, active: NDArray[Any], a: _F, J_n: _F
+) -> tuple[float, float]: ...
 def clik_rows(
     J: _F,
     bias: _F,

@@ -22,7 +22,8 @@ void check(bool ok, const char* what) {
 }  // namespace
 
 NB_MODULE(_kernels, m) {
-  m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15), "
+  m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15) "
+            "and along the surface normal (4.7), "
             "the closed-loop IK rows (4.55-4.56), the joint limits' braking bounds (4.43-4.48), "
             "joint friction (6.11) and the observer's damped wrench (6.10).";
   m.def(
@@ -47,6 +48,21 @@ NB_MODULE(_kernels, m) {
       "The tool in the frame into x, xd, J_A, bias, rotation (the caller's arrays: returning "
       "new ones costs 1.3 µs each): the columns of J named by active, a = J̇ q̇ (6), qd the "
       "active joints' velocities.");
+  m.def(
+      "normal_kinematics",
+      [](const k::Vec3& p, const k::Vec3& n, const k::Vec3& surface_p, const k::StridedMatrix& J,
+         const k::Indices& active, const k::Vec6& a, Eigen::Ref<Eigen::VectorXd> J_n) {
+        check(J.rows() == 6 && J_n.size() == active.size(),
+              "normal_kinematics: J must have 6 rows and J_n one value per active joint");
+        for (Eigen::Index i = 0; i < active.size(); ++i)
+          check(active[i] >= 0 && active[i] < J.cols(),
+                "normal_kinematics: an active joint is not a column of J");
+        const auto [depth, bias] = k::normal_kinematics(p, n, surface_p, J, active, a, J_n);
+        return nb::make_tuple(depth, bias);
+      },
+      nb::arg("p"), nb::arg("n"), nb::arg("surface_p"), nb::arg("J"), nb::arg("active"),
+      nb::arg("a"), nb::arg("J_n").noconvert(),
+      "(depth, J̇_Δ q̇) of the tool point p along the normal n, and J_Δ into J_n.");
   m.def(
       "clik_rows",
       [](const k::StridedMatrix& J, const k::Vec6& bias, const k::Vec6& x, const k::Vec6& xd,

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <utility>
 
 #include "xzx.hpp"
 
@@ -50,6 +51,19 @@ inline void tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J,
   out.x.head<3>() = Rf * (p - frame_p);
   out.x.tail<3>() = phi;
   out.xd = out.J * qd;
+}
+
+// The tool point along the surface normal n (x of the surface frame, 4.7 and 5.13): its
+// penetration n·(p − p_s) [m], J_Δ = nᵀ J_v over the active joints (into J_n) and
+// J̇_Δ q̇ = n·a_v. Returns (depth, J̇_Δ q̇).
+inline std::pair<double, double> normal_kinematics(const Vec3& p, const Vec3& n,
+                                                   const Vec3& surface_p,
+                                                   const StridedMatrix& J,
+                                                   const Indices& active, const Vec6& a,
+                                                   Eigen::Ref<Eigen::VectorXd> J_n) {
+  for (Eigen::Index k = 0; k < active.size(); ++k)
+    J_n[k] = n.dot(J.col(active[k]).head<3>());
+  return {n.dot(p - surface_p), n.dot(a.head<3>())};
 }
 
 }  // namespace forcectl::kernels

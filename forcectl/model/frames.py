@@ -70,8 +70,8 @@ class NormalKinematics:
 
 def normal_kinematics(arm: ArmKinematics, active: Vector, surface: FramePose) -> NormalKinematics:
     """The tool point (the contact point, M = I by 5.11) along the surface normal."""
-    p = arm.position
-    n = surface.rotation[:, 0]
-    J = arm.J[:3, active]
-    a = arm.bias[:3]
-    return NormalKinematics(depth=float(n @ (p - surface.position)), J=n @ J, bias=float(n @ a))
+    J_n = np.empty(len(active))  # compiled: numpy's four products cost 7 µs
+    depth, bias = _kernels.normal_kinematics(
+        arm.position, surface.rotation[:, 0], surface.position, arm.J, active, arm.bias, J_n
+    )
+    return NormalKinematics(depth=depth, J=J_n, bias=bias)

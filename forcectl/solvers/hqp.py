@@ -17,12 +17,20 @@ warm start changes the time, never the answer.
 
 from __future__ import annotations
 
+import functools
 import time
 
 import numpy as np
 
 from forcectl.solvers._lexqp import LexQP
 from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStats, SolveStatus, Vector
+
+
+@functools.lru_cache(maxsize=64)
+def _stats(levels_solved: int) -> SolveStats:
+    """The solve's stats, one (immutable) object per count: a new ``SolveStats`` of ten
+    fields costs 2.5 µs, a tenth of this backend's overhead per solve."""
+    return SolveStats(levels_solved=levels_solved)
 
 
 class StrictHQP:
@@ -42,7 +50,7 @@ class StrictHQP:
         ends = problem.level_ends
         x = np.zeros(A.shape[1])
         code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x)
-        stats = SolveStats(levels_solved=levels_solved)
+        stats = _stats(levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)
         residuals = np.empty(len(ends))  # problem.residuals(x), in the compiled core
