@@ -15,6 +15,7 @@ from mcap.records import Channel, Message, Metadata
 from mcap.stream_reader import StreamReader
 
 from forcectl.errors import ForcectlError
+from forcectl.recording.chunks import payloads
 from forcectl.recording.problems import decode_problem
 from forcectl.recording.schemas import TOPICS
 from forcectl.solvers import HierarchicalProblem
@@ -103,16 +104,25 @@ def _read_indexed(path: Path) -> RunLog:
     """A finished log, through its summary and index."""
     messages = _empty()
     metadata: dict[str, dict[str, str]] = {}
-    payloads: dict[str, list[bytes]] = {}
     with path.open("rb") as f:
         reader = make_reader(f)
-        for _schema, channel, message in reader.iter_messages(log_time_order=False):
-            if channel.message_encoding == "json":
-                payloads.setdefault(channel.topic, []).append(message.data)
+        summary = reader.get_summary()
+        if summary is None:
+            raise McapError("the log has no summary")
+        json_channels = {
+            cid: channel.topic
+            for cid, channel in summary.channels.items()
+            if channel.message_encoding == "json"
+        }
+        by_channel = payloads(f, summary, set(json_channels))
         # one parse per topic, of its messages as one JSON array (a third of the time of
         # one parse per message)
-        for topic, data in payloads.items():
-            messages[topic] = orjson.loads(b"[" + b",".join(data) + b"]")
+        for cid, data in by_channel.items():
+            if data:
+                topic = json_channels[cid]
+                messages[topic] = messages.get(topic, []) + orjson.loads(
+                    b"[" + b",".join(data) + b"]"
+                )
         f.seek(0)
         reader = make_reader(f)
         for record in reader.iter_metadata():

@@ -4,8 +4,9 @@ standard ROS 2 ``/joint_states`` channel (CDR).
 The file is written by Foxglove's own SDK (``foxglove-sdk``: the Rust ``mcap`` crate behind
 a Python binding, no further dependencies): about 1.3 µs a message against 5 µs for the
 pure-Python ``mcap`` writer, which the recording of every 4 ms cycle (six messages) felt.
-Reading stays with the ``mcap`` package (``forcectl.recording.reader``); both follow the
-same specification, and the tests read every log back with it.
+Reading uses the ``mcap`` package for the summary, the index and the chunks, and splits
+the chunks' message records itself (``forcectl.recording.chunks``); both follow the same
+specification, and the tests read logs back with the package's own iterator too.
 
 Messages are encoded with orjson: the five JSON messages of a cycle take 2.4 µs instead of
 the standard library's 43 µs (measured on this 2-core machine). JSON has no NaN or

@@ -1,0 +1,70 @@
+"""The payloads of a finished MCAP log, channel by channel, read chunk by chunk.
+
+The ``mcap`` package reads the summary (channels, chunk index), finds each chunk and
+decompresses it (checking its CRC); the message records inside a decompressed chunk are
+then split here with ``struct``, without one Python object per record. On a 70 s run
+(about 105,000 messages) that takes the log's reading from 1.7 s to a fraction of it,
+most of the old time being the per-record objects of the package's own iterator.
+
+The record layout is MCAP's (https://mcap.dev/spec): each record is an opcode (1 byte)
+and a length (8 bytes, little-endian); a Message record (opcode 0x05) is the channel id
+(2), the sequence (4), the log and publish times (8 + 8) and then the payload.
+"""
+
+from __future__ import annotations
+
+import struct
+from typing import BinaryIO
+
+from mcap.data_stream import ReadDataStream
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
+from mcap.records import Chunk
+from mcap.stream_reader import get_chunk_data_stream
+from mcap.summary import Summary
+
+_MESSAGE = 0x05
+_CHUNK = 0x06
+_RECORD = struct.Struct("<BQ")
+_CHANNEL_ID = struct.Struct("<H")
+_MESSAGE_HEADER = 2 + 4 + 8 + 8
+
+
+def payloads(f: BinaryIO, summary: Summary, channel_ids: set[int]) -> dict[int, list[bytes]]:
+    """Every message payload of the channels ``channel_ids``, in file order per channel
+    (the order each channel's messages were written in)."""
+    out: dict[int, list[bytes]] = {cid: [] for cid in channel_ids}
+    if not summary.chunk_indexes:  # messages outside chunks (not a forcectl writer's)
+        f.seek(0)
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            if channel.id in out:
+                out[channel.id].append(message.data)
+        return out
+    for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+        f.seek(index.chunk_start_offset)
+        opcode, _ = _RECORD.unpack(f.read(_RECORD.size))
+        if opcode != _CHUNK:
+            raise McapError(f"no chunk at offset {index.chunk_start_offset} (opcode {opcode})")
+        chunk = Chunk.read(ReadDataStream(f))
+        stream, size = get_chunk_data_stream(chunk, validate_crc=True)
+        _split(stream.read(size), out)
+    return out
+
+
+def _split(data: bytes, out: dict[int, list[bytes]]) -> None:
+    """The message records of one decompressed chunk into ``out`` (other records, and
+    channels not in ``out``, are skipped)."""
+    view = memoryview(data)
+    end, at = len(data), 0
+    unpack_record, unpack_channel = _RECORD.unpack_from, _CHANNEL_ID.unpack_from
+    while at < end:
+        opcode, length = unpack_record(data, at)
+        at += _RECORD.size
+        if opcode == _MESSAGE:
+            (channel,) = unpack_channel(data, at)
+            sink = out.get(channel)
+            if sink is not None:
+                sink.append(view[at + _MESSAGE_HEADER : at + length].tobytes())
+        at += length
+    if at != end:
+        raise McapError(f"a chunk's last record runs {at - end} bytes past its end")
