@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from forcectl.api import load
 from forcectl.constraints import CONSTRAINTS, Needs
 from forcectl.errors import SpecError
 from forcectl.spec.task import TaskSpec
+from tests.constraints.ctxhelp import random_context
 from tests.locations import TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
@@ -101,3 +103,26 @@ def test_a_force_reference_outside_higher_bounds_is_warned_about() -> None:
     line = line_of(WIPE, "[force: {reference: 3")
     assert warning.startswith(f"{WIPE}:{line}: phase 'wipe'")
     assert "outside the bounds 1..5 N" in warning
+
+
+def test_a_cycles_block_is_each_constraints_rows_and_outlives_the_next_cycle() -> None:
+    """``Stack.problem`` writes every constraint in place into one block: level by level
+    the rows equal each constraint's ``rows`` alone (its own zeroed arrays), and a problem
+    keeps its values when the next cycle writes the block again."""
+    wipe = phase(load(WIPE), "wipe")
+    rng = np.random.default_rng(5)
+    first_ctx, second_ctx = random_context(rng), random_context(rng)
+    first = wipe.stack.problem(first_ctx)
+    kept = [array.copy() for array in first.stacked()[:3]]
+    second = wipe.stack.problem(second_ctx)
+    for array, before in zip(first.stacked()[:3], kept, strict=True):
+        np.testing.assert_array_equal(array, before)
+    assert not np.array_equal(first.stacked()[0], second.stacked()[0])
+    for problem, ctx in ((first, first_ctx), (second, second_ctx)):
+        assert len(problem.levels) == len(wipe.stack.levels)
+        for level, compiled in zip(problem.levels, wipe.stack.levels, strict=True):
+            alone = [c.rows(ctx) for c in compiled.constraints]
+            np.testing.assert_array_equal(level.A, np.vstack([r.A for r in alone]))
+            np.testing.assert_array_equal(level.lower, np.concatenate([r.lower for r in alone]))
+            np.testing.assert_array_equal(level.upper, np.concatenate([r.upper for r in alone]))
+            assert level.name == compiled.name

@@ -1,0 +1,116 @@
+"""The cycle's compiled kernels (``forcectl._kernels``) at their edges: shapes that do not
+match are refused with a ValueError (never a crash inside compiled code), and arrays of
+any layout are read as numpy means them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from forcectl import _kernels
+from forcectl.model.frames import FramePose, tool_state
+from forcectl.model.kinematics import ArmKinematics
+
+rng = np.random.default_rng(2)
+R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    return np.empty(6), np.empty(6), np.empty((6, n)), np.empty(6), np.empty((3, 3))
+
+
+def test_tool_state_refuses_a_joint_that_is_not_a_column() -> None:
+    J = rng.normal(size=(6, 7))
+    with pytest.raises(ValueError, match="not a column"):
+        _kernels.tool_state(
+            np.zeros(3), R, J, np.array([0, 9]), np.zeros(6), np.zeros(3), np.eye(3),
+            np.zeros(2), *_outputs(2),
+        )  # fmt: skip
+    with pytest.raises(ValueError, match="one value"):
+        _kernels.tool_state(
+            np.zeros(3), R, J, np.array([0, 1]), np.zeros(6), np.zeros(3), np.eye(3),
+            np.zeros(3), *_outputs(2),
+        )  # fmt: skip
+
+
+def test_tool_state_reads_any_layout_of_the_jacobian() -> None:
+    """A Fortran-ordered J, a strided velocity vector and a column subset give the same
+    state as contiguous copies."""
+    J = np.asfortranarray(rng.normal(size=(6, 14)))
+    qd_all = rng.normal(size=14)
+    active = np.array([7, 8, 9, 10, 11, 12, 13])
+    frame = FramePose(rng.normal(size=3), np.linalg.qr(rng.normal(size=(3, 3)))[0])
+    arm = ArmKinematics(rng.normal(size=3), R, J, rng.normal(size=6))
+    strided = tool_state(arm, active, frame, qd_all[7:])
+    plain = tool_state(
+        ArmKinematics(arm.position, R.copy(), np.ascontiguousarray(J), arm.bias.copy()),
+        active,
+        frame,
+        qd_all[7:].copy(),
+    )
+    for a, b in zip(
+        (strided.x, strided.xd, strided.J, strided.bias, strided.rotation),
+        (plain.x, plain.xd, plain.J, plain.bias, plain.rotation),
+        strict=True,
+    ):
+        np.testing.assert_array_equal(a, b)
+    # the columns are those named, in that order (the Jacobian's columns are the joints')
+    np.testing.assert_allclose(strided.J[:3], frame.rotation.T @ J[:3, active], atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: _kernels.braking_bounds(
+            np.zeros(3),
+            np.zeros(3),
+            -np.ones(3),
+            np.ones(3),
+            np.ones(3),
+            np.ones(2),
+            0.004,
+            np.empty(3),
+            np.empty(3),
+        ),
+        lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 3)), 0.01, np.empty(3)),
+        lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.0, np.empty(3)),
+        lambda: _kernels.external_wrench(np.zeros((6, 7)), np.zeros(6), 0.01, np.empty(6)),
+        lambda: _kernels.clik_rows(
+            np.zeros((6, 7)),
+            np.zeros(6),
+            np.zeros(6),
+            np.zeros(6),
+            np.zeros(3),
+            np.zeros(3),
+            np.zeros(3),
+            0.0,
+            np.zeros(3),
+            1.0,
+            1.0,
+            0.0,
+            np.array([0, 6]),
+            np.zeros((2, 8)),
+            np.zeros(2),
+        ),
+        lambda: _kernels.normal_kinematics(
+            np.zeros(3),
+            np.zeros(3),
+            np.zeros(3),
+            np.zeros((6, 7)),
+            np.array([0, 1]),
+            np.zeros(6),
+            np.empty(3),
+        ),
+    ],
+    ids=["braking", "friction-shape", "friction-band", "wrench", "clik-row", "normal"],
+)
+def test_mismatched_input_is_a_value_error(call) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(ValueError):
+        call()
+
+
+def test_outputs_must_be_float64_arrays_of_their_own_shape() -> None:
+    """The kernels write into the caller's arrays: one it cannot write in place (another
+    dtype) is refused rather than silently converted into a copy nobody reads."""
+    with pytest.raises(TypeError):
+        _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.01, np.empty(3, np.float32))
