@@ -53,7 +53,7 @@ class Stack:
     """Levels of constraints, highest priority first."""
 
     levels: list[CompiledLevel]
-    _layout: _Layout | None = field(default=None, init=False, repr=False)
+    _layout: _Layout | None = field(default=None, init=False, repr=False, compare=False)
 
     def problem(self, ctx: CycleContext) -> HierarchicalProblem:
         """This cycle's rows, every level's stacked in one block (checked once).
