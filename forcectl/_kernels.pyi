@@ -56,3 +56,14 @@ def braking_bounds(
 ) -> None: ...
 def friction_torque(qd: _F, theta: _F, band: float, out: _F) -> None: ...
 def external_wrench(J: _F, r: _F, sigma_min: float, f: _F) -> None: ...
+def joint_state_cdr(
+    layout: bytes,
+    sec: int,
+    nanosec: int,
+    position_at: int,
+    position: _F,
+    velocity_at: int,
+    velocity: _F,
+    effort_at: int,
+    effort: _F | None,
+) -> bytes: ...

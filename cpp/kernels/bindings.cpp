@@ -2,6 +2,14 @@
 // arithmetic on 3- to 14-element arrays that costs about 1 µs a numpy call in Python.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
+#include <nanobind/stl/optional.h>
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <string>
+
+#include <algorithm>
 
 #include "braking.hpp"
 #include "clik.hpp"
@@ -19,13 +27,32 @@ void check(bool ok, const char* what) {
   if (!ok) throw nb::value_error(what);
 }
 
+bool little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+// values as little-endian float64 into buf at offset (CDR_LE, as the layout's header says)
+void put_doubles(std::string& buf, std::int64_t offset, const k::StridedVector& values) {
+  const bool swap = !little_endian();
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    unsigned char bytes[8];
+    const double v = values[i];
+    std::memcpy(bytes, &v, 8);
+    if (swap) std::reverse(bytes, bytes + 8);
+    std::memcpy(&buf[offset + 8 * i], bytes, 8);
+  }
+}
+
 }  // namespace
 
 NB_MODULE(_kernels, m) {
   m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15) "
             "and along the surface normal (4.7), "
             "the closed-loop IK rows (4.55-4.56), the joint limits' braking bounds (4.43-4.48), "
-            "joint friction (6.11) and the observer's damped wrench (6.10).";
+            "joint friction (6.11), the observer's damped wrench (6.10) and the CDR joint state.";
   m.def(
       "tool_state",
       [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
@@ -125,4 +152,33 @@ NB_MODULE(_kernels, m) {
       },
       nb::arg("J"), nb::arg("r"), nb::arg("sigma_min"), nb::arg("f").noconvert(),
       "The damped least-squares f with J^T f = r (6.10) into f.");
+  m.def(
+      "joint_state_cdr",
+      [](nb::bytes layout, std::int32_t sec, std::uint32_t nanosec, std::int64_t position_at,
+         const k::StridedVector& position, std::int64_t velocity_at,
+         const k::StridedVector& velocity, std::int64_t effort_at,
+         std::optional<k::StridedVector> effort) {
+        std::string buf(layout.c_str(), layout.size());
+        const auto fits = [&](std::int64_t at, Eigen::Index n) {
+          return at >= 0 && at + 8 * static_cast<std::int64_t>(n) <= static_cast<std::int64_t>(buf.size());
+        };
+        check(buf.size() >= 12 && fits(position_at, position.size()) &&
+                  fits(velocity_at, velocity.size()) && (!effort || fits(effort_at, effort->size())),
+              "joint_state_cdr: an array does not fit the layout");
+        unsigned char stamp[8];
+        for (int b = 0; b < 4; ++b) {
+          stamp[b] = static_cast<unsigned char>(static_cast<std::uint32_t>(sec) >> (8 * b));
+          stamp[4 + b] = static_cast<unsigned char>(nanosec >> (8 * b));
+        }
+        std::memcpy(&buf[4], stamp, 8);  // the header's stamp, after the encapsulation
+        put_doubles(buf, position_at, position);
+        put_doubles(buf, velocity_at, velocity);
+        if (effort) put_doubles(buf, effort_at, *effort);
+        return nb::bytes(buf.data(), buf.size());
+      },
+      nb::arg("layout"), nb::arg("sec"), nb::arg("nanosec"), nb::arg("position_at"),
+      nb::arg("position"), nb::arg("velocity_at"), nb::arg("velocity"), nb::arg("effort_at"),
+      nb::arg("effort").none(),
+      "A CDR sensor_msgs/msg/JointState: the layout's bytes with the stamp and the three "
+      "arrays' doubles written at their offsets (effort None: left as the layout has it).");
 }

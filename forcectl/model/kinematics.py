@@ -42,6 +42,7 @@ class Kinematics:
         self._generation = model.generation
         self._poses: dict[str, tuple[Vector, Matrix]] = {}
         self._arms: dict[str, ArmKinematics] = {}
+        self._jacobians: dict[str, Matrix] = {}
 
     def _current(self) -> RobotModel:
         if self.model.generation != self._generation:
@@ -55,13 +56,19 @@ class Kinematics:
             pose = self._poses[name] = self._current().tool_pose(name)
         return pose
 
+    def jacobian(self, name: str) -> Matrix:
+        """The arm's tool Jacobian (6 × n, world-aligned), without its J̇q̇."""
+        J = self._jacobians.get(name)
+        if J is None:
+            J = self._jacobians[name] = self._current().tool_jacobian(name)
+        return J
+
     def arm(self, name: str) -> ArmKinematics:
         """The arm's tool pose, Jacobian and J̇q̇."""
         arm = self._arms.get(name)
         if arm is None:
-            model = self._current()
             position, rotation = self.pose(name)
-            arm = self._arms[name] = ArmKinematics(
-                position, rotation, model.tool_jacobian(name), model.tool_bias_acceleration(name)
-            )
+            J = self.jacobian(name)
+            bias = self._current().tool_bias_acceleration(name)
+            arm = self._arms[name] = ArmKinematics(position, rotation, J, bias)
         return arm

@@ -45,10 +45,10 @@ def offset_frame(
     return ArmKinematics(frame.position + arm, frame.rotation @ rotation, J, bias)
 
 
-def point_jacobian(frame: ArmKinematics, point: Vector) -> Matrix:
-    """3 × n: the velocity of the world point ``point`` [m] moving with ``frame``'s body,
-    ``v + ω × (p − p_frame)``."""
-    return np.asarray(frame.J[:3] - skew(point - frame.position) @ frame.J[3:])
+def point_jacobian(position: Vector, J: Matrix, point: Vector) -> Matrix:
+    """3 × n: the velocity of the world point ``point`` [m] moving with the body of the
+    frame at ``position`` whose Jacobian is ``J``: ``v + ω × (p − p_frame)``."""
+    return np.asarray(J[:3] - skew(point - position) @ J[3:])
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 from mcap.reader import make_reader
 
+from forcectl import _kernels
 from forcectl.errors import ForcectlError
 from forcectl.types import Matrix, Vector
 
@@ -66,17 +67,20 @@ def encode_joint_state(
     effort: Vector | None,
     frame_id: str = "",
 ) -> bytes:
-    """CDR bytes of a ``sensor_msgs/msg/JointState`` stamped ``t`` [s]."""
-    arrays = (position, velocity, effort)
-    sizes = tuple(0 if a is None else len(a) for a in arrays)
-    template, offsets = _layout(frame_id, names, sizes)
-    buf = bytearray(template)
-    ns = round(t * 1e9)
-    struct.pack_into("<iI", buf, 4, ns // 1_000_000_000, ns % 1_000_000_000)
-    for offset, size, values in zip(offsets, sizes, arrays, strict=True):
-        if size:
-            buf[offset : offset + 8 * size] = np.asarray(values, dtype="<f8").tobytes()
-    return bytes(buf)
+    """CDR bytes of a ``sensor_msgs/msg/JointState`` stamped ``t`` [s]: the layout cached
+    for the names and sizes, its stamp and doubles filled in by a compiled kernel (one call;
+    in Python the bytearray, the stamp and three ``tobytes`` took 17 µs a cycle)."""
+    sizes = (len(position), len(velocity), 0 if effort is None else len(effort))
+    template, (p_at, v_at, e_at) = _layout(frame_id, names, sizes)
+    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
+    return _kernels.joint_state_cdr(
+        template, sec, nanosec, p_at, _floats(position), v_at, _floats(velocity), e_at,
+        None if effort is None else _floats(effort),
+    )  # fmt: skip
+
+
+def _floats(values: Vector) -> Vector:
+    return np.asarray(values, dtype=float)
 
 
 _LAYOUTS: dict[tuple[str, tuple[str, ...], tuple[int, ...]], tuple[bytes, tuple[int, ...]]] = {}

@@ -49,7 +49,8 @@ def contact_jacobian(kin: Kinematics, tool: ArmKinematics, holder: str | None) -
     arms, ``τ_ext = J_cᵀ f``: the arm that holds the surface feels −f there."""
     if holder is None:
         return tool.J[:3]
-    return tool.J[:3] - point_jacobian(kin.arm(holder), tool.position)
+    # the holder's Jacobian alone: its J̇q̇ (kin.arm) is not needed here
+    return tool.J[:3] - point_jacobian(kin.pose(holder)[0], kin.jacobian(holder), tool.position)
 
 
 def joint_dynamics(
