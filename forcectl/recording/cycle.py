@@ -148,7 +148,9 @@ class CycleRecorder:
                 "phase": phase,
                 "status": solution.status.value,
                 "levels": list(levels),
-                "residuals": np.where(np.isfinite(residuals), residuals, -1.0),
+                "residuals": residuals
+                if np.isfinite(residuals).all()
+                else np.where(np.isfinite(residuals), residuals, -1.0),
                 "model_time": t_model,
                 "constraints_time": t_constraints,
                 "solve_time": t_solve,

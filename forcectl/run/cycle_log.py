@@ -4,6 +4,8 @@ and the solver's figures (channels in ``forcectl.recording.schemas``)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from forcectl.constraints import CycleContext
@@ -24,7 +26,7 @@ def path_error(run: PhaseRun, tool: ToolState, s: float) -> float | None:
     if not run.tracked_rows.size:
         return None
     err = (run.path.g(s) - tool.x[:3])[run.tracked_rows]
-    return float(np.linalg.norm(err))
+    return math.sqrt(float(err @ err))  # numpy's norm takes three times as long
 
 
 class CycleLog:
