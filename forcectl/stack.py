@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from forcectl._kernels import RowProgram
 from forcectl.constraints import (
     CONSTRAINTS,
     PHASE_PROVIDES,
@@ -24,6 +25,7 @@ from forcectl.constraints import (
     RowBlock,
     SpecProblem,
 )
+from forcectl.constraints.compiled import CompiledRows, load_inputs
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import SensingSetup, load_sensing
 from forcectl.model.ik import aligned_rotation, solve_tool_pose
@@ -63,6 +65,9 @@ class Stack:
         layout = self._layout
         if layout is None or layout.n_u != ctx.n_u:
             layout = self._layout = _Layout.of(self.levels, ctx)
+        if len(layout.program):  # the compiled constraints, in one call
+            load_inputs(layout.program, ctx)
+            layout.program.run(layout.A, layout.lower, layout.upper)
         for constraint, out in layout.blocks:
             constraint.write(ctx, out)
         return HierarchicalProblem.from_stacked(
@@ -76,12 +81,14 @@ class Stack:
 
 @dataclass(frozen=True)
 class _Layout:
-    """A phase's block of rows over ``u`` and each constraint's rows in it (its views)."""
+    """A phase's block of rows over ``u``: the compiled constraints' program, and the other
+    constraints' rows in it (their views)."""
 
     n_u: int
     A: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    program: RowProgram
     blocks: tuple[tuple[Constraint, RowBlock], ...]
     ends: tuple[int, ...]
 
@@ -90,14 +97,18 @@ class _Layout:
         counts = [[c.row_count(ctx) for c in level.constraints] for level in levels]
         m = sum(map(sum, counts))
         A, lower, upper = np.zeros((m, ctx.n_u)), np.empty(m), np.empty(m)
+        program = RowProgram()
         blocks, ends, end = [], [], 0
         for level, level_counts in zip(levels, counts, strict=True):
             for constraint, rows in zip(level.constraints, level_counts, strict=True):
-                view = slice(end, end + rows)
-                blocks.append((constraint, RowBlock(A[view], lower[view], upper[view])))
+                if isinstance(constraint, CompiledRows):
+                    constraint.add_to(program, end, ctx)
+                else:
+                    view = slice(end, end + rows)
+                    blocks.append((constraint, RowBlock(A[view], lower[view], upper[view])))
                 end += rows
             ends.append(end)
-        return cls(ctx.n_u, A, lower, upper, tuple(blocks), tuple(ends))
+        return cls(ctx.n_u, A, lower, upper, program, tuple(blocks), tuple(ends))
 
 
 @dataclass

@@ -14,6 +14,7 @@
 #include "braking.hpp"
 #include "clik.hpp"
 #include "estimation.hpp"
+#include "program.hpp"
 #include "tool_state.hpp"
 
 namespace nb = nanobind;
@@ -91,25 +92,6 @@ NB_MODULE(_kernels, m) {
       nb::arg("a"), nb::arg("J_n").noconvert(),
       "(depth, J̇_Δ q̇) of the tool point p along the normal n, and J_Δ into J_n.");
   m.def(
-      "clik_rows",
-      [](const k::StridedMatrix& J, const k::Vec6& bias, const k::Vec6& x, const k::Vec6& xd,
-         const k::Vec3& g, const k::Vec3& G, const k::Vec3& dG, double sd, const k::Vec3& phi_ref,
-         double kp, double kd, double depth, const k::Indices& rows, k::RowBlock A,
-         k::Bounds b) {
-        check(J.rows() == 6, "clik_rows: J must have 6 rows");
-        check(A.rows() == rows.size() && b.size() == rows.size() && A.cols() == J.cols() + 1,
-              "clik_rows: A must be rows x (J's columns + 1) and b one value a row");
-        for (Eigen::Index r = 0; r < rows.size(); ++r)
-          check(rows[r] >= 0 && rows[r] < 6, "clik_rows: a row is not among 0..5");
-        k::clik_rows({J, bias, x, xd}, k::PathPoint{g, G, dG, sd}, phi_ref, kp, kd, depth, rows,
-                     A, b);
-      },
-      nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"), nb::arg("g"), nb::arg("G"),
-      nb::arg("dG"), nb::arg("sd"), nb::arg("phi_ref"), nb::arg("kp"), nb::arg("kd"),
-      nb::arg("depth"), nb::arg("rows"), nb::arg("A").noconvert(), nb::arg("b").noconvert(),
-      "The CLIK's chosen rows of the tool state (J_A, J̇_A q̇, x, ẋ) on the path point "
-      "(g, G, dG at s; ṡ) into A (in place: rows x active joints + 1) and b.");
-  m.def(
       "braking_bounds",
       [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,
          const k::StridedVector& upper, const k::StridedVector& v_max,
@@ -181,4 +163,85 @@ NB_MODULE(_kernels, m) {
       nb::arg("effort").none(),
       "A CDR sensor_msgs/msg/JointState: the layout's bytes with the stamp and the three "
       "arrays' doubles written at their offsets (effort None: left as the layout has it).");
+  using P = k::RowProgram;
+  using K = P::Kind;
+  nb::class_<P>(m, "RowProgram",
+                "A phase's compiled constraints: each entry writes one constraint's rows at "
+                "its place in the stacked block; set the cycle's inputs, then run.")
+      .def(nb::init<>())
+      .def("__len__", &P::size)
+      .def("add_joint_limits", [](P& p, Eigen::Index row, Eigen::Index n) {
+        p.add(K::kJointLimits, row, n, nullptr, 0);
+      }, nb::arg("row"), nb::arg("n"))
+      .def("add_min_joint_velocity", [](P& p, Eigen::Index row, Eigen::Index n) {
+        p.add(K::kVelocity, row, n, nullptr, 0);
+      }, nb::arg("row"), nb::arg("n"))
+      .def("add_joint_tracking", [](P& p, Eigen::Index row, Eigen::Index n, double wp, double wv) {
+        const double params[] = {wp, wv};
+        p.add(K::kJointTracking, row, 2 * n, params, 2);
+      }, nb::arg("row"), nb::arg("n"), nb::arg("wp"), nb::arg("wv"))
+      .def("add_path_tracking", [](P& p, Eigen::Index row, double wp, double wv) {
+        const double params[] = {wp, wv};
+        p.add(K::kPathTracking, row, 2, params, 2);
+      }, nb::arg("row"), nb::arg("wp"), nb::arg("wv"))
+      .def("add_path_limits", [](P& p, Eigen::Index row, double sd_max, double sdd_max) {
+        const double params[] = {sd_max, sdd_max};
+        p.add(K::kPathLimits, row, 1, params, 2);
+      }, nb::arg("row"), nb::arg("sd_max"), nb::arg("sdd_max"))
+      .def("add_force", [](P& p, Eigen::Index row, double K_est, double d1, double d2,
+                           double f_lo, double f_hi) {
+        const double params[] = {K_est, d1, d2, f_lo, f_hi};
+        p.add(K::kForce, row, 1, params, 5);
+      }, nb::arg("row"), nb::arg("stiffness"), nb::arg("delta1"), nb::arg("delta2"),
+         nb::arg("lower"), nb::arg("upper"))
+      .def("add_clik", [](P& p, Eigen::Index row, const k::Indices& index, double kp, double kd,
+                          double depth) {
+        for (Eigen::Index i = 0; i < index.size(); ++i)
+          check(index[i] >= 0 && index[i] < 6, "add_clik: a row is not among 0..5");
+        const double params[] = {kp, kd, depth};
+        p.add(K::kClik, row, index.size(), params, 3, index);
+      }, nb::arg("row"), nb::arg("index"), nb::arg("kp"), nb::arg("kd"), nb::arg("depth"))
+      .def("set_joints", [](P& p, double Ts, const Vector& q, const Vector& qd,
+                            const Vector& q_lower, const Vector& q_upper, const Vector& qd_max,
+                            const Vector& qdd_max) {
+        const auto n = q.size();
+        check(qd.size() == n && q_lower.size() == n && q_upper.size() == n &&
+                  qd_max.size() == n && qdd_max.size() == n,
+              "set_joints: every joint array needs one value per active joint");
+        k::Inputs& in = p.inputs();
+        in.Ts = Ts, in.q = q, in.qd = qd, in.q_lower = q_lower, in.q_upper = q_upper;
+        in.qd_max = qd_max, in.qdd_max = qdd_max, in.has_joints = true;
+      }, nb::arg("Ts"), nb::arg("q"), nb::arg("qd"), nb::arg("q_lower"), nb::arg("q_upper"),
+         nb::arg("qd_max"), nb::arg("qdd_max"))
+      .def("set_path", [](P& p, double s, double sd, double s_ref, double sd_ref,
+                          const k::Vec3& g, const k::Vec3& G, const k::Vec3& dG,
+                          const k::Vec3& phi_ref) {
+        k::Inputs& in = p.inputs();
+        in.s = s, in.sd = sd, in.s_ref = s_ref, in.sd_ref = sd_ref;
+        in.g = g, in.G = G, in.dG = dG, in.phi_ref = phi_ref, in.has_path = true;
+      }, nb::arg("s"), nb::arg("sd"), nb::arg("s_ref"), nb::arg("sd_ref"), nb::arg("g"),
+         nb::arg("G"), nb::arg("dG"), nb::arg("phi_ref"))
+      .def("set_tool", [](P& p, const k::StridedMatrix& J, const k::Vec6& bias,
+                          const k::Vec6& x, const k::Vec6& xd) {
+        check(J.rows() == 6, "set_tool: J must have 6 rows");
+        k::Inputs& in = p.inputs();
+        in.J = J, in.bias = bias, in.x = x, in.xd = xd, in.has_tool = true;
+      }, nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"))
+      .def("set_normal", [](P& p, const Vector& J_n, double bias, double force) {
+        k::Inputs& in = p.inputs();
+        in.J_n = J_n, in.normal_bias = bias, in.force = force, in.has_normal = true;
+      }, nb::arg("J_n"), nb::arg("bias"), nb::arg("force"))
+      .def("set_target", [](P& p, const Vector& q_ref, const Vector& qd_ref) {
+        check(q_ref.size() == qd_ref.size(), "set_target: q_ref and qd_ref differ in length");
+        k::Inputs& in = p.inputs();
+        in.q_ref = q_ref, in.qd_ref = qd_ref, in.has_target = true;
+      }, nb::arg("q_ref"), nb::arg("qd_ref"))
+      .def("run", [](const P& p, k::RowsOut A, k::BoundsOut lower, k::BoundsOut upper) {
+        try {
+          p.run(A, lower, upper);
+        } catch (const std::invalid_argument& e) {
+          throw nb::value_error(e.what());
+        }
+      }, nb::arg("A").noconvert(), nb::arg("lower").noconvert(), nb::arg("upper").noconvert(),
+         "Every entry's rows into A, lower, upper (in place).");
 }

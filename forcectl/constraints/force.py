@@ -7,19 +7,19 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import model_validator
 
+from forcectl._kernels import RowProgram
 from forcectl.analysis.stability import force_loop_poles, loop_poles
 from forcectl.constraints.base import (
     CompileEnv,
-    Constraint,
     ConstraintSpec,
     ContextError,
     CycleContext,
     ForceTarget,
     Needs,
-    RowBlock,
     SpecProblem,
     register,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.spec.base import Finite, Positive
 
 
@@ -85,7 +85,7 @@ def check_force_loop(delta1: float, delta2: float, K: float, K_amb: float, Ts: f
         )
 
 
-class ForceRow(Constraint):
+class ForceRow(CompiledRows):
     """Shared maths of (4.16): ``δ2 δ1 K J_Δ qdd = f* − f_mis − K (δ2 J_Δ + δ2 δ1 J̇_Δ + δ1 J_Δ) q̇``.
 
     ``K`` [N/m] is the *estimated* stiffness, independent of the true K_amb of the scene;
@@ -117,17 +117,12 @@ class ForceRow(Constraint):
     def row_count(self, ctx: CycleContext) -> int:
         return 1
 
-    def _row(self, ctx: CycleContext, out: RowBlock) -> float:
-        """``A`` of (4.18) into ``out``; returns b − f* of (4.19), what the bounds add to the
-        force they ask for."""
-        normal = ctx.normal
-        if normal is None:
+    def _add(self, program: RowProgram, row: int, ctx: CycleContext, lo: float, hi: float) -> None:
+        """The row of (4.16–4.19) asking ``lo <= f <= hi``; J̇_Δ q̇ is the normal's bias
+        acceleration (frame still, 4.7)."""
+        if ctx.normal is None:
             raise ContextError(f"{self.name} needs the surface normal kinematics")
-        d1, d2, K = self.delta1, self.delta2, self.stiffness
-        out.A[0, : ctx.n_joints] = (d2 * d1 * K) * normal.J  # (4.18)
-        Jqd = float(normal.J @ ctx.qd)
-        # J̇_Δ q̇ is the normal bias acceleration (frame still, 4.7)
-        return -ctx.force - K * (d2 * Jqd + d2 * d1 * normal.bias + d1 * Jqd)  # (4.19)
+        program.add_force(row, self.stiffness, self.delta1, self.delta2, lo, hi)
 
 
 @register
@@ -147,8 +142,8 @@ class ForceReference(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
         return cls(spec.reference, *cls.loop_parameters(spec, env))
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        out.lower[0] = out.upper[0] = self.reference + self._row(ctx, out)
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        self._add(program, row, ctx, self.reference, self.reference)
 
     def describe(self) -> str:
         return f"force({self.reference:g} N)"
@@ -179,10 +174,8 @@ class ForceBounds(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceBounds:
         return cls(spec.lower, spec.upper, *cls.loop_parameters(spec, env))
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        offset = self._row(ctx, out)
-        out.lower[0] = self.lower + offset
-        out.upper[0] = self.upper + offset
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        self._add(program, row, ctx, self.lower, self.upper)
 
     def describe(self) -> str:
         return f"force_bounds({self.lower:g}..{self.upper:g} N)"

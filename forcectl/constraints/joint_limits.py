@@ -7,14 +7,13 @@ from typing import Literal
 import numpy as np
 
 from forcectl import _kernels
+from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
-    Constraint,
     ConstraintSpec,
     CycleContext,
-    RowBlock,
-    identity,
     register,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.types import Vector
 
 
@@ -50,7 +49,7 @@ class JointLimitsSpec(ConstraintSpec):
 
 
 @register
-class JointLimits(Constraint):
+class JointLimits(CompiledRows):
     """``max_i lb_i <= qdd <= min_i ub_i`` (4.48) for every active joint."""
 
     name = "joint_limits"
@@ -59,9 +58,5 @@ class JointLimits(Constraint):
     def row_count(self, ctx: CycleContext) -> int:
         return ctx.n_joints
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        out.A[:, : ctx.n_joints] = identity(ctx.n_joints)
-        _kernels.braking_bounds(
-            ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max, ctx.Ts,
-            out.lower, out.upper,
-        )  # fmt: skip
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        program.add_joint_limits(row, ctx.n_joints)  # braking_bounds, as rows on q̈

@@ -8,16 +8,15 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from pydantic import field_validator
 
-from forcectl import _kernels
+from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
-    Constraint,
     ConstraintSpec,
     CycleContext,
     Needs,
-    RowBlock,
     register,
     require_path,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.model.euler import wrap_angle
 from forcectl.spec.base import Positive
 from forcectl.types import Vector
@@ -69,7 +68,7 @@ def task_error(x_ref: Vector, x: Vector) -> Vector:
 
 
 @register
-class ClosedLoopIK(Constraint):
+class ClosedLoopIK(CompiledRows):
     """``[J_A  −G] u = Ġṡ − J̇_A q̇ + Kd (G ṡ − J_A q̇) + Kp e`` on the chosen rows (4.55–4.56).
 
     Rows are task-frame axes: x y z (position [m]) and rx ry rz, the XZX Euler angles (5.3).
@@ -96,20 +95,13 @@ class ClosedLoopIK(Constraint):
     def row_count(self, ctx: CycleContext) -> int:
         return len(self.index)
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        path = require_path(ctx, self.name)
-        tool = ctx.tool
-        assert tool is not None
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        require_path(ctx, self.name)
         if ctx.n_paths != 1:
             raise ValueError("ClosedLoopIK needs exactly one path variable")
-        # x_ref = [g(s); Φ_ref], G = [∂g/∂s; 0], Ġṡ = [∂G/∂s ṡ²; 0] (4.49–4.51), compiled
-        # (cpp/kernels/clik.hpp): about 25 numpy calls on 6-vectors in Python
-        curve, s = path.path, path.s
-        _kernels.clik_rows(
-            tool.J, tool.bias, tool.x, tool.xd, curve.g(s), curve.G(s), curve.dG(s), path.sd,
-            path.orientation_ref, self.kp, self.kd, self.depth, self.index, out.A, out.lower,
-        )  # fmt: skip
-        out.upper[:] = out.lower
+        # x_ref = [g(s); Φ_ref], G = [∂g/∂s; 0], Ġṡ = [∂G/∂s ṡ²; 0] (4.49–4.51) and the
+        # rows (4.55–4.56): cpp/kernels/clik.hpp
+        program.add_clik(row, self.index, self.kp, self.kd, self.depth)
 
     def describe(self) -> str:
         return f"{self.name}({','.join(self.row_names)})"

@@ -4,15 +4,15 @@ from __future__ import annotations
 
 from typing import Literal
 
+from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
-    Constraint,
     ConstraintSpec,
     CycleContext,
     Needs,
-    RowBlock,
     register,
     require_path,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.spec.base import Positive
 
 
@@ -27,7 +27,7 @@ class PathLimitsSpec(ConstraintSpec):
 
 
 @register
-class PathLimits(Constraint):
+class PathLimits(CompiledRows):
     """``max(lb, −s̈_max) <= s̈ <= min(ub, s̈_max)`` (4.70); also the path planner's limits."""
 
     name = "path_limits"
@@ -45,17 +45,9 @@ class PathLimits(Constraint):
     def row_count(self, ctx: CycleContext) -> int:
         return 1
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        path = require_path(ctx, self.name)
-        lb3 = -path.sd / ctx.Ts  # (4.67)
-        ub3 = (self.sd_max - path.sd) / ctx.Ts
-        lo = max(lb3, -self.sdd_max)  # (4.70)
-        hi = min(ub3, self.sdd_max)
-        if lo > hi:  # ṡ outside [0, ṡ_max] by more than a cycle: the nearest allowed s̈
-            lo = hi = self.sdd_max if path.sd < 0.0 else -self.sdd_max
-        out.A[0, ctx.n_joints] = 1.0  # s̈ of the first path
-        out.lower[0] = lo
-        out.upper[0] = hi
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        require_path(ctx, self.name)
+        program.add_path_limits(row, self.sd_max, self.sdd_max)  # (4.67–4.70) on s̈
 
     def path_speed_limits(self) -> tuple[float, float]:
         return self.sd_max, self.sdd_max

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
     Constraint,
     ConstraintSpec,
@@ -13,6 +14,7 @@ from forcectl.constraints.base import (
     identity,
     register,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.spec.base import Positive
 
 
@@ -23,15 +25,15 @@ class MinJointVelocitySpec(ConstraintSpec):
 
 
 @register
-class MinJointVelocity(Constraint):
+class MinJointVelocity(CompiledRows):
     name = "min_joint_velocity"
     Spec = MinJointVelocitySpec
 
     def row_count(self, ctx: CycleContext) -> int:
         return ctx.n_joints
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        out.equal(identity(ctx.n_joints, ctx.Ts), -ctx.qd)
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        program.add_min_joint_velocity(row, ctx.n_joints)  # Ts q̈ = −q̇
 
 
 class JointPostureSpec(ConstraintSpec):

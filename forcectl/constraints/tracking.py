@@ -6,21 +6,17 @@ from typing import Literal
 
 import numpy as np
 
+from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
-    Constraint,
     ConstraintSpec,
     ContextError,
     CycleContext,
     Needs,
-    RowBlock,
-    identity,
     register,
     require_path,
 )
+from forcectl.constraints.compiled import CompiledRows
 from forcectl.spec.base import Positive
-
-_ONE = np.ones((1, 1))
-"""The map of the path's s̈ onto itself, for the tracking rows' ``A``."""
 
 
 class JointReferenceSpec(ConstraintSpec):
@@ -43,7 +39,7 @@ class PathTrackingSpec(ConstraintSpec):
     """Qv: weight of the ṡ row, squared (7.14); 1 in the experiments [dimensionless]."""
 
 
-class _Tracking(Constraint):
+class _Tracking(CompiledRows):
     """``√Qv ẋ[k+1] = √Qv ẋ_ref`` and ``√Qp x[k+1] = √Qp x_ref`` with x[k+1] from (4.34–4.35)."""
 
     def __init__(self, qp: float, qv: float) -> None:
@@ -51,26 +47,6 @@ class _Tracking(Constraint):
             raise ValueError(f"{type(self).__name__}: qp and qv must be positive, got {qp}, {qv}")
         self.wp = float(np.sqrt(qp))
         self.wv = float(np.sqrt(qv))
-
-    def _write(
-        self,
-        out: RowBlock,
-        Ts: float,
-        columns: slice,
-        A: np.ndarray,
-        x: np.ndarray | float,
-        xd: np.ndarray | float,
-        x_ref: np.ndarray | float,
-        xd_ref: np.ndarray | float,
-    ) -> None:
-        """The velocity rows, then the position rows, of ``ẍ = A u[columns]``."""
-        # ẋ[k+1] = ẋ + Ts ẍ ;  x[k+1] = x + Ts ẋ + Ts²/2 ẍ
-        k = A.shape[0]
-        out.A[:k, columns] = self.wv * Ts * A
-        out.A[k:, columns] = self.wp * 0.5 * Ts**2 * A
-        out.lower[:k] = self.wv * (xd_ref - xd)
-        out.lower[k:] = self.wp * (x_ref - x - Ts * xd)
-        out.upper[:] = out.lower
 
 
 @register
@@ -85,10 +61,9 @@ class PathTracking(_Tracking):
     def row_count(self, ctx: CycleContext) -> int:
         return 2
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        path = require_path(ctx, self.name)
-        n = ctx.n_joints  # s̈ of the first path
-        self._write(out, ctx.Ts, slice(n, n + 1), _ONE, path.s, path.sd, path.s_ref, path.sd_ref)
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        require_path(ctx, self.name)
+        program.add_path_tracking(row, self.wp, self.wv)  # on s̈ of the first path
 
 
 @register
@@ -102,11 +77,7 @@ class JointReference(_Tracking):
     def row_count(self, ctx: CycleContext) -> int:
         return 2 * ctx.n_joints
 
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        target = ctx.joint_target
-        if target is None:
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        if ctx.joint_target is None:
             raise ContextError("joint_reference needs a joint move")
-        n = ctx.n_joints
-        self._write(
-            out, ctx.Ts, slice(0, n), identity(n), ctx.q, ctx.qd, target.q_ref, target.qd_ref
-        )
+        program.add_joint_tracking(row, ctx.n_joints, self.wp, self.wv)

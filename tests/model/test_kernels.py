@@ -75,23 +75,7 @@ def test_tool_state_reads_any_layout_of_the_jacobian() -> None:
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 3)), 0.01, np.empty(3)),
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.0, np.empty(3)),
         lambda: _kernels.external_wrench(np.zeros((6, 7)), np.zeros(6), 0.01, np.empty(6)),
-        lambda: _kernels.clik_rows(
-            np.zeros((6, 7)),
-            np.zeros(6),
-            np.zeros(6),
-            np.zeros(6),
-            np.zeros(3),
-            np.zeros(3),
-            np.zeros(3),
-            0.0,
-            np.zeros(3),
-            1.0,
-            1.0,
-            0.0,
-            np.array([0, 6]),
-            np.zeros((2, 8)),
-            np.zeros(2),
-        ),
+        lambda: _kernels.RowProgram().add_clik(0, np.array([0, 6]), 1.0, 1.0, 0.0),
         lambda: _kernels.normal_kinematics(
             np.zeros(3),
             np.zeros(3),
@@ -114,3 +98,46 @@ def test_outputs_must_be_float64_arrays_of_their_own_shape() -> None:
     dtype) is refused rather than silently converted into a copy nobody reads."""
     with pytest.raises(TypeError):
         _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.01, np.empty(3, np.float32))
+
+
+def _joints(program: _kernels.RowProgram, n: int = 3) -> None:
+    program.set_joints(
+        0.004, np.zeros(n), np.zeros(n), -np.ones(n), np.ones(n), np.ones(n), np.ones(n)
+    )
+
+
+def test_a_program_refuses_to_run_without_its_inputs_or_outside_its_block() -> None:
+    program = _kernels.RowProgram()
+    program.add_path_limits(0, 0.1, 0.5)
+    A, lo, hi = np.zeros((1, 4)), np.empty(1), np.empty(1)
+    with pytest.raises(ValueError, match="needs the joints"):
+        program.run(A, lo, hi)
+    _joints(program)
+    with pytest.raises(ValueError, match="needs the path"):
+        program.run(A, lo, hi)
+    z = np.zeros(3)
+    program.set_path(0.0, 0.05, 0.0, 0.0, z, z, z, z)
+    program.run(A, lo, hi)
+    assert A[0, 3] == 1.0 and lo[0] <= hi[0]
+    program.add_joint_limits(1, 3)  # rows 1..3 of a block of one row
+    with pytest.raises(ValueError, match="outside the block"):
+        program.run(A, lo, hi)
+
+
+def test_a_program_runs_each_entry_at_its_row() -> None:
+    """Two entries in one program write what each writes alone, at their rows."""
+    both = _kernels.RowProgram()
+    both.add_min_joint_velocity(0, 3)
+    both.add_joint_limits(3, 3)
+    _joints(both)
+    A, lo, hi = np.zeros((6, 4)), np.empty(6), np.empty(6)
+    both.run(A, lo, hi)
+    for entry, rows in (("add_min_joint_velocity", slice(0, 3)), ("add_joint_limits", slice(3, 6))):
+        alone = _kernels.RowProgram()
+        getattr(alone, entry)(0, 3)
+        _joints(alone)
+        A1, lo1, hi1 = np.zeros((3, 4)), np.empty(3), np.empty(3)
+        alone.run(A1, lo1, hi1)
+        np.testing.assert_array_equal(A[rows], A1)
+        np.testing.assert_array_equal(lo[rows], lo1)
+        np.testing.assert_array_equal(hi[rows], hi1)
