@@ -271,7 +271,7 @@ class Runner:
                 surface, self._contact_external(kin, tool_arm, contact_J, contact_force),
             )  # fmt: skip
 
-        if not solution.ok or not np.all(np.isfinite(solution.x)):
+        if not solution.ok or not np.isfinite(solution.x).all():
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(
                 solution,

@@ -60,6 +60,11 @@ class Circle:
     def center(self) -> Vector:
         return self.start - np.array([0.0, self.radius, 0.0])
 
+    @functools.cached_property
+    def _center(self) -> tuple[float, float, float]:
+        x0, y0, z0 = self.center.tolist()
+        return x0, y0, z0
+
     @property
     def s_end(self) -> float:
         return 2.0 * np.pi * self.turns / self.k
@@ -68,7 +73,7 @@ class Circle:
     # a microsecond on a scalar)
     def g(self, s: float) -> Vector:
         a = self.k * float(s)
-        x0, y0, z0 = self.center
+        x0, y0, z0 = self._center
         return np.array([x0, y0 + self.radius * math.cos(a), z0 + self.radius * math.sin(a)])
 
     def G(self, s: float) -> Vector:

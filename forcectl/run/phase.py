@@ -62,11 +62,11 @@ class PhaseRun:
         step is ``finished`` only at the last stop."""
         if self.path is None:
             active = self.phase.active
-            step = self.planner.step(plant.q[active], plant.qd[active])
+            step = self.planner.step(plant.q[active].tolist(), plant.qd[active].tolist())
             if self.planned_end is None:
                 self.planned_end = self.start_t + self.planner.remaining
             return step
-        step = self.planner.step(np.array([plant.s]), np.array([plant.sd]))
+        step = self.planner.step([plant.s], [plant.sd])
         if step.finished and self.stop_index + 1 < len(self.stops):
             self.stop_index += 1
             self.planner.retarget(np.array([self.stops[self.stop_index]]))

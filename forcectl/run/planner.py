@@ -6,6 +6,7 @@ state is reachable exactly by the integrator (4.34–4.35) with one constant qdd
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,10 +52,11 @@ class Planner:
         self.target = np.atleast_1d(np.asarray(target, dtype=float))
         self._inp.target_position = self.target.tolist()
 
-    def step(self, position: Vector, velocity: Vector) -> PlannedStep:
-        """The next reference from the current state (position, velocity)."""
-        self._inp.current_position = np.atleast_1d(position).tolist()
-        self._inp.current_velocity = np.atleast_1d(velocity).tolist()
+    def step(self, position: Sequence[float], velocity: Sequence[float]) -> PlannedStep:
+        """The next reference from the current state (position, velocity): lists or arrays
+        of one value a DoF (lists go to Ruckig as they are)."""
+        self._inp.current_position = _floats(position)
+        self._inp.current_velocity = _floats(velocity)
         try:
             result = self._otg.update(self._inp, self._out)
         except ruckig.RuckigError:
@@ -68,10 +70,13 @@ class Planner:
                 raise RuntimeError(f"Ruckig could not plan ({exc})") from None
             finally:
                 self._inp.max_jerk = [float("inf")] * self.dofs
-        if result not in (ruckig.Result.Working, ruckig.Result.Finished):
+        finished = result == ruckig.Result.Finished
+        if not finished and result != ruckig.Result.Working:
             raise RuntimeError(f"Ruckig could not plan ({result})")
         return PlannedStep(
-            np.array(self._out.new_position),
-            np.array(self._out.new_velocity),
-            result == ruckig.Result.Finished,
+            np.array(self._out.new_position), np.array(self._out.new_velocity), finished
         )
+
+
+def _floats(values: Sequence[float]) -> list[float]:
+    return values if isinstance(values, list) else np.asarray(values, dtype=float).tolist()
