@@ -1,9 +1,11 @@
 // Python bindings of the strict hierarchical solver (module forcectl.solvers._lexqp).
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/vector.h>
 
 #include <limits>
+#include <optional>
 
 #include "lexqp.hpp"
 
@@ -55,18 +57,24 @@ NB_MODULE(_lexqp, m) {
       .def(
           "solve",
           [](LexQP& self, Eigen::Ref<const RowMatrix> A, Eigen::Ref<const Vector> lower,
-             Eigen::Ref<const Vector> upper, const std::vector<int>& ends, Eigen::Ref<Vector> x) {
+             Eigen::Ref<const Vector> upper, const std::vector<int>& ends, Eigen::Ref<Vector> x,
+             std::optional<Eigen::Ref<Vector>> residuals) {
             const auto n = A.cols(), rows = A.rows();
             if (lower.size() != rows || upper.size() != rows || x.size() != n)
               throw nb::value_error("lower, upper must have A's rows and x A's columns");
+            if (residuals && residuals->size() != static_cast<Eigen::Index>(ends.size()))
+              throw nb::value_error("residuals must have one value per level");
             check_ends(ends, rows);
             const int status = static_cast<int>(self.solve(A, lower, upper, ends, x));
+            if (residuals && status == 0) LexQP::residuals(A, lower, upper, ends, x, *residuals);
             const auto& c = self.counters();
             return nb::make_tuple(status, c.levels_solved, c.iterations, c.warm_accepted,
                                   c.warm_rejected);
           },
           nb::arg("A"), nb::arg("lower"), nb::arg("upper"), nb::arg("ends"), nb::arg("x"),
-          "Solve into x. Returns (status, levels solved, active-set iterations, warm starts "
+          nb::arg("residuals").none() = nb::none(),
+          "Solve into x (and, when optimal, each level's residual into residuals: the "
+          "same as the static residuals). Returns (status, levels solved, active-set iterations, warm starts "
           "accepted, warm starts rejected); status 0 optimal, 1 iteration limit, 2 non-finite.")
       .def("forget", &LexQP::forget, "Drop the remembered working sets.")
       .def_static(

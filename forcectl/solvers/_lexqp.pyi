@@ -15,6 +15,7 @@ class LexQP:
         upper: NDArray[np.float64],
         ends: list[int],
         x: NDArray[np.float64],
+        residuals: NDArray[np.float64] | None = None,
     ) -> tuple[int, int, int, int, int]: ...
     def forget(self) -> None: ...
     @staticmethod

@@ -49,10 +49,9 @@ class StrictHQP:
         A, lower, upper, _ = problem.stacked()
         ends = problem.level_ends
         x = np.zeros(A.shape[1])
-        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x)
+        residuals = np.empty(len(ends))  # problem.residuals(x), in the compiled core
+        code, levels_solved, _, _, _ = self._core.solve(A, lower, upper, ends, x, residuals)
         stats = _stats(levels_solved)
         if code != 0:
             return Solution.failed(problem, time.perf_counter() - start, stats)
-        residuals = np.empty(len(ends))  # problem.residuals(x), in the compiled core
-        LexQP.residuals(A, lower, upper, ends, x, residuals)
         return Solution(x, SolveStatus.OPTIMAL, residuals, time.perf_counter() - start, stats)
