@@ -74,8 +74,9 @@ NB_MODULE(_lexqp, m) {
           nb::arg("A"), nb::arg("lower"), nb::arg("upper"), nb::arg("ends"), nb::arg("x"),
           nb::arg("residuals").none() = nb::none(),
           "Solve into x (and, when optimal, each level's residual into residuals: the "
-          "same as the static residuals). Returns (status, levels solved, active-set iterations, warm starts "
-          "accepted, warm starts rejected); status 0 optimal, 1 iteration limit, 2 non-finite.")
+          "same as the static residuals). Returns (status, levels solved, active-set "
+          "iterations, warm starts accepted, warm starts rejected); status 0 optimal, 1 "
+          "iteration limit, 2 non-finite.")
       .def("forget", &LexQP::forget, "Drop the remembered working sets.")
       .def_static(
           "residuals",

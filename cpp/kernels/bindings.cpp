@@ -95,7 +95,7 @@ NB_MODULE(_kernels, m) {
       "braking_bounds",
       [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,
          const k::StridedVector& upper, const k::StridedVector& v_max,
-         const k::StridedVector& a_max, double Ts, k::Bounds lo, k::Bounds hi) {
+         const k::StridedVector& a_max, double Ts, k::BoundsOut lo, k::BoundsOut hi) {
         const Eigen::Index n = q.size();
         check(qd.size() == n && lower.size() == n && upper.size() == n && v_max.size() == n &&
                   a_max.size() == n && lo.size() == n && hi.size() == n,
@@ -113,7 +113,7 @@ NB_MODULE(_kernels, m) {
   m.def(
       "friction_torque",
       [](const k::StridedVector& qd, nb::DRef<const Eigen::MatrixXd> theta, double band,
-         k::Bounds out) {
+         k::BoundsOut out) {
         check(theta.rows() == qd.size() && theta.cols() == 4 && out.size() == qd.size(),
               "friction_torque: theta must be joints x 4 and out one value per joint");
         check(band > 0.0, "friction_torque: band must be > 0");
@@ -127,7 +127,7 @@ NB_MODULE(_kernels, m) {
   m.def(
       "external_wrench",
       [](nb::DRef<const Eigen::MatrixXd> J, const k::StridedVector& r, double sigma_min,
-         k::Bounds f) {
+         k::BoundsOut f) {
         check(r.size() == J.cols() && f.size() == J.rows(),
               "external_wrench: r needs one value a column of J, f one a row");
         k::external_wrench(J, r, sigma_min, f);
@@ -142,10 +142,12 @@ NB_MODULE(_kernels, m) {
          std::optional<k::StridedVector> effort) {
         std::string buf(layout.c_str(), layout.size());
         const auto fits = [&](std::int64_t at, Eigen::Index n) {
-          return at >= 0 && at + 8 * static_cast<std::int64_t>(n) <= static_cast<std::int64_t>(buf.size());
+          const auto end = at + 8 * static_cast<std::int64_t>(n);
+          return at >= 0 && end <= static_cast<std::int64_t>(buf.size());
         };
         check(buf.size() >= 12 && fits(position_at, position.size()) &&
-                  fits(velocity_at, velocity.size()) && (!effort || fits(effort_at, effort->size())),
+                  fits(velocity_at, velocity.size()) &&
+                  (!effort || fits(effort_at, effort->size())),
               "joint_state_cdr: an array does not fit the layout");
         unsigned char stamp[8];
         for (int b = 0; b < 4; ++b) {

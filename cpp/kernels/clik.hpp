@@ -12,9 +12,6 @@
 
 namespace forcectl::kernels {
 
-using RowBlock = Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-using Bounds = Eigen::Ref<Eigen::VectorXd>;
-
 // An angle to (−π, π].
 inline double wrap_angle(double a) {
   const double two_pi = 2.0 * M_PI;
@@ -37,8 +34,8 @@ struct ToolRead {
 };
 
 inline void clik_rows(const ToolRead& tool, const PathPoint& path, const Vec3& phi_ref,
-                      double kp, double kd, double depth, const Indices& rows, RowBlock A,
-                      Bounds b) {
+                      double kp, double kd, double depth, const Indices& rows, RowsOut A,
+                      BoundsOut b) {
   const Eigen::Index n = tool.J.cols();
   Vec6 x_ref, G, dG_sd;
   x_ref << path.g, phi_ref;

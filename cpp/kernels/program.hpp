@@ -33,7 +33,9 @@ struct Inputs {
 
 class RowProgram {
  public:
-  enum class Kind { kJointLimits, kClik, kForce, kPathTracking, kJointTracking, kPathLimits, kVelocity };
+  enum class Kind {
+    kJointLimits, kClik, kForce, kPathTracking, kJointTracking, kPathLimits, kVelocity
+  };
 
   struct Entry {
     Kind kind;
@@ -78,7 +80,8 @@ class RowProgram {
         case Kind::kJointTracking:
           need(in_.has_target, "the joint target");
           shape(e.rows == 2 * n && A.cols() >= n && in_.q_ref.size() == n, "joint_reference");
-          tracking_rows(in_.Ts, e.p[0], e.p[1], 0, in_.q, in_.qd, in_.q_ref, in_.qd_ref, Ae, le, he);
+          tracking_rows(in_.Ts, e.p[0], e.p[1], 0, in_.q, in_.qd, in_.q_ref, in_.qd_ref, Ae, le,
+                        he);
           break;
         case Kind::kPathTracking: {
           need(in_.has_path, "the path");

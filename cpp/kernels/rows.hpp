@@ -8,12 +8,9 @@
 #include <algorithm>
 
 #include "braking.hpp"
+#include "types.hpp"
 
 namespace forcectl::kernels {
-
-using RowsOut = Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-using BoundsOut = Eigen::Ref<Eigen::VectorXd>;
-using VectorIn = Eigen::Ref<const Eigen::VectorXd>;
 
 // Joint limits with braking (4.43–4.48): q̈ within the band of each joint.
 inline void joint_limit_rows(double Ts, const VectorIn& q, const VectorIn& qd,

@@ -11,14 +11,6 @@
 
 namespace forcectl::kernels {
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>;
-using Indices = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
-using StridedMatrix = Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
-using StridedVector = Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
-
-using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-
 // Where a ToolState is written: the caller's arrays (row-major, as numpy makes them).
 struct ToolStateOut {
   Eigen::Ref<Vec6> x;              // position in the frame [m], then the XZX angles [rad]

@@ -2,13 +2,11 @@
 // thesis eq. 5.3 (the same definitions as forcectl.model.euler).
 #pragma once
 
-#include <Eigen/Dense>
 #include <cmath>
 
-namespace forcectl::kernels {
+#include "types.hpp"
 
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
+namespace forcectl::kernels {
 
 // Angles with θ in [0, π].
 inline Vec3 xzx_from_matrix(const Mat3& R) {
