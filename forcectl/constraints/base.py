@@ -34,6 +34,10 @@ class PathCurve(Protocol):
 
     def dG(self, s: float) -> Vector: ...
 
+    def point(self, s: float) -> tuple[Vector, Vector, Vector]:
+        """(g, G, ∂G/∂s) at s in one call (every cycle asks for the three)."""
+        ...
+
 
 @dataclass(frozen=True)
 class Rows:

@@ -37,11 +37,8 @@ def load_inputs(program: RowProgram, ctx: CycleContext) -> None:
     program.set_joints(ctx.Ts, ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max)
     path = ctx.path
     if path is not None:
-        curve, s = path.path, path.s
-        program.set_path(
-            s, path.sd, path.s_ref, path.sd_ref, curve.g(s), curve.G(s), curve.dG(s),
-            path.orientation_ref,
-        )  # fmt: skip
+        g, G, dG = path.path.point(path.s)
+        program.set_path(path.s, path.sd, path.s_ref, path.sd_ref, g, G, dG, path.orientation_ref)
     tool = ctx.tool
     if tool is not None:
         program.set_tool(tool.J, tool.bias, tool.x, tool.xd)

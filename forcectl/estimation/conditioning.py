@@ -27,9 +27,10 @@ SIGMA_MIN = 1e-2
 def external_wrench(J: Matrix, r: Vector, sigma_min: float = SIGMA_MIN) -> Vector:
     """The wrench ``f`` with ``Jᵀ f ≈ r`` in least squares (6.10), damped near singularities.
 
-    Jᵀ = V S Uᵀ, so its damped pseudo-inverse is U S⁺ Vᵀ. Compiled
-    (``cpp/kernels/estimation.hpp``, Eigen's Jacobi SVD, 9 µs): numpy's SVD of a 6 × 7
-    matrix and the products around it took 25 µs, most of it overhead."""
+    Jᵀ = V S Uᵀ, so its damped pseudo-inverse is U S⁺ Vᵀ; compiled
+    (``cpp/kernels/estimation.hpp``) from the eigen-decomposition of J Jᵀ, which gives the
+    same U and S² (numpy's SVD of a 6 × 7 matrix and the products around it took 25 µs,
+    most of it overhead)."""
     f = np.empty(J.shape[0])
     _kernels.external_wrench(J, np.asarray(r, dtype=float), sigma_min, f)
     return f

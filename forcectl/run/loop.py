@@ -212,9 +212,10 @@ class Runner:
             torques = None
             if self.torque_sensor is not None:  # the contact's torques on both arms (6.1)
                 J_c = contact_J if contact_J is not None else tool_arm.J[:3]
-                J6 = np.vstack([J_c, np.zeros_like(J_c)])
-                wrench = np.concatenate([contact_force, np.zeros(3)])
-                torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, J6, wrench)
+                # a force at the contact point, no moment: J_cᵀ f
+                torques = self.torque_sensor.measure(
+                    plant.q, plant.qd, plant.qdd, J_c, contact_force
+                )
             self.reading = self.sensing.read(kin, f_true, torques, surface)
             self._read_at = self.t
         f_meas = self.reading.normal

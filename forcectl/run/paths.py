@@ -45,6 +45,9 @@ class Segment:
     def dG(self, s: float) -> Vector:
         return np.zeros(3)
 
+    def point(self, s: float) -> tuple[Vector, Vector, Vector]:
+        return self.g(s), self.direction, np.zeros(3)
+
 
 @dataclass(frozen=True)
 class Circle:
@@ -84,6 +87,18 @@ class Circle:
         a, w = self.k * float(s), self.radius * self.k**2
         return np.array([0.0, -w * math.cos(a), -w * math.sin(a)])
 
+    def point(self, s: float) -> tuple[Vector, Vector, Vector]:
+        """g, G and ∂G/∂s from one cosine and sine."""
+        a = self.k * float(s)
+        c, sn = math.cos(a), math.sin(a)
+        x0, y0, z0 = self._center
+        r, v, w = self.radius, self.radius * self.k, self.radius * self.k**2
+        return (
+            np.array([x0, y0 + r * c, z0 + r * sn]),
+            np.array([0.0, -v * sn, v * c]),
+            np.array([0.0, -w * c, -w * sn]),
+        )
+
 
 @dataclass(frozen=True)
 class BackAndForth:
@@ -120,6 +135,9 @@ class BackAndForth:
 
     def dG(self, s: float) -> Vector:
         return np.zeros(3)
+
+    def point(self, s: float) -> tuple[Vector, Vector, Vector]:
+        return self.g(s), self.G(s), np.zeros(3)
 
 
 Path = Segment | Circle | BackAndForth

@@ -62,7 +62,8 @@ class JointTorqueSensor:
         jacobian: Matrix | None = None,
         wrench: Vector | None = None,
     ) -> Vector:
-        """τ of (6.1) without noise or bias [N·m]."""
+        """τ of (6.1) without noise or bias [N·m]; ``jacobian`` and ``wrench`` as pairs: a
+        6 × n Jacobian with ``[f; m]``, or the point's 3 × n with the force alone."""
         tau = self.dynamics.inverse_dynamics(q, qd, qdd)
         if self.friction is not None:
             tau = tau + self.friction.torque(qd)

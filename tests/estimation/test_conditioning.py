@@ -84,3 +84,22 @@ def test_wrench_stays_bounded_at_a_singularity():
     assert np.all(np.isfinite(f))
     assert abs(f[5]) <= 1e-9 / 1e-4 * 1.0 + 1e-12
     np.testing.assert_allclose(f[:5], 1.0)
+
+
+def test_wrench_is_the_damped_pseudo_inverse_of_the_svd():
+    """(6.10) with the damping of the module docstring, computed from numpy's SVD of J,
+    on random and nearly rank-deficient Jacobians (one row almost another, singular values
+    on both sides of sigma_min)."""
+    rng = np.random.default_rng(4)
+    sigma_min = 1e-2
+    for trial in range(100):
+        J = rng.standard_normal((6, 7))
+        if trial % 2:
+            J[5] = J[4] * (1.0 + 1e-4) + 10.0 ** rng.uniform(-6, -1) * rng.standard_normal(7)
+        r = rng.standard_normal(7)
+        U, s, Vt = np.linalg.svd(J, full_matrices=False)
+        gain = np.where(s > 0, s / (s**2 + np.maximum(sigma_min**2 - s**2, 0.0)), 0.0)
+        expected = U @ (gain * (Vt @ r))
+        np.testing.assert_allclose(
+            external_wrench(J, r, sigma_min), expected, atol=1e-9 * (1 + np.abs(expected).max())
+        )
