@@ -23,7 +23,7 @@ import numpy as np
 
 from forcectl.bench.stacks import generated_stack
 from forcectl.compare.replay import StackReplay, replay
-from forcectl.run.loop import RunProgress
+from forcectl.run.outcome import RunProgress
 from forcectl.run.session import run_task
 from forcectl.solvers import HierarchicalProblem
 from forcectl.stack import CompiledTask

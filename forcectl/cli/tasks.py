@@ -49,7 +49,7 @@ def run(
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
     from forcectl import api
     from forcectl.errors import ForcectlError
-    from forcectl.run.loop import RunProgress
+    from forcectl.run.outcome import RunProgress
 
     if task is None:
         typer.echo(f"no task given: running the default, {DEFAULT_TASK}", err=True)

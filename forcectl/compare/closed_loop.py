@@ -15,7 +15,7 @@ from typing import Any
 
 from forcectl.compare.replay import REFERENCE
 from forcectl.recording.reader import RunLog
-from forcectl.run.loop import RunProgress
+from forcectl.run.outcome import RunProgress
 from forcectl.run.session import RunResult, run_task
 from forcectl.stack import CompiledTask
 from forcectl.types import StageProgress as Progress

@@ -23,7 +23,7 @@ from forcectl.errors import ForcectlError
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.reproduce.evidence import Evidence, Finding, Outcome, Study
 from forcectl.reproduce.findings import FINDINGS
-from forcectl.run.loop import EXIT_FAULT
+from forcectl.run.outcome import EXIT_FAULT
 from forcectl.run.session import new_run_dir
 from forcectl.series.check_friction import identification_metrics
 from forcectl.series.document import flatten, write_sweep

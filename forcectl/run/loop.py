@@ -12,25 +12,29 @@ import dataclasses
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics, contact_torques
-from forcectl.model.frames import (
-    FramePose,
-    NormalKinematics,
-    ToolState,
-    tool_state,
-)
+from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_state
 from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import LogWriter
 from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
+from forcectl.run.outcome import (
+    EXIT_CRASH,
+    EXIT_FAULT,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+    Outcome,
+    Progress,
+    RunProgress,
+)
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
@@ -39,44 +43,6 @@ from forcectl.sim.torques import JointTorqueSensor
 from forcectl.solvers import Backend, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
 from forcectl.types import Matrix, Vector
-
-EXIT_OK = 0
-EXIT_CRASH = 1
-EXIT_FAULT = 3
-EXIT_INTERRUPTED = 130
-EXIT_TERMINATED = 143
-"""128 + SIGTERM, the shell's convention."""
-
-
-@dataclass(frozen=True)
-class RunProgress:
-    """Where a run is, for a progress display."""
-
-    t: float
-    """Simulated time [s]."""
-    phase_index: int
-    phase: str
-    fraction: float | None
-    """How far the phase is, 0..1: s over the path's end, the elapsed share of a timed
-    phase or of the joint move's planned duration (None: not known)."""
-    stage: str = "simulating"
-    """``simulating``, then ``writing the report`` after the loop."""
-
-
-Progress = Callable[[RunProgress], None]
-"""Called now and then (every 50 cycles, and once after the loop)."""
-
-
-@dataclass
-class Outcome:
-    status: str
-    """``completed``; ``failed`` (solver failure, non-finite solution, timeout);
-    ``interrupted`` (Ctrl-C); ``terminated`` (SIGTERM); ``crashed``."""
-    exit_code: int
-    message: str = ""
-    warnings: list[str] = field(default_factory=list)
-    detail: str = ""
-    """Traceback of a crash, for error.txt."""
 
 
 class _Abort(Exception):
@@ -331,10 +297,11 @@ class Runner:
             )
         assert phase.joint_limits is not None
         q_lower, q_upper, qd_max, qdd_max = phase.joint_limits
+        qd = plant.qd[active]
         common = dict(
             Ts=self.Ts,
             q=plant.q[active],
-            qd=plant.qd[active],
+            qd=qd,
             q_lower=q_lower,
             q_upper=q_upper,
             qd_max=qd_max,
@@ -349,7 +316,7 @@ class Runner:
             ), None
         assert run.path is not None and run.frame is not None and run.orientation_ref is not None
         arm, frame = track if track is not None else (tool_arm, run.frame)
-        tool = tool_state(arm, active, frame, plant.qd[active])
+        tool = tool_state(arm, active, frame, qd)
         moving = None
         if frame_motion is not None:
             assert run.surface_start is not None

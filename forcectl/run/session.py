@@ -20,7 +20,8 @@ from forcectl.recording import foxglove
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_report
-from forcectl.run.loop import Outcome, Progress, Runner, RunProgress
+from forcectl.run.loop import Runner
+from forcectl.run.outcome import Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
 from forcectl.solvers import Backend, get_solver
 from forcectl.stack import CompiledTask

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from forcectl.errors import ForcectlError
-from forcectl.run.loop import EXIT_CRASH, EXIT_INTERRUPTED, EXIT_TERMINATED
+from forcectl.run.outcome import EXIT_CRASH, EXIT_INTERRUPTED, EXIT_TERMINATED
 from forcectl.run.session import run_task
 from forcectl.run.signals import Terminated
 from forcectl.spec.load import load_task

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.errors import ForcectlError
-from forcectl.run.loop import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED
+from forcectl.run.outcome import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TERMINATED
 from forcectl.run.reach import find_unreachable
 from forcectl.run.session import new_run_dir
 from forcectl.series.document import write_sweep

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from forcectl.api import load, run
-from forcectl.run.loop import RunProgress
+from forcectl.run.outcome import RunProgress
 from tests.locations import TASKS
 
 
