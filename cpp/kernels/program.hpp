@@ -86,10 +86,8 @@ class RowProgram {
         case Kind::kPathTracking: {
           need(in_.has_path, "the path");
           shape(e.rows == 2 && A.cols() > n, "path_tracking");
-          const Eigen::VectorXd s(Eigen::VectorXd::Constant(1, in_.s));
-          const Eigen::VectorXd sd(Eigen::VectorXd::Constant(1, in_.sd));
-          const Eigen::VectorXd s_ref(Eigen::VectorXd::Constant(1, in_.s_ref));
-          const Eigen::VectorXd sd_ref(Eigen::VectorXd::Constant(1, in_.sd_ref));
+          using One = Eigen::Matrix<double, 1, 1>;  // s as a coordinate of its own
+          const One s(in_.s), sd(in_.sd), s_ref(in_.s_ref), sd_ref(in_.sd_ref);
           tracking_rows(in_.Ts, e.p[0], e.p[1], n, s, sd, s_ref, sd_ref, Ae, le, he);
           break;
         }
