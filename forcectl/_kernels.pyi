@@ -26,17 +26,6 @@ def tool_state(
 def normal_kinematics(
     p: _F, n: _F, surface_p: _F, J: _F, active: NDArray[Any], a: _F, J_n: _F
 ) -> tuple[float, float]: ...
-def braking_bounds(
-    q: _F,
-    qd: _F,
-    lower: _F,
-    upper: _F,
-    v_max: _F,
-    a_max: _F,
-    Ts: float,
-    lo: _F,
-    hi: _F,
-) -> None: ...
 def friction_torque(qd: _F, theta: _F, band: float, out: _F) -> None: ...
 def external_wrench(J: _F, r: _F, sigma_min: float, f: _F) -> None: ...
 def joint_state_cdr(

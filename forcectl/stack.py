@@ -1,9 +1,10 @@
 """The compiler: a validated task -> phases, each a stack of levels of constraint objects.
 
-Also the checks that need the robot or the whole task: arms and joint targets, where each
-constraint may stand (what it ``needs``), what a path phase must have; each constraint's
-own checks (e.g. force-loop stability, 4.27–4.28, in ``constraints.force``) run as it is
-built. Every failure is a ``SpecError`` naming the file, line and field.
+Also the checks that need the robot or the whole task: arms (the joint targets of joint
+moves and tool poses in ``joint_targets``), where each constraint may stand (what it
+``needs``), what a path phase must have; each constraint's own checks (e.g. force-loop
+stability, 4.27–4.28, in ``constraints.force``) run as it is built. Every failure is a
+``SpecError`` naming the file, line and field.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from forcectl.constraints import (
 from forcectl.constraints.compiled import CompiledRows, load_inputs
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import SensingSetup, load_sensing
-from forcectl.model.ik import aligned_rotation, solve_tool_pose
+from forcectl.joint_targets import joint_move_target, tool_pose_target
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
 from forcectl.sim.scene import Scene
@@ -118,6 +119,9 @@ class Phase:
     stack: Stack
     active: np.ndarray
     """Indices of the active joints in the robot's joint vector."""
+    joint_limits: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    """The active joints' position limits (lower, upper) [rad], velocity [rad/s] and
+    acceleration [rad/s²] limits, as every cycle's context carries them."""
     joint_target: np.ndarray | None = None
     speed_limits: tuple[float, float] | None = None
     """(ṡ_max, s̈_max) of the path planner, declared by a constraint (``path_limits``)."""
@@ -132,9 +136,6 @@ class Phase:
     """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
     limit_levels: tuple[tuple[int, tuple[Constraint, ...]], ...] = ()
     """The levels holding a hardware limit (``Constraint.fault``), with their constraints."""
-    joint_limits: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-    """The active joints' position limits (lower, upper) [rad], velocity [rad/s] and
-    acceleration [rad/s²] limits, as every cycle's context carries them."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -261,79 +262,6 @@ def _check_path_phase(phase: Phase, loc: tuple[Any, ...], task: LoadedTask) -> N
         )
 
 
-def _joint_target(
-    phase: ts.PhaseSpec, loc: Any, task: LoadedTask, model: RobotModel
-) -> tuple[np.ndarray, np.ndarray]:
-    assert phase.joint_move is not None
-    active: list[int] = []
-    target: list[float] = []
-    for arm, values in phase.joint_move.items():
-        if arm not in model.arms:
-            raise task.error(
-                (*loc, "joint_move", arm), f"unknown arm {arm!r}; the robot has {list(model.arms)}"
-            )
-        idx = model.arms[arm].joint_indices
-        if len(values) != len(idx):
-            raise task.error(
-                (*loc, "joint_move", arm),
-                f"{len(values)} values for the {len(idx)} joints of arm {arm!r}",
-            )
-        for k, (i, v) in enumerate(zip(idx, values, strict=True)):
-            if not model.lower[i] <= v <= model.upper[i]:
-                raise task.error(
-                    (*loc, "joint_move", arm, k),
-                    f"{model.names[i]} target {v:g} rad is outside its limits "
-                    f"[{model.lower[i]:g}, {model.upper[i]:g}] rad",
-                )
-        active.extend(idx)
-        target.extend(values)
-    return np.array(active), np.array(target)
-
-
-POSE_TOL = (1e-4, np.radians(0.1))
-"""A tool pose is reached when the posture found is this close [m, rad]."""
-
-
-def _tool_pose(
-    phase: ts.PhaseSpec,
-    loc: tuple[Any, ...],
-    task: LoadedTask,
-    model: RobotModel,
-    surface: Surface,
-    q: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """Active joints, their target and a note, for a ``tool_pose`` phase: the posture,
-    from ``q`` (the one the earlier phases leave), that puts the tool at the pose."""
-    pose = phase.tool_pose
-    assert pose is not None
-    arm = pose.arm or task.spec.task_arm
-    if arm not in model.arms:
-        raise task.error(
-            (*loc, "tool_pose", "arm"), f"unknown arm {arm!r}; the robot has {list(model.arms)}"
-        )
-    kin = model.kinematics(q, np.zeros(model.n))
-    frame = surface.pose(kin) if pose.frame == "surface" else None
-    R = frame.rotation if frame is not None else np.eye(3)
-    origin = frame.position if frame is not None else np.zeros(3)
-    direction = np.asarray(pose.tool_z, dtype=float)
-    if not np.linalg.norm(direction) > 0:
-        raise task.error((*loc, "tool_pose", "tool_z"), "tool_z must be a non-zero direction")
-    target_p = origin + R @ np.asarray(pose.position, dtype=float)
-    target_R = aligned_rotation(kin.arm(arm).rotation, np.array([0.0, 0.0, 1.0]), R @ direction)
-    found = solve_tool_pose(model, arm, q, target_p, target_R)
-    if found.position_error > POSE_TOL[0] or found.angle_error > POSE_TOL[1]:
-        raise task.error(
-            (*loc, "tool_pose"),
-            f"phase {phase.name!r}: no posture within the joint limits reaches this pose from "
-            f"the one before (closest: {1000 * found.position_error:.1f} mm and "
-            f"{np.degrees(found.angle_error):.1f}° away)",
-        )
-    active = np.array(model.arms[arm].joint_indices)
-    values = ", ".join(f"{v:.4f}" for v in found.q[active])
-    note = f"phase {phase.name!r}: tool pose reached by {arm}: [{values}] rad"
-    return active, found.q[active], note
-
-
 def compile_task(task: LoadedTask) -> CompiledTask:
     """Bind the task to its robot and scene; every phase gets its stack of constraints."""
     spec = task.spec
@@ -378,10 +306,10 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         loc: tuple[Any, ...] = ("phases", i)
         target = None
         if ph.joint_move is not None:
-            active, target = _joint_target(ph, loc, task, model)
+            active, target = joint_move_target(ph, loc, task, model)
             kind = "joint_move"
         elif ph.tool_pose is not None:
-            active, target, note = _tool_pose(ph, loc, task, model, surface, posture)
+            active, target, note = tool_pose_target(ph, loc, task, model, surface, posture)
             notes.append(note)
             kind = "joint_move"
         else:
@@ -394,9 +322,11 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         provides = PHASE_PROVIDES[kind] | ({Needs.SURFACE} if moving else set())
         levels_spec = ph.stack if ph.stack is not None else DEFAULT_JOINT_MOVE_STACK
         levels: list[CompiledLevel] = []
-        phase = Phase(i, ph, Stack(levels), active, target, moving_surface=moving)
-        phase.joint_limits = tuple(
+        lower, upper, vel, acc = (
             limit[active] for limit in (model.lower, model.upper, model.vel_max, model.acc_max)
+        )
+        phase = Phase(
+            i, ph, Stack(levels), active, (lower, upper, vel, acc), target, moving_surface=moving
         )
         for j, level in enumerate(levels_spec):
             if not level:

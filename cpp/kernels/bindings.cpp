@@ -11,7 +11,6 @@
 
 #include <algorithm>
 
-#include "braking.hpp"
 #include "clik.hpp"
 #include "estimation.hpp"
 #include "program.hpp"
@@ -51,9 +50,10 @@ void put_doubles(std::string& buf, std::int64_t offset, const k::StridedVector& 
 
 NB_MODULE(_kernels, m) {
   m.doc() = "Compiled kernels of the control cycle: the tool state in a task frame (5.14-5.15) "
-            "and along the surface normal (4.7), "
-            "the closed-loop IK rows (4.55-4.56), the joint limits' braking bounds (4.43-4.48), "
-            "joint friction (6.11), the observer's damped wrench (6.10) and the CDR joint state.";
+            "and along the surface normal (4.7), the most used constraints' rows as a program "
+            "(braking 4.43-4.48, CLIK 4.55-4.56, force 4.16-4.19, tracking 7.14, path limits "
+            "4.67-4.70), joint friction (6.11), the observer's damped wrench (6.10) and the "
+            "CDR joint state.";
   m.def(
       "tool_state",
       [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
@@ -91,25 +91,6 @@ NB_MODULE(_kernels, m) {
       nb::arg("p"), nb::arg("n"), nb::arg("surface_p"), nb::arg("J"), nb::arg("active"),
       nb::arg("a"), nb::arg("J_n").noconvert(),
       "(depth, J̇_Δ q̇) of the tool point p along the normal n, and J_Δ into J_n.");
-  m.def(
-      "braking_bounds",
-      [](const k::StridedVector& q, const k::StridedVector& qd, const k::StridedVector& lower,
-         const k::StridedVector& upper, const k::StridedVector& v_max,
-         const k::StridedVector& a_max, double Ts, k::BoundsOut lo, k::BoundsOut hi) {
-        const Eigen::Index n = q.size();
-        check(qd.size() == n && lower.size() == n && upper.size() == n && v_max.size() == n &&
-                  a_max.size() == n && lo.size() == n && hi.size() == n,
-              "braking_bounds: every array must have one value per joint");
-        for (Eigen::Index i = 0; i < n; ++i) {
-          const k::Band b =
-              k::braking_band(q[i], qd[i], lower[i], upper[i], v_max[i], a_max[i], Ts);
-          lo[i] = b.lower;
-          hi[i] = b.upper;
-        }
-      },
-      nb::arg("q"), nb::arg("qd"), nb::arg("lower"), nb::arg("upper"), nb::arg("v_max"),
-      nb::arg("a_max"), nb::arg("Ts"), nb::arg("lo").noconvert(), nb::arg("hi").noconvert(),
-      "The bounds on qdd (4.48), one pair per joint, into lo and hi.");
   m.def(
       "friction_torque",
       [](const k::StridedVector& qd, nb::DRef<const Eigen::MatrixXd> theta, double band,

@@ -6,7 +6,6 @@ from typing import Literal
 
 import numpy as np
 
-from forcectl import _kernels
 from forcectl._kernels import RowProgram
 from forcectl.constraints.base import (
     ConstraintSpec,
@@ -22,8 +21,9 @@ def braking_bounds(
 ) -> tuple[Vector, Vector]:
     """Bounds on qdd from (4.43)–(4.47), combined by (4.48), one pair per joint.
 
-    Compiled (``cpp/kernels/braking.hpp``; as scalar Python on an arm's 7 joints it took
-    30 µs a cycle). For each joint:
+    The bounds of ``JointLimits``' rows, from the same compiled entry a run uses
+    (``cpp/kernels/braking.hpp``; as scalar Python on an arm's 7 joints it took 30 µs a
+    cycle). For each joint:
 
     - (4.43): the largest qdd keeping ``q[k+1] + max(qd[k+1], 0)² / (2 a) <= q_sup`` (4.38).
       The braking parabola (4.36) matters only when moving towards the limit, so it is
@@ -37,8 +37,12 @@ def braking_bounds(
       that cannot be saved in one cycle), the acceleration bound wins and the row is pinned
       to the admissible acceleration nearest to the position/velocity band.
     """
-    lo, hi = np.empty(len(q)), np.empty(len(q))
-    _kernels.braking_bounds(q, qd, lower, upper, v_max, a_max, Ts, lo, hi)
+    n = len(q)
+    program = RowProgram()
+    program.add_joint_limits(0, n)
+    program.set_joints(Ts, q, qd, lower, upper, v_max, a_max)
+    lo, hi = np.empty(n), np.empty(n)
+    program.run(np.zeros((n, n)), lo, hi)
     return lo, hi
 
 

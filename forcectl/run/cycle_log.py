@@ -18,14 +18,16 @@ from forcectl.recording.cycle import CycleRecorder
 from forcectl.run.phase import PhaseRun
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Solution
+from forcectl.types import Vector
 
 
-def path_error(run: PhaseRun, tool: ToolState, s: float) -> float | None:
-    """‖g(s) − p‖ over the phase's tracked position rows [m] (None when it has none)."""
-    assert run.path is not None and run.tracked_rows is not None
+def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | None:
+    """‖g(s) − p‖ over the phase's tracked position rows [m] (None when it has none);
+    ``reference``: g(s) in the path's frame."""
+    assert run.tracked_rows is not None
     if not run.tracked_rows.size:
         return None
-    err = (run.path.g(s) - tool.x[:3])[run.tracked_rows]
+    err = (reference - tool.x[:3])[run.tracked_rows]
     return math.sqrt(float(err @ err))  # numpy's norm takes three times as long
 
 
@@ -50,10 +52,12 @@ class CycleLog:
         times: tuple[float, float, float, float],
         surface: FramePose,
         contact_external: np.ndarray,
+        reference: Vector | None,
         error: float | None,
     ) -> None:
         """``force``: (measured, true, depth along the normal); ``contact_external``: the
-        true contact's joint torques; ``error``: the path error (``path_error``)."""
+        true contact's joint torques; ``reference``: g(s) in the path's frame (None in a
+        joint move); ``error``: the path error (``path_error``)."""
         name, phase, rec = run.phase.name, run.phase, self.rec
         n = len(phase.active)
         qdd = np.zeros(self.n_joints)
@@ -65,7 +69,8 @@ class CycleLog:
             assert run.frame is not None and run.path is not None
             assert phase.speed_limits is not None
             frame = surface if phase.moving_surface else run.frame  # the path's frame now
-            ref_s = surface.to_local(frame.rotation @ run.path.g(plant.s) + frame.position)
+            assert reference is not None  # g(s), in every path phase's cycle
+            ref_s = surface.to_local(frame.rotation @ reference + frame.position)
             rec.path(
                 t,
                 name,

@@ -295,7 +295,6 @@ class Runner:
             dynamics = joint_dynamics(
                 self.dynamics, plant.q, plant.qd, active, contact_J, force, model.tau_max
             )
-        assert phase.joint_limits is not None
         q_lower, q_upper, qd_max, qdd_max = phase.joint_limits
         qd = plant.qd[active]
         common = dict(
@@ -372,16 +371,17 @@ class Runner:
         contact_external: Vector,
     ) -> None:
         """The cycle's messages (``CycleLog``), and the stall watch on the path error."""
-        error = None
+        error = reference = None
         if ctx.path is not None:
             assert tool is not None and run.path is not None and run.watch is not None
-            error = path_error(run, tool, self.plant.s)
+            reference = run.path.g(self.plant.s)  # once: the error and the log's reference
+            error = path_error(run, tool, reference)
             message = run.watch.update(self.t, self.plant.s, error, run.path.s_end)
             if message is not None:
                 self._warn(message, run.phase.name)
         self.cycle_log.write(
             self.t, self.plant, run, ctx, tool_arm, solution, self.reading, force, times,
-            surface, contact_external, error,
+            surface, contact_external, reference, error,
         )  # fmt: skip
 
     def _brake(self, phase_name: str) -> None:

@@ -60,12 +60,9 @@ class Circle:
     turns: float
 
     @functools.cached_property
-    def center(self) -> Vector:
-        return self.start - np.array([0.0, self.radius, 0.0])
-
-    @functools.cached_property
-    def _center(self) -> tuple[float, float, float]:
-        x0, y0, z0 = self.center.tolist()
+    def center(self) -> tuple[float, float, float]:
+        """As floats: g, G and dG run every cycle, on Python floats."""
+        x0, y0, z0 = (self.start - np.array([0.0, self.radius, 0.0])).tolist()
         return x0, y0, z0
 
     @property
@@ -76,7 +73,7 @@ class Circle:
     # a microsecond on a scalar)
     def g(self, s: float) -> Vector:
         a = self.k * float(s)
-        x0, y0, z0 = self._center
+        x0, y0, z0 = self.center
         return np.array([x0, y0 + self.radius * math.cos(a), z0 + self.radius * math.sin(a)])
 
     def G(self, s: float) -> Vector:
@@ -91,7 +88,7 @@ class Circle:
         """g, G and ∂G/∂s from one cosine and sine."""
         a = self.k * float(s)
         c, sn = math.cos(a), math.sin(a)
-        x0, y0, z0 = self._center
+        x0, y0, z0 = self.center
         r, v, w = self.radius, self.radius * self.k, self.radius * self.k**2
         return (
             np.array([x0, y0 + r * c, z0 + r * sn]),

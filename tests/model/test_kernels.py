@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from forcectl import _kernels
+from forcectl.constraints.joint_limits import braking_bounds
 from forcectl.model.frames import FramePose, tool_state
 from forcectl.model.kinematics import ArmKinematics
 
@@ -61,16 +62,8 @@ def test_tool_state_reads_any_layout_of_the_jacobian() -> None:
 @pytest.mark.parametrize(
     "call",
     [
-        lambda: _kernels.braking_bounds(
-            np.zeros(3),
-            np.zeros(3),
-            -np.ones(3),
-            np.ones(3),
-            np.ones(3),
-            np.ones(2),
-            0.004,
-            np.empty(3),
-            np.empty(3),
+        lambda: braking_bounds(
+            np.zeros(3), np.zeros(3), -np.ones(3), np.ones(3), np.ones(3), np.ones(2), 0.004
         ),
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 3)), 0.01, np.empty(3)),
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.0, np.empty(3)),
