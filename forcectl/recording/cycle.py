@@ -8,7 +8,7 @@ import numpy as np
 
 from forcectl.recording.problems import encode_problem
 from forcectl.recording.ros2 import encode_joint_state
-from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter
+from forcectl.recording.writer import ROS_JOINT_STATES, MessageLog
 from forcectl.solvers import HierarchicalProblem, Solution
 from forcectl.types import Vector
 
@@ -16,7 +16,7 @@ from forcectl.types import Vector
 class CycleRecorder:
     """Writes the per-cycle channels; every message carries ``t`` [s] and the phase name."""
 
-    def __init__(self, log: LogWriter, joint_names: Sequence[str]) -> None:
+    def __init__(self, log: MessageLog, joint_names: Sequence[str]) -> None:
         self.log = log
         self.joint_names = list(joint_names)
 

@@ -38,14 +38,20 @@ class RunLog:
 
     def column(self, topic: str, key: str) -> np.ndarray:
         """One field over time; None becomes NaN."""
-        values = [m[key] for m in self.messages.get(topic, [])]
-        return np.array([np.nan if v is None else v for v in values], dtype=float)
+        return np.array([m[key] for m in self.messages.get(topic, [])], dtype=float)
 
     def matrix(self, topic: str, key: str, full_rows_only: bool = False) -> np.ndarray:
         """An array field over time (rows: messages, as wide as the widest); a missing or
         null value becomes a NaN row. A shorter row is padded with NaN, or, with
         ``full_rows_only`` (where a column means one joint), is all NaN."""
         rows = [m.get(key) for m in self.messages.get(topic, [])]
+        if rows:
+            try:  # the usual case, every row there and as wide: one conversion
+                whole = np.array(rows, dtype=float)
+            except (TypeError, ValueError):
+                whole = None
+            if whole is not None and whole.ndim == 2:
+                return whole
         width = max((len(r) for r in rows if r is not None), default=0)
         out = np.full((len(rows), width), np.nan)
         for i, r in enumerate(rows):
@@ -96,6 +102,16 @@ def read_log(path: Path) -> RunLog:
     return log
 
 
+def messages_from_payloads(by_topic: dict[str, list[bytes]]) -> dict[str, list[dict[str, Any]]]:
+    """The JSON payloads of each topic as its messages: one parse per topic, of its
+    messages as one JSON array (a third of the time of one parse per message)."""
+    messages = _empty()
+    for topic, data in by_topic.items():
+        if data:
+            messages[topic] = orjson.loads(b"[" + b",".join(data) + b"]")
+    return messages
+
+
 def _empty() -> dict[str, list[dict[str, Any]]]:
     return {topic: [] for topic in TOPICS}
 
@@ -115,14 +131,10 @@ def _read_indexed(path: Path) -> RunLog:
             if channel.message_encoding == "json"
         }
         by_channel = payloads(f, summary, set(json_channels))
-        # one parse per topic, of its messages as one JSON array (a third of the time of
-        # one parse per message)
+        by_topic: dict[str, list[bytes]] = {}
         for cid, data in by_channel.items():
-            if data:
-                topic = json_channels[cid]
-                messages[topic] = messages.get(topic, []) + orjson.loads(
-                    b"[" + b",".join(data) + b"]"
-                )
+            by_topic.setdefault(json_channels[cid], []).extend(data)
+        messages.update(messages_from_payloads(by_topic))
         f.seek(0)
         reader = make_reader(f)
         for record in reader.iter_metadata():

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import foxglove
 import numpy as np
@@ -44,6 +44,23 @@ def _plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     raise TypeError(f"cannot write a {type(value).__name__} to the log")
+
+
+class MessageLog(Protocol):
+    """Where a run's messages go: a ``LogWriter``, or a ``LogProcess`` that hands them to
+    one in a process of its own (``forcectl.recording.process``)."""
+
+    def write(self, topic: str, t: float, message: dict[str, Any]) -> None: ...
+
+    def write_raw(self, topic: str, t: float, data: bytes) -> None: ...
+
+    def metadata(self, name: str, data: dict[str, str]) -> None: ...
+
+
+def encode(message: dict[str, Any]) -> bytes:
+    """A JSON message; its values: JSON types, or float64 numpy arrays and scalars as they
+    are (orjson writes them without a ``tolist()``)."""
+    return orjson.dumps(message, default=_plain, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 class LogWriter:
@@ -86,14 +103,16 @@ class LogWriter:
         self._closed = False
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
-        """``message``'s values: JSON types, or float64 numpy arrays and scalars as they are
-        (orjson writes them without a ``tolist()``)."""
-        data = orjson.dumps(message, default=_plain, option=orjson.OPT_SERIALIZE_NUMPY)
-        self._channels[topic].log(data, log_time=round(t * 1e9))
+        """``message``: as ``encode`` takes it."""
+        self.write_at(topic, round(t * 1e9), encode(message))
 
     def write_raw(self, topic: str, t: float, data: bytes) -> None:
         """An already encoded message (the CDR ``/joint_states``)."""
-        self._channels[topic].log(data, log_time=round(t * 1e9))
+        self.write_at(topic, round(t * 1e9), data)
+
+    def write_at(self, topic: str, log_time: int, data: bytes) -> None:
+        """An encoded message at ``log_time`` [ns]."""
+        self._channels[topic].log(data, log_time=log_time)
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
         self._writer.write_metadata(name, data)

@@ -21,7 +21,7 @@ from forcectl.model.dynamics import RobotDynamics, contact_torques
 from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_state
 from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
-from forcectl.recording.writer import LogWriter
+from forcectl.recording.writer import MessageLog
 from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
@@ -55,7 +55,7 @@ class Runner:
     def __init__(
         self,
         task: CompiledTask,
-        log: LogWriter,
+        log: MessageLog,
         solver: Backend,
         progress: Progress | None = None,
         should_stop: Callable[[], bool] | None = None,

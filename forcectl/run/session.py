@@ -11,15 +11,14 @@ import datetime as dt
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 from forcectl.errors import ForcectlError
 from forcectl.provenance import provenance
-from forcectl.recording import foxglove
+from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
-from forcectl.recording.writer import LogWriter
-from forcectl.report.document import write_report
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
@@ -32,7 +31,11 @@ class RunResult:
     out_dir: Path
     outcome: Outcome
     metrics: dict[str, Any]
-    log: RunLog
+
+    @cached_property
+    def log(self) -> RunLog:
+        """The run's log, read on first use (the report was made without reading it)."""
+        return read_log(self.out_dir / "log.mcap")
 
 
 def new_run_dir(results: Path, name: str) -> Path:
@@ -87,11 +90,13 @@ def run_task(
             out_dir.mkdir(parents=True)
         except OSError as exc:
             raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
-    log = LogWriter(out_dir / "log.mcap")
+    # the log and then the report are written by a process of their own (the other core)
+    log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
     model = task.model
     resolved = spec.model_dump(mode="json")
     resolved["solver"] = backend.name
     outcome: Outcome | None = None
+    ended = False
     try:
         log.metadata(
             "task",
@@ -133,6 +138,7 @@ def run_task(
         runner = Runner(task, log, backend, progress, should_stop, record_problems, time_limit)
         with sigterm_as_interrupt():
             outcome = runner.run()
+        ended = True
     finally:
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:
@@ -145,13 +151,12 @@ def run_task(
                 },
             )
         finally:
-            log.close()
+            if not ended:  # the log only: a crash goes on as it is
+                log.close()
     if outcome.detail:
         (out_dir / "error.txt").write_text(outcome.detail)
     if progress is not None:
         last = task.phases[-1]
         progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
-    run_log = read_log(out_dir / "log.mcap")
-    metrics = write_report(out_dir, run_log)
-    (out_dir / foxglove.FILE).write_text(json.dumps(foxglove.layout(), indent=2) + "\n")
-    return RunResult(out_dir, outcome, metrics, run_log)
+    metrics = log.close(out_dir)  # the log, then its report (forcectl.run.log_process)
+    return RunResult(out_dir, outcome, metrics)

@@ -1,0 +1,222 @@
+"""The log written by a process of its own beside the run (the machine's second core).
+
+The run's process encodes each message (orjson, about half a microsecond) and appends it,
+framed, to a buffer that goes down a pipe every 64 KiB; the log's process writes the MCAP
+file with ``LogWriter`` (Foxglove's SDK, its chunks compressed with zstd) and keeps the
+JSON payloads, so that what comes after the run (the report) needs no reading back. Over a
+70 s run the SDK's calls and the compression were 1.4 s of the run's own time on this
+2-core machine; now the cycle loop pays only for the encoding and the buffer.
+
+The log is as before, record for record: the same channels, schemas, metadata and bytes.
+If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the
+pipe close without the run's last word, writes an ``outcome`` of status ``crashed`` that
+says so, and finalises the file: such a log has its summary and index. The log's process
+runs in a session of its own, so that Ctrl-C at the terminal reaches the run alone, which
+then ends its log as it ends any run.
+
+Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload length (4),
+payload. Kinds: a message on ``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in
+JSON); the end (a pickled request for ``finish``, whose pickled answer comes back on the
+log process' standard output).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import pickle
+import struct
+import subprocess
+import sys
+import tempfile
+import traceback
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, BinaryIO
+
+import orjson
+
+from forcectl.errors import ForcectlError
+from forcectl.recording.reader import RunLog, messages_from_payloads
+from forcectl.recording.schemas import TOPICS
+from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter, encode
+
+CHANNELS: tuple[str, ...] = (*TOPICS, ROS_JOINT_STATES)
+"""Every channel of a log, in the order of its frames' channel numbers."""
+
+KEPT = frozenset(TOPICS) - {"/problem"}
+"""The channels whose payloads the log's process keeps for ``finish`` (the report reads
+no problems; a run that records them would keep tens of MB more)."""
+
+HEADER = struct.Struct("<BHQI")
+MESSAGE, METADATA, END = 0, 1, 2
+FLUSH_BYTES = 64 * 1024
+PIPE_BYTES = 1024 * 1024
+"""The pipe's capacity, so that the run never waits for the log's process to start."""
+
+Finish = Callable[[RunLog, Any], Any]
+"""What the log's process does once the log is closed: the run's log (its JSON messages
+and metadata) and the run's request, to an answer (both pickled across the pipe)."""
+
+
+class LogProcessError(ForcectlError):
+    """The log's process stopped, or its last step failed."""
+
+
+class LogProcess:
+    """``LogWriter``'s interface (``write``, ``write_raw``, ``metadata``, ``close``) for a
+    log written by ``python -m <program> PATH``, a program that calls ``serve``."""
+
+    def __init__(self, path: Path, program: str) -> None:
+        self.path = path
+        self._errors = tempfile.TemporaryFile()  # noqa: SIM115 (read when it fails)
+        self._process = subprocess.Popen(
+            [sys.executable, "-m", program, str(path)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=self._errors,
+            start_new_session=True,
+        )
+        assert self._process.stdin is not None and self._process.stdout is not None
+        self._pipe, self._answer = self._process.stdin, self._process.stdout
+        # over the system's limit for an unprivileged process, the pipe keeps its default
+        with contextlib.suppress(OSError):
+            fcntl.fcntl(self._pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+        self._channel = {topic: k for k, topic in enumerate(CHANNELS)}
+        self._pending = bytearray()
+        self._closed = False
+
+    def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
+        self.write_raw(topic, t, encode(message))
+
+    def write_raw(self, topic: str, t: float, data: bytes) -> None:
+        pending = self._pending
+        pending += HEADER.pack(MESSAGE, self._channel[topic], round(t * 1e9), len(data))
+        pending += data
+        if len(pending) >= FLUSH_BYTES:
+            self._flush()
+
+    def metadata(self, name: str, data: dict[str, str]) -> None:
+        self._frame(METADATA, orjson.dumps([name, data]))
+
+    def close(self, request: Any = None) -> Any:
+        """Close the log (idempotent) and end its process; with a ``request``, the log's
+        process answers it (``finish``) once the file is closed, and this returns the
+        answer."""
+        if self._closed:
+            return None
+        self._closed = True
+        try:
+            self._frame(END, pickle.dumps(request))
+            self._flush()
+            self._pipe.close()
+        except LogProcessError:
+            self._process.wait()
+            raise
+        answer = self._answer.read()
+        self._answer.close()
+        if self._process.wait() != 0 or not answer:
+            raise LogProcessError(f"the log's process failed: {self._stderr()}")
+        ok, value = pickle.loads(answer)
+        if not ok:
+            raise LogProcessError(f"the log's process failed after the run:\n{value}")
+        return value
+
+    def _frame(self, kind: int, data: bytes) -> None:
+        self._pending += HEADER.pack(kind, 0, 0, len(data))
+        self._pending += data
+        self._flush()
+
+    def _flush(self) -> None:
+        try:
+            self._pipe.write(self._pending)
+            self._pipe.flush()
+        except (BrokenPipeError, ValueError):
+            raise LogProcessError(f"the log's process stopped: {self._stderr()}") from None
+        self._pending.clear()
+
+    def _stderr(self) -> str:
+        self._errors.seek(0)
+        text = self._errors.read().decode(errors="replace").strip()
+        code = self._process.poll()
+        lines = text.splitlines()[-12:] or [f"exit code {code}, nothing said"]
+        return "\n".join(lines)
+
+
+class _Kept:
+    """The kept channels' messages, parsed a batch at a time while the run goes (the log's
+    process mostly waits for the run): at the end only the last batch is left to parse."""
+
+    BATCH = 2048
+
+    def __init__(self) -> None:
+        self._parsed: dict[str, list[dict[str, Any]]] = {topic: [] for topic in KEPT}
+        self._pending: dict[str, list[bytes]] = {topic: [] for topic in KEPT}
+
+    def add(self, topic: str, data: bytes) -> None:
+        pending = self._pending.get(topic)
+        if pending is not None:
+            pending.append(data)
+            if len(pending) >= self.BATCH:
+                self._parse(topic)
+
+    def messages(self) -> dict[str, list[dict[str, Any]]]:
+        for topic in KEPT:
+            self._parse(topic)
+        return {**messages_from_payloads({}), **self._parsed}
+
+    def _parse(self, topic: str) -> None:
+        pending = self._pending[topic]
+        self._parsed[topic] += messages_from_payloads({topic: pending})[topic]
+        pending.clear()
+
+
+def serve(path: Path, source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
+    """The log's process: write every frame of ``source`` into the log at ``path``, then
+    answer the run's request with ``finish`` on ``answer``. Without the run's end frame
+    (the run's process died), the log gets an ``outcome`` of status ``crashed`` and is
+    closed; nothing is answered."""
+    writer = LogWriter(path)
+    kept = _Kept()
+    metadata: dict[str, dict[str, str]] = {}
+    request: Any = None
+    ended = False
+    read = source.read
+    try:
+        while True:
+            head = read(HEADER.size)
+            if len(head) < HEADER.size:
+                break
+            kind, channel, log_time, size = HEADER.unpack(head)
+            data = read(size)
+            if kind == MESSAGE:
+                topic = CHANNELS[channel]
+                writer.write_at(topic, log_time, data)
+                kept.add(topic, data)
+            elif kind == METADATA:
+                name, values = orjson.loads(data)
+                writer.metadata(name, values)
+                metadata[name] = values
+            else:
+                request, ended = pickle.loads(data), True
+                break
+    finally:
+        if not ended and "outcome" not in metadata:
+            writer.metadata(
+                "outcome",
+                {
+                    "status": "crashed",
+                    "exit_code": "",
+                    "message": "the run's process ended without closing its log (killed?)",
+                },
+            )
+        writer.close()
+    if not ended:
+        return
+    log = RunLog(kept.messages(), metadata)
+    try:
+        reply: tuple[bool, Any] = (True, finish(log, request))
+    except Exception:  # the run's process raises it, with this traceback
+        reply = (False, traceback.format_exc())
+    answer.write(pickle.dumps(reply))
+    answer.flush()
