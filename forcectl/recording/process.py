@@ -14,10 +14,16 @@ says so, and finalises the file: such a log has its summary and index. The log's
 runs in a session of its own, so that Ctrl-C at the terminal reaches the run alone, which
 then ends its log as it ends any run.
 
+A process that has ended a run starts the next run's log process at once, so that a
+series of runs in one process (a sweep's worker, ``compare``, ``bench``) finds it started
+and its imports done (matplotlib's second among them); one that gets no run exits when
+its parent does.
+
 Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload length (4),
-payload. Kinds: a message on ``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in
-JSON); the end (a pickled request for ``finish``, whose pickled answer comes back on the
-log process' standard output).
+payload. Kinds: the log's path (UTF-8; the first frame); a message on
+``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in JSON); the end (a pickled
+request for ``finish``, whose pickled answer comes back on the log process' standard
+output).
 """
 
 from __future__ import annotations
@@ -49,7 +55,7 @@ KEPT = frozenset(TOPICS) - {"/problem"}
 no problems; a run that records them would keep tens of MB more)."""
 
 HEADER = struct.Struct("<BHQI")
-MESSAGE, METADATA, END = 0, 1, 2
+MESSAGE, METADATA, END, OPEN = 0, 1, 2, 3
 FLUSH_BYTES = 64 * 1024
 PIPE_BYTES = 1024 * 1024
 """The pipe's capacity, so that the run never waits for the log's process to start."""
@@ -63,28 +69,53 @@ class LogProcessError(ForcectlError):
     """The log's process stopped, or its last step failed."""
 
 
+class _Started:
+    """A log process, started: ``python -m <program>`` (a program that calls ``serve``),
+    its pipes, and a file for what it says on stderr."""
+
+    def __init__(self, program: str) -> None:
+        self.program = program
+        self.errors = tempfile.TemporaryFile()  # noqa: SIM115 (read when it fails)
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", program],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=self.errors,
+            start_new_session=True,
+        )
+        assert self.process.stdin is not None and self.process.stdout is not None
+        self.pipe, self.answer = self.process.stdin, self.process.stdout
+        # over the system's limit for an unprivileged process, the pipe keeps its default
+        with contextlib.suppress(OSError):
+            fcntl.fcntl(self.pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+
+
+_spare: _Started | None = None
+"""The next run's log process, started when the last run of this process ended."""
+
+
+def _take(program: str) -> _Started:
+    global _spare
+    spare, _spare = _spare, None
+    if spare is not None and spare.program == program and spare.process.poll() is None:
+        return spare
+    return _Started(program)
+
+
 class LogProcess:
     """``LogWriter``'s interface (``write``, ``write_raw``, ``metadata``, ``close``) for a
-    log written by ``python -m <program> PATH``, a program that calls ``serve``."""
+    log written by ``python -m <program>``, a program that calls ``serve``."""
 
     def __init__(self, path: Path, program: str) -> None:
         self.path = path
-        self._errors = tempfile.TemporaryFile()  # noqa: SIM115 (read when it fails)
-        self._process = subprocess.Popen(
-            [sys.executable, "-m", program, str(path)],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=self._errors,
-            start_new_session=True,
-        )
-        assert self._process.stdin is not None and self._process.stdout is not None
-        self._pipe, self._answer = self._process.stdin, self._process.stdout
-        # over the system's limit for an unprivileged process, the pipe keeps its default
-        with contextlib.suppress(OSError):
-            fcntl.fcntl(self._pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+        started = _take(program)
+        self._program = program
+        self._process, self._errors = started.process, started.errors
+        self._pipe, self._answer = started.pipe, started.answer
         self._channel = {topic: k for k, topic in enumerate(CHANNELS)}
         self._pending = bytearray()
         self._closed = False
+        self._frame(OPEN, str(path).encode())
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
         self.write_raw(topic, t, encode(message))
@@ -117,6 +148,10 @@ class LogProcess:
         self._answer.close()
         if self._process.wait() != 0 or not answer:
             raise LogProcessError(f"the log's process failed: {self._stderr()}")
+        self._errors.close()
+        if request is not None:  # a run that ended: the next one may follow
+            global _spare
+            _spare = _Started(self._program)
         ok, value = pickle.loads(answer)
         if not ok:
             raise LogProcessError(f"the log's process failed after the run:\n{value}")
@@ -136,11 +171,10 @@ class LogProcess:
         self._pending.clear()
 
     def _stderr(self) -> str:
+        """The last line the log's process wrote on stderr (a traceback's: the error)."""
         self._errors.seek(0)
-        text = self._errors.read().decode(errors="replace").strip()
-        code = self._process.poll()
-        lines = text.splitlines()[-12:] or [f"exit code {code}, nothing said"]
-        return "\n".join(lines)
+        lines = self._errors.read().decode(errors="replace").strip().splitlines()
+        return lines[-1] if lines else f"exit code {self._process.poll()}, nothing said"
 
 
 class _Kept:
@@ -171,12 +205,19 @@ class _Kept:
         pending.clear()
 
 
-def serve(path: Path, source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
-    """The log's process: write every frame of ``source`` into the log at ``path``, then
-    answer the run's request with ``finish`` on ``answer``. Without the run's end frame
-    (the run's process died), the log gets an ``outcome`` of status ``crashed`` and is
-    closed; nothing is answered."""
-    writer = LogWriter(path)
+def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
+    """The log's process: write every frame of ``source`` into the log that its first
+    frame names, then answer the run's request with ``finish`` on ``answer``. Without the
+    run's end frame (the run's process died), the log gets an ``outcome`` of status
+    ``crashed`` and is closed; nothing is answered. Without any frame (a spare that no run
+    took), nothing is written."""
+    head = source.read(HEADER.size)
+    if len(head) < HEADER.size:
+        return
+    kind, _, _, size = HEADER.unpack(head)
+    if kind != OPEN:
+        raise ValueError(f"a log process' first frame names the log (kind {OPEN}), not {kind}")
+    writer = LogWriter(Path(source.read(size).decode()))
     kept = _Kept()
     metadata: dict[str, dict[str, str]] = {}
     request: Any = None
@@ -189,6 +230,8 @@ def serve(path: Path, source: BinaryIO, answer: BinaryIO, finish: Finish) -> Non
                 break
             kind, channel, log_time, size = HEADER.unpack(head)
             data = read(size)
+            if len(data) < size:  # cut by the run's death: left out
+                break
             if kind == MESSAGE:
                 topic = CHANNELS[channel]
                 writer.write_at(topic, log_time, data)

@@ -1,4 +1,4 @@
-"""A run's log process, ``python -m forcectl.run.log_process PATH``: it writes the run's
+"""A run's log process, ``python -m forcectl.run.log_process``: it writes the run's
 log (``forcectl.recording.process.serve``) and then, when the run has ended by itself, the
 run's report from the messages it wrote, with nothing read back; the report's modules and
 matplotlib are imported while the run goes, on the other core."""
@@ -48,7 +48,7 @@ def main() -> None:
         warm.join()
         return report(log, run_dir)
 
-    serve(Path(sys.argv[1]), sys.stdin.buffer, answer, finish)
+    serve(sys.stdin.buffer, answer, finish)
 
 
 if __name__ == "__main__":
