@@ -45,6 +45,14 @@ def run(
             help="Also log every cycle's solver problem (for 'forcectl compare solvers RUN_DIR').",
         ),
     ] = False,
+    log_process: Annotated[
+        bool,
+        typer.Option(
+            "--log-process",
+            help="Write the log and the report in a second process: a shorter run on a "
+            "machine with a spare core (on virtual cores, a longer p99 cycle).",
+        ),
+    ] = False,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
     from forcectl import api
@@ -79,7 +87,12 @@ def run(
 
         try:
             result = api.run(
-                compiled, results, backend, progress=progress, record_problems=record_problems
+                compiled,
+                results,
+                backend,
+                progress=progress,
+                record_problems=record_problems,
+                log_process=log_process,
             )
         except ForcectlError as exc:  # the results folder cannot be written
             fail(str(exc))

@@ -19,6 +19,8 @@ from forcectl.errors import ForcectlError
 from forcectl.provenance import provenance
 from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
+from forcectl.recording.writer import LogWriter
+from forcectl.run.log_process import report
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
@@ -67,6 +69,7 @@ def run_task(
     record_problems: bool = False,
     time_limit: float | None = None,
     out_dir: Path | None = None,
+    log_process: bool = False,
 ) -> RunResult:
     """Run every phase, write log.mcap, summary.json, report.md and figures into a new
     ``results/<task>-<UTC time>/`` (or into ``out_dir``, which must not exist).
@@ -76,6 +79,10 @@ def run_task(
     ``forcectl compare solvers RUN_DIR``); it costs log size, not cycle time.
     ``time_limit`` [s of simulated time] stops the run as failed once passed. SIGTERM
     stops it as Ctrl-C does (exit code 143); either way the run is finalised.
+    ``log_process`` writes the log, then the report, in a process of their own
+    (``forcectl.run.log_process``), on another core: the run's wall time is shorter, but
+    where the machine's cores are virtual and share the host's (this project's 2-core
+    machine), the second process' work stalls the cycle at times (a p99 of 2-3 ms).
     """
     spec = task.task.spec
     if solver is None or isinstance(solver, str):
@@ -90,8 +97,11 @@ def run_task(
             out_dir.mkdir(parents=True)
         except OSError as exc:
             raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
-    # the log and then the report are written by a process of their own (the other core)
-    log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
+    log: LogWriter | LogProcess
+    if log_process:
+        log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
+    else:
+        log = LogWriter(out_dir / "log.mcap")
     model = task.model
     resolved = spec.model_dump(mode="json")
     resolved["solver"] = backend.name
@@ -151,12 +161,18 @@ def run_task(
                 },
             )
         finally:
-            if not ended:  # the log only: a crash goes on as it is
+            if not ended or isinstance(log, LogWriter):  # a crash goes on as it is
                 log.close()
     if outcome.detail:
         (out_dir / "error.txt").write_text(outcome.detail)
     if progress is not None:
         last = task.phases[-1]
         progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
-    metrics = log.close(out_dir)  # the log, then its report (forcectl.run.log_process)
-    return RunResult(out_dir, outcome, metrics)
+    if isinstance(log, LogProcess):
+        return RunResult(out_dir, outcome, log.close(out_dir))  # the log, then its report
+    run_log = read_log(out_dir / "log.mcap")
+    metrics = report(run_log, out_dir)
+    assert metrics is not None  # a run folder: a report
+    result = RunResult(out_dir, outcome, metrics)
+    result.__dict__["log"] = run_log  # read already
+    return result

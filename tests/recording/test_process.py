@@ -416,7 +416,7 @@ def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path) -> None:
     ``run`` returns are those ``write_report`` computes afresh from the log read back, and
     ``RunResult.log`` (read on first use) has the log's messages."""
     task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.05"])
-    result = api.run(task, results=tmp_path / "results")
+    result = api.run(task, results=tmp_path / "results", log_process=True)
     assert result.outcome.status == "completed"
     assert (result.out_dir / "summary.json").is_file() and (result.out_dir / "report.md").is_file()
 
