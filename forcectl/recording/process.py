@@ -1,11 +1,12 @@
-"""The log written by a process of its own beside the run (the machine's second core).
+"""The log written by a process of its own beside the run (``forcectl run --log-process``).
 
 The run's process encodes each message (orjson, about half a microsecond) and appends it,
 framed, to a buffer that goes down a pipe every 64 KiB; the log's process writes the MCAP
 file with ``LogWriter`` (Foxglove's SDK, its chunks compressed with zstd) and keeps the
-JSON payloads, so that what comes after the run (the report) needs no reading back. Over a
-70 s run the SDK's calls and the compression were 1.4 s of the run's own time on this
-2-core machine; now the cycle loop pays only for the encoding and the buffer.
+JSON payloads, so that what comes after the run (the report) needs no reading back. On
+this project's 2-core machine a whole ``wipe_circle`` run takes 9.9-10.9 s this way
+against 11.7 s in one process, but the cycle's p99 is 2-3 ms against 0.3: the machine's
+cores are virtual, and the second process' work stalls the first. Hence opt-in.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the
@@ -14,10 +15,10 @@ says so, and finalises the file: such a log has its summary and index. The log's
 runs in a session of its own, so that Ctrl-C at the terminal reaches the run alone, which
 then ends its log as it ends any run.
 
-A process that has ended a run starts the next run's log process at once, so that a
-series of runs in one process (a sweep's worker, ``compare``, ``bench``) finds it started
-and its imports done (matplotlib's second among them); one that gets no run exits when
-its parent does.
+A process that has ended a run starts the next run's log process at once, so that runs
+one after the other in one process (``run_task(..., log_process=True)`` in a loop) find
+it started and its imports done (matplotlib's second among them); one that gets no run
+exits when its parent does.
 
 Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload length (4),
 payload. Kinds: the log's path (UTF-8; the first frame); a message on
