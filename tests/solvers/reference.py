@@ -38,6 +38,9 @@ Numerics (documented, not hidden):
   QP of the cascade is feasible by construction. Without the widening, two frozen rows that
   are linearly dependent but whose computed targets differ in the last digits would make
   the next QP infeasible. This perturbs lower levels by ``O(band_tol)``.
+* A QP that Clarabel reports ``AlmostSolved`` is solved once more without Clarabel's
+  equilibration, and the answer of the lower objective is kept: on thin bands the
+  equilibrated solve can stop orders of magnitude short of the optimum.
 * Every problem is solved twice, at two different settings; their difference is reported
   as the reference's uncertainty. On the random problems of ``problems.py`` the reference
   agrees with a high-accuracy solve to ~1e-9 typically and ~5e-6 (row units) at worst.
@@ -101,9 +104,10 @@ class _CascadeResult:
 # --- Clarabel plumbing -------------------------------------------------------------------
 
 
-def _settings(tol: float) -> clarabel.DefaultSettings:
+def _settings(tol: float, equilibrate: bool = True) -> clarabel.DefaultSettings:
     s = clarabel.DefaultSettings()
     s.verbose = False
+    s.equilibrate_enable = equilibrate
     s.tol_gap_abs = tol
     s.tol_gap_rel = tol
     s.tol_feas = tol
@@ -157,6 +161,15 @@ def _solve_qp(P_diag: Vector, cons: _Constraints, tol: float, what: str) -> Vect
     solver = clarabel.DefaultSolver(P, np.zeros(cons.dim), A, b, cones, _settings(tol))
     result = solver.solve()
     status = str(result.status)
+    if status == "AlmostSolved":
+        # stopped short, as it does on thin frozen bands (a recorded retract cycle: level
+        # 3 left at 1.9e-4 where 0 is reachable); the same QP without the equilibration,
+        # and the lower of the two objectives
+        again = clarabel.DefaultSolver(
+            P, np.zeros(cons.dim), A, b, cones, _settings(tol, equilibrate=False)
+        ).solve()
+        if str(again.status) in _ACCEPTED and again.obj_val < result.obj_val:
+            result, status = again, str(again.status)
     if status not in _ACCEPTED:
         raise ReferenceFailure(f"Clarabel: {status} while solving {what}")
     return np.asarray(result.x, dtype=float)
