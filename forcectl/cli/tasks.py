@@ -48,11 +48,11 @@ def run(
     log_process: Annotated[
         bool,
         typer.Option(
-            "--log-process",
-            help="Write the log and the report in a second process: a shorter run on a "
-            "machine with a spare core (on virtual cores, a longer p99 cycle).",
+            "--log-process/--no-log-process",
+            help="Write the log and the report in a second process, on another core: a "
+            "shorter run (where virtual cores share a busy host, a longer p99 cycle).",
         ),
-    ] = False,
+    ] = True,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
     from forcectl import api
