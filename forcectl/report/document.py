@@ -220,14 +220,15 @@ def _made_by(made_by: dict[str, str]) -> str:
     return f"made by: {head}; {rest}"
 
 
-def write_report(run_dir: Path, log: RunLog | None = None) -> dict[str, Any]:
-    """Compute metrics, draw figures, write summary.json and report.md; return the metrics."""
+def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -> dict[str, Any]:
+    """Compute metrics, draw figures, write summary.json and report.md; return the metrics.
+    ``fork``: the figures two at a time, half in a forked child (``report.parallel``)."""
     log = log if log is not None else read_log(run_dir / "log.mcap")
     metrics = run_metrics(log)
     task = log.metadata.get("task", {})
     config = json.loads(log.metadata.get("config", {}).get("resolved", "{}"))
     budget = float(config.get("cycle_time", 0.004))
-    figures = all_figures(log, run_dir, budget)
+    figures = all_figures(log, run_dir, budget, fork)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
     overrides = json.loads(task.get("overrides", "[]") or "[]")
     made_by = dict(log.metadata.get("provenance", {}))

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from forcectl.recording.reader import RunLog
+from forcectl.report.parallel import Draw, draw_all
 
 
 def pyplot() -> Any:
@@ -291,46 +293,54 @@ def _has_path(log: RunLog) -> bool:
     return bool(log.column("/path", "t").size)
 
 
-def all_figures(log: RunLog, out_dir: Path, budget: float) -> list[tuple[str, str]]:
+def all_figures(
+    log: RunLog, out_dir: Path, budget: float, fork: bool = False
+) -> list[tuple[str, str]]:
     """Write the figures that apply to the run (no force, no path: no such figure);
-    returns (file name, caption) pairs."""
-    figures = [
+    returns (file name, caption) pairs. ``fork``: two at a time (``report.parallel``)."""
+
+    def when(applies: Callable[[RunLog], bool], draw: Callable[[RunLog, Path], None]) -> Draw:
+        def drawn(log: RunLog, path: Path) -> bool:
+            if not applies(log):
+                return False
+            draw(log, path)
+            return True
+
+        return drawn
+
+    def compute_time(log: RunLog, path: Path) -> bool:
+        compute_time_figure(log, path, budget)
+        return True
+
+    figures: list[tuple[str, str, Draw]] = [
         (
             "force.png",
             "Normal force with reference and bounds (cf. Fig. 5.4, 5.8); with sensing: "
             "observer, the estimate the controller used and the true force.",
-            force_figure,
-            _has_force,
+            when(_has_force, force_figure),
         ),
         (
             "normal_position.png",
             "Tool position along the surface normal, with its reference where a phase controls "
             "it; in force-controlled phases, the penetration and the force it means at K_amb "
             "(cf. Fig. 5.3, 5.7).",
-            normal_position_figure,
-            _has_path,
+            when(_has_path, normal_position_figure),
         ),
         (
             "path_speed.png",
             "Path speed ṡ against the planner's ṡ_ref and ṡ_max, and ṡ − ṡ_ref.",
-            path_speed_figure,
-            _has_path,
+            when(_has_path, path_speed_figure),
+        ),
+        (
+            "force_tangential.png",
+            "Estimated tangential force in the surface frame (cf. Fig. 7.4, 7.7).",
+            tangential_force_figure,
+        ),
+        (
+            "compute_time.png",
+            "Compute time per cycle: model, constraints (incl. planner), solve.",
+            compute_time,
         ),
     ]
-    out = []
-    for name, caption, fn, applies in figures:
-        if applies(log):
-            fn(log, out_dir / name)
-            out.append((name, caption))
-    if tangential_force_figure(log, out_dir / "force_tangential.png"):
-        out.append(
-            (
-                "force_tangential.png",
-                "Estimated tangential force in the surface frame (cf. Fig. 7.4, 7.7).",
-            )
-        )
-    compute_time_figure(log, out_dir / "compute_time.png", budget)
-    out.append(
-        ("compute_time.png", "Compute time per cycle: model, constraints (incl. planner), solve.")
-    )
-    return out
+    drawn = draw_all(log, out_dir, [(name, draw) for name, _, draw in figures], fork)
+    return [(name, text) for (name, text, _), done in zip(figures, drawn, strict=True) if done]

@@ -23,15 +23,17 @@ def _warm_up() -> None:
         pass
 
 
-def report(log: Any, run_dir: Path | None) -> dict[str, Any] | None:
+def report(log: Any, run_dir: Path | None, fork: bool = False) -> dict[str, Any] | None:
     """summary.json, report.md, the figures and the Foxglove layout of ``run_dir``; the
-    metrics. Nothing without a run folder (a run that crashed)."""
+    metrics. Nothing without a run folder (a run that crashed). ``fork``: the figures two
+    at a time (for a process with no threads at work, as this one is once the log is
+    closed and its imports are done)."""
     if run_dir is None:
         return None
     from forcectl.recording import foxglove
     from forcectl.report.document import write_report
 
-    metrics = write_report(run_dir, log)
+    metrics = write_report(run_dir, log, fork)
     (run_dir / foxglove.FILE).write_text(json.dumps(foxglove.layout(), indent=2) + "\n")
     return metrics
 
@@ -46,7 +48,7 @@ def main() -> None:
 
     def finish(log: Any, run_dir: Path | None) -> dict[str, Any] | None:
         warm.join()
-        return report(log, run_dir)
+        return report(log, run_dir, fork=True)
 
     serve(sys.stdin.buffer, answer, finish)
 
