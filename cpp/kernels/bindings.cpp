@@ -15,6 +15,7 @@
 #include "estimation.hpp"
 #include "program.hpp"
 #include "tool_state.hpp"
+#include "xzx.hpp"
 
 namespace nb = nanobind;
 namespace k = forcectl::kernels;
@@ -76,6 +77,27 @@ NB_MODULE(_kernels, m) {
       "The tool in the frame into x, xd, J_A, bias, rotation (the caller's arrays: returning "
       "new ones costs 1.3 µs each): the columns of J named by active, a = J̇ q̇ (6), qd the "
       "active joints' velocities.");
+  m.def(
+      "pose_in_frame",
+      [](const k::Vec3& frame_p, const k::Mat3& frame_R, const k::Vec3& p, const k::Mat3& R,
+         Eigen::Ref<k::Vec3> position, Eigen::Ref<k::Vec3> xzx) {
+        // (5.5) for the position, (5.3) for the angles of the rotation relative to the frame
+        position = frame_R.transpose() * (p - frame_p);
+        xzx = k::xzx_from_matrix(frame_R.transpose() * R);
+      },
+      nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("p"), nb::arg("R"),
+      nb::arg("position").noconvert(), nb::arg("xzx").noconvert(),
+      "The pose (p, R) in the frame (frame_p, frame_R): its position into position, the XZX "
+      "angles of its rotation (theta in [0, pi]) into xzx.");
+  m.def(
+      "point_between",
+      [](const k::Vec3& point, const k::Vec3& from_p, const k::Mat3& from_R,
+         const k::Vec3& to_p, const k::Mat3& to_R, Eigen::Ref<k::Vec3> out) {
+        out = to_R.transpose() * (from_R * point + from_p - to_p);
+      },
+      nb::arg("point"), nb::arg("from_p"), nb::arg("from_R"), nb::arg("to_p"), nb::arg("to_R"),
+      nb::arg("out").noconvert(),
+      "A point given in one frame (from_p, from_R), in another (to_p, to_R), into out.");
   m.def(
       "normal_kinematics",
       [](const k::Vec3& p, const k::Vec3& n, const k::Vec3& surface_p, const k::StridedMatrix& J,

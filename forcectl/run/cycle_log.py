@@ -8,10 +8,10 @@ import math
 
 import numpy as np
 
+from forcectl import _kernels
 from forcectl.constraints import CycleContext
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose, ToolState
 from forcectl.model.kinematics import ArmKinematics
 from forcectl.recording.cycle import CycleRecorder
@@ -38,6 +38,9 @@ class CycleLog:
         self.rec = rec
         self.dynamics = dynamics
         self.n_joints = n_joints
+        # the tool and its reference in the surface frame, by kernels into these arrays
+        # (a message is encoded when written, so they are free again by the next cycle)
+        self._position, self._xzx, self._reference = np.empty(3), np.empty(3), np.empty(3)
 
     def write(
         self,
@@ -70,7 +73,11 @@ class CycleLog:
             assert phase.speed_limits is not None
             frame = surface if phase.moving_surface else run.frame  # the path's frame now
             assert reference is not None  # g(s), in every path phase's cycle
-            ref_s = surface.to_local(frame.rotation @ reference + frame.position)
+            ref_s = self._reference
+            _kernels.point_between(
+                reference, frame.position, frame.rotation, surface.position, surface.rotation,
+                ref_s,
+            )  # fmt: skip
             rec.path(
                 t,
                 name,
@@ -82,14 +89,15 @@ class CycleLog:
                 phase.speed_limits[0],
                 run.path.s_end,
             )
-        rec.tool(
-            t,
-            name,
-            surface.to_local(tool_arm.position),
-            xzx_from_matrix(surface.rotation.T @ tool_arm.rotation),
-            ref_s,
-            error,
-        )
+        _kernels.pose_in_frame(
+            surface.position,
+            surface.rotation,
+            tool_arm.position,
+            tool_arm.rotation,
+            self._position,
+            self._xzx,
+        )  # fmt: skip  (5.5), (5.3)
+        rec.tool(t, name, self._position, self._xzx, ref_s, error)
         f_meas, f_true, depth = force
         target = phase.force_target
         rec.force(

@@ -134,3 +134,45 @@ def test_a_program_runs_each_entry_at_its_row() -> None:
         np.testing.assert_array_equal(A[rows], A1)
         np.testing.assert_array_equal(lo[rows], lo1)
         np.testing.assert_array_equal(hi[rows], hi1)
+
+
+def _rotation(rng: np.random.Generator) -> np.ndarray:
+    """A random rotation (QR of a Gaussian matrix, its determinant made +1)."""
+    Q, R = np.linalg.qr(rng.standard_normal((3, 3)))
+    Q = Q @ np.diag(np.sign(np.diag(R)))
+    return Q if np.linalg.det(Q) > 0 else -Q
+
+
+def test_pose_in_frame_is_the_local_position_and_xzx_angles() -> None:
+    """Against (5.5) in numpy, and angles that rebuild the relative rotation as
+    Rx(φ) Rz(θ) Rx(ψ) with θ in [0, π] (5.3)."""
+    rng = np.random.default_rng(11)
+
+    def rx(a: float) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+    def rz(a: float) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    for _ in range(50):
+        frame_p, frame_R = rng.standard_normal(3), _rotation(rng)
+        p, R = rng.standard_normal(3), _rotation(rng)
+        position, angles = np.empty(3), np.empty(3)
+        _kernels.pose_in_frame(frame_p, frame_R, p, R, position, angles)
+        np.testing.assert_allclose(position, frame_R.T @ (p - frame_p), atol=1e-14)
+        phi, theta, psi = angles
+        assert 0.0 <= theta <= np.pi
+        np.testing.assert_allclose(rx(phi) @ rz(theta) @ rx(psi), frame_R.T @ R, atol=1e-12)
+
+
+def test_point_between_frames() -> None:
+    rng = np.random.default_rng(12)
+    point, from_p, to_p = rng.standard_normal((3, 3))
+    from_R, to_R = _rotation(rng), _rotation(rng)
+    out = np.empty(3)
+    _kernels.point_between(point, from_p, from_R, to_p, to_R, out)
+    world = from_R @ point + from_p
+    np.testing.assert_allclose(out, to_R.T @ (world - to_p), atol=1e-14)
+    np.testing.assert_allclose(to_R @ out + to_p, world, atol=1e-14)  # and back
