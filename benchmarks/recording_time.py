@@ -4,7 +4,10 @@ Times ``Runner._record`` in-process over one run (a quarter circle by default) a
 the mean per cycle and the run's wall time. It asserts nothing; alternate it with the
 code before a change to compare (the machine's noise is ±15 %).
 
-    python benchmarks/recording_time.py [TASK.yaml] [--turns 0.25]
+    python benchmarks/recording_time.py [TASK.yaml] [--turns 0.25] [--log-process]
+
+With ``--log-process`` the log is written by a process of its own (``forcectl run``'s
+default): what is timed is then what recording costs the run's process.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("task", nargs="?", default=str(shipped_task("wipe_circle")))
     parser.add_argument("--turns", type=float, default=0.25, help="circle turns")
+    parser.add_argument("--log-process", action="store_true", help="the log in a process")
     args = parser.parse_args()
     task = load(Path(args.task), [f"phases.wipe.path.circle.turns={args.turns}"])
     record = loop.Runner._record
@@ -37,10 +41,11 @@ def main() -> None:
     loop.Runner._record = timed  # type: ignore[method-assign]
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        run(task, results=tmp)
+        run(task, results=tmp, log_process=args.log_process)
         wall = time.perf_counter() - t0
     print(
-        f"{Path(args.task).name}: recording {1e6 * spent[0] / spent[1]:.1f} µs a cycle over "
+        f"{Path(args.task).name}{' (log process)' if args.log_process else ''}: recording "
+        f"{1e6 * spent[0] / spent[1]:.1f} µs a cycle over "
         f"{spent[1]} cycles; run wall time {wall:.2f} s"
     )
 
