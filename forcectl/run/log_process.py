@@ -51,6 +51,10 @@ def main() -> None:
         return report(log, run_dir, fork=True)
 
     serve(sys.stdin.buffer, answer, finish)
+    answer.close()
+    # every file is closed: out without the interpreter's teardown of the run's messages
+    # (a tenth of a second the run would wait for)
+    os._exit(0)
 
 
 if __name__ == "__main__":
