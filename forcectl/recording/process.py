@@ -1,12 +1,13 @@
-"""The log written by a process of its own beside the run (``forcectl run --log-process``).
+"""The log written by a process of its own beside the run (``forcectl run``'s default).
 
 The run's process encodes each message (orjson, about half a microsecond) and appends it,
 framed, to a buffer that goes down a pipe every 64 KiB; the log's process writes the MCAP
 file with ``LogWriter`` (Foxglove's SDK, its chunks compressed with zstd) and keeps the
 JSON payloads, so that what comes after the run (the report) needs no reading back. On
-this project's 2-core machine a whole ``wipe_circle`` run takes 9.9-10.9 s this way
-against 11.7 s in one process, but the cycle's p99 is 2-3 ms against 0.3: the machine's
-cores are virtual, and the second process' work stalls the first. Hence opt-in.
+this project's 2-core machine a whole ``wipe_circle`` run takes 5.8-7.3 s this way
+against 7.9-10.5 s in one process, for the same CPU time. Its cores are virtual: when the
+host is busy, the second process' work stalls the first (a cycle p99 of 2-3 ms against
+0.3), so the API's ``run_task`` (sweeps, which use every core already) keeps one process.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the
