@@ -73,7 +73,7 @@ class CycleLog:
             assert phase.speed_limits is not None
             frame = surface if phase.moving_surface else run.frame  # the path's frame now
             assert reference is not None  # g(s), in every path phase's cycle
-            ref_s = self._reference
+            ref_s = self._reference  # g(s) from the path's frame into the surface's
             _kernels.point_between(
                 reference, frame.position, frame.rotation, surface.position, surface.rotation,
                 ref_s,
@@ -89,14 +89,11 @@ class CycleLog:
                 phase.speed_limits[0],
                 run.path.s_end,
             )
+        # the tool in the surface frame: its position (5.5) and XZX angles (5.3)
         _kernels.pose_in_frame(
-            surface.position,
-            surface.rotation,
-            tool_arm.position,
-            tool_arm.rotation,
-            self._position,
-            self._xzx,
-        )  # fmt: skip  (5.5), (5.3)
+            surface.position, surface.rotation, tool_arm.position, tool_arm.rotation,
+            self._position, self._xzx,
+        )  # fmt: skip
         rec.tool(t, name, self._position, self._xzx, ref_s, error)
         f_meas, f_true, depth = force
         target = phase.force_target
