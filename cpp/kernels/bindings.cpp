@@ -15,7 +15,6 @@
 #include "estimation.hpp"
 #include "program.hpp"
 #include "tool_state.hpp"
-#include "xzx.hpp"
 
 namespace nb = nanobind;
 namespace k = forcectl::kernels;
@@ -81,9 +80,9 @@ NB_MODULE(_kernels, m) {
       "pose_in_frame",
       [](const k::Vec3& frame_p, const k::Mat3& frame_R, const k::Vec3& p, const k::Mat3& R,
          Eigen::Ref<k::Vec3> position, Eigen::Ref<k::Vec3> xzx) {
-        // (5.5) for the position, (5.3) for the angles of the rotation relative to the frame
-        position = frame_R.transpose() * (p - frame_p);
-        xzx = k::xzx_from_matrix(frame_R.transpose() * R);
+        const auto [local, R_rel] = k::in_frame(p, R, frame_p, frame_R);
+        position = local;
+        xzx = k::xzx_from_matrix(R_rel);  // (5.3)
       },
       nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("p"), nb::arg("R"),
       nb::arg("position").noconvert(), nb::arg("xzx").noconvert(),

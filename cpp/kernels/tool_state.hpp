@@ -11,6 +11,14 @@
 
 namespace forcectl::kernels {
 
+// A world pose (p, R) in a frame (frame_p, frame_R): the position (5.5) and the rotation
+// relative to the frame (5.14).
+inline std::pair<Vec3, Mat3> in_frame(const Vec3& p, const Mat3& R, const Vec3& frame_p,
+                                      const Mat3& frame_R) {
+  const Mat3 Rf = frame_R.transpose();
+  return {Rf * (p - frame_p), Rf * R};
+}
+
 // Where a ToolState is written: the caller's arrays (row-major, as numpy makes them).
 struct ToolStateOut {
   Eigen::Ref<Vec6> x;              // position in the frame [m], then the XZX angles [rad]
@@ -27,7 +35,7 @@ inline void tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J,
                        const Mat3& frame_R, const StridedVector& qd, ToolStateOut out) {
   const Eigen::Index n = active.size();
   const Mat3 Rf = frame_R.transpose();
-  const Mat3 R_rel = Rf * R;  // (5.14)
+  const auto [position, R_rel] = in_frame(p, R, frame_p, frame_R);
   out.rotation = R_rel;
   const Vec3 phi = xzx_from_matrix(R_rel);
   const Mat3 T = analytic_map(phi);
@@ -40,7 +48,7 @@ inline void tool_state(const Vec3& p, const Mat3& R, const StridedMatrix& J,
   const Mat3 T_dot = analytic_map_rate(phi, T * omega, T);
   out.bias.head<3>() = Rf * a.head<3>();
   out.bias.tail<3>() = T * (Rf * a.tail<3>()) + T_dot * omega;
-  out.x.head<3>() = Rf * (p - frame_p);
+  out.x.head<3>() = position;
   out.x.tail<3>() = phi;
   out.xd = out.J * qd;
 }

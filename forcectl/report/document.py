@@ -13,6 +13,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from forcectl.recording import foxglove
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.report.figures import all_figures
 from forcectl.report.metrics import run_metrics
@@ -218,6 +219,13 @@ def _made_by(made_by: dict[str, str]) -> str:
         head += f" (commit `{made_by['commit']}`)"
     rest = ", ".join(f"{k} {v}" for k, v in made_by.items() if k not in ("forcectl", "commit"))
     return f"made by: {head}; {rest}"
+
+
+def write_run_report(run_dir: Path, log: RunLog, fork: bool = False) -> dict[str, Any]:
+    """What a run leaves besides its log: ``write_report`` and the Foxglove layout."""
+    metrics = write_report(run_dir, log, fork)
+    (run_dir / foxglove.FILE).write_text(json.dumps(foxglove.layout(), indent=2) + "\n")
+    return metrics
 
 
 def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -> dict[str, Any]:

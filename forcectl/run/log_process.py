@@ -5,7 +5,6 @@ matplotlib are imported while the run goes, on the other core."""
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import threading
@@ -16,26 +15,12 @@ from typing import Any
 def _warm_up() -> None:
     """Import what the report needs while the run goes (matplotlib alone takes a second)."""
     try:
+        import forcectl.report.document  # noqa: F401  (its metrics and figures)
         from forcectl.report.figures import pyplot
 
         pyplot()
     except Exception:  # the report, if asked for, says what is wrong
         pass
-
-
-def report(log: Any, run_dir: Path | None, fork: bool = False) -> dict[str, Any] | None:
-    """summary.json, report.md, the figures and the Foxglove layout of ``run_dir``; the
-    metrics. Nothing without a run folder (a run that crashed). ``fork``: the figures two
-    at a time (for a process with no threads at work, as this one is once the log is
-    closed and its imports are done)."""
-    if run_dir is None:
-        return None
-    from forcectl.recording import foxglove
-    from forcectl.report.document import write_report
-
-    metrics = write_report(run_dir, log, fork)
-    (run_dir / foxglove.FILE).write_text(json.dumps(foxglove.layout(), indent=2) + "\n")
-    return metrics
 
 
 def main() -> None:
@@ -47,8 +32,14 @@ def main() -> None:
     from forcectl.recording.process import serve
 
     def finish(log: Any, run_dir: Path | None) -> dict[str, Any] | None:
+        """The run's report (none for a run that crashed), its figures two at a time: no
+        thread of this process is at work by then."""
+        if run_dir is None:
+            return None
         warm.join()
-        return report(log, run_dir, fork=True)
+        from forcectl.report.document import write_run_report
+
+        return write_run_report(run_dir, log, fork=True)
 
     serve(sys.stdin.buffer, answer, finish)
     answer.close()

@@ -20,7 +20,7 @@ from forcectl.provenance import provenance
 from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
-from forcectl.run.log_process import report
+from forcectl.report.document import write_run_report
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
@@ -171,8 +171,6 @@ def run_task(
     if isinstance(log, LogProcess):
         return RunResult(out_dir, outcome, log.close(out_dir))  # the log, then its report
     run_log = read_log(out_dir / "log.mcap")
-    metrics = report(run_log, out_dir)
-    assert metrics is not None  # a run folder: a report
-    result = RunResult(out_dir, outcome, metrics)
+    result = RunResult(out_dir, outcome, write_run_report(out_dir, run_log))
     result.__dict__["log"] = run_log  # read already
     return result
