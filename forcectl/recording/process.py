@@ -42,9 +42,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, BinaryIO
 
+import numpy as np
 import orjson
 
 from forcectl.errors import ForcectlError
+from forcectl.recording.cycle_row import CycleRow, RowLayout
 from forcectl.recording.reader import RunLog, messages_from_payloads
 from forcectl.recording.schemas import TOPICS
 from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter, encode
@@ -57,7 +59,7 @@ KEPT = frozenset(TOPICS) - {"/problem"}
 no problems; a run that records them would keep tens of MB more)."""
 
 HEADER = struct.Struct("<BHQI")
-MESSAGE, METADATA, END, OPEN = 0, 1, 2, 3
+MESSAGE, METADATA, END, OPEN, LAYOUT, ROW = 0, 1, 2, 3, 4, 5
 FLUSH_BYTES = 64 * 1024
 PIPE_BYTES = 1024 * 1024
 """The pipe's capacity, so that the run never waits for the log's process to start."""
@@ -116,6 +118,7 @@ class LogProcess:
         self._pipe, self._answer = started.pipe, started.answer
         self._channel = {topic: k for k, topic in enumerate(CHANNELS)}
         self._pending = bytearray()
+        self._layouts: set[int] = set()
         self._closed = False
         self._frame(OPEN, str(path).encode())
 
@@ -126,6 +129,21 @@ class LogProcess:
         pending = self._pending
         pending += HEADER.pack(MESSAGE, self._channel[topic], round(t * 1e9), len(data))
         pending += data
+        if len(pending) >= FLUSH_BYTES:
+            self._flush()
+
+    def write_cycle(self, row: CycleRow) -> None:
+        """The row's bytes; its layout once, before its first row."""
+        layout = row.layout
+        if layout.key not in self._layouts:
+            self._layouts.add(layout.key)
+            encoded = orjson.dumps(layout.encode())
+            self._pending += HEADER.pack(LAYOUT, layout.key, 0, len(encoded))
+            self._pending += encoded
+        pending = self._pending
+        data = row.data
+        pending += HEADER.pack(ROW, layout.key, round(float(data[0]) * 1e9), data.nbytes)
+        pending += data.data
         if len(pending) >= FLUSH_BYTES:
             self._flush()
 
@@ -207,6 +225,23 @@ class _Kept:
         pending.clear()
 
 
+class _Sink:
+    """``MessageLog``'s writing side for the log's process: into the file and ``_Kept``."""
+
+    def __init__(self, writer: LogWriter, kept: _Kept) -> None:
+        self._writer, self._kept = writer, kept
+
+    def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
+        self.write_at(topic, round(t * 1e9), encode(message))
+
+    def write_raw(self, topic: str, t: float, data: bytes) -> None:
+        self.write_at(topic, round(t * 1e9), data)
+
+    def write_at(self, topic: str, log_time: int, data: bytes) -> None:
+        self._writer.write_at(topic, log_time, data)
+        self._kept.add(topic, data)
+
+
 def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
     """The log's process: write every frame of ``source`` into the log that its first
     frame names, then answer the run's request with ``finish`` on ``answer``. Without the
@@ -221,6 +256,8 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
         raise ValueError(f"a log process' first frame names the log (kind {OPEN}), not {kind}")
     writer = LogWriter(Path(source.read(size).decode()))
     kept = _Kept()
+    sink = _Sink(writer, kept)
+    layouts: dict[int, RowLayout] = {}
     metadata: dict[str, dict[str, str]] = {}
     request: Any = None
     ended = False
@@ -234,10 +271,12 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
             data = read(size)
             if len(data) < size:  # cut by the run's death: left out
                 break
-            if kind == MESSAGE:
-                topic = CHANNELS[channel]
-                writer.write_at(topic, log_time, data)
-                kept.add(topic, data)
+            if kind == ROW:
+                CycleRow(layouts[channel], np.frombuffer(data)).write_messages(sink)
+            elif kind == MESSAGE:
+                sink.write_at(CHANNELS[channel], log_time, data)
+            elif kind == LAYOUT:
+                layouts[channel] = RowLayout.decode(orjson.loads(data))
             elif kind == METADATA:
                 name, values = orjson.loads(data)
                 writer.metadata(name, values)

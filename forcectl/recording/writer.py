@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import foxglove
 import numpy as np
@@ -26,6 +26,9 @@ from foxglove.mcap import MCAPWriteOptions
 
 from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
 from forcectl.recording.schemas import TOPICS
+
+if TYPE_CHECKING:
+    from forcectl.recording.cycle_row import CycleRow
 
 ROS_JOINT_STATES = "/joint_states"
 """The standard ROS 2 channel (CDR ``sensor_msgs/msg/JointState``) beside the JSON ones."""
@@ -46,13 +49,21 @@ def _plain(value: Any) -> Any:
     raise TypeError(f"cannot write a {type(value).__name__} to the log")
 
 
-class MessageLog(Protocol):
-    """Where a run's messages go: a ``LogWriter``, or a ``LogProcess`` that hands them to
-    one in a process of its own (``forcectl.recording.process``)."""
+class MessageSink(Protocol):
+    """Where encoded messages go."""
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None: ...
 
     def write_raw(self, topic: str, t: float, data: bytes) -> None: ...
+
+
+class MessageLog(MessageSink, Protocol):
+    """Where a run's messages go: a ``LogWriter``, or a ``LogProcess`` that hands them to
+    one in a process of its own (``forcectl.recording.process``)."""
+
+    def write_cycle(self, row: CycleRow) -> None:
+        """A control cycle's messages, from its row (``forcectl.recording.cycle_row``)."""
+        ...
 
     def metadata(self, name: str, data: dict[str, str]) -> None: ...
 
@@ -109,6 +120,9 @@ class LogWriter:
     def write_raw(self, topic: str, t: float, data: bytes) -> None:
         """An already encoded message (the CDR ``/joint_states``)."""
         self.write_at(topic, round(t * 1e9), data)
+
+    def write_cycle(self, row: CycleRow) -> None:
+        row.write_messages(self)
 
     def write_at(self, topic: str, log_time: int, data: bytes) -> None:
         """An encoded message at ``log_time`` [ns]."""

@@ -107,8 +107,51 @@ def _time_axes(
     ax.set_xlabel("t [s]")
     ax.set_ylabel(ylabel)
     if ax.get_legend_handles_labels()[0]:  # a run stopped before any path has nothing to list
-        ax.legend(loc="best", fontsize=8)
+        ax.legend(loc=quiet_place(ax, len(ax.get_legend_handles_labels()[0])), fontsize=8)
     ax.grid(alpha=0.3)
+
+
+PLACES = (
+    "upper right", "upper left", "lower right", "lower left", "center right", "center left",
+    "lower center", "upper center", "center",
+)  # fmt: skip
+"""Where a legend may go, in the order of preference on a tie."""
+
+
+def quiet_place(ax: Any, entries: int) -> str:
+    """The place in ``PLACES`` where a legend of ``entries`` lines (fontsize 8) covers the
+    fewest of the axes' curve points and none of its phase names (the axes' texts, at the
+    phase's start, a fraction of the axes' height from its top). matplotlib's
+    ``loc="best"`` measures the real legend against every vertex: a fifth of the figures'
+    time, where this guesses its size and counts points."""
+    fig_w, fig_h = ax.figure.get_size_inches()
+    box = ax.get_position()
+    width, height = box.width * fig_w, box.height * fig_h  # the axes [in]
+    w, h = min(1.5 / width, 0.6), min((0.15 + 0.18 * entries) / height, 0.9)
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    lines = [line.get_xydata() for line in ax.get_lines()]
+    xy = np.concatenate(lines) if lines else np.zeros((0, 2))
+    u = (xy[:, 0] - x0) / ((x1 - x0) or 1.0)
+    v = (xy[:, 1] - y0) / ((y1 - y0) or 1.0)
+    names = [  # each phase name's box: (left, right, bottom, top) in axes fractions
+        (u0, u0 + 0.06 * len(text.get_text()) / width, v0 - 0.12 / height, v0)
+        for text in ax.texts
+        for u0, v0 in [((text.get_position()[0] - x0) / ((x1 - x0) or 1.0), text.get_position()[1])]
+    ]
+    pad = 0.02
+    best, fewest = PLACES[0], np.inf
+    for place in PLACES:
+        vertical, _, horizontal = place.partition(" ") if " " in place else ("center", "", "center")
+        left = {"left": pad, "right": 1 - pad - w}.get(horizontal, (1 - w) / 2)
+        bottom = {"lower": pad, "upper": 1 - pad - h}.get(vertical, (1 - h) / 2)
+        right, top = left + w, bottom + h
+        covered = np.count_nonzero((u > left) & (u < right) & (v > bottom) & (v < top))
+        covered += sum(
+            1000 for a, b, c, d in names if a < right and b > left and c < top and d > bottom
+        )
+        if covered < fewest:
+            best, fewest = place, covered
+    return best
 
 
 def save_figure(fig: Any, path: Path) -> None:
@@ -117,6 +160,28 @@ def save_figure(fig: Any, path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    pyplot().close(fig)
+
+
+def save_with_margins(
+    fig: Any,
+    path: Path,
+    left: float = 0.9,
+    right: float = 0.2,
+    bottom: float = 0.5,
+    top: float = 0.3,
+    wspace: float = 0.17,
+    hspace: float = 0.1,
+) -> None:
+    """Write at 110 dpi with these margins [in] and gaps (fractions of an axes), then
+    close: the run's figures have labels of known size, so their layout is set rather than
+    measured (``tight_layout`` draws every text once more, a third of a figure's time)."""
+    w, h = fig.get_size_inches()
+    fig.subplots_adjust(
+        left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+        wspace=wspace, hspace=hspace,
+    )  # fmt: skip
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
 
@@ -162,7 +227,7 @@ def force_figure(log: RunLog, path: Path) -> None:
         _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
         _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]", window)
         zoom.set_title("contact transient", fontsize=9)
-    save_figure(fig, path)
+    save_with_margins(fig, path)
 
 
 def _force_controlled(log: RunLog) -> np.ndarray:
@@ -194,7 +259,7 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
     if not forced.any():
         fig, ax = plt.subplots(figsize=(8, 3.6))
         _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
-        save_figure(fig, path)
+        save_with_margins(fig, path)
         return
     fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]})
     _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
@@ -213,7 +278,7 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
         k = float(stiffness) / 1000.0  # N per mm
         right = zoom.secondary_yaxis("right", functions=(lambda x: k * x, lambda f: f / k))
         right.set_ylabel(f"K_amb · x [N] (K_amb = {float(stiffness):g} N/m)")
-    save_figure(fig, path)
+    save_with_margins(fig, path, right=0.95 if stiffness else 0.2)
 
 
 def path_speed_figure(log: RunLog, path: Path) -> None:
@@ -235,7 +300,7 @@ def path_speed_figure(log: RunLog, path: Path) -> None:
     _time_axes(ax, log, "/path", series, "ṡ [m/s on segments,\nrad/s on circles]")
     ax.set_xlabel("")
     _time_axes(err, log, "/path", [(sd - sd_ref, {"color": "tab:blue", "lw": 1.0})], "ṡ − ṡ_ref")
-    save_figure(fig, path)
+    save_with_margins(fig, path)
 
 
 def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
@@ -265,7 +330,7 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
     hx.set_xlabel("cycle time [µs]")
-    save_figure(fig, path)
+    save_with_margins(fig, path)
 
 
 def tangential_force_figure(log: RunLog, path: Path) -> bool:
@@ -280,7 +345,7 @@ def tangential_force_figure(log: RunLog, path: Path) -> bool:
         (tangential[:, 1], {"color": "tab:green", "lw": 1.0, "label": "f_z (estimate)"}),
     ]
     _time_axes(ax, log, "/force", series, "tangential force [N]")
-    save_figure(fig, path)
+    save_with_margins(fig, path)
     return True
 
 

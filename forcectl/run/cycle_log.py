@@ -1,10 +1,12 @@
-"""What one control cycle writes to the log: the joint state with the motor torques (6.1),
-the path state, the tool in the surface frame with its reference and path error, the force
-and the solver's figures (channels in ``forcectl.recording.schemas``)."""
+"""What one control cycle writes to the log, as one row (``forcectl.recording.cycle_row``):
+the joint state with the motor torques (6.1), the path state, the tool in the surface frame
+with its reference and path error, the force and the solver's figures (channels in
+``forcectl.recording.schemas``)."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -14,7 +16,9 @@ from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose, ToolState
 from forcectl.model.kinematics import ArmKinematics
-from forcectl.recording.cycle import CycleRecorder
+from forcectl.recording import cycle_row as rows
+from forcectl.recording.cycle_row import CycleRow, RowLayout
+from forcectl.recording.writer import MessageLog
 from forcectl.run.phase import PhaseRun
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Solution
@@ -32,15 +36,25 @@ def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | Non
 
 
 class CycleLog:
-    """Writes a cycle's messages through the recorder; τ from the applied acceleration."""
+    """Fills a cycle's row (``CycleRow``) and hands it to the log; τ from the applied
+    acceleration (6.1). A phase's rows share a layout: its name, levels and the joints."""
 
-    def __init__(self, rec: CycleRecorder, dynamics: RobotDynamics, n_joints: int) -> None:
-        self.rec = rec
+    def __init__(self, log: MessageLog, dynamics: RobotDynamics, joints: Sequence[str]) -> None:
+        self.log = log
         self.dynamics = dynamics
-        self.n_joints = n_joints
-        # the tool and its reference in the surface frame, by kernels into these arrays
-        # (a message is encoded when written, so they are free again by the next cycle)
-        self._position, self._xzx, self._reference = np.empty(3), np.empty(3), np.empty(3)
+        self.joints = tuple(joints)
+        self._run: PhaseRun | None = None
+        self._row: CycleRow | None = None
+        self._layouts = 0
+
+    def _row_for(self, run: PhaseRun) -> CycleRow:
+        if run is not self._run or self._row is None:
+            layout = RowLayout(
+                self._layouts, run.phase.name, self.joints, tuple(run.phase.stack.names)
+            )
+            self._layouts += 1
+            self._run, self._row = run, CycleRow(layout)
+        return self._row
 
     def write(
         self,
@@ -58,47 +72,59 @@ class CycleLog:
         reference: Vector | None,
         error: float | None,
     ) -> None:
-        """``force``: (measured, true, depth along the normal); ``contact_external``: the
-        true contact's joint torques; ``reference``: g(s) in the path's frame (None in a
-        joint move); ``error``: the path error (``path_error``)."""
-        name, phase, rec = run.phase.name, run.phase, self.rec
-        n = len(phase.active)
-        qdd = np.zeros(self.n_joints)
+        """``force``: (measured, true, depth along the normal); ``times``: model,
+        constraints (with the planner), solve and the whole cycle [s];
+        ``contact_external``: the true contact's joint torques; ``reference``: g(s) in the
+        path's frame (None in a joint move); ``error``: the path error (``path_error``)."""
+        phase = run.phase
+        row = self._row_for(run)
+        d, n = row.data, len(phase.active)
+        flags = 0
+        np.copyto(row.position, plant.q)
+        np.copyto(row.velocity, plant.qd)
+        qdd = row.acceleration
+        qdd.fill(0.0)
         qdd[phase.active] = solution.x[:n]
-        torque = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd) - contact_external
-        rec.joint_state(t, name, plant.q, plant.qd, qdd, reading.torques, torque)
-        ref_s = None
+        tau = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd)
+        np.subtract(tau, contact_external, out=row.torque)
+        if reading.torques is not None:
+            flags |= rows.EFFORT
+            np.copyto(row.effort, reading.torques)
         if ctx.path is not None:
             assert run.frame is not None and run.path is not None
             assert phase.speed_limits is not None
             frame = surface if phase.moving_surface else run.frame  # the path's frame now
             assert reference is not None  # g(s), in every path phase's cycle
-            ref_s = self._reference  # g(s) from the path's frame into the surface's
-            _kernels.point_between(
+            flags |= rows.PATH | rows.POSITION_REF
+            _kernels.point_between(  # g(s) from the path's frame into the surface's
                 reference, frame.position, frame.rotation, surface.position, surface.rotation,
-                ref_s,
+                row.position_ref,
             )  # fmt: skip
-            rec.path(
-                t,
-                name,
-                plant.s,
-                plant.sd,
-                float(solution.x[n]),
-                ctx.path.s_ref,
-                ctx.path.sd_ref,
-                phase.speed_limits[0],
-                run.path.s_end,
-            )
+            d[rows.PATH_VALUES] = (
+                plant.s, plant.sd, float(solution.x[n]), ctx.path.s_ref, ctx.path.sd_ref,
+                phase.speed_limits[0], run.path.s_end,
+            )  # fmt: skip
+        if error is not None:
+            flags |= rows.PATH_ERROR
+            d[rows.AT_PATH_ERROR] = error
         # the tool in the surface frame: its position (5.5) and XZX angles (5.3)
         _kernels.pose_in_frame(
             surface.position, surface.rotation, tool_arm.position, tool_arm.rotation,
-            self._position, self._xzx,
+            row.tool_position, row.orientation_xzx,
         )  # fmt: skip
-        rec.tool(t, name, self._position, self._xzx, ref_s, error)
         f_meas, f_true, depth = force
         target = phase.force_target
-        rec.force(
-            t, name, f_meas, f_true, target.reference, target.lower, target.upper, depth,
-            reading.tangential,
+        bounds = (target.reference, target.lower, target.upper)
+        for value, bit in zip(bounds, (rows.REFERENCE, rows.LOWER, rows.UPPER), strict=True):
+            if value is not None:
+                flags |= bit
+        d[rows.FORCE_VALUES] = (
+            f_meas, f_true, *(math.nan if v is None else v for v in bounds), depth,
         )  # fmt: skip
-        rec.solver(t, name, solution, phase.stack.names, times)
+        if reading.tangential is not None:
+            flags |= rows.TANGENTIAL
+            np.copyto(row.tangential, reading.tangential)
+        np.copyto(row.residuals, solution.residuals)
+        d[rows.SOLVER_VALUES] = (*times, solution.stats.qp_solves)
+        d[rows.HEAD] = (t, flags, rows.STATUS_INDEX[solution.status])
+        self.log.write_cycle(row)

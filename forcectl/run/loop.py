@@ -90,7 +90,7 @@ class Runner:
         self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.dynamics = RobotDynamics(self.model)
         """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
-        self.cycle_log = CycleLog(self.rec, self.dynamics, self.model.n)
+        self.cycle_log = CycleLog(log, self.dynamics, self.model.names)
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
 
