@@ -98,6 +98,24 @@ NB_MODULE(_kernels, m) {
       nb::arg("out").noconvert(),
       "A point given in one frame (from_p, from_R), in another (to_p, to_R), into out.");
   m.def(
+      "held_contact_torques",
+      [](const k::StridedMatrix& J_tool, const k::StridedMatrix& J_holder, const k::Vec3& p_tool,
+         const k::Vec3& p_holder, const k::Vec3& f, Eigen::Ref<Vector> out) {
+        check(J_tool.rows() == 6 && J_holder.rows() == 6 && J_tool.cols() == J_holder.cols() &&
+                  out.size() == J_tool.cols(),
+              "held_contact_torques: J_tool and J_holder must be 6 x n and out n long");
+        // tau_ext = J_c^T f with J_c = J_t,lin - (J_h,lin - [r]x J_h,ang), r = p_t - p_h
+        // (the tool point's velocity relative to the surface point it touches, 6.1):
+        // J_t,lin^T f - J_h,lin^T f - J_h,ang^T (r x f), without forming J_c
+        const k::Vec3 moment = (p_tool - p_holder).cross(f);
+        out = J_tool.topRows<3>().transpose() * f - J_holder.topRows<3>().transpose() * f -
+              J_holder.bottomRows<3>().transpose() * moment;
+      },
+      nb::arg("J_tool"), nb::arg("J_holder"), nb::arg("p_tool"), nb::arg("p_holder"),
+      nb::arg("f"), nb::arg("out").noconvert(),
+      "The joint torques of a force f on the tool at p_tool and of -f on the holding arm's "
+      "body at the same point (its frame at p_holder), into out.");
+  m.def(
       "normal_kinematics",
       [](const k::Vec3& p, const k::Vec3& n, const k::Vec3& surface_p, const k::StridedMatrix& J,
          const k::Indices& active, const k::Vec6& a, Eigen::Ref<Eigen::VectorXd> J_n) {

@@ -201,7 +201,7 @@ class _Kept:
     """The kept channels' messages, parsed a batch at a time while the run goes (the log's
     process mostly waits for the run): at the end only the last batch is left to parse."""
 
-    BATCH = 2048
+    BATCH = 256
 
     def __init__(self) -> None:
         self._parsed: dict[str, list[dict[str, Any]]] = {topic: [] for topic in KEPT}

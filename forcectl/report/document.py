@@ -232,11 +232,15 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
     """Compute metrics, draw figures, write summary.json and report.md; return the metrics.
     ``fork``: the figures two at a time, half in a forked child (``report.parallel``)."""
     log = log if log is not None else read_log(run_dir / "log.mcap")
-    metrics = run_metrics(log)
     task = log.metadata.get("task", {})
     config = json.loads(log.metadata.get("config", {}).get("resolved", "{}"))
     budget = float(config.get("cycle_time", 0.004))
-    figures = all_figures(log, run_dir, budget, fork)
+    metrics: dict[str, Any] = {}
+
+    def compute_metrics() -> None:  # while a forked child draws the first figures
+        metrics.update(run_metrics(log))
+
+    figures = all_figures(log, run_dir, budget, fork, compute_metrics)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
     overrides = json.loads(task.get("overrides", "[]") or "[]")
     made_by = dict(log.metadata.get("provenance", {}))

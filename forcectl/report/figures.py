@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -139,13 +140,13 @@ def quiet_place(ax: Any, entries: int) -> str:
         for u0, v0 in [((text.get_position()[0] - x0) / ((x1 - x0) or 1.0), text.get_position()[1])]
     ]
     pad = 0.02
-    best, fewest = PLACES[0], np.inf
+    best, fewest = PLACES[0], math.inf
     for place in PLACES:
         vertical, _, horizontal = place.partition(" ") if " " in place else ("center", "", "center")
         left = {"left": pad, "right": 1 - pad - w}.get(horizontal, (1 - w) / 2)
         bottom = {"lower": pad, "upper": 1 - pad - h}.get(vertical, (1 - h) / 2)
         right, top = left + w, bottom + h
-        covered = np.count_nonzero((u > left) & (u < right) & (v > bottom) & (v < top))
+        covered = int(np.count_nonzero((u > left) & (u < right) & (v > bottom) & (v < top)))
         covered += sum(
             1000 for a, b, c, d in names if a < right and b > left and c < top and d > bottom
         )
@@ -359,10 +360,15 @@ def _has_path(log: RunLog) -> bool:
 
 
 def all_figures(
-    log: RunLog, out_dir: Path, budget: float, fork: bool = False
+    log: RunLog,
+    out_dir: Path,
+    budget: float,
+    fork: bool = False,
+    meanwhile: Callable[[], None] | None = None,
 ) -> list[tuple[str, str]]:
     """Write the figures that apply to the run (no force, no path: no such figure);
-    returns (file name, caption) pairs. ``fork``: two at a time (``report.parallel``)."""
+    returns (file name, caption) pairs. ``fork``: two at a time, ``meanwhile`` done while
+    the first are drawn (``report.parallel``)."""
 
     def when(applies: Callable[[RunLog], bool], draw: Callable[[RunLog, Path], None]) -> Draw:
         def drawn(log: RunLog, path: Path) -> bool:
@@ -407,5 +413,5 @@ def all_figures(
             compute_time,
         ),
     ]
-    drawn = draw_all(log, out_dir, [(name, draw) for name, _, draw in figures], fork)
+    drawn = draw_all(log, out_dir, [(name, draw) for name, _, draw in figures], fork, meanwhile)
     return [(name, text) for (name, text, _), done in zip(figures, drawn, strict=True) if done]

@@ -19,11 +19,18 @@ Draw = Callable[[RunLog, Path], bool]
 
 
 def draw_all(
-    log: RunLog, out_dir: Path, figures: Sequence[tuple[str, Draw]], fork: bool
+    log: RunLog,
+    out_dir: Path,
+    figures: Sequence[tuple[str, Draw]],
+    fork: bool,
+    meanwhile: Callable[[], None] | None = None,
 ) -> list[bool]:
     """Every ``(file name, draw)`` of ``figures``, in order: which were drawn. With
-    ``fork``, the first half are drawn by a child while this process draws the rest."""
+    ``fork``, the first half are drawn by a child while this process does ``meanwhile``
+    (the report's metrics), then draws the rest; without, ``meanwhile`` comes first."""
     if not fork or len(figures) < 2:
+        if meanwhile is not None:
+            meanwhile()
         return [draw(log, out_dir / name) for name, draw in figures]
     half = len(figures) // 2
     theirs, ours = figures[:half], figures[half:]
@@ -38,6 +45,8 @@ def draw_all(
         finally:
             os._exit(code)
     os.close(write)
+    if meanwhile is not None:
+        meanwhile()
     mine = [draw(log, out_dir / name) for name, draw in ours]
     with os.fdopen(read, "rb") as answer:
         said = answer.read()

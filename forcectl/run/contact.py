@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from forcectl import _kernels
 from forcectl.constraints import JointDynamics, SurfaceMotion
 from forcectl.model.dynamics import RobotDynamics, contact_torques
 from forcectl.model.frames import FramePose, NormalKinematics, normal_kinematics
@@ -51,6 +52,20 @@ def contact_jacobian(kin: Kinematics, tool: ArmKinematics, holder: str | None) -
         return tool.J[:3]
     # the holder's Jacobian alone: its J̇q̇ (kin.arm) is not needed here
     return tool.J[:3] - point_jacobian(kin.pose(holder)[0], kin.jacobian(holder), tool.position)
+
+
+def contact_external(
+    kin: Kinematics, tool: ArmKinematics, holder: str | None, force: Vector
+) -> Vector:
+    """τ_ext = J_cᵀ f (``contact_jacobian``) of the surface's force ``f`` [N] on the tool,
+    computed without J_c (a kernel), for the log's τ (6.1)."""
+    if holder is None:
+        return contact_torques(tool.J, force)
+    out = np.empty(tool.J.shape[1])
+    _kernels.held_contact_torques(
+        tool.J, kin.jacobian(holder), tool.position, kin.pose(holder)[0], force, out
+    )
+    return out
 
 
 def joint_dynamics(

@@ -22,7 +22,13 @@ from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_s
 from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import MessageLog
-from forcectl.run.contact import contact_jacobian, joint_dynamics, surface_motion, tracked_tool
+from forcectl.run.contact import (
+    contact_external,
+    contact_jacobian,
+    joint_dynamics,
+    surface_motion,
+    tracked_tool,
+)
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
 from forcectl.run.outcome import (
@@ -339,8 +345,9 @@ class Runner:
         """τ_ext of the contact force ``force`` on the tool and its reaction (6.1)."""
         if not force.any():
             return np.zeros(self.model.n)
-        J = contact_J if contact_J is not None else contact_jacobian(kin, tool, self.holder)
-        return contact_torques(J, force)
+        if contact_J is not None:  # computed for the cycle already
+            return contact_torques(contact_J, force)
+        return contact_external(kin, tool, self.holder, force)
 
     def _check_limits(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """Every hardware limit of the stack met, or a fault: no admissible acceleration

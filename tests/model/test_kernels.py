@@ -176,3 +176,21 @@ def test_point_between_frames() -> None:
     world = from_R @ point + from_p
     np.testing.assert_allclose(out, to_R.T @ (world - to_p), atol=1e-14)
     np.testing.assert_allclose(to_R @ out + to_p, world, atol=1e-14)  # and back
+
+
+def test_held_contact_torques_do_the_work_of_the_force_on_the_relative_velocity() -> None:
+    """τ_extᵀ q̇ = f · (v_tool − v_surface point) for any q̇ (power, 6.1): the surface
+    point moves with the holder's body, v_h + ω_h × (p_tool − p_h)."""
+    rng = np.random.default_rng(7)
+    n = 9
+    J_tool, J_holder = rng.normal(size=(6, n)), rng.normal(size=(6, n))
+    p_tool, p_holder, f = rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
+    out = np.empty(n)
+    _kernels.held_contact_torques(J_tool, J_holder, p_tool, p_holder, f, out)
+    for _ in range(5):
+        qd = rng.normal(size=n)
+        v_holder, w_holder = J_holder[:3] @ qd, J_holder[3:] @ qd
+        relative = J_tool[:3] @ qd - (v_holder + np.cross(w_holder, p_tool - p_holder))
+        assert out @ qd == pytest.approx(f @ relative, rel=1e-12, abs=1e-12)
+    with pytest.raises(ValueError, match="6 x n"):
+        _kernels.held_contact_torques(J_tool, J_holder[:, :3], p_tool, p_holder, f, out)
