@@ -1,13 +1,16 @@
 """The log written by a process of its own beside the run (``forcectl run``'s default).
 
-The run's process encodes each message (orjson, about half a microsecond) and appends it,
-framed, to a buffer that goes down a pipe every 64 KiB; the log's process writes the MCAP
-file with ``LogWriter`` (Foxglove's SDK, its chunks compressed with zstd) and keeps the
-JSON payloads, so that what comes after the run (the report) needs no reading back. On
-this project's 2-core machine a whole ``wipe_circle`` run takes 5.8-7.3 s this way
-against 7.9-10.5 s in one process, for the same CPU time. Its cores are virtual: when the
-host is busy, the second process' work stalls the first (a cycle p99 of 2-3 ms against
-0.3), so the API's ``run_task`` (sweeps, which use every core already) keeps one process.
+A control cycle's messages reach the log's process as one row of doubles
+(``forcectl.recording.cycle_row``, about 0.6 kB); the few others (events, metadata) as
+encoded JSON. Both are framed into a buffer that goes down a pipe every 64 KiB. The log's
+process makes the cycle's messages from the row, writes the MCAP file with ``LogWriter``
+(Foxglove's SDK, its chunks compressed with zstd) and keeps the JSON payloads, so that
+what comes after the run (the report) needs no reading back. On this project's 2-core
+machine a whole ``wipe_circle`` run takes 6.6-7.2 s this way against 8.1-9.4 s with
+every message encoded by the run (the last version), and about 9 s in one process. Its
+cores are virtual: when the host is busy, the second process' work stalls the first (a
+cycle p99 of 2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core
+already) keeps one process.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the
@@ -23,9 +26,10 @@ exits when its parent does.
 
 Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload length (4),
 payload. Kinds: the log's path (UTF-8; the first frame); a message on
-``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in JSON); the end (a pickled
-request for ``finish``, whose pickled answer comes back on the log process' standard
-output).
+``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in JSON); a row layout (JSON,
+its key in the channel field, before its first row); a cycle's row (float64, its layout's
+key in the channel field); the end (a pickled request for ``finish``, whose pickled
+answer comes back on the log process' standard output).
 """
 
 from __future__ import annotations
