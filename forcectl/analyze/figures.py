@@ -19,7 +19,7 @@ from forcectl.analysis.force_loop import (
     stability_bound,
 )
 from forcectl.analysis.stability import force_loop_poles
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.plotting import pyplot, save_figure
 
 
 def _unit_circle(ax: Any) -> None:

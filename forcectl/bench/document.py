@@ -13,7 +13,7 @@ import numpy as np
 from forcectl.bench.study import Recorded
 from forcectl.compare.replay import StackReplay, summarise
 from forcectl.report.document import Document, fmt_us
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.plotting import pyplot, save_figure
 from forcectl.solvers import backend_info
 
 RECORDED_HEADER = [

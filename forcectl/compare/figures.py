@@ -10,7 +10,7 @@ import numpy as np
 
 from forcectl.compare.closed_loop import BackendRun
 from forcectl.compare.replay import StackReplay
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.plotting import pyplot, save_figure
 from forcectl.solvers import backend_info
 
 

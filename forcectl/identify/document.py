@@ -13,7 +13,7 @@ from forcectl.estimation.friction import FrictionModel, save_friction
 from forcectl.estimation.identification import FrictionFit
 from forcectl.identify.workflow import Identification
 from forcectl.report.document import Document, fmt
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.plotting import pyplot, save_figure
 
 TABLE_HEADER = ["joint", "2σ [%]", "d_p [N·m·s/rad]", "tc_p [N·m]", "d_n [N·m·s/rad]", "tc_n [N·m]"]
 PARAMETERS = ("d_p", "tc_p", "d_n", "tc_n")

@@ -7,7 +7,7 @@ process makes the cycle's messages from the row, writes the MCAP file with ``Log
 (Foxglove's SDK, its chunks compressed with zstd) and keeps the JSON payloads, so that
 what comes after the run (the report) needs no reading back. On this project's 2-core
 machine a whole ``wipe_circle`` run takes 6.6-7.2 s this way against 8.1-9.4 s with
-every message encoded by the run (the last version), and about 9 s in one process. Its
+every message encoded by the run (the last version), and 9.3-10.5 s in one process. Its
 cores are virtual: when the host is busy, the second process' work stalls the first (a
 cycle p99 of 2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core
 already) keeps one process.

@@ -55,10 +55,19 @@ def contact_jacobian(kin: Kinematics, tool: ArmKinematics, holder: str | None) -
 
 
 def contact_external(
-    kin: Kinematics, tool: ArmKinematics, holder: str | None, force: Vector
+    kin: Kinematics,
+    tool: ArmKinematics,
+    holder: str | None,
+    contact_J: Matrix | None,
+    force: Vector,
 ) -> Vector:
-    """τ_ext = J_cᵀ f (``contact_jacobian``) of the surface's force ``f`` [N] on the tool,
-    computed without J_c (a kernel), for the log's τ (6.1)."""
+    """τ_ext = J_cᵀ f (``contact_jacobian``) of the surface's force ``f`` [N] on the tool
+    and, reversed, on the arm that holds the surface, for the log's τ (6.1): with the
+    cycle's ``contact_J`` if it has one, else by a kernel that does not form it."""
+    if not force.any():
+        return np.zeros(tool.J.shape[1])
+    if contact_J is not None:
+        return contact_torques(contact_J, force)
     if holder is None:
         return contact_torques(tool.J, force)
     out = np.empty(tool.J.shape[1])

@@ -16,7 +16,7 @@ def _warm_up() -> None:
     """Import what the report needs while the run goes (matplotlib alone takes a second)."""
     try:
         import forcectl.report.document  # noqa: F401  (its metrics and figures)
-        from forcectl.report.figures import pyplot
+        from forcectl.report.plotting import pyplot
 
         pyplot()
     except Exception:  # the report, if asked for, says what is wrong

@@ -17,9 +17,9 @@ import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
-from forcectl.model.dynamics import RobotDynamics, contact_torques
+from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_state
-from forcectl.model.kinematics import ArmKinematics, Kinematics
+from forcectl.model.kinematics import ArmKinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import MessageLog
 from forcectl.run.contact import (
@@ -241,7 +241,7 @@ class Runner:
         def record(answer: Solution) -> None:
             self._record(
                 run, ctx, tool, tool_arm, answer, (f_meas, f_true, normal.depth), times,
-                surface, self._contact_external(kin, tool_arm, contact_J, contact_force),
+                surface, contact_external(kin, tool_arm, self.holder, contact_J, contact_force),
             )  # fmt: skip
 
         if not solution.ok or not np.isfinite(solution.x).all():
@@ -287,7 +287,7 @@ class Runner:
         frame_motion: ArmKinematics | None = None,
     ) -> tuple[CycleContext, ToolState | None]:
         """This cycle's context; ``contact_J`` maps the contact force to both arms' joint
-        torques (``_contact_jacobian``), ``track`` replaces (the tool, the path frame) when
+        torques (``contact_jacobian``), ``track`` replaces (the tool, the path frame) when
         the tool is followed in the moving surface frame, ``frame_motion`` is that frame's
         motion."""
         model, plant, phase = self.model, self.plant, run.phase
@@ -338,16 +338,6 @@ class Runner:
         return CycleContext(
             **common, n_paths=1, path=path_state, tool=tool, normal=normal, surface=moving
         ), tool
-
-    def _contact_external(
-        self, kin: Kinematics, tool: ArmKinematics, contact_J: Matrix | None, force: Vector
-    ) -> Vector:
-        """τ_ext of the contact force ``force`` on the tool and its reaction (6.1)."""
-        if not force.any():
-            return np.zeros(self.model.n)
-        if contact_J is not None:  # computed for the cycle already
-            return contact_torques(contact_J, force)
-        return contact_external(kin, tool, self.holder, force)
 
     def _check_limits(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """Every hardware limit of the stack met, or a fault: no admissible acceleration

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from forcectl.recording.reader import RunLog
-from forcectl.report.figures import pyplot, save_figure
+from forcectl.report.plotting import pyplot, save_figure
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from forcectl.report.figures import envelope
+from forcectl.report.plotting import envelope
 
 
 def test_a_short_curve_is_drawn_whole():

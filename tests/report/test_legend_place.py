@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from forcectl.report.figures import PLACES, pyplot, quiet_place
+from forcectl.report.plotting import PLACES, pyplot, quiet_place
 
 
 @pytest.fixture
