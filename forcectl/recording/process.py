@@ -246,15 +246,18 @@ class _Sink:
         self._kept.add(topic, data)
 
 
-def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
+def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
     """The log's process: write every frame of ``source`` into the log that its first
     frame names, then answer the run's request with ``finish`` on ``answer``. Without the
     run's end frame (the run's process died), the log gets an ``outcome`` of status
     ``crashed`` and is closed; nothing is answered. Without any frame (a spare that no run
-    took), nothing is written."""
+    took), nothing is written.
+
+    Returns the log it answered from: a program that exits next can leave it unfreed (the
+    run's messages took 0.1 s to free, which the run waited for)."""
     head = source.read(HEADER.size)
     if len(head) < HEADER.size:
-        return
+        return None
     kind, _, _, size = HEADER.unpack(head)
     if kind != OPEN:
         raise ValueError(f"a log process' first frame names the log (kind {OPEN}), not {kind}")
@@ -300,7 +303,7 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
             )
         writer.close()
     if not ended:
-        return
+        return None
     log = RunLog(kept.messages(), metadata)
     try:
         reply: tuple[bool, Any] = (True, finish(log, request))
@@ -308,3 +311,4 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> None:
         reply = (False, traceback.format_exc())
     answer.write(pickle.dumps(reply))
     answer.flush()
+    return log

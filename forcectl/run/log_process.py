@@ -41,10 +41,10 @@ def main() -> None:
 
         return write_run_report(run_dir, log, fork=True)
 
-    serve(sys.stdin.buffer, answer, finish)
+    _held = serve(sys.stdin.buffer, answer, finish)  # the run's messages, never freed
     answer.close()
-    # every file is closed: out without the interpreter's teardown of the run's messages
-    # (a tenth of a second the run would wait for)
+    # every file is closed: out without freeing the run's messages or the interpreter's
+    # teardown, each a tenth of a second the run would wait for
     os._exit(0)
 
 
