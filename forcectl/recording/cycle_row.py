@@ -2,9 +2,9 @@
 
 The run fills the row (its views take the kernels' output directly) and hands it to its
 log whole: ``LogWriter`` makes the cycle's messages at once, a log process
-(``forcectl.recording.process``) gets the row's bytes (about 0.6 kB against 2.6 kB of
-JSON) and makes the same messages on its own core. Either way the messages are made here,
-by one function, so the log is the same record for record.
+(``forcectl.recording.process``) gets the row's bytes (0.9 kB for ``wipe_circle`` against
+2.6 kB of JSON) and makes the same messages on its own core. Either way the messages are
+made here, by one function, so the log is the same record for record.
 
 A row has its scalars first, then its vectors; what a cycle does not have (no path, no
 force reference, no measured torques) is a flag bit. The phase's name, the stack's level
@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.recording.ros2 import encode_joint_state
-from forcectl.recording.writer import ROS_JOINT_STATES, MessageSink
+from forcectl.recording.cycle import write_joint_state
+from forcectl.recording.writer import MessageSink
 from forcectl.solvers import SolveStatus
 
 STATUSES: tuple[str, ...] = tuple(status.value for status in SolveStatus)
@@ -104,9 +104,9 @@ class CycleRow:
         self.residuals = views["residuals"]
 
     def write_messages(self, log: MessageSink) -> None:
-        """The cycle's messages into ``log``, in the order of the
-        channels' schemas: ``/joint_state`` and ``/joint_states``, ``/path`` (path phases
-        only), ``/tool``, ``/force``, ``/solver``; every one carries ``t`` and the phase."""
+        """The cycle's messages into ``log``, in the order of the channels' schemas:
+        ``/joint_state`` and ``/joint_states``, ``/path`` (path phases only), ``/tool``,
+        ``/force``, ``/solver``; every one carries ``t`` and the phase."""
         (
             t, flags_f, status, s, sd, sdd, s_ref, sd_ref, sd_max, s_end, error,
             measured, true, reference, lower, upper, depth,
@@ -114,24 +114,10 @@ class CycleRow:
         ) = self.data[: len(SCALARS)].tolist()  # fmt: skip
         flags, phase = int(flags_f), self.layout.phase
         names = list(self.layout.joints)
-        effort = self.effort if flags & EFFORT else None
-        log.write(
-            "/joint_state",
-            t,
-            {
-                "t": t,
-                "phase": phase,
-                "name": names,
-                "position": self.position,
-                "velocity": self.velocity,
-                "acceleration": self.acceleration,
-                "effort": effort,
-                "torque": self.torque,
-            },
-        )
-        log.write_raw(
-            ROS_JOINT_STATES, t, encode_joint_state(t, names, self.position, self.velocity, effort)
-        )
+        write_joint_state(
+            log, t, phase, names, self.position, self.velocity, self.acceleration,
+            self.effort if flags & EFFORT else None, self.torque,
+        )  # fmt: skip
         if flags & PATH:
             log.write(
                 "/path",

@@ -1,16 +1,17 @@
 """The log written by a process of its own beside the run (``forcectl run``'s default).
 
 A control cycle's messages reach the log's process as one row of doubles
-(``forcectl.recording.cycle_row``, about 0.6 kB); the few others (events, metadata) as
-encoded JSON. Both are framed into a buffer that goes down a pipe every 64 KiB. The log's
-process makes the cycle's messages from the row, writes the MCAP file with ``LogWriter``
-(Foxglove's SDK, its chunks compressed with zstd) and keeps the JSON payloads, so that
-what comes after the run (the report) needs no reading back. On this project's 2-core
-machine a whole ``wipe_circle`` run takes 6.6-7.2 s this way against 8.1-9.4 s with
-every message encoded by the run (the last version), and 9.3-10.5 s in one process. Its
-cores are virtual: when the host is busy, the second process' work stalls the first (a
-cycle p99 of 2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core
-already) keeps one process.
+(``forcectl.recording.cycle_row``, 0.9 kB for ``wipe_circle`` against 2.6 kB of JSON);
+the others (events, a stop's braking, recorded problems, metadata) as encoded JSON. Both
+are framed into a buffer that goes down a pipe every 64 KiB. The log's process makes the
+cycle's messages from the row, writes the MCAP file with ``LogWriter`` (Foxglove's SDK,
+its chunks compressed with zstd) and keeps the JSON payloads, so that what comes after
+the run (the report) needs no reading back. On this project's 2-core machine a whole
+``wipe_circle`` run takes 5.2-6.3 s this way against 7.0-8.5 s with every message encoded
+by the run (the version before rows), and 8.3-11.4 s in one process. Its cores are
+virtual: when the host is busy, the second process' work stalls the first (a cycle p99 of
+2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core already)
+keeps one process.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the
@@ -230,7 +231,7 @@ class _Kept:
 
 
 class _Sink:
-    """``MessageLog``'s writing side for the log's process: into the file and ``_Kept``."""
+    """The log process' ``MessageSink``: each message into the file and into ``_Kept``."""
 
     def __init__(self, writer: LogWriter, kept: _Kept) -> None:
         self._writer, self._kept = writer, kept
