@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -45,14 +46,13 @@ class RunLog:
         null value becomes a NaN row. A shorter row is padded with NaN, or, with
         ``full_rows_only`` (where a column means one joint), is all NaN."""
         rows = [m.get(key) for m in self.messages.get(topic, [])]
-        if rows:
-            try:  # the usual case, every row there and as wide: one conversion
-                whole = np.array(rows, dtype=float)
-            except (TypeError, ValueError):
-                whole = None
-            if whole is not None and whole.ndim == 2:
+        widths = {len(r) for r in rows if r is not None}
+        width = max(widths, default=0)
+        if rows and len(widths) == 1:  # the usual case, rows as wide: one conversion
+            missing = [math.nan] * width  # (a null value inside a row converts to NaN)
+            whole = np.array([missing if r is None else r for r in rows], dtype=float)
+            if whole.ndim == 2:
                 return whole
-        width = max((len(r) for r in rows if r is not None), default=0)
         out = np.full((len(rows), width), np.nan)
         for i, r in enumerate(rows):
             if r is not None and (len(r) == width or not full_rows_only):

@@ -15,6 +15,8 @@ from typing import Any
 def _warm_up() -> None:
     """Import what the report needs while the run goes (matplotlib alone takes a second)."""
     try:
+        import numpy.ma  # noqa: F401  (numpy's median imports it on first use: 0.04 s)
+
         import forcectl.report.document  # noqa: F401  (its metrics and figures)
         from forcectl.report.plotting import pyplot
 
