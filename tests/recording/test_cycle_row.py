@@ -19,6 +19,7 @@ from forcectl.recording import cycle_row as rows
 from forcectl.recording.cycle_row import CycleRow, RowLayout
 from forcectl.recording.process import LogProcess
 from forcectl.recording.writer import LogWriter
+from tests.e2e.test_faults import FailingAfter
 
 JOINTS = ("j1", "j2", "j3")
 LEVELS = ("limits", "force", "path")
@@ -173,15 +174,8 @@ def test_rows_through_a_log_process_are_the_bytes_a_log_writer_writes(tmp_path: 
     assert through == written
 
 
-def test_a_run_logs_the_same_messages_with_or_without_a_log_process(tmp_path: Path) -> None:
-    """Only the measured compute times may differ."""
-    task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.05"])
-    logs = []
-    for on in (False, True):
-        result = api.run(task, results=tmp_path / str(on), log_process=on)
-        assert result.outcome.status == "completed"
-        logs.append(_messages(result.out_dir / "log.mcap"))
-    one, two = logs
+def _same_but_times(one: list[tuple[str, int, bytes]], two: list[tuple[str, int, bytes]]) -> None:
+    """The same messages, in the same order, but for the measured compute times."""
     assert [m[:2] for m in one] == [m[:2] for m in two]
     timed = ("model_time", "constraints_time", "solve_time", "cycle_time")
     for (topic, _, a), (_, _, b) in zip(one, two, strict=True):
@@ -192,3 +186,32 @@ def test_a_run_logs_the_same_messages_with_or_without_a_log_process(tmp_path: Pa
             assert x == y
         else:
             assert a == b, topic
+
+
+def test_a_run_logs_the_same_messages_with_or_without_a_log_process(tmp_path: Path) -> None:
+    task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.05"])
+    logs = []
+    for on in (False, True):
+        result = api.run(task, results=tmp_path / str(on), log_process=on)
+        assert result.outcome.status == "completed"
+        logs.append(_messages(result.out_dir / "log.mcap"))
+    _same_but_times(*logs)
+
+
+def test_a_failed_run_with_its_problems_logs_the_same_with_or_without_a_log_process(
+    tmp_path: Path,
+) -> None:
+    """The failed cycle's row, the stop's braking, the events and the recorded problems."""
+    task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.02"])
+    logs = []
+    for on in (False, True):
+        result = api.run(
+            task, results=tmp_path / str(on), solver=FailingAfter(1200), record_problems=True,
+            log_process=on,
+        )  # fmt: skip
+        assert result.outcome.status == "failed"
+        logs.append(_messages(result.out_dir / "log.mcap"))
+    statuses = [orjson.loads(m[2])["status"] for m in logs[0] if m[0] == "/solver"]
+    assert statuses[-1] == "failed" and statuses.count("failed") == 1
+    assert sum(1 for m in logs[0] if m[0] == "/problem") == len(statuses)
+    _same_but_times(*logs)
