@@ -52,22 +52,21 @@ import orjson
 
 from forcectl.errors import ForcectlError
 from forcectl.recording.cycle_row import CycleRow, RowLayout
-from forcectl.recording.reader import RunLog, messages_from_payloads
+from forcectl.recording.kept import KeptMessages
+from forcectl.recording.reader import RunLog
 from forcectl.recording.schemas import TOPICS
 from forcectl.recording.writer import ROS_JOINT_STATES, LogWriter, encode
 
 CHANNELS: tuple[str, ...] = (*TOPICS, ROS_JOINT_STATES)
 """Every channel of a log, in the order of its frames' channel numbers."""
 
-KEPT = frozenset(TOPICS) - {"/problem"}
-"""The channels whose payloads the log's process keeps for ``finish`` (the report reads
-no problems; a run that records them would keep tens of MB more)."""
-
 HEADER = struct.Struct("<BHQI")
 MESSAGE, METADATA, END, OPEN, LAYOUT, ROW = 0, 1, 2, 3, 4, 5
 FLUSH_BYTES = 64 * 1024
 PIPE_BYTES = 1024 * 1024
 """The pipe's capacity, so that the run never waits for the log's process to start."""
+BATCH = 256
+"""A channel's messages parsed at a time while the run goes (what is left at its end)."""
 
 Finish = Callable[[RunLog, Any], Any]
 """What the log's process does once the log is closed: the run's log (its JSON messages
@@ -202,38 +201,10 @@ class LogProcess:
         return lines[-1] if lines else f"exit code {self._process.poll()}, nothing said"
 
 
-class _Kept:
-    """The kept channels' messages, parsed a batch at a time while the run goes (the log's
-    process mostly waits for the run): at the end only the last batch is left to parse."""
-
-    BATCH = 256
-
-    def __init__(self) -> None:
-        self._parsed: dict[str, list[dict[str, Any]]] = {topic: [] for topic in KEPT}
-        self._pending: dict[str, list[bytes]] = {topic: [] for topic in KEPT}
-
-    def add(self, topic: str, data: bytes) -> None:
-        pending = self._pending.get(topic)
-        if pending is not None:
-            pending.append(data)
-            if len(pending) >= self.BATCH:
-                self._parse(topic)
-
-    def messages(self) -> dict[str, list[dict[str, Any]]]:
-        for topic in KEPT:
-            self._parse(topic)
-        return {**messages_from_payloads({}), **self._parsed}
-
-    def _parse(self, topic: str) -> None:
-        pending = self._pending[topic]
-        self._parsed[topic] += messages_from_payloads({topic: pending})[topic]
-        pending.clear()
-
-
 class _Sink:
-    """The log process' ``MessageSink``: each message into the file and into ``_Kept``."""
+    """The log process' ``MessageSink``: each message into the file, and kept."""
 
-    def __init__(self, writer: LogWriter, kept: _Kept) -> None:
+    def __init__(self, writer: LogWriter, kept: KeptMessages) -> None:
         self._writer, self._kept = writer, kept
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
@@ -263,7 +234,7 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
     if kind != OPEN:
         raise ValueError(f"a log process' first frame names the log (kind {OPEN}), not {kind}")
     writer = LogWriter(Path(source.read(size).decode()))
-    kept = _Kept()
+    kept = KeptMessages(BATCH)  # parsed while the run goes, on this process' core
     sink = _Sink(writer, kept)
     layouts: dict[int, RowLayout] = {}
     metadata: dict[str, dict[str, str]] = {}

@@ -24,6 +24,8 @@ import numpy as np
 import orjson
 from foxglove.mcap import MCAPWriteOptions
 
+from forcectl.recording.kept import KeptMessages
+from forcectl.recording.reader import RunLog
 from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
 from forcectl.recording.schemas import TOPICS
 
@@ -76,12 +78,17 @@ def encode(message: dict[str, Any]) -> bytes:
 
 class LogWriter:
     """Writes messages as they come; ``close()`` (idempotent) finalises the file's index.
+    With ``keep``, it also keeps them for ``run_log`` (the run's report), so that nothing
+    need be read back from the file (0.7-1.0 s for a 70 s run, against 0.4 s to parse
+    what was kept).
 
     Each writer has its own SDK context, so that several logs can be open in one process
     (a series runs many) without sharing channels."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, keep: bool = False) -> None:
         self.path = path
+        self._kept = KeptMessages() if keep else None
+        self._metadata: dict[str, dict[str, str]] = {}
         self._context = foxglove.Context()
         self._writer = foxglove.open_mcap(
             path,
@@ -127,9 +134,19 @@ class LogWriter:
     def write_at(self, topic: str, log_time: int, data: bytes) -> None:
         """An encoded message at ``log_time`` [ns]."""
         self._channels[topic].log(data, log_time=log_time)
+        if self._kept is not None:
+            self._kept.add(topic, data)
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
         self._writer.write_metadata(name, data)
+        if self._kept is not None:
+            self._metadata[name] = data
+
+    def run_log(self) -> RunLog:
+        """What was written, as ``read_log`` reads it back (a writer made with ``keep``)."""
+        if self._kept is None:
+            raise ValueError(f"the writer of {self.path} kept nothing (keep=False)")
+        return RunLog(self._kept.messages(), dict(self._metadata))
 
     def close(self) -> None:
         if self._closed:

@@ -101,7 +101,7 @@ def run_task(
     if log_process:
         log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
     else:
-        log = LogWriter(out_dir / "log.mcap")
+        log = LogWriter(out_dir / "log.mcap", keep=True)
     model = task.model
     resolved = spec.model_dump(mode="json")
     resolved["solver"] = backend.name
@@ -170,7 +170,7 @@ def run_task(
         progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
     if isinstance(log, LogProcess):
         return RunResult(out_dir, outcome, log.close(out_dir))  # the log, then its report
-    run_log = read_log(out_dir / "log.mcap")
+    run_log = log.run_log()  # as written: nothing read back
     result = RunResult(out_dir, outcome, write_run_report(out_dir, run_log))
-    result.__dict__["log"] = run_log  # read already
+    result.__dict__["log"] = run_log
     return result

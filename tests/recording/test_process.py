@@ -38,7 +38,6 @@ from forcectl.recording.process import (
     Finish,
     LogProcess,
     LogProcessError,
-    _Kept,
 )
 from forcectl.recording.reader import LogError, RunLog, read_log
 from forcectl.recording.schemas import TOPICS
@@ -336,7 +335,7 @@ def test_finish_gets_every_kept_message_in_order_and_the_metadata(tmp_path: Path
     is the answer (True, value)."""
     path = tmp_path / "log.mcap"
     rng = np.random.default_rng(5)
-    n = 2 * _Kept.BATCH + 77
+    n = 2 * process.BATCH + 77
     by_topic: dict[str, list[dict[str, Any]]] = {"/force": [], "/path": [], "/events": []}
     stream: list[tuple[str, int, bytes]] = []
     for k in range(n):
@@ -411,12 +410,14 @@ def _differences(a: Any, b: Any, where: str = "") -> Iterator[str]:
         yield f"{where}: {a!r} against {b!r}"
 
 
-def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path) -> None:
-    """A run's report is made by its log's process from the messages it wrote: the metrics
-    ``run`` returns are those ``write_report`` computes afresh from the log read back, and
-    ``RunResult.log`` (read on first use) has the log's messages."""
+@pytest.mark.parametrize("log_process", [True, False])
+def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path, log_process: bool) -> None:
+    """A run's report is made from the messages it wrote (by its log's process, or by its
+    writer, which kept them): the metrics ``run`` returns are those ``write_report``
+    computes afresh from the log read back, and ``RunResult.log`` has the log's messages
+    (read on first use from a log process)."""
     task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.05"])
-    result = api.run(task, results=tmp_path / "results", log_process=True)
+    result = api.run(task, results=tmp_path / "results", log_process=log_process)
     assert result.outcome.status == "completed"
     assert (result.out_dir / "summary.json").is_file() and (result.out_dir / "report.md").is_file()
 
@@ -429,8 +430,8 @@ def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path) -> None:
     assert metrics["outcome"]["status"] == "completed"
     assert list(_differences(result.metrics, metrics)) == []
 
-    assert "log" not in vars(result)  # not read until asked for
-    assert result.log.messages["/force"] == read_back.messages["/force"]
+    assert ("log" in vars(result)) is not log_process  # a log process' log: read when asked
+    assert result.log.messages == read_back.messages
     assert result.log.metadata == read_back.metadata
 
 
