@@ -170,7 +170,6 @@ def run_task(
         progress(RunProgress(runner.t, last.index, last.name, 1.0, "writing the report"))
     if isinstance(log, LogProcess):
         return RunResult(out_dir, outcome, log.close(out_dir))  # the log, then its report
-    run_log = log.run_log()  # as written: nothing read back
-    result = RunResult(out_dir, outcome, write_run_report(out_dir, run_log))
-    result.__dict__["log"] = run_log
-    return result
+    # the report from the messages as written (nothing read back); ``RunResult.log``, the
+    # whole log with any recorded problems, is read when asked for, as with a log process
+    return RunResult(out_dir, outcome, write_run_report(out_dir, log.run_log()))

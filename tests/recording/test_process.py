@@ -414,8 +414,8 @@ def _differences(a: Any, b: Any, where: str = "") -> Iterator[str]:
 def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path, log_process: bool) -> None:
     """A run's report is made from the messages it wrote (by its log's process, or by its
     writer, which kept them): the metrics ``run`` returns are those ``write_report``
-    computes afresh from the log read back, and ``RunResult.log`` has the log's messages
-    (read on first use from a log process)."""
+    computes afresh from the log read back, and ``RunResult.log`` (read on first use) has
+    the log's messages."""
     task = api.load(api.shipped_task("wipe_circle"), ["phases.wipe.path.circle.turns=0.05"])
     result = api.run(task, results=tmp_path / "results", log_process=log_process)
     assert result.outcome.status == "completed"
@@ -430,7 +430,7 @@ def test_a_runs_metrics_are_those_of_its_log_read_back(tmp_path: Path, log_proce
     assert metrics["outcome"]["status"] == "completed"
     assert list(_differences(result.metrics, metrics)) == []
 
-    assert ("log" in vars(result)) is not log_process  # a log process' log: read when asked
+    assert "log" not in vars(result)  # not read until asked for
     assert result.log.messages == read_back.messages
     assert result.log.metadata == read_back.metadata
 
