@@ -3,8 +3,6 @@ the commands, so ``--help`` is instant. One module per group of commands."""
 
 from __future__ import annotations
 
-import atexit
-import gc
 import importlib
 import sys
 
@@ -20,9 +18,6 @@ for _group in (
 ):  # in the order --help lists them
     importlib.import_module(f"forcectl.cli.{_group}")  # defining a command registers it
 tidy_help(app)
-# at exit the command's objects are left to the system: CPython's last collection went
-# through all of them (0.1 s of a run's wall time); frozen, it does not look at them
-atexit.register(gc.freeze)
 
 __all__ = ["app", "main"]
 
