@@ -7,8 +7,8 @@ are framed into a buffer that goes down a pipe every 64 KiB. The log's process m
 cycle's messages from the row, writes the MCAP file with ``LogWriter`` (Foxglove's SDK,
 its chunks compressed with zstd) and keeps the JSON payloads, so that what comes after
 the run (the report) needs no reading back. On this project's 2-core machine a whole
-``wipe_circle`` run takes 5.2-6.3 s this way against 7.0-8.5 s with every message encoded
-by the run (the version before rows), and 8.3-11.4 s in one process. Its cores are
+``wipe_circle`` run takes 5.2-6.7 s this way against 7.0-8.6 s with every message encoded
+by the run (the version before rows), and 8.7-11.3 s in one process. Its cores are
 virtual: when the host is busy, the second process' work stalls the first (a cycle p99 of
 2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core already)
 keeps one process.
