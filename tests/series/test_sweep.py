@@ -151,7 +151,8 @@ def test_a_terminated_sweep_resumes_to_the_same_table(local_sweep: Path, tmp_pat
     proc = start_sweep(tmp_path, "--workers", "1")
     wait_for(tmp_path, "*/runs/delta1=0.03/summary.json")
     wait_for(tmp_path, "*/runs/delta1=0.3/log.mcap")
-    time.sleep(0.5)
+    # at once: the run has just opened its log, and its loop reads the stop within its
+    # first cycles (half a second later, a run this short had once ended already, in CI)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err
