@@ -29,8 +29,8 @@ Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload l
 payload. Kinds: the log's path (UTF-8; the first frame); a message on
 ``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in JSON); a row layout (JSON,
 its key in the channel field, before its first row); a cycle's row (float64, its layout's
-key in the channel field); the end (a pickled request for ``finish``, whose pickled
-answer comes back on the log process' standard output).
+key in the channel field, its time in the row); the end (a pickled request for
+``finish``, whose pickled answer comes back on the log process' standard output).
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ class LogProcess:
             self._pending += encoded
         pending = self._pending
         data = row.data
-        pending += HEADER.pack(ROW, layout.key, round(float(data[0]) * 1e9), data.nbytes)
+        pending += HEADER.pack(ROW, layout.key, 0, data.nbytes)  # its time: in the row
         pending += data.data
         if len(pending) >= FLUSH_BYTES:
             self._flush()
@@ -201,23 +201,6 @@ class LogProcess:
         return lines[-1] if lines else f"exit code {self._process.poll()}, nothing said"
 
 
-class _Sink:
-    """The log process' ``MessageSink``: each message into the file, and kept."""
-
-    def __init__(self, writer: LogWriter, kept: KeptMessages) -> None:
-        self._writer, self._kept = writer, kept
-
-    def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
-        self.write_at(topic, round(t * 1e9), encode(message))
-
-    def write_raw(self, topic: str, t: float, data: bytes) -> None:
-        self.write_at(topic, round(t * 1e9), data)
-
-    def write_at(self, topic: str, log_time: int, data: bytes) -> None:
-        self._writer.write_at(topic, log_time, data)
-        self._kept.add(topic, data)
-
-
 def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
     """The log's process: write every frame of ``source`` into the log that its first
     frame names, then answer the run's request with ``finish`` on ``answer``. Without the
@@ -233,11 +216,9 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
     kind, _, _, size = HEADER.unpack(head)
     if kind != OPEN:
         raise ValueError(f"a log process' first frame names the log (kind {OPEN}), not {kind}")
-    writer = LogWriter(Path(source.read(size).decode()))
-    kept = KeptMessages(BATCH)  # parsed while the run goes, on this process' core
-    sink = _Sink(writer, kept)
+    # the messages kept are parsed while the run goes, on this process' core
+    writer = LogWriter(Path(source.read(size).decode()), KeptMessages(BATCH))
     layouts: dict[int, RowLayout] = {}
-    metadata: dict[str, dict[str, str]] = {}
     request: Any = None
     ended = False
     read = source.read
@@ -251,20 +232,18 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
             if len(data) < size:  # cut by the run's death: left out
                 break
             if kind == ROW:
-                CycleRow(layouts[channel], np.frombuffer(data)).write_messages(sink)
+                CycleRow(layouts[channel], np.frombuffer(data)).write_messages(writer)
             elif kind == MESSAGE:
-                sink.write_at(CHANNELS[channel], log_time, data)
+                writer.write_at(CHANNELS[channel], log_time, data)
             elif kind == LAYOUT:
                 layouts[channel] = RowLayout.decode(orjson.loads(data))
             elif kind == METADATA:
-                name, values = orjson.loads(data)
-                writer.metadata(name, values)
-                metadata[name] = values
+                writer.metadata(*orjson.loads(data))
             else:
                 request, ended = pickle.loads(data), True
                 break
     finally:
-        if not ended and "outcome" not in metadata:
+        if not ended and "outcome" not in writer.metadata_written:
             writer.metadata(
                 "outcome",
                 {
@@ -276,7 +255,7 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
         writer.close()
     if not ended:
         return None
-    log = RunLog(kept.messages(), metadata)
+    log = writer.run_log()
     try:
         reply: tuple[bool, Any] = (True, finish(log, request))
     except Exception:  # the run's process raises it, with this traceback

@@ -78,17 +78,17 @@ def encode(message: dict[str, Any]) -> bytes:
 
 class LogWriter:
     """Writes messages as they come; ``close()`` (idempotent) finalises the file's index.
-    With ``keep``, it also keeps them for ``run_log`` (the run's report), so that nothing
-    need be read back from the file (0.7-1.0 s for a 70 s run, against 0.4 s to parse
-    what was kept).
+    With ``kept``, it also keeps them there for ``run_log`` (the run's report), so that
+    nothing need be read back from the file (0.7-1.0 s for a 70 s run, against 0.4 s to
+    parse what was kept).
 
     Each writer has its own SDK context, so that several logs can be open in one process
     (a series runs many) without sharing channels."""
 
-    def __init__(self, path: Path, keep: bool = False) -> None:
+    def __init__(self, path: Path, kept: KeptMessages | None = None) -> None:
         self.path = path
-        self._kept = KeptMessages() if keep else None
-        self._metadata: dict[str, dict[str, str]] = {}
+        self._kept = kept
+        self.metadata_written: dict[str, dict[str, str]] = {}
         self._context = foxglove.Context()
         self._writer = foxglove.open_mcap(
             path,
@@ -139,14 +139,13 @@ class LogWriter:
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
         self._writer.write_metadata(name, data)
-        if self._kept is not None:
-            self._metadata[name] = data
+        self.metadata_written[name] = data
 
     def run_log(self) -> RunLog:
-        """What was written, as ``read_log`` reads it back (a writer made with ``keep``)."""
+        """What was written, as ``read_log`` reads it back (a writer made with ``kept``)."""
         if self._kept is None:
-            raise ValueError(f"the writer of {self.path} kept nothing (keep=False)")
-        return RunLog(self._kept.messages(), dict(self._metadata))
+            raise ValueError(f"the writer of {self.path} kept nothing (no kept messages)")
+        return RunLog(self._kept.messages(), dict(self.metadata_written))
 
     def close(self) -> None:
         if self._closed:

@@ -46,6 +46,9 @@ class CycleLog:
         self._run: PhaseRun | None = None
         self._row: CycleRow | None = None
         self._layouts = 0
+        self._target: tuple[int, tuple[float, ...]] = (0, (math.nan,) * 3)
+        """The phase's force target: its flag bits, and (reference, lower, upper), NaN
+        where it has none."""
 
     def _row_for(self, run: PhaseRun) -> CycleRow:
         if run is not self._run or self._row is None:
@@ -54,6 +57,13 @@ class CycleLog:
             )
             self._layouts += 1
             self._run, self._row = run, CycleRow(layout)
+            target = run.phase.force_target
+            bounds = (target.reference, target.lower, target.upper)
+            bits = (rows.REFERENCE, rows.LOWER, rows.UPPER)
+            self._target = (
+                sum(bit for value, bit in zip(bounds, bits, strict=True) if value is not None),
+                tuple(math.nan if v is None else v for v in bounds),
+            )
         return self._row
 
     def write(
@@ -113,14 +123,9 @@ class CycleLog:
             row.tool_position, row.orientation_xzx,
         )  # fmt: skip
         f_meas, f_true, depth = force
-        target = phase.force_target
-        bounds = (target.reference, target.lower, target.upper)
-        for value, bit in zip(bounds, (rows.REFERENCE, rows.LOWER, rows.UPPER), strict=True):
-            if value is not None:
-                flags |= bit
-        d[rows.FORCE_VALUES] = (
-            f_meas, f_true, *(math.nan if v is None else v for v in bounds), depth,
-        )  # fmt: skip
+        target_flags, bounds = self._target
+        flags |= target_flags
+        d[rows.FORCE_VALUES] = (f_meas, f_true, *bounds, depth)
         if reading.tangential is not None:
             flags |= rows.TANGENTIAL
             np.copyto(row.tangential, reading.tangential)

@@ -17,6 +17,7 @@ from typing import Any
 
 from forcectl.errors import ForcectlError
 from forcectl.provenance import provenance
+from forcectl.recording.kept import KeptMessages
 from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
@@ -101,7 +102,7 @@ def run_task(
     if log_process:
         log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
     else:
-        log = LogWriter(out_dir / "log.mcap", keep=True)
+        log = LogWriter(out_dir / "log.mcap", KeptMessages())
     model = task.model
     resolved = spec.model_dump(mode="json")
     resolved["solver"] = backend.name
