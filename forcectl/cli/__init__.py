@@ -3,7 +3,9 @@ the commands, so ``--help`` is instant. One module per group of commands."""
 
 from __future__ import annotations
 
+import atexit
 import importlib
+import os
 import sys
 
 from forcectl.cli.common import app, tidy_help
@@ -23,4 +25,18 @@ __all__ = ["app", "main"]
 
 
 def main() -> None:  # pragma: no cover
-    sys.exit(app())
+    """The installed program: the command, what it registered to do at exit (Ray's
+    shutdown, say), and out without the interpreter's teardown, which frees every object
+    one by one (a tenth of a second after a run, for nothing: every file is closed)."""
+    try:
+        app()
+        code: object = 0
+    except SystemExit as stop:
+        code = stop.code
+    if code is not None and not isinstance(code, int):  # sys.exit's rule for a message
+        print(code, file=sys.stderr)
+        code = 1
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code or 0)

@@ -211,7 +211,7 @@ def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
             f"(budget {budget * 1e6:.0f} µs)",
             fontsize=9,
         )
-        hx.hist(cycle, bins=60, color="tab:blue", alpha=0.8)
+        hx.hist(cycle, bins=60, histtype="stepfilled", color="tab:blue", alpha=0.8)
         hx.axvline(float(np.median(cycle)), color="k", lw=1, label="median")
         hx.axvline(float(np.percentile(cycle, 99)), color="tab:orange", lw=1, label="p99")
         hx.legend(fontsize=8)
