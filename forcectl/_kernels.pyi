@@ -71,3 +71,23 @@ class RowProgram:
     def set_normal(self, J_n: _F, bias: float, force: float) -> None: ...
     def set_target(self, q_ref: _F, qd_ref: _F) -> None: ...
     def run(self, A: _F, lower: _F, upper: _F) -> None: ...
+
+class Chain:
+    """The robot's joint tree: ``update`` writes each tool's pose, Jacobian and J̇ q̇."""
+
+    def __init__(
+        self,
+        parents: NDArray[Any],
+        R: _F,
+        p: _F,
+        axes: _F,
+        revolute: NDArray[Any],
+        columns: NDArray[Any],
+        tool_joints: NDArray[Any],
+        tool_R: _F,
+        tool_p: _F,
+        n: int,
+    ) -> None: ...
+    @property
+    def size(self) -> int: ...
+    def update(self, q: _F, qd: _F, out: _F) -> None: ...

@@ -2,15 +2,19 @@
 // arithmetic on 3- to 14-element arrays that costs about 1 µs a numpy call in Python.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 
 #include <cstdint>
 #include <cstring>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <algorithm>
 
+#include "chain.hpp"
 #include "clik.hpp"
 #include "estimation.hpp"
 #include "program.hpp"
@@ -185,6 +189,56 @@ NB_MODULE(_kernels, m) {
       nb::arg("effort").none(),
       "A CDR sensor_msgs/msg/JointState: the layout's bytes with the stamp and the three "
       "arrays' doubles written at their offsets (effort None: left as the layout has it).");
+  using Placements = nb::ndarray<const double, nb::shape<-1, 3, 3>, nb::c_contig, nb::device::cpu>;
+  using Points = nb::ndarray<const double, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+  nb::class_<k::Chain>(m, "Chain",
+                       "The robot's joint tree: update writes the tools' poses, Jacobians "
+                       "and J̇ q̇ (5.2) for one (q, q̇).")
+      .def("__init__", [](k::Chain* self, const k::Indices& parents, Placements R,
+                          Points p, Points axes, const k::Indices& revolute,
+                          const k::Indices& columns, const k::Indices& tool_joints,
+                          Placements tool_R, Points tool_p, Eigen::Index n) {
+        const auto count = static_cast<Eigen::Index>(parents.size());
+        check(static_cast<Eigen::Index>(R.shape(0)) == count &&
+                  static_cast<Eigen::Index>(p.shape(0)) == count &&
+                  static_cast<Eigen::Index>(axes.shape(0)) == count &&
+                  revolute.size() == count && columns.size() == count,
+              "Chain: every joint array needs one entry per joint");
+        check(static_cast<Eigen::Index>(tool_R.shape(0)) == tool_joints.size() &&
+                  static_cast<Eigen::Index>(tool_p.shape(0)) == tool_joints.size(),
+              "Chain: every tool array needs one entry per tool");
+        const auto placement = [](const Placements& Rs, const Points& ps, Eigen::Index i) {
+          Eigen::Map<const k::RowMatrix3> Ri(Rs.data() + 9 * i);
+          return std::pair<k::Mat3, k::Vec3>(Ri, Eigen::Map<const k::Vec3>(ps.data() + 3 * i));
+        };
+        std::vector<k::ChainJoint> joints;
+        for (Eigen::Index i = 0; i < count; ++i) {
+          check(parents[i] >= -1 && parents[i] < i, "Chain: a joint's parent comes before it");
+          check(columns[i] >= 0 && columns[i] < n, "Chain: a joint's column is not in 0..n-1");
+          const auto [Ri, pi] = placement(R, p, i);
+          joints.push_back({static_cast<int>(parents[i]), Ri, pi,
+                            Eigen::Map<const k::Vec3>(axes.data() + 3 * i).normalized(),
+                            revolute[i] != 0, static_cast<int>(columns[i])});
+        }
+        std::vector<k::ChainTool> tools;
+        for (Eigen::Index t = 0; t < tool_joints.size(); ++t) {
+          check(tool_joints[t] >= 0 && tool_joints[t] < count, "Chain: a tool's joint is not one");
+          const auto [Rt, pt] = placement(tool_R, tool_p, t);
+          tools.push_back({static_cast<int>(tool_joints[t]), Rt, pt});
+        }
+        new (self) k::Chain(std::move(joints), std::move(tools), static_cast<int>(n));
+      }, nb::arg("parents"), nb::arg("R"), nb::arg("p"), nb::arg("axes"), nb::arg("revolute"),
+         nb::arg("columns"), nb::arg("tool_joints"), nb::arg("tool_R"), nb::arg("tool_p"),
+         nb::arg("n"))
+      .def_prop_ro("size", &k::Chain::size, "The doubles update writes.")
+      .def("update", [](k::Chain& chain, const k::VectorIn& q, const k::VectorIn& qd,
+                        Eigen::Ref<Eigen::VectorXd> out) {
+        check(q.size() == chain.n() && qd.size() == chain.n(),
+              "Chain.update: q and qd need one value per joint");
+        check(out.size() == chain.size(), "Chain.update: out must have size doubles");
+        chain.update(q, qd, out);
+      }, nb::arg("q"), nb::arg("qd"), nb::arg("out").noconvert(),
+         "Per tool, into out: position (3), rotation (3 x 3), J (6 x n), J̇ q̇ (6), row-major.");
   using P = k::RowProgram;
   using K = P::Kind;
   nb::class_<P>(m, "RowProgram",

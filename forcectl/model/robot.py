@@ -15,11 +15,10 @@ import numpy as np
 import pinocchio as pin
 
 from forcectl.errors import SpecError
+from forcectl.model.chain import joint_tree
 from forcectl.model.kinematics import Kinematics
 from forcectl.spec.robot import RobotSpec
 from forcectl.types import Matrix, Vector
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 class _Captured:
@@ -166,10 +165,15 @@ class RobotModel:
             ]
             raise SpecError(f"joints {missing} are neither in an arm nor locked", ("arms",))
         self.model = model
-        self.data = model.createData()
         self.arms = arms
         self._perm = np.array(perm)
         self.n = model.nv
+        columns = np.empty(self.n, dtype=np.int64)
+        columns[self._perm] = np.arange(self.n)
+        self._chain = joint_tree(model, [a.tool_frame for a in arms.values()], columns)
+        block = 18 + 6 * self.n  # per tool: position, rotation, J, J̇q̇ (Chain.update)
+        self._at = {name: t * block for t, name in enumerate(arms)}
+        self._snapshot = np.zeros(self._chain.size)
         self.in_pin_order = bool(np.array_equal(self._perm, np.arange(self.n)))
         """The robot file's joint order is Pinocchio's (Baxter, Panda): vectors and
         matrices pass without a permutation (about 1.5 µs a fancy index)."""
@@ -180,7 +184,6 @@ class RobotModel:
         self.tau_max = np.array(tau)
         """Joint torque limits τ_max [N·m]: the robot file's, else the URDF's effort limits
         (0 where the URDF gives none)."""
-        self._zero = np.zeros(self.n)
         self.generation = 0
         """Counts ``update`` calls, so a stale ``Kinematics`` snapshot is noticed."""
 
@@ -198,11 +201,12 @@ class RobotModel:
         return np.asarray(x) if self.in_pin_order else np.asarray(x)[self._perm]
 
     def update(self, q: Vector, qd: Vector) -> None:
-        """Kinematics at (q, qd): placements, Jacobians and the bias (qdd = 0) accelerations."""
-        qp, vp = self.to_pin(q), self.to_pin(qd)
-        pin.forwardKinematics(self.model, self.data, qp, vp, self._zero)
-        pin.computeJointJacobians(self.model, self.data, qp)
-        pin.updateFramePlacements(self.model, self.data)
+        """Kinematics at (q, qd): every tool's pose, Jacobian and bias (qdd = 0)
+        acceleration, into a new read-only snapshot (what an earlier update gave stays)."""
+        snapshot = np.empty(self._chain.size)
+        self._chain.update(np.asarray(q, dtype=float), np.asarray(qd, dtype=float), snapshot)
+        snapshot.flags.writeable = False
+        self._snapshot = snapshot
         self.generation += 1
 
     def kinematics(self, q: Vector, qd: Vector) -> Kinematics:
@@ -212,17 +216,16 @@ class RobotModel:
 
     def tool_pose(self, arm: str) -> tuple[Vector, Matrix]:
         """World position [m] and rotation of the arm's tool frame (after ``update``)."""
-        H = self.data.oMf[self.arms[arm].tool_frame].homogeneous  # one call, not two
-        return H[:3, 3].copy(), H[:3, :3].copy()
+        at, snapshot = self._at[arm], self._snapshot
+        return snapshot[at : at + 3], snapshot[at + 3 : at + 12].reshape(3, 3)
 
     def tool_jacobian(self, arm: str) -> Matrix:
         """Geometric Jacobian (6 × n, robot-file column order), world-aligned at the tool (5.2)."""
-        J = pin.getFrameJacobian(self.model, self.data, self.arms[arm].tool_frame, _LWA)
-        return J if self.in_pin_order else J[:, self._perm]
+        at = self._at[arm] + 12
+        return self._snapshot[at : at + 6 * self.n].reshape(6, self.n)
 
     def tool_bias_acceleration(self, arm: str) -> Vector:
-        """J̇ q̇ (6): the tool's classical acceleration with qdd = 0, world-aligned."""
-        a = pin.getFrameClassicalAcceleration(
-            self.model, self.data, self.arms[arm].tool_frame, _LWA
-        )
-        return np.array(a.vector)  # [linear; angular]
+        """J̇ q̇ (6): the tool's classical acceleration with qdd = 0, world-aligned
+        [linear; angular]."""
+        at = self._at[arm] + 12 + 6 * self.n
+        return self._snapshot[at : at + 6]
