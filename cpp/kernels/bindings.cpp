@@ -26,6 +26,10 @@ namespace k = forcectl::kernels;
 namespace {
 
 using Vector = Eigen::VectorXd;
+// a 3-vector read where it lies: a numpy column of a rotation (stride 3) passes uncopied
+// (nanobind's by-value casters copy through numpy, 1-2 µs an argument; so would a 3 × 3
+// in column-major order, hence RowMatrix3 for rotations)
+using Vec3In = Eigen::Ref<const k::Vec3, 0, Eigen::InnerStride<>>;
 
 void check(bool ok, const char* what) {
   if (!ok) throw nb::value_error(what);
@@ -60,8 +64,8 @@ NB_MODULE(_kernels, m) {
             "CDR joint state.";
   m.def(
       "tool_state",
-      [](const k::Vec3& p, const k::Mat3& R, const k::StridedMatrix& J, const k::Indices& active,
-         const k::Vec6& a, const k::Vec3& frame_p, const k::Mat3& frame_R,
+      [](const Vec3In& p, const k::RowMatrix3& R, const k::StridedMatrix& J, const k::Indices& active,
+         const k::Vec6& a, const Vec3In& frame_p, const k::RowMatrix3& frame_R,
          const k::StridedVector& qd, Eigen::Ref<k::Vec6> x, Eigen::Ref<k::Vec6> xd,
          Eigen::Ref<k::Jacobian> J_A, Eigen::Ref<k::Vec6> bias,
          Eigen::Ref<k::RowMatrix3> rotation) {
@@ -82,7 +86,7 @@ NB_MODULE(_kernels, m) {
       "active joints' velocities.");
   m.def(
       "pose_in_frame",
-      [](const k::Vec3& frame_p, const k::Mat3& frame_R, const k::Vec3& p, const k::Mat3& R,
+      [](const Vec3In& frame_p, const k::RowMatrix3& frame_R, const Vec3In& p, const k::RowMatrix3& R,
          Eigen::Ref<k::Vec3> position, Eigen::Ref<k::Vec3> xzx) {
         const auto [local, R_rel] = k::in_frame(p, R, frame_p, frame_R);
         position = local;
@@ -94,8 +98,8 @@ NB_MODULE(_kernels, m) {
       "angles of its rotation (theta in [0, pi]) into xzx.");
   m.def(
       "point_between",
-      [](const k::Vec3& point, const k::Vec3& from_p, const k::Mat3& from_R,
-         const k::Vec3& to_p, const k::Mat3& to_R, Eigen::Ref<k::Vec3> out) {
+      [](const Vec3In& point, const Vec3In& from_p, const k::RowMatrix3& from_R,
+         const Vec3In& to_p, const k::RowMatrix3& to_R, Eigen::Ref<k::Vec3> out) {
         out = to_R.transpose() * (from_R * point + from_p - to_p);
       },
       nb::arg("point"), nb::arg("from_p"), nb::arg("from_R"), nb::arg("to_p"), nb::arg("to_R"),
@@ -103,8 +107,8 @@ NB_MODULE(_kernels, m) {
       "A point given in one frame (from_p, from_R), in another (to_p, to_R), into out.");
   m.def(
       "held_contact_torques",
-      [](const k::StridedMatrix& J_tool, const k::StridedMatrix& J_holder, const k::Vec3& p_tool,
-         const k::Vec3& p_holder, const k::Vec3& f, Eigen::Ref<Vector> out) {
+      [](const k::StridedMatrix& J_tool, const k::StridedMatrix& J_holder, const Vec3In& p_tool,
+         const Vec3In& p_holder, const Vec3In& f, Eigen::Ref<Vector> out) {
         check(J_tool.rows() == 6 && J_holder.rows() == 6 && J_tool.cols() == J_holder.cols() &&
                   out.size() == J_tool.cols(),
               "held_contact_torques: J_tool and J_holder must be 6 x n and out n long");
@@ -121,7 +125,7 @@ NB_MODULE(_kernels, m) {
       "body at the same point (its frame at p_holder), into out.");
   m.def(
       "normal_kinematics",
-      [](const k::Vec3& p, const k::Vec3& n, const k::Vec3& surface_p, const k::StridedMatrix& J,
+      [](const Vec3In& p, const Vec3In& n, const Vec3In& surface_p, const k::StridedMatrix& J,
          const k::Indices& active, const k::Vec6& a, Eigen::Ref<Eigen::VectorXd> J_n) {
         check(J.rows() == 6 && J_n.size() == active.size(),
               "normal_kinematics: J must have 6 rows and J_n one value per active joint");
@@ -290,8 +294,8 @@ NB_MODULE(_kernels, m) {
       }, nb::arg("Ts"), nb::arg("q"), nb::arg("qd"), nb::arg("q_lower"), nb::arg("q_upper"),
          nb::arg("qd_max"), nb::arg("qdd_max"))
       .def("set_path", [](P& p, double s, double sd, double s_ref, double sd_ref,
-                          const k::Vec3& g, const k::Vec3& G, const k::Vec3& dG,
-                          const k::Vec3& phi_ref) {
+                          const Vec3In& g, const Vec3In& G, const Vec3In& dG,
+                          const Vec3In& phi_ref) {
         k::Inputs& in = p.inputs();
         in.s = s, in.sd = sd, in.s_ref = s_ref, in.sd_ref = sd_ref;
         in.g = g, in.G = G, in.dG = dG, in.phi_ref = phi_ref, in.has_path = true;

@@ -178,6 +178,25 @@ def test_point_between_frames() -> None:
     np.testing.assert_allclose(to_R @ out + to_p, world, atol=1e-14)  # and back
 
 
+def test_points_and_rotations_in_any_layout_give_the_same_answer() -> None:
+    """Columns of a matrix (strided), a block of a matrix, a column-major rotation, all
+    read-only: the answer of their contiguous copies."""
+    rng = np.random.default_rng(13)
+    points = rng.standard_normal((3, 3))  # the points are its columns
+    from_R, to_R = _rotation(rng), _rotation(rng)
+    padded = np.zeros((4, 4))
+    padded[:3, :3] = from_R  # a block of a larger matrix: rows 32 bytes apart
+    strided = (points[:, 0], points[:, 1], padded[:3, :3], points[:, 2], np.asfortranarray(to_R))
+    for array in strided:
+        array.flags.writeable = False
+    out = np.empty(3)
+    _kernels.point_between(*strided, out)
+    expected = np.empty(3)
+    _kernels.point_between(*(np.array(a, order="C") for a in strided), expected)
+    np.testing.assert_array_equal(out, expected)
+    np.testing.assert_allclose(out, to_R.T @ (from_R @ points[:, 0] + points[:, 1] - points[:, 2]))
+
+
 def test_held_contact_torques_do_the_work_of_the_force_on_the_relative_velocity() -> None:
     """τ_extᵀ q̇ = f · (v_tool − v_surface point) for any q̇ (power, 6.1): the surface
     point moves with the holder's body, v_h + ω_h × (p_tool − p_h)."""
