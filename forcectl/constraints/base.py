@@ -137,6 +137,12 @@ class PathState:
     orientation_ref: Vector
     """Constant XZX orientation reference Φ [rad] (5.16)."""
 
+    @functools.cached_property
+    def point(self) -> tuple[Vector, Vector, Vector]:
+        """g(s), G(s) = ∂g/∂s and ∂G/∂s at this cycle's s (5.16–5.17), computed once: the
+        path rows and the log read the same."""
+        return self.path.point(self.s)
+
 
 @dataclass(frozen=True)
 class JointTarget:

@@ -37,7 +37,7 @@ def load_inputs(program: RowProgram, ctx: CycleContext) -> None:
     program.set_joints(ctx.Ts, ctx.q, ctx.qd, ctx.q_lower, ctx.q_upper, ctx.qd_max, ctx.qdd_max)
     path = ctx.path
     if path is not None:
-        g, G, dG = path.path.point(path.s)
+        g, G, dG = path.point
         program.set_path(path.s, path.sd, path.s_ref, path.sd_ref, g, G, dG, path.orientation_ref)
     tool = ctx.tool
     if tool is not None:

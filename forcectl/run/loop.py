@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 import time
 import traceback
 from collections.abc import Callable
@@ -241,10 +242,12 @@ class Runner:
         def record(answer: Solution) -> None:
             self._record(
                 run, ctx, tool, tool_arm, answer, (f_meas, f_true, normal.depth), times,
-                surface, contact_external(kin, tool_arm, self.holder, contact_J, contact_force),
+                surface,
+                contact_external(kin, tool_arm, self.holder, contact_J, f_true, contact_force),
             )  # fmt: skip
 
-        if not solution.ok or not np.isfinite(solution.x).all():
+        # a NaN or an infinity in x makes its sum one (a third of the time of isfinite)
+        if not solution.ok or not math.isfinite(solution.x.sum()):
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(
                 solution,
@@ -371,7 +374,7 @@ class Runner:
         error = reference = None
         if ctx.path is not None:
             assert tool is not None and run.path is not None and run.watch is not None
-            reference = run.path.g(self.plant.s)  # once: the error and the log's reference
+            reference = ctx.path.point[0]  # g(s): the error and the log's reference
             error = path_error(run, tool, reference)
             message = run.watch.update(self.t, self.plant.s, error, run.path.s_end)
             if message is not None:
