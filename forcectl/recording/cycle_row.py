@@ -103,6 +103,9 @@ class CycleRow:
         self.position_ref, self.tangential = views["position_ref"], views["tangential"]
         self.residuals = views["residuals"]
 
+    def copy(self) -> CycleRow:
+        return CycleRow(self.layout, self.data.copy())
+
     def write_messages(self, log: MessageSink) -> None:
         """The cycle's messages into ``log``, in the order of the channels' schemas:
         ``/joint_state`` and ``/joint_states``, ``/path`` (path phases only), ``/tool``,

@@ -1,6 +1,7 @@
 """The messages a log's writer keeps, as it writes them, for the report that follows the
-run: nothing is read back from the file. Their JSON payloads are parsed a batch at a time
-(or all at the end), into what ``forcectl.recording.reader`` makes of a file's."""
+run: nothing is read back from the file. A cycle's messages are kept as they were made
+(``LogWriter.write_cycle``); the others' JSON payloads are parsed a batch at a time (or all
+at the end), into what ``forcectl.recording.reader`` makes of a file's."""
 
 from __future__ import annotations
 
@@ -26,11 +27,21 @@ class KeptMessages:
         self._pending: dict[str, list[bytes]] = {topic: [] for topic in KEPT}
 
     def add(self, topic: str, data: bytes) -> None:
+        """An encoded message, parsed later."""
         pending = self._pending.get(topic)
         if pending is not None:
             pending.append(data)
             if self.batch is not None and len(pending) >= self.batch:
                 self._parse(topic)
+
+    def add_message(self, topic: str, message: dict[str, Any]) -> None:
+        """A message as it was made (its values: what ``encode`` takes, never written
+        again), after the topic's earlier ones."""
+        parsed = self._parsed.get(topic)
+        if parsed is not None:
+            if self._pending[topic]:
+                self._parse(topic)
+            parsed.append(message)
 
     def messages(self) -> dict[str, list[dict[str, Any]]]:
         for topic in KEPT:

@@ -232,7 +232,8 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
             if len(data) < size:  # cut by the run's death: left out
                 break
             if kind == ROW:
-                CycleRow(layouts[channel], np.frombuffer(data)).write_messages(writer)
+                # the frame's own values (read-only): the kept messages take its views
+                writer.write_cycle(CycleRow(layouts[channel], np.frombuffer(data)), copy=False)
             elif kind == MESSAGE:
                 writer.write_at(CHANNELS[channel], log_time, data)
             elif kind == LAYOUT:

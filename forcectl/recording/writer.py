@@ -128,8 +128,16 @@ class LogWriter:
         """An already encoded message (the CDR ``/joint_states``)."""
         self.write_at(topic, round(t * 1e9), data)
 
-    def write_cycle(self, row: CycleRow) -> None:
-        row.write_messages(self)
+    def write_cycle(self, row: CycleRow, copy: bool = True) -> None:
+        """The cycle's messages; kept as they are made (nothing to parse back), of a copy
+        of the row unless ``copy`` is False (a row of the writer's own: the kept messages
+        hold views of its vectors, and the run writes its next cycle into the same row)."""
+        if self._kept is None:
+            row.write_messages(self)
+            return
+        if copy:
+            row = row.copy()
+        row.write_messages(_Keeping(self, self._kept))
 
     def write_at(self, topic: str, log_time: int, data: bytes) -> None:
         """An encoded message at ``log_time`` [ns]."""
@@ -152,3 +160,17 @@ class LogWriter:
             return
         self._closed = True
         self._writer.close()
+
+
+class _Keeping:
+    """A cycle's messages into ``writer``, each kept as the dictionary it was made (its
+    vectors views of a row that nothing writes again): 87 500 messages of a 70 s run are
+    not parsed back from their JSON (0.5 s, on a log process' core that the run needs)."""
+
+    def __init__(self, writer: LogWriter, kept: KeptMessages) -> None:
+        self._channels, self._kept = writer._channels, kept
+        self.write_raw = writer.write_raw
+
+    def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
+        self._channels[topic].log(encode(message), log_time=round(t * 1e9))
+        self._kept.add_message(topic, message)
