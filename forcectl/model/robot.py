@@ -111,6 +111,8 @@ class RobotModel:
         model = pin.buildReducedModel(full, lock_ids, pin.neutral(full))
         self.name = spec.name
         self.spec = spec
+        self.robot_path = robot_path
+        """The robot file (``RobotModel(spec, robot_path)`` builds the same model again)."""
         self.urdf = urdf
         self.names: list[str] = []
         perm: list[int] = []

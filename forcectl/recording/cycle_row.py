@@ -82,7 +82,7 @@ class CycleRow:
         sizes = {
             "position": n, "velocity": n, "acceleration": n, "effort": n, "torque": n,
             "tool_position": 3, "orientation_xzx": 3, "position_ref": 3,
-            "tangential": 2, "residuals": levels,
+            "tangential": 2, "residuals": levels, "contact_force": 3,
         }  # fmt: skip
         size = len(SCALARS) + sum(sizes.values())
         if data is None:
@@ -102,6 +102,9 @@ class CycleRow:
         self.tool_position, self.orientation_xzx = views["tool_position"], views["orientation_xzx"]
         self.position_ref, self.tangential = views["position_ref"], views["tangential"]
         self.residuals = views["residuals"]
+        self.contact_force = views["contact_force"]
+        """The surface's force on the tool [N, world frame], whence the log's τ (6.1): in
+        no message of its own."""
 
     def copy(self) -> CycleRow:
         return CycleRow(self.layout, self.data.copy())

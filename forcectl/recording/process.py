@@ -29,15 +29,19 @@ Frames (little-endian): kind (1 byte), channel (2), log time [ns] (8), payload l
 payload. Kinds: the log's path (UTF-8; the first frame); a message on
 ``CHANNELS[channel]``; metadata (``[name, {key: value}]`` in JSON); a row layout (JSON,
 its key in the channel field, before its first row); a cycle's row (float64, its layout's
-key in the channel field, its time in the row); the end (a pickled request for
-``finish``, whose pickled answer comes back on the log process' standard output).
+key in the channel field, its time in the row); the recipe of the rows' motor torques
+(``serve``'s ``torques``: the log's process fills each later row's τ); the end (a pickled
+request for ``finish``, whose pickled answer comes back on the log process' standard
+output).
 """
 
 from __future__ import annotations
 
 import contextlib
 import fcntl
+import os
 import pickle
+import select
 import struct
 import subprocess
 import sys
@@ -61,16 +65,23 @@ CHANNELS: tuple[str, ...] = (*TOPICS, ROS_JOINT_STATES)
 """Every channel of a log, in the order of its frames' channel numbers."""
 
 HEADER = struct.Struct("<BHQI")
-MESSAGE, METADATA, END, OPEN, LAYOUT, ROW = 0, 1, 2, 3, 4, 5
+MESSAGE, METADATA, END, OPEN, LAYOUT, ROW, TORQUES = 0, 1, 2, 3, 4, 5, 6
 FLUSH_BYTES = 64 * 1024
 PIPE_BYTES = 1024 * 1024
-"""The pipe's capacity, so that the run never waits for the log's process to start."""
+"""The pipe's capacity (the system's limit for an unprivileged process)."""
+BACKLOG_BYTES = 64 * 1024 * 1024
+"""What the run keeps for a log process that is behind before it waits for it: at a run's
+start the log's process is still importing (the robot model for the torques, matplotlib)
+while the run's rows fill the pipe in a tenth of a second; it catches up later."""
 BATCH = 256
 """A channel's messages parsed at a time while the run goes (what is left at its end)."""
 
 Finish = Callable[[RunLog, Any], Any]
 """What the log's process does once the log is closed: the run's log (its JSON messages
 and metadata) and the run's request, to an answer (both pickled across the pipe)."""
+Torques = Callable[[bytes], Callable[[CycleRow], None]]
+"""From a torques frame's recipe, what fills each later row's motor torques before its
+messages are made (the program's: ``forcectl.run.log_process``)."""
 
 
 class LogProcessError(ForcectlError):
@@ -96,6 +107,7 @@ class _Started:
         # over the system's limit for an unprivileged process, the pipe keeps its default
         with contextlib.suppress(OSError):
             fcntl.fcntl(self.pipe.fileno(), fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+        os.set_blocking(self.pipe.fileno(), False)  # written by LogProcess._flush alone
 
 
 _spare: _Started | None = None
@@ -151,6 +163,11 @@ class LogProcess:
         if len(pending) >= FLUSH_BYTES:
             self._flush()
 
+    def fills_torques(self, recipe: bytes) -> bool:
+        """Hands the recipe to the log's process, which fills every later row's τ."""
+        self._frame(TORQUES, recipe)
+        return True
+
     def metadata(self, name: str, data: dict[str, str]) -> None:
         self._frame(METADATA, orjson.dumps([name, data]))
 
@@ -163,7 +180,7 @@ class LogProcess:
         self._closed = True
         try:
             self._frame(END, pickle.dumps(request))
-            self._flush()
+            self._flush(wait=True)
             self._pipe.close()
         except LogProcessError:
             self._process.wait()
@@ -186,13 +203,26 @@ class LogProcess:
         self._pending += data
         self._flush()
 
-    def _flush(self) -> None:
+    def _flush(self, wait: bool = False) -> None:
+        """Into the pipe what it takes now (it never blocks: ``_Started``), the rest kept
+        for the next flush; all of it with ``wait`` or beyond ``BACKLOG_BYTES``."""
+        pending = self._pending
+        wait = wait or len(pending) > BACKLOG_BYTES
+        fd, done = self._pipe.fileno(), 0
+        view = memoryview(pending)
         try:
-            self._pipe.write(self._pending)
-            self._pipe.flush()
-        except (BrokenPipeError, ValueError):
+            while done < len(pending):
+                try:
+                    done += os.write(fd, view[done:])
+                except BlockingIOError:
+                    if not wait:
+                        break
+                    select.select([], [fd], [])
+        except (BrokenPipeError, ValueError, OSError):
             raise LogProcessError(f"the log's process stopped: {self._stderr()}") from None
-        self._pending.clear()
+        finally:
+            view.release()
+        del pending[:done]
 
     def _stderr(self) -> str:
         """The last line the log's process wrote on stderr (a traceback's: the error)."""
@@ -201,9 +231,12 @@ class LogProcess:
         return lines[-1] if lines else f"exit code {self._process.poll()}, nothing said"
 
 
-def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
+def serve(
+    source: BinaryIO, answer: BinaryIO, finish: Finish, torques: Torques | None = None
+) -> RunLog | None:
     """The log's process: write every frame of ``source`` into the log that its first
-    frame names, then answer the run's request with ``finish`` on ``answer``. Without the
+    frame names, then answer the run's request with ``finish`` on ``answer``. After a
+    torques frame, each row's τ is filled by what ``torques`` makes of its recipe. Without the
     run's end frame (the run's process died), the log gets an ``outcome`` of status
     ``crashed`` and is closed; nothing is answered. Without any frame (a spare that no run
     took), nothing is written.
@@ -219,6 +252,7 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
     # the messages kept are parsed while the run goes, on this process' core
     writer = LogWriter(Path(source.read(size).decode()), KeptMessages(BATCH))
     layouts: dict[int, RowLayout] = {}
+    fill: Callable[[CycleRow], None] | None = None
     request: Any = None
     ended = False
     read = source.read
@@ -232,14 +266,22 @@ def serve(source: BinaryIO, answer: BinaryIO, finish: Finish) -> RunLog | None:
             if len(data) < size:  # cut by the run's death: left out
                 break
             if kind == ROW:
-                # the frame's own values (read-only): the kept messages take its views
-                writer.write_cycle(CycleRow(layouts[channel], np.frombuffer(data)), copy=False)
+                # the frame's own values: the kept messages take its views
+                values = np.frombuffer(data)
+                row = CycleRow(layouts[channel], values if fill is None else values.copy())
+                if fill is not None:
+                    fill(row)
+                writer.write_cycle(row, copy=False)
             elif kind == MESSAGE:
                 writer.write_at(CHANNELS[channel], log_time, data)
             elif kind == LAYOUT:
                 layouts[channel] = RowLayout.decode(orjson.loads(data))
             elif kind == METADATA:
                 writer.metadata(*orjson.loads(data))
+            elif kind == TORQUES:
+                if torques is None:
+                    raise ValueError("a torques frame, but this log process cannot fill them")
+                fill = torques(data)
             else:
                 request, ended = pickle.loads(data), True
                 break

@@ -16,6 +16,7 @@ library, with ``allow_nan=False``, raised instead and crashed the run)."""
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -65,6 +66,12 @@ class MessageLog(MessageSink, Protocol):
 
     def write_cycle(self, row: CycleRow) -> None:
         """A control cycle's messages, from its row (``forcectl.recording.cycle_row``)."""
+        ...
+
+    def fills_torques(self, recipe: bytes) -> bool:
+        """Offered the means of the rows' motor torques (``MotorTorques.recipe()``): True
+        if the log fills each row's τ itself (a log process, on its own core), False if
+        the run must."""
         ...
 
     def metadata(self, name: str, data: dict[str, str]) -> None: ...
@@ -118,6 +125,12 @@ class LogWriter:
             message_encoding="cdr",
             context=self._context,
         )
+        self._log: dict[str, Callable[[bytes, int], None]] = {
+            topic: channel.base.log for topic, channel in self._channels.items()
+        }
+        """Each channel's native ``log`` (encoded bytes, log time [ns]): what
+        ``Channel.log`` calls after checking the message's type, 3.5 µs of the 6 a message
+        took (a log process writes six a cycle)."""
         self._closed = False
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
@@ -139,9 +152,12 @@ class LogWriter:
             row = row.copy()
         row.write_messages(_Keeping(self, self._kept))
 
+    def fills_torques(self, recipe: bytes) -> bool:
+        return False  # the run fills them: it has the cycle's kinematics at hand
+
     def write_at(self, topic: str, log_time: int, data: bytes) -> None:
         """An encoded message at ``log_time`` [ns]."""
-        self._channels[topic].log(data, log_time=log_time)
+        self._log[topic](data, log_time)
         if self._kept is not None:
             self._kept.add(topic, data)
 
@@ -168,9 +184,9 @@ class _Keeping:
     not parsed back from their JSON (0.5 s, on a log process' core that the run needs)."""
 
     def __init__(self, writer: LogWriter, kept: KeptMessages) -> None:
-        self._channels, self._kept = writer._channels, kept
+        self._log, self._kept = writer._log, kept
         self.write_raw = writer.write_raw
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
-        self._channels[topic].log(encode(message), log_time=round(t * 1e9))
+        self._log[topic](encode(message), round(t * 1e9))
         self._kept.add_message(topic, message)

@@ -55,21 +55,13 @@ def contact_jacobian(kin: Kinematics, tool: ArmKinematics, holder: str | None) -
 
 
 def contact_external(
-    kin: Kinematics,
-    tool: ArmKinematics,
-    holder: str | None,
-    contact_J: Matrix | None,
-    magnitude: float,
-    force: Vector,
+    kin: Kinematics, tool: ArmKinematics, holder: str | None, magnitude: float, force: Vector
 ) -> Vector:
     """τ_ext = J_cᵀ f (``contact_jacobian``) of the surface's force ``f`` [N] on the tool
-    and, reversed, on the arm that holds the surface, for the log's τ (6.1): with the
-    cycle's ``contact_J`` if it has one, else by a kernel that does not form it;
-    ``magnitude``: the force's size [N], 0 without contact."""
+    and, reversed, on the arm that holds the surface, for the log's τ (6.1), by a kernel
+    that does not form J_c; ``magnitude``: the force's size [N], 0 without contact."""
     if not magnitude:  # no contact (numpy's any() on the vector: 1.5 µs)
         return np.zeros(tool.J.shape[1])
-    if contact_J is not None:
-        return contact_torques(contact_J, force)
     if holder is None:
         return contact_torques(tool.J, force)
     out = np.empty(tool.J.shape[1])

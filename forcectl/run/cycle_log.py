@@ -1,7 +1,7 @@
 """What one control cycle writes to the log, as one row (``forcectl.recording.cycle_row``):
-the joint state with the motor torques (6.1), the path state, the tool in the surface frame
-with its reference and path error, the force and the solver's figures (channels in
-``forcectl.recording.schemas``)."""
+the joint state with the motor torques (6.1, ``forcectl.run.motor_torques``), the path
+state, the tool in the surface frame with its reference and path error, the force and the
+solver's figures (channels in ``forcectl.recording.schemas``)."""
 
 from __future__ import annotations
 
@@ -13,12 +13,12 @@ import numpy as np
 from forcectl import _kernels
 from forcectl.constraints import CycleContext
 from forcectl.estimation.sensing import ForceReading
-from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose, ToolState
-from forcectl.model.kinematics import ArmKinematics
+from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording import cycle_row as rows
 from forcectl.recording.cycle_row import CycleRow, RowLayout
 from forcectl.recording.writer import MessageLog
+from forcectl.run.motor_torques import MotorTorques
 from forcectl.run.phase import PhaseRun
 from forcectl.sim.plant import Plant
 from forcectl.solvers import Solution
@@ -36,12 +36,15 @@ def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | Non
 
 
 class CycleLog:
-    """Fills a cycle's row (``CycleRow``) and hands it to the log; τ from the applied
-    acceleration (6.1). A phase's rows share a layout: its name, levels and the joints."""
+    """Fills a cycle's row (``CycleRow``) and hands it to the log; its τ from the applied
+    acceleration (6.1) with ``torques``, or by the log (None: a log process fills them). A
+    phase's rows share a layout: its name, levels and the joints."""
 
-    def __init__(self, log: MessageLog, dynamics: RobotDynamics, joints: Sequence[str]) -> None:
+    def __init__(
+        self, log: MessageLog, joints: Sequence[str], torques: MotorTorques | None
+    ) -> None:
         self.log = log
-        self.dynamics = dynamics
+        self.torques = torques
         self.joints = tuple(joints)
         self._run: PhaseRun | None = None
         self._row: CycleRow | None = None
@@ -72,20 +75,22 @@ class CycleLog:
         plant: Plant,
         run: PhaseRun,
         ctx: CycleContext,
+        kin: Kinematics,
         tool_arm: ArmKinematics,
         solution: Solution,
         reading: ForceReading,
         force: tuple[float, float, float],
         times: tuple[float, float, float, float],
         surface: FramePose,
-        contact_external: np.ndarray,
+        contact_force: Vector,
         reference: Vector | None,
         error: float | None,
     ) -> None:
-        """``force``: (measured, true, depth along the normal); ``times``: model,
-        constraints (with the planner), solve and the whole cycle [s];
-        ``contact_external``: the true contact's joint torques; ``reference``: g(s) in the
-        path's frame (None in a joint move); ``error``: the path error (``path_error``)."""
+        """``kin``: the cycle's kinematics, ``tool_arm`` its tool's; ``force``: (measured,
+        true, depth along the normal); ``times``: model, constraints (with the planner),
+        solve and the whole cycle [s]; ``contact_force``: the true contact's force on the
+        tool [N, world]; ``reference``: g(s) in the path's frame (None in a joint move);
+        ``error``: the path error (``path_error``)."""
         phase = run.phase
         row = self._row_for(run)
         d, n = row.data, len(phase.active)
@@ -95,8 +100,7 @@ class CycleLog:
         qdd = row.acceleration
         qdd.fill(0.0)
         qdd[phase.active] = solution.x[:n]
-        tau = self.dynamics.inverse_dynamics(plant.q, plant.qd, qdd)
-        np.subtract(tau, contact_external, out=row.torque)
+        np.copyto(row.contact_force, contact_force)
         if reading.torques is not None:
             flags |= rows.EFFORT
             np.copyto(row.effort, reading.torques)
@@ -132,4 +136,6 @@ class CycleLog:
         np.copyto(row.residuals, solution.residuals)
         d[rows.SOLVER_VALUES] = (*times, solution.stats.qp_solves)
         d[rows.HEAD] = (t, flags, rows.STATUS_INDEX[solution.status])
+        if self.torques is not None:  # after q, q̇, q̈, the force and its size
+            self.torques.fill(row, kin)
         self.log.write_cycle(row)

@@ -8,8 +8,12 @@ from __future__ import annotations
 import os
 import sys
 import threading
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from forcectl.recording.cycle_row import CycleRow
 
 
 def _warm_up() -> None:
@@ -43,7 +47,12 @@ def main() -> None:
 
         return write_run_report(run_dir, log, fork=True)
 
-    _held = serve(sys.stdin.buffer, answer, finish)  # the run's messages, never freed
+    def torques(recipe: bytes) -> Callable[[CycleRow], None]:
+        from forcectl.run.motor_torques import MotorTorques
+
+        return MotorTorques.from_recipe(recipe).fill_alone
+
+    _held = serve(sys.stdin.buffer, answer, finish, torques)  # the run's messages, never freed
     answer.close()
     # every file is closed: out without freeing the run's messages or the interpreter's
     # teardown, each a tenth of a second the run would wait for

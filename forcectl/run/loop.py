@@ -20,11 +20,10 @@ from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_state
-from forcectl.model.kinematics import ArmKinematics
+from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.writer import MessageLog
 from forcectl.run.contact import (
-    contact_external,
     contact_jacobian,
     joint_dynamics,
     surface_motion,
@@ -32,6 +31,7 @@ from forcectl.run.contact import (
 )
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
+from forcectl.run.motor_torques import MotorTorques
 from forcectl.run.outcome import (
     EXIT_CRASH,
     EXIT_FAULT,
@@ -97,7 +97,10 @@ class Runner:
         self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.dynamics = RobotDynamics(self.model)
         """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
-        self.cycle_log = CycleLog(log, self.dynamics, self.model.names)
+        torques = MotorTorques(self.dynamics, self.arm, self.holder)
+        self.cycle_log = CycleLog(
+            log, self.model.names, None if log.fills_torques(torques.recipe()) else torques
+        )
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
 
@@ -241,9 +244,8 @@ class Runner:
 
         def record(answer: Solution) -> None:
             self._record(
-                run, ctx, tool, tool_arm, answer, (f_meas, f_true, normal.depth), times,
-                surface,
-                contact_external(kin, tool_arm, self.holder, contact_J, f_true, contact_force),
+                run, ctx, tool, kin, tool_arm, answer, (f_meas, f_true, normal.depth), times,
+                surface, contact_force,
             )  # fmt: skip
 
         # a NaN or an infinity in x makes its sum one (a third of the time of isfinite)
@@ -363,12 +365,13 @@ class Runner:
         run: PhaseRun,
         ctx: CycleContext,
         tool: ToolState | None,
+        kin: Kinematics,
         tool_arm: ArmKinematics,
         solution: Solution,
         force: tuple[float, float, float],
         times: tuple[float, float, float, float],
         surface: FramePose,
-        contact_external: Vector,
+        contact_force: Vector,
     ) -> None:
         """The cycle's messages (``CycleLog``), and the stall watch on the path error."""
         error = reference = None
@@ -380,8 +383,8 @@ class Runner:
             if message is not None:
                 self._warn(message, run.phase.name)
         self.cycle_log.write(
-            self.t, self.plant, run, ctx, tool_arm, solution, self.reading, force, times,
-            surface, contact_external, reference, error,
+            self.t, self.plant, run, ctx, kin, tool_arm, solution, self.reading, force, times,
+            surface, contact_force, reference, error,
         )  # fmt: skip
 
     def _brake(self, phase_name: str) -> None:

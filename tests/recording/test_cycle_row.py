@@ -80,6 +80,7 @@ def test_a_full_rows_messages_carry_every_value_at_its_place(tmp_path: Path) -> 
 
     q, qd, qdd, effort, torque = (take(3) for _ in range(5))
     position, xzx, ref, tangential, residuals = take(3), take(3), take(3), take(2), take(3)
+    take(3)  # the contact force, whence τ: in no message of its own
     assert start == row.data.size
 
     sink = _Messages()
