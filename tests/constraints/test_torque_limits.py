@@ -190,10 +190,14 @@ def test_a_fraction_outside_0_1_is_a_located_error(tmp_path):
 
 
 @pytest.mark.slow
-def test_the_logged_torques_carry_the_contact_on_both_arms(tmp_path, baxter: RobotModel):
+@pytest.mark.parametrize("log_process", [False, True])
+def test_the_logged_torques_carry_the_contact_on_both_arms(
+    tmp_path, baxter: RobotModel, log_process: bool
+):
     """In contact, /joint_state.torque is RNEA's with the force on the tool and its reaction
-    on the holding arm (the surface is the right tool frame in wipe_circle, its normal x)."""
-    result = run(load(TASKS / "wipe_circle.yaml", SHORT), results=tmp_path)
+    on the holding arm (the surface is the right tool frame in wipe_circle, its normal x),
+    whether the run or its log process fills it."""
+    result = run(load(TASKS / "wipe_circle.yaml", SHORT), results=tmp_path, log_process=log_process)
     log = result.log
     phases = log.strings("/joint_state", "phase")
     force = log.column("/force", "true")

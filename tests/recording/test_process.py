@@ -27,6 +27,7 @@ from mcap.reader import make_reader
 from forcectl import api
 from forcectl.errors import ForcectlError
 from forcectl.recording import process
+from forcectl.recording.cycle_row import RowLayout
 from forcectl.recording.process import (
     CHANNELS,
     END,
@@ -35,6 +36,7 @@ from forcectl.recording.process import (
     MESSAGE,
     METADATA,
     OPEN,
+    PIPE_BYTES,
     Finish,
     LogProcess,
     LogProcessError,
@@ -43,6 +45,7 @@ from forcectl.recording.reader import LogError, RunLog, read_log
 from forcectl.recording.schemas import TOPICS
 from forcectl.recording.writer import CHUNK_SIZE
 from forcectl.report.document import write_report
+from tests.recording.test_cycle_row import JOINTS, LEVELS, _filled
 
 PROGRAM = "forcectl.run.log_process"
 
@@ -466,3 +469,22 @@ def test_a_log_process_that_no_run_takes_writes_nothing(tmp_path: Path) -> None:
     assert started.process.wait(timeout=30) == 0
     assert started.answer.read() == b""
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_log_process_that_reads_late_gets_every_row_and_the_run_does_not_wait(
+    tmp_path: Path,
+) -> None:
+    """Megabytes of rows for a log process that sleeps a second first: what the pipe
+    (1 MiB) does not take is kept by the run, which goes on, and all of it arrives."""
+    path = tmp_path / "late.mcap"
+    log = LogProcess(path, "tests.recording.late_log_process")
+    layout = RowLayout(0, "wipe", JOINTS, LEVELS)
+    n = 6000
+    for k in range(n):
+        row = _filled(layout, 0, k)
+        log.write_cycle(row)
+    assert n * row.data.nbytes > 2 * PIPE_BYTES
+    assert len(log._pending) > PIPE_BYTES // 2  # kept, not waited for
+    assert log.close() is None
+    back = read_log(path)
+    assert [m["t"] for m in back.messages["/solver"]] == [0.004 * k for k in range(n)]
