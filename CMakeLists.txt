@@ -31,5 +31,6 @@ install(TARGETS _lexqp LIBRARY DESTINATION forcectl/solvers)
 # the control cycle's kernels (cpp/kernels/): tool state, braking bounds
 nanobind_add_module(_kernels NB_STATIC cpp/kernels/bindings.cpp)
 target_link_libraries(_kernels PRIVATE Eigen3::Eigen)
-target_compile_options(_kernels PRIVATE -O2)
+# no fused multiply-adds: the plant's step and the kernels round as numpy does
+target_compile_options(_kernels PRIVATE -O2 -ffp-contract=off)
 install(TARGETS _kernels LIBRARY DESTINATION forcectl)

@@ -106,6 +106,35 @@ NB_MODULE(_kernels, m) {
       nb::arg("out").noconvert(),
       "A point given in one frame (from_p, from_R), in another (to_p, to_R), into out.");
   m.def(
+      "to_local",
+      [](const Vec3In& p, const Vec3In& origin, const k::RowMatrix3& R, Eigen::Ref<k::Vec3> out) {
+        out = R.transpose() * (p - origin);
+      },
+      nb::arg("p"), nb::arg("origin"), nb::arg("R"), nb::arg("out").noconvert(),
+      "A world point in the frame (origin, R) (5.5), into out.");
+  m.def(
+      "plant_step",
+      [](Eigen::Ref<Vector> q, Eigen::Ref<Vector> qd, Eigen::Ref<Vector> qdd,
+         const Eigen::Ref<const k::Indices>& active, const k::StridedVector& qdd_active,
+         double Ts, double half_Ts2) {
+        check(qd.size() == q.size() && qdd.size() == q.size() &&
+                  qdd_active.size() == active.size(),
+              "plant_step: q, qd, qdd must match, and qdd_active the active joints");
+        for (Eigen::Index i = 0; i < active.size(); ++i)
+          check(active[i] >= 0 && active[i] < q.size(), "plant_step: an active joint is not one");
+        qdd.setZero();
+        for (Eigen::Index i = 0; i < active.size(); ++i) qdd[active[i]] = qdd_active[i];
+        for (Eigen::Index i = 0; i < q.size(); ++i) {  // (2.2), (2.3), as numpy orders them
+          const double step = Ts * qd[i];
+          q[i] += step + half_Ts2 * qdd[i];
+          qd[i] += Ts * qdd[i];
+        }
+      },
+      nb::arg("q").noconvert(), nb::arg("qd").noconvert(), nb::arg("qdd").noconvert(),
+      nb::arg("active"), nb::arg("qdd_active"), nb::arg("Ts"), nb::arg("half_Ts2"),
+      "One cycle of constant accelerations in place: qdd = qdd_active on the active joints, "
+      "0 elsewhere; q += Ts qd + half_Ts2 qdd (2.2); qd += Ts qdd (2.3).");
+  m.def(
       "held_contact_torques",
       [](const k::StridedMatrix& J_tool, const k::StridedMatrix& J_holder, const Vec3In& p_tool,
          const Vec3In& p_holder, const Vec3In& f, Eigen::Ref<Vector> out) {

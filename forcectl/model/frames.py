@@ -20,7 +20,9 @@ class FramePose:
 
     def to_local(self, p: Vector) -> Vector:
         """World point -> this frame's coordinates (5.5)."""
-        return np.asarray(self.rotation.T @ (p - self.position))
+        out = np.empty(3)
+        _kernels.to_local(p, self.position, self.rotation, out)
+        return out
 
 
 @dataclass(frozen=True)

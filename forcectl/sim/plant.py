@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from forcectl import _kernels
 from forcectl.types import Vector
 
 
@@ -12,6 +13,7 @@ class Plant:
 
     def __init__(self, q0: Vector, Ts: float) -> None:
         self.Ts = Ts
+        self._half_Ts2 = 0.5 * Ts**2
         self.q = np.array(q0, dtype=float)
         self.qd = np.zeros_like(self.q)
         self.qdd = np.zeros_like(self.q)
@@ -25,10 +27,8 @@ class Plant:
     def step(self, active: Vector, qdd_active: Vector, sdd: float = 0.0) -> None:
         """Apply ``qdd`` to the active joints (others get 0) and ``sdd`` to s over one cycle."""
         Ts = self.Ts
-        self.qdd[:] = 0.0
-        self.qdd[active] = qdd_active
-        self.q += Ts * self.qd + 0.5 * Ts**2 * self.qdd  # (2.2)
-        self.qd += Ts * self.qdd  # (2.3)
+        # (2.2), (2.3) in one compiled call: six numpy operations took 5 µs
+        _kernels.plant_step(self.q, self.qd, self.qdd, active, qdd_active, Ts, self._half_Ts2)
         self.sdd = sdd
         self.s += Ts * self.sd + 0.5 * Ts**2 * sdd
         self.sd += Ts * sdd
