@@ -3,15 +3,15 @@
 A control cycle's messages reach the log's process as one row of doubles
 (``forcectl.recording.cycle_row``, 0.9 kB for ``wipe_circle`` against 2.6 kB of JSON);
 the others (events, a stop's braking, recorded problems, metadata) as encoded JSON. Both
-are framed into a buffer that goes down a pipe every 64 KiB. The log's process makes the
-cycle's messages from the row, writes the MCAP file with ``LogWriter`` (Foxglove's SDK,
-its chunks compressed with zstd) and keeps the JSON payloads, so that what comes after
-the run (the report) needs no reading back. On this project's 2-core machine a whole
-``wipe_circle`` run takes 5.2-6.7 s this way against 7.0-8.6 s with every message encoded
-by the run (the version before rows), and 8.7-11.3 s in one process. Its cores are
-virtual: when the host is busy, the second process' work stalls the first (a cycle p99 of
-2-3 ms against 0.3), so the API's ``run_task`` (sweeps, which use every core already)
-keeps one process.
+are framed into a buffer that goes down the pipe every 64 KiB, as much as the pipe takes:
+the run never waits for a log process that is behind (``BACKLOG_BYTES``). The log's
+process fills each row's motor torques (``forcectl.run.motor_torques``), makes the cycle's
+messages from the row, writes the MCAP file with ``LogWriter`` (Foxglove's SDK, its chunks
+compressed with zstd) and keeps the messages, so that what comes after the run (the
+report) needs no reading back. Its cores are virtual: when the host is busy, the second
+process' work stalls the first (a cycle p99 of 2-3 ms against 0.3), so the API's
+``run_task`` (sweeps, which use every core already) keeps one process. The README's
+Performance section has the figures.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the

@@ -248,8 +248,7 @@ class Runner:
                 surface, contact_force,
             )  # fmt: skip
 
-        # a NaN or an infinity in x makes its sum one (a third of the time of isfinite)
-        if not solution.ok or not math.isfinite(solution.x.sum()):
+        if not solution.ok or not math.isfinite(solution.x.sum()):  # a NaN or inf in x: in its sum
             # the failed answer is not applied: record it as "no acceleration"
             failed = dataclasses.replace(
                 solution,
