@@ -37,6 +37,7 @@ output).
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import fcntl
 import os
@@ -134,6 +135,10 @@ class LogProcess:
         self._pipe, self._answer = started.pipe, started.answer
         self._channel = {topic: k for k, topic in enumerate(CHANNELS)}
         self._pending = bytearray()
+        """The frames since the last flush."""
+        self._queue: collections.deque[memoryview] = collections.deque()
+        """Flushed batches the pipe has not taken yet (what is left of the first)."""
+        self._queued = 0
         self._layouts: set[int] = set()
         self._closed = False
         self._frame(OPEN, str(path).encode())
@@ -204,25 +209,32 @@ class LogProcess:
         self._flush()
 
     def _flush(self, wait: bool = False) -> None:
-        """Into the pipe what it takes now (it never blocks: ``_Started``), the rest kept
-        for the next flush; all of it with ``wait`` or beyond ``BACKLOG_BYTES``."""
-        pending = self._pending
-        wait = wait or len(pending) > BACKLOG_BYTES
-        fd, done = self._pipe.fileno(), 0
-        view = memoryview(pending)
+        """The pending frames after the batches not yet taken, and into the pipe what it
+        takes now (it never blocks: ``_Started``); all of it with ``wait`` or beyond
+        ``BACKLOG_BYTES``. A batch the pipe took in part stays as the view of its rest, so
+        a backlog is never moved."""
+        if self._pending:
+            self._queue.append(memoryview(self._pending))
+            self._queued += len(self._pending)
+            self._pending = bytearray()
+        wait = wait or self._queued > BACKLOG_BYTES
+        queue, fd = self._queue, self._pipe.fileno()
         try:
-            while done < len(pending):
+            while queue:
                 try:
-                    done += os.write(fd, view[done:])
+                    done = os.write(fd, queue[0])
                 except BlockingIOError:
                     if not wait:
-                        break
+                        return
                     select.select([], [fd], [])
+                    continue
+                self._queued -= done
+                if done == len(queue[0]):
+                    queue.popleft()
+                else:
+                    queue[0] = queue[0][done:]
         except (BrokenPipeError, ValueError, OSError):
             raise LogProcessError(f"the log's process stopped: {self._stderr()}") from None
-        finally:
-            view.release()
-        del pending[:done]
 
     def _stderr(self) -> str:
         """The last line the log's process wrote on stderr (a traceback's: the error)."""

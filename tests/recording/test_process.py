@@ -484,7 +484,7 @@ def test_a_log_process_that_reads_late_gets_every_row_and_the_run_does_not_wait(
         row = _filled(layout, 0, k)
         log.write_cycle(row)
     assert n * row.data.nbytes > 2 * PIPE_BYTES
-    assert len(log._pending) > PIPE_BYTES // 2  # kept, not waited for
+    assert log._queued > PIPE_BYTES // 2  # kept, not waited for
     assert log.close() is None
     back = read_log(path)
     assert [m["t"] for m in back.messages["/solver"]] == [0.004 * k for k in range(n)]
