@@ -123,7 +123,10 @@ class SurfaceMotion:
     """Time since the phase started [s]."""
 
 
-@dataclass(frozen=True)
+# Made every cycle, so not frozen: a frozen dataclass' __init__ sets each field through
+# object.__setattr__ (0.1 µs a field; the cycle's value types took 5 µs of its time). What
+# reads them (the constraints, the log) never writes them.
+@dataclass
 class PathState:
     """The path abscissa now and the planner's next reference (§1 of the digest)."""
 
@@ -144,7 +147,7 @@ class PathState:
         return self.path.point(self.s)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class JointTarget:
     """The joint-space planner's next state for a joint move."""
 
@@ -152,7 +155,7 @@ class JointTarget:
     qd_ref: Vector
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class CycleContext:
     """One cycle's state, restricted to the phase's active joints (robot-file order)."""
 

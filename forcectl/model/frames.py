@@ -25,7 +25,10 @@ class FramePose:
         return out
 
 
-@dataclass(frozen=True)
+# Made every cycle, so not frozen: a frozen dataclass' __init__ sets each field through
+# object.__setattr__ (0.1 µs a field; the cycle's value types took 5 µs of its time). What
+# reads them (the constraints, the log) never writes them.
+@dataclass(slots=True)
 class ToolState:
     """The tool in a task frame: ``x = [p; Φ_xzx]``, ``xd = J_A qd``, J_A and J̇_A q̇.
 
@@ -60,7 +63,7 @@ def tool_state(
     return ToolState(x=x, xd=xd, J=J, bias=bias, rotation=rotation)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class NormalKinematics:
     """The contact direction (x of the surface frame): penetration, J_Δ row, J̇_Δ q̇ (4.7, 5.13)."""
 
