@@ -55,6 +55,10 @@ def run(
     ] = True,
 ) -> None:
     """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
+    if log_process:  # its imports overlap the run's own
+        from forcectl.run.log_process import start_early
+
+        start_early()
     from forcectl import api
     from forcectl.errors import ForcectlError
     from forcectl.run.outcome import RunProgress

@@ -115,6 +115,15 @@ _spare: _Started | None = None
 """The next run's log process, started when the last run of this process ended."""
 
 
+def start_spare(program: str) -> None:
+    """Start the next run's log process now, so that its imports overlap the caller's
+    (``forcectl run`` calls it first thing); a run that never comes leaves it to exit with
+    this process."""
+    global _spare
+    if _spare is None or _spare.program != program or _spare.process.poll() is not None:
+        _spare = _Started(program)
+
+
 def _take(program: str) -> _Started:
     global _spare
     spare, _spare = _spare, None

@@ -5,6 +5,7 @@ matplotlib are imported while the run goes, on the other core."""
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 import threading
@@ -16,9 +17,23 @@ if TYPE_CHECKING:
     from forcectl.recording.cycle_row import CycleRow
 
 
+PROGRAM = "forcectl.run.log_process"
+"""What ``LogProcess`` starts: ``python -m`` this module."""
+
+
+def start_early() -> None:
+    """The next run's log process, started before the run's own imports (``forcectl
+    run``): it has imported what the torques need when the run's first rows come."""
+    from forcectl.recording.process import start_spare
+
+    start_spare(PROGRAM)
+
+
 def _warm_up() -> None:
-    """Import what the report needs while the run goes (matplotlib alone takes a second)."""
+    """Import what the rows' torques and the report need while the run starts and goes:
+    the robot model first (its first rows wait for it), then matplotlib (a second)."""
     try:
+        importlib.import_module("forcectl.run.motor_torques")  # first: the rows wait for it
         import numpy.ma  # noqa: F401  (numpy's median imports it on first use: 0.04 s)
 
         import forcectl.report.document  # noqa: F401  (its metrics and figures)

@@ -22,6 +22,7 @@ from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_run_report
+from forcectl.run import log_process as log_process_program
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
@@ -100,7 +101,7 @@ def run_task(
             raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
     log: LogWriter | LogProcess
     if log_process:
-        log = LogProcess(out_dir / "log.mcap", "forcectl.run.log_process")
+        log = LogProcess(out_dir / "log.mcap", log_process_program.PROGRAM)
     else:
         log = LogWriter(out_dir / "log.mcap", KeptMessages())
     model = task.model

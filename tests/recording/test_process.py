@@ -461,6 +461,21 @@ def test_the_next_run_finds_its_log_process_started(tmp_path: Path) -> None:
     assert read_log(tmp_path / "second.mcap").messages["/events"] == [_event(1)]
 
 
+def test_a_log_process_started_early_is_the_runs(tmp_path: Path) -> None:
+    """``forcectl run`` starts its log process before its own imports: the run's log is
+    written by that one, and starting it twice starts one."""
+    process.start_spare(PROGRAM)
+    early = process._spare
+    assert early is not None
+    process.start_spare(PROGRAM)
+    assert process._spare is early
+    log = LogProcess(tmp_path / "early.mcap", PROGRAM)
+    assert log._process is early.process and process._spare is None
+    log.write("/events", 0.0, _event(3))
+    log.close()
+    assert read_log(tmp_path / "early.mcap").messages["/events"] == [_event(3)]
+
+
 def test_a_log_process_that_no_run_takes_writes_nothing(tmp_path: Path) -> None:
     """A started log process whose parent goes away before any run: it exits, writing
     no file."""
