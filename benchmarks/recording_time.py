@@ -28,6 +28,10 @@ def main() -> None:
     parser.add_argument("--turns", type=float, default=0.25, help="circle turns")
     parser.add_argument("--log-process", action="store_true", help="the log in a process")
     args = parser.parse_args()
+    if args.log_process:  # as forcectl run: the log process' imports overlap the run's
+        from forcectl.run.log_process import start_early
+
+        start_early()
     task = load(Path(args.task), [f"phases.wipe.path.circle.turns={args.turns}"])
     record = loop.Runner._record
     spent = [0.0, 0]

@@ -64,8 +64,9 @@ NB_MODULE(_kernels, m) {
             "CDR joint state.";
   m.def(
       "tool_state",
-      [](const Vec3In& p, const k::RowMatrix3& R, const k::StridedMatrix& J, const k::Indices& active,
-         const k::Vec6& a, const Vec3In& frame_p, const k::RowMatrix3& frame_R,
+      [](const Vec3In& p, const k::RowMatrix3& R, const k::StridedMatrix& J,
+         const k::Indices& active, const k::Vec6& a, const Vec3In& frame_p,
+         const k::RowMatrix3& frame_R,
          const k::StridedVector& qd, Eigen::Ref<k::Vec6> x, Eigen::Ref<k::Vec6> xd,
          Eigen::Ref<k::Jacobian> J_A, Eigen::Ref<k::Vec6> bias,
          Eigen::Ref<k::RowMatrix3> rotation) {
@@ -86,7 +87,8 @@ NB_MODULE(_kernels, m) {
       "active joints' velocities.");
   m.def(
       "pose_in_frame",
-      [](const Vec3In& frame_p, const k::RowMatrix3& frame_R, const Vec3In& p, const k::RowMatrix3& R,
+      [](const Vec3In& frame_p, const k::RowMatrix3& frame_R, const Vec3In& p,
+         const k::RowMatrix3& R,
          Eigen::Ref<k::Vec3> position, Eigen::Ref<k::Vec3> xzx) {
         const auto [local, R_rel] = k::in_frame(p, R, frame_p, frame_R);
         position = local;

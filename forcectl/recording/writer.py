@@ -131,6 +131,7 @@ class LogWriter:
         """Each channel's native ``log`` (encoded bytes, log time [ns]): what
         ``Channel.log`` calls after checking the message's type, 3.5 µs of the 6 a message
         took (a log process writes six a cycle)."""
+        self._keeping = None if kept is None else _Keeping(self, kept)
         self._closed = False
 
     def write(self, topic: str, t: float, message: dict[str, Any]) -> None:
@@ -145,12 +146,12 @@ class LogWriter:
         """The cycle's messages; kept as they are made (nothing to parse back), of a copy
         of the row unless ``copy`` is False (a row of the writer's own: the kept messages
         hold views of its vectors, and the run writes its next cycle into the same row)."""
-        if self._kept is None:
+        if self._keeping is None:
             row.write_messages(self)
             return
         if copy:
             row = row.copy()
-        row.write_messages(_Keeping(self, self._kept))
+        row.write_messages(self._keeping)
 
     def fills_torques(self, recipe: bytes) -> bool:
         return False  # the run fills them: it has the cycle's kinematics at hand
