@@ -102,7 +102,7 @@ NB_MODULE(_kernels, m) {
       "point_between",
       [](const Vec3In& point, const Vec3In& from_p, const k::RowMatrix3& from_R,
          const Vec3In& to_p, const k::RowMatrix3& to_R, Eigen::Ref<k::Vec3> out) {
-        out = to_R.transpose() * (from_R * point + from_p - to_p);
+        out = k::point_in_frame(from_R * point + from_p, to_p, to_R);
       },
       nb::arg("point"), nb::arg("from_p"), nb::arg("from_R"), nb::arg("to_p"), nb::arg("to_R"),
       nb::arg("out").noconvert(),
@@ -110,7 +110,7 @@ NB_MODULE(_kernels, m) {
   m.def(
       "to_local",
       [](const Vec3In& p, const Vec3In& origin, const k::RowMatrix3& R, Eigen::Ref<k::Vec3> out) {
-        out = R.transpose() * (p - origin);
+        out = k::point_in_frame(p, origin, R);
       },
       nb::arg("p"), nb::arg("origin"), nb::arg("R"), nb::arg("out").noconvert(),
       "A world point in the frame (origin, R) (5.5), into out.");

@@ -11,12 +11,16 @@
 
 namespace forcectl::kernels {
 
+// A world point in a frame (frame_p, frame_R) (5.5).
+inline Vec3 point_in_frame(const Vec3& p, const Vec3& frame_p, const Mat3& frame_R) {
+  return frame_R.transpose() * (p - frame_p);
+}
+
 // A world pose (p, R) in a frame (frame_p, frame_R): the position (5.5) and the rotation
 // relative to the frame (5.14).
 inline std::pair<Vec3, Mat3> in_frame(const Vec3& p, const Mat3& R, const Vec3& frame_p,
                                       const Mat3& frame_R) {
-  const Mat3 Rf = frame_R.transpose();
-  return {Rf * (p - frame_p), Rf * R};
+  return {point_in_frame(p, frame_p, frame_R), frame_R.transpose() * R};
 }
 
 // Where a ToolState is written: the caller's arrays (row-major, as numpy makes them).

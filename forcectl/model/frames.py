@@ -25,9 +25,7 @@ class FramePose:
         return out
 
 
-# Made every cycle, so not frozen: a frozen dataclass' __init__ sets each field through
-# object.__setattr__ (0.1 µs a field; the cycle's value types took 5 µs of its time). What
-# reads them (the constraints, the log) never writes them.
+# Made every cycle, so not frozen (as CycleContext, forcectl.constraints.base).
 @dataclass(slots=True)
 class ToolState:
     """The tool in a task frame: ``x = [p; Φ_xzx]``, ``xd = J_A qd``, J_A and J̇_A q̇.

@@ -75,7 +75,8 @@ BACKLOG_BYTES = 64 * 1024 * 1024
 start the log's process is still importing (the robot model for the torques, matplotlib)
 while the run's rows fill the pipe in a tenth of a second; it catches up later."""
 BATCH = 256
-"""A channel's messages parsed at a time while the run goes (what is left at its end)."""
+"""A channel's encoded messages (events, a stop's braking) parsed at a time while the run
+goes (what is left at its end); a cycle's messages are kept as they are made."""
 
 Finish = Callable[[RunLog, Any], Any]
 """What the log's process does once the log is closed: the run's log (its JSON messages
@@ -177,9 +178,9 @@ class LogProcess:
         if len(pending) >= FLUSH_BYTES:
             self._flush()
 
-    def fills_torques(self, recipe: bytes) -> bool:
+    def fills_torques(self, recipe: Callable[[], bytes]) -> bool:
         """Hands the recipe to the log's process, which fills every later row's τ."""
-        self._frame(TORQUES, recipe)
+        self._frame(TORQUES, recipe())
         return True
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
@@ -289,8 +290,10 @@ def serve(
             if kind == ROW:
                 # the frame's own values: the kept messages take its views
                 values = np.frombuffer(data)
-                row = CycleRow(layouts[channel], values if fill is None else values.copy())
-                if fill is not None:
+                if fill is None:
+                    row = CycleRow(layouts[channel], values)
+                else:  # a copy: the frame's bytes are read-only
+                    row = CycleRow(layouts[channel], values.copy())
                     fill(row)
                 writer.write_cycle(row, copy=False)
             elif kind == MESSAGE:

@@ -68,10 +68,10 @@ class MessageLog(MessageSink, Protocol):
         """A control cycle's messages, from its row (``forcectl.recording.cycle_row``)."""
         ...
 
-    def fills_torques(self, recipe: bytes) -> bool:
-        """Offered the means of the rows' motor torques (``MotorTorques.recipe()``): True
-        if the log fills each row's τ itself (a log process, on its own core), False if
-        the run must."""
+    def fills_torques(self, recipe: Callable[[], bytes]) -> bool:
+        """Offered the means of the rows' motor torques (``MotorTorques.recipe``, called
+        only by a log that takes it): True if the log fills each row's τ itself (a log
+        process, on its own core), False if the run must."""
         ...
 
     def metadata(self, name: str, data: dict[str, str]) -> None: ...
@@ -153,7 +153,7 @@ class LogWriter:
             row = row.copy()
         row.write_messages(self._keeping)
 
-    def fills_torques(self, recipe: bytes) -> bool:
+    def fills_torques(self, recipe: Callable[[], bytes]) -> bool:
         return False  # the run fills them: it has the cycle's kinematics at hand
 
     def write_at(self, topic: str, log_time: int, data: bytes) -> None:

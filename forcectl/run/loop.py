@@ -99,7 +99,7 @@ class Runner:
         """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
         torques = MotorTorques(self.dynamics, self.arm, self.holder)
         self.cycle_log = CycleLog(
-            log, self.model.names, None if log.fills_torques(torques.recipe()) else torques
+            log, self.model.names, None if log.fills_torques(torques.recipe) else torques
         )
         self.reading = ForceReading(0.0)
         self._read_at: float | None = None
