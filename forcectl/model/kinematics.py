@@ -7,12 +7,9 @@ model again. It is valid until the model is next updated.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from forcectl.types import Matrix, Vector
-
-if TYPE_CHECKING:
-    from forcectl.model.robot import RobotModel
 
 
 @dataclass(frozen=True, slots=True)
@@ -29,11 +26,24 @@ class ArmKinematics:
     """J̇ q̇ (6): the tool's classical acceleration with q̈ = 0."""
 
 
+class ToolFrames(Protocol):
+    """What a snapshot reads its arms from (``RobotModel``, after its ``update``)."""
+
+    generation: int
+    """Counts updates: a snapshot of an earlier one is stale."""
+
+    def tool_pose(self, arm: str) -> tuple[Vector, Matrix]: ...
+
+    def tool_jacobian(self, arm: str) -> Matrix: ...
+
+    def tool_bias_acceleration(self, arm: str) -> Vector: ...
+
+
 class Kinematics:
     """The snapshot of one ``RobotModel.update(q, qd)``; each arm is read on first use:
     ``pose`` alone (an arm that only holds the surface), or everything with ``arm``."""
 
-    def __init__(self, model: RobotModel, q: Vector, qd: Vector) -> None:
+    def __init__(self, model: ToolFrames, q: Vector, qd: Vector) -> None:
         """Made by ``RobotModel.kinematics(q, qd)`` right after its update; ``q`` and ``qd``
         [rad, rad/s] are kept by reference (the plant's arrays: read them this cycle)."""
         self.model = model
@@ -44,7 +54,7 @@ class Kinematics:
         self._arms: dict[str, ArmKinematics] = {}
         self._jacobians: dict[str, Matrix] = {}
 
-    def _current(self) -> RobotModel:
+    def _current(self) -> ToolFrames:
         if self.model.generation != self._generation:
             raise RuntimeError("kinematics snapshot read after the model was updated again")
         return self.model

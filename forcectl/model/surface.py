@@ -2,19 +2,50 @@
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
 from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.model.relative import offset_frame
-from forcectl.spec.task import SurfaceSpec
+from forcectl.spec.base import Vec3
+
+
+class WorldPose(Protocol):
+    """A pose fixed in the world: ``position`` [m], ``rpy_deg`` roll, pitch, yaw [deg]."""
+
+    @property
+    def position(self) -> Vec3: ...
+
+    @property
+    def rpy_deg(self) -> Vec3: ...
+
+
+class SurfacePlacement(Protocol):
+    """Where the task file puts the surface (its ``scene.surface``, ``SurfaceSpec``): held
+    by an arm's tool with an ``offset`` [m] and ``rpy_deg`` [deg] in that tool's frame, or
+    at a fixed world ``pose``. The model reads only these fields, so it needs nothing of
+    the task file's models (which sit above the constraints, and these above the model)."""
+
+    @property
+    def held_by(self) -> str | None: ...
+
+    @property
+    def offset(self) -> Vec3: ...
+
+    @property
+    def rpy_deg(self) -> Vec3: ...
+
+    @property
+    def pose(self) -> WorldPose | None: ...
 
 
 class Surface:
     """The surface frame: origin on the surface, x axis the normal pointing into it."""
 
-    def __init__(self, spec: SurfaceSpec) -> None:
+    def __init__(self, spec: SurfacePlacement) -> None:
         self.spec = spec
         if spec.pose is not None:
             self._fixed: FramePose | None = FramePose(

@@ -7,40 +7,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from forcectl.recording.problems import encode_problem
-from forcectl.recording.ros2 import encode_joint_state
-from forcectl.recording.writer import ROS_JOINT_STATES, MessageLog, MessageSink
+from forcectl.recording.sink import write_joint_state
+from forcectl.recording.writer import MessageLog
 from forcectl.solvers import HierarchicalProblem
 from forcectl.types import Vector
-
-
-def write_joint_state(
-    log: MessageSink,
-    t: float,
-    phase: str,
-    names: list[str],
-    q: Vector,
-    qd: Vector,
-    qdd: Vector,
-    effort: Vector | None,
-    torque: Vector | None,
-) -> None:
-    """``/joint_state`` (JSON, with q̈ and the motor torques τ of 6.1) and the standard
-    ``/joint_states`` (CDR) at ``t`` [s]."""
-    log.write(
-        "/joint_state",
-        t,
-        {
-            "t": t,
-            "phase": phase,
-            "name": names,
-            "position": q,
-            "velocity": qd,
-            "acceleration": qdd,
-            "effort": effort,
-            "torque": torque,
-        },
-    )
-    log.write_raw(ROS_JOINT_STATES, t, encode_joint_state(t, names, q, qd, effort))
 
 
 class CycleRecorder:

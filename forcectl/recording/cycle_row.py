@@ -18,8 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.recording.cycle import write_joint_state
-from forcectl.recording.writer import MessageSink
+from forcectl.recording.sink import MessageSink, write_joint_state
 from forcectl.solvers import SolveStatus
 
 STATUSES: tuple[str, ...] = tuple(status.value for status in SolveStatus)

@@ -18,23 +18,19 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Any, Protocol
 
 import foxglove
 import numpy as np
 import orjson
 from foxglove.mcap import MCAPWriteOptions
 
+from forcectl.recording.cycle_row import CycleRow
 from forcectl.recording.kept import KeptMessages
 from forcectl.recording.reader import RunLog
 from forcectl.recording.ros2 import JOINT_STATE, JOINT_STATE_MSGDEF
 from forcectl.recording.schemas import TOPICS
-
-if TYPE_CHECKING:
-    from forcectl.recording.cycle_row import CycleRow
-
-ROS_JOINT_STATES = "/joint_states"
-"""The standard ROS 2 channel (CDR ``sensor_msgs/msg/JointState``) beside the JSON ones."""
+from forcectl.recording.sink import ROS_JOINT_STATES, MessageSink
 
 PROFILE = "forcectl"
 
@@ -50,14 +46,6 @@ def _plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     raise TypeError(f"cannot write a {type(value).__name__} to the log")
-
-
-class MessageSink(Protocol):
-    """Where encoded messages go."""
-
-    def write(self, topic: str, t: float, message: dict[str, Any]) -> None: ...
-
-    def write_raw(self, topic: str, t: float, data: bytes) -> None: ...
 
 
 class MessageLog(MessageSink, Protocol):
