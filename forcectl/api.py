@@ -210,6 +210,7 @@ def sweep(
     spawned processes: a script that calls this needs ``if __name__ == "__main__":``, as
     with ``multiprocessing``.
     """
+    from forcectl.series.executors import ExecutorChoice
     from forcectl.series.sweep import plan_sweep, resume_plan, run_sweep
 
     if resume is not None:
@@ -225,9 +226,8 @@ def sweep(
     else:
         plan = plan_sweep(Path(target), grid, zip_axes, overrides, name)
         state = None
-    return run_sweep(
-        plan, executor, workers, address, Path(results), state, progress, run_unreachable
-    )
+    where = ExecutorChoice(executor, workers, address)
+    return run_sweep(plan, where, Path(results), state, progress, run_unreachable)
 
 
 def sweep_schema() -> dict[str, Any]:
@@ -378,12 +378,15 @@ def reproduce(
     """Run the thesis' findings (``only`` some, by name) as sweeps and judge each into
     ``results/reproduction-<UTC time>/``; ``quick`` is the CI-sized version."""
     from forcectl.reproduce.workflow import reproduce as run_findings
+    from forcectl.reproduce.workflow import select
+    from forcectl.series.executors import ExecutorChoice
 
-    return run_findings(quick, only, workers, executor, address, Path(results), progress)
+    where = ExecutorChoice(executor, workers, address)
+    return run_findings(select(only), quick, where, Path(results), progress)
 
 
 if TYPE_CHECKING:
-    from forcectl.series.check import CheckProgress, CheckResult
+    from forcectl.check.workflow import CheckProgress, CheckResult
 
 
 def check(
@@ -404,9 +407,9 @@ def check(
     ``ForcectlError`` before anything runs, or, for a metric the summary lacks, after.
     The runs are local worker processes (``workers``, default the number of cores): a
     script that calls this needs ``if __name__ == "__main__":``."""
-    from forcectl.series.check import run_check, select_baselines
-    from forcectl.series.check_document import junit_cases, wall_times, write_check
-    from forcectl.series.junit import write_junit
+    from forcectl.check.document import junit_cases, wall_times, write_check
+    from forcectl.check.junit import write_junit
+    from forcectl.check.workflow import run_check, select_baselines
 
     if workers is not None and workers < 1:
         raise ForcectlError(f"--workers must be >= 1, got {workers}")

@@ -142,8 +142,8 @@ def check(
     a regression, 2 on bad input; writes results/check-<UTC time>/ (runs, check.json,
     report.md)."""
     from forcectl import api
+    from forcectl.check.workflow import HEADER
     from forcectl.errors import ForcectlError
-    from forcectl.series.check import HEADER
 
     try:  # no bar in a CI log (stderr not a terminal): it would only add blank lines
         with progress_bar(quiet or not sys.stderr.isatty(), "check", None) as show:

@@ -19,17 +19,18 @@ from typing import Any
 
 from forcectl.analyze.document import write_stability
 from forcectl.analyze.workflow import given_loop, judge
+from forcectl.check.friction import identification_metrics
 from forcectl.errors import ForcectlError
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.reproduce.evidence import Evidence, Finding, Outcome, Study
 from forcectl.reproduce.findings import FINDINGS
 from forcectl.run.outcome import EXIT_FAULT
 from forcectl.run.session import new_run_dir
-from forcectl.series.check_friction import identification_metrics
 from forcectl.series.document import flatten, write_sweep
-from forcectl.series.executors import RunReport, RunRequest, open_executor
+from forcectl.series.executors import ExecutorChoice
 from forcectl.series.plan import Axis, Point, SweepPlan, check_points
 from forcectl.series.progress import SweepProgress
+from forcectl.series.runs import RunReport, RunRequest
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS
 from forcectl.series.sweep import EXIT_CODES, run_series
 
@@ -97,23 +98,22 @@ def study_points(plan: SweepPlan) -> list[Point]:
 
 
 def reproduce(
-    quick: bool = False,
-    only: Sequence[str] = (),
-    workers: int | None = None,
-    executor: str = "local",
-    address: str | None = None,
-    results: Path = Path("results"),
+    findings: Sequence[Finding],
+    quick: bool,
+    executor: ExecutorChoice,
+    results: Path,
     progress: SweepProgress | None = None,
 ) -> Reproduction:
+    """Run ``findings`` (``select``; ``quick``: their CI-sized studies) on ``executor`` into
+    ``results/reproduction-<UTC time>/`` and judge each."""
     start = time.perf_counter()
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    findings = select(only)
     studies = [s for f in findings for s in f.studies]
     plans = {s.name: study_plan(s, quick) for s in studies}
     points = {name: study_points(plan) for name, plan in plans.items()}
     for name, plan in plans.items():
         check_points(plan, points[name])
-    with open_executor(executor, workers, address) as ready:
+    with executor.open() as ready:
         out_dir = new_run_dir(results, "reproduction")
         requests = [
             RunRequest(
@@ -132,7 +132,7 @@ def reproduce(
         by_study[name][label] = report
     header = {
         "forcectl": "reproduce",
-        "executor": {"kind": executor, "workers": ready.workers, "address": address},
+        "executor": executor.record(ready),
         "started": started,
     }
     metrics: dict[str, dict[str, dict[str, Any]]] = {}

@@ -18,9 +18,9 @@ from typing import Any
 
 from forcectl.recording.reader import LogError, read_log
 from forcectl.report.document import Document, fmt
-from forcectl.series.executors import RunReport
 from forcectl.series.figures import OVERLAYS, Curve, Series, metric_figure
 from forcectl.series.plan import Point, SweepPlan, safe_name, short_keys, yaml_text
+from forcectl.series.runs import RunReport
 
 SKIPPED = ("task", "events", "warnings", "outcome", "provenance")
 """summary.json entries that are not metrics (the outcome has its own columns)."""

@@ -1,4 +1,5 @@
-"""Where the runs of a series execute: local worker processes, or Ray tasks.
+"""Where the runs of a series execute: local worker processes, or Ray tasks (chosen here;
+what both take and give back is ``forcectl.series.runs``).
 
 Both executors take the same ``RunRequest`` (a task file, ``--set`` overrides, the run
 folder to make) and give back the same ``RunReport``; a worker loads, overrides and
@@ -11,87 +12,41 @@ runs in flight are told to stop, finalise their logs (outcome ``interrupted``, o
 
 from __future__ import annotations
 
-import json
-import os
-import signal
-import threading
-import time
-import traceback
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Iterator, Sequence
+from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 from forcectl.errors import ForcectlError
-from forcectl.run.outcome import EXIT_CRASH, EXIT_INTERRUPTED, EXIT_TERMINATED
-from forcectl.run.session import run_task
-from forcectl.run.signals import Terminated
-from forcectl.spec.load import load_task
-from forcectl.stack import compile_task
+from forcectl.series.runs import (
+    Executor,
+    OnDone,
+    OnStart,
+    RunReport,
+    RunRequest,
+    default_workers,
+)
 
 EXECUTORS = ("local", "ray")
 
-EXIT_ERROR = 2
-"""A run that could not start (its task does not load, its folder cannot be made)."""
-
-STOP_NONE, STOP_INTERRUPT, STOP_TERMINATE = 0, 1, 2
-"""The stop flag a driver shares with its workers."""
-
 
 @dataclass(frozen=True)
-class RunRequest:
-    label: str
-    task: Path
-    """The task file."""
-    overrides: tuple[str, ...]
-    """``--set`` style ``dotted.key=value``."""
-    out_dir: Path
-    """The run folder to make (it must not exist)."""
+class ExecutorChoice:
+    """The executor a series asks for: ``kind`` (``local`` or ``ray``), ``workers`` at once
+    (default: the cores, or the cluster's CPUs) and Ray's ``address`` (default a local
+    instance)."""
 
+    kind: str = "local"
+    workers: int | None = None
+    address: str | None = None
 
-@dataclass(frozen=True)
-class RunReport:
-    label: str
-    status: str
-    """The run's outcome status (completed, failed, interrupted, terminated, crashed),
-    ``error`` if it could not start, or ``unreachable`` if the sweep skipped it (its path
-    leaves the arm's reach, ``run.reach``)."""
-    exit_code: int
-    message: str
-    metrics: dict[str, Any] | None
-    """The run's summary.json, None if it has none."""
-    out_dir: Path
-    wall_time: float
-    """[s]"""
+    def open(self) -> AbstractContextManager[Executor]:
+        """``open_executor`` with this choice."""
+        return open_executor(self.kind, self.workers, self.address)
 
-
-class SeriesInterrupted(KeyboardInterrupt):
-    """Ctrl-C or SIGTERM stopped the series; ``reports`` are those received, in request
-    order (runs stopped mid-way among them, finalised)."""
-
-    def __init__(self, reports: list[RunReport], terminated: bool) -> None:
-        super().__init__("terminated" if terminated else "interrupted")
-        self.reports = reports
-        self.terminated = terminated
-
-
-OnStart = Callable[[str], None]
-OnDone = Callable[[RunReport], None]
-
-
-class Executor(Protocol):
-    """An executor that is ready (connected): ``run`` may be called more than once."""
-
-    workers: int
-    """How many runs go on at once."""
-
-    def run(
-        self,
-        requests: Sequence[RunRequest],
-        on_start: OnStart | None = None,
-        on_done: OnDone | None = None,
-    ) -> list[RunReport]: ...
+    def record(self, ready: Executor) -> dict[str, Any]:
+        """What a series' record says of its executor (``ready``: the one opened)."""
+        return {"kind": self.kind, "workers": ready.workers, "address": self.address}
 
 
 @contextmanager
@@ -130,89 +85,3 @@ def execute(
     this process as runs start and end. Raises ``SeriesInterrupted`` on Ctrl-C/SIGTERM."""
     with open_executor(executor, workers, address) as ready:
         return ready.run(requests, on_start, on_done)
-
-
-@contextmanager
-def signals_deferred() -> Iterator[None]:
-    """SIGINT and SIGTERM held back while inside, delivered on leaving: a report received
-    is always recorded before a stop is acted on (main thread only)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    held = {signal.SIGINT, signal.SIGTERM}
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
-
-
-def default_workers() -> int:
-    """The cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not on Linux
-        return os.cpu_count() or 1
-
-
-class StopCheck:
-    """``should_stop`` for a run: True once the driver asks to stop (the run ends as
-    ``interrupted``); raises ``Terminated`` when the driver itself got SIGTERM, so the run
-    ends as ``terminated``, as a run sent SIGTERM does. ``poll`` reads the shared flag;
-    it is called at most every ``interval`` [s]."""
-
-    def __init__(self, poll: Callable[[], int], interval: float = 0.0) -> None:
-        self.poll = poll
-        self.interval = interval
-        self._next = 0.0
-        self._flag = STOP_NONE
-
-    def __call__(self) -> bool:
-        if self.interval > 0.0:
-            now = time.monotonic()
-            if now >= self._next:
-                self._next = now + self.interval
-                self._flag = self.poll()
-        else:
-            self._flag = self.poll()
-        if self._flag == STOP_TERMINATE:
-            raise Terminated
-        return self._flag == STOP_INTERRUPT
-
-
-def read_summary(out_dir: Path) -> dict[str, Any] | None:
-    """A run folder's summary.json, None when it has none or it cannot be read."""
-    try:
-        data = json.loads((out_dir / "summary.json").read_text())
-    except (OSError, ValueError):
-        return None
-    return data if isinstance(data, dict) else None
-
-
-def run_request(request: RunRequest, should_stop: Callable[[], bool]) -> RunReport:
-    """Load, override, compile and run one request in this process (the worker's job)."""
-    start = time.perf_counter()
-
-    def report(status: str, code: int, message: str) -> RunReport:
-        summary = read_summary(request.out_dir)
-        wall = time.perf_counter() - start
-        return RunReport(request.label, status, code, message, summary, request.out_dir, wall)
-
-    try:
-        task = compile_task(load_task(request.task, request.overrides))
-        if should_stop():
-            return report("interrupted", EXIT_INTERRUPTED, "the series stopped before this run")
-        result = run_task(task, out_dir=request.out_dir, should_stop=should_stop)
-    except ForcectlError as exc:
-        return report("error", EXIT_ERROR, str(exc))
-    except KeyboardInterrupt as exc:  # stopped while loading, outside the run loop
-        if isinstance(exc, Terminated):
-            return report("terminated", EXIT_TERMINATED, "terminated before the run started")
-        return report("interrupted", EXIT_INTERRUPTED, "interrupted before the run started")
-    except Exception as exc:
-        detail = traceback.format_exc()
-        if request.out_dir.is_dir():
-            (request.out_dir / "error.txt").write_text(detail)
-        return report("crashed", EXIT_CRASH, f"internal error: {type(exc).__name__}: {exc}")
-    outcome = result.outcome
-    return report(outcome.status, outcome.exit_code, outcome.message)

@@ -23,18 +23,14 @@ from multiprocessing.connection import Connection, wait
 from multiprocessing.process import BaseProcess
 from typing import Any
 
-from forcectl.run.signals import Terminated, sigterm_as_interrupt
 from forcectl.series import worker
-from forcectl.series.executors import (
-    EXIT_CRASH,
-    STOP_INTERRUPT,
+from forcectl.series.runs import (
     STOP_NONE,
-    STOP_TERMINATE,
     OnDone,
     OnStart,
     RunReport,
     RunRequest,
-    SeriesInterrupted,
+    drive,
     read_summary,
     signals_deferred,
 )
@@ -118,25 +114,24 @@ class LocalExecutor:
                         finish(slot, report)
                         feed(slot)
 
+        def busy() -> bool:
+            return any(s.index is not None for s in slots)
+
+        def run_all() -> None:
+            for _ in range(min(self.workers, len(requests))):
+                with signals_deferred():
+                    slots.append(self._start(flag))
+                    feed(slots[-1])
+            while busy():
+                step()
+
+        def halt(value: int) -> None:
+            flag.value = value
+
         try:
-            with sigterm_as_interrupt():
-                try:
-                    for _ in range(min(self.workers, len(requests))):
-                        with signals_deferred():
-                            slots.append(self._start(flag))
-                            feed(slots[-1])
-                    while any(s.index is not None for s in slots):
-                        step()
-                except KeyboardInterrupt as stop:
-                    terminated = isinstance(stop, Terminated)
-                    flag.value = STOP_TERMINATE if terminated else STOP_INTERRUPT
-                    self._drain(step, slots)
-                    raise SeriesInterrupted(
-                        [reports[i] for i in sorted(reports)], terminated
-                    ) from None
+            return drive(reports, len(requests), run_all, halt, busy, step)
         finally:
             self._stop(slots)
-        return [reports[i] for i in range(len(requests))]
 
     def _start(self, flag: Any) -> _Slot:
         driver_end, worker_end = self._ctx.Pipe()
@@ -154,25 +149,8 @@ class LocalExecutor:
         request = requests[slot.index]
         code = slot.process.exitcode
         how = f"signal {-code}" if code is not None and code < 0 else f"exit code {code}"
-        return RunReport(
-            request.label,
-            "crashed",
-            EXIT_CRASH,
-            f"the worker process died ({how})",
-            read_summary(request.out_dir),
-            request.out_dir,
-            float("nan"),
-        )
-
-    @staticmethod
-    def _drain(step: Any, slots: list[_Slot]) -> None:
-        """Collect the runs in flight (they stop within a cycle and finalise); a second
-        Ctrl-C does not cut that short."""
-        while any(s.index is not None for s in slots):
-            try:
-                step()
-            except KeyboardInterrupt:
-                continue
+        message = f"the worker process died ({how})"
+        return RunReport.crashed(request, message, read_summary(request.out_dir))
 
     @staticmethod
     def _stop(slots: list[_Slot]) -> None:

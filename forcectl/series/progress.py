@@ -7,7 +7,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any, Protocol
 
-from forcectl.series.executors import RunReport
+from forcectl.series.runs import RunReport
 
 
 class SweepProgress(Protocol):

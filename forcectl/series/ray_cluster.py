@@ -28,20 +28,16 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.errors import ForcectlError
-from forcectl.run.signals import Terminated, sigterm_as_interrupt
-from forcectl.series.executors import (
+from forcectl.series.runs import (
     EXIT_CRASH,
-    EXIT_ERROR,
-    STOP_INTERRUPT,
     STOP_NONE,
-    STOP_TERMINATE,
     OnDone,
     OnStart,
     RunReport,
     RunRequest,
-    SeriesInterrupted,
     StopCheck,
     default_workers,
+    drive,
     run_request,
     signals_deferred,
 )
@@ -124,10 +120,6 @@ def _write_run(out_dir: Path, files: dict[str, bytes]) -> None:
     for name in sorted(files, key=lambda n: n == "summary.json"):
         (out_dir / name).parent.mkdir(parents=True, exist_ok=True)
         (out_dir / name).write_bytes(files[name])
-
-
-def _unstarted(request: RunRequest, message: str) -> RunReport:
-    return RunReport(request.label, "error", EXIT_ERROR, message, None, request.out_dir, 0.0)
 
 
 def check_reachable(address: str) -> None:
@@ -241,12 +233,12 @@ class RayExecutor:
                 request = requests[index]
                 if request.out_dir.exists():
                     error = f"the run folder {request.out_dir} exists"
-                    done(index, _unstarted(request, error))
+                    done(index, RunReport.not_run(request.label, request.out_dir, error))
                     continue
                 try:
                     files, task_file = task_inputs(load_task(request.task, request.overrides))
                 except (ForcectlError, OSError) as exc:
-                    done(index, _unstarted(request, str(exc)))
+                    done(index, RunReport.not_run(request.label, request.out_dir, str(exc)))
                     continue
                 in_flight[remote.remote(request, files, task_file, flag)] = index
                 if on_start is not None:
@@ -269,33 +261,24 @@ class RayExecutor:
                 report = replace(report, status="crashed", exit_code=EXIT_CRASH, message=message)
             except ray.exceptions.RayError as exc:
                 first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
-                message = f"the Ray task failed: {type(exc).__name__}: {first}"
-                report = RunReport(
-                    request.label,
-                    "crashed",
-                    EXIT_CRASH,
-                    message,
-                    None,
-                    request.out_dir,
-                    float("nan"),
+                report = RunReport.crashed(
+                    request, f"the Ray task failed: {type(exc).__name__}: {first}"
                 )
             del in_flight[ref]
             done(index, report)
 
-        with sigterm_as_interrupt():
-            try:
+        def run_all() -> None:
+            submit()
+            while in_flight:
+                collect(WAIT)
                 submit()
-                while in_flight:
-                    collect(WAIT)
-                    submit()
-            except KeyboardInterrupt as stop:
-                stopped = True
-                terminated = isinstance(stop, Terminated)
-                flag.set.remote(STOP_TERMINATE if terminated else STOP_INTERRUPT)
-                while in_flight:  # the runs stop within STOP_POLL and finalise
-                    try:
-                        collect(None)
-                    except KeyboardInterrupt:
-                        continue
-                raise SeriesInterrupted([reports[i] for i in sorted(reports)], terminated) from None
-        return [reports[i] for i in range(len(requests))]
+
+        def halt(value: int) -> None:
+            nonlocal stopped
+            stopped = True
+            flag.set.remote(value)
+
+        # stopped, the runs stop within STOP_POLL and finalise
+        return drive(
+            reports, len(requests), run_all, halt, lambda: bool(in_flight), lambda: collect(None)
+        )

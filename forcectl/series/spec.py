@@ -18,17 +18,15 @@ Errors name the file, the line and the field, as task files' do.
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import Field, model_validator
 
-from forcectl.errors import ForcectlError
 from forcectl.series.figures import OVERLAYS
 from forcectl.series.plan import Axis, SweepPlan, safe_name, yaml_text
 from forcectl.spec.base import Strict
 from forcectl.spec.load import located_error, validate
-from forcectl.spec.yamlload import LocatedDocument, format_loc, load_yaml
+from forcectl.spec.yamlload import LocatedDocument, format_loc
 
 if TYPE_CHECKING:
     FigureName = str
@@ -127,12 +125,3 @@ def plan_from_file(
         fixed_where,
         where("metrics"),
     )
-
-
-def load_sweep_file(
-    path: Path, overrides: tuple[str, ...] = (), name: str | None = None
-) -> SweepPlan:
-    doc = load_yaml(path)
-    if not is_sweep_file(doc):
-        raise ForcectlError(f"{path}: not a sweep file (it names no 'task')")
-    return plan_from_file(doc, overrides, name)

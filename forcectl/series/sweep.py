@@ -24,15 +24,7 @@ from forcectl.run.outcome import EXIT_FAULT, EXIT_INTERRUPTED, EXIT_OK, EXIT_TER
 from forcectl.run.reach import find_unreachable
 from forcectl.run.session import new_run_dir
 from forcectl.series.document import write_sweep
-from forcectl.series.executors import (
-    EXIT_ERROR,
-    Executor,
-    RunReport,
-    RunRequest,
-    SeriesInterrupted,
-    open_executor,
-    read_summary,
-)
+from forcectl.series.executors import ExecutorChoice
 from forcectl.series.plan import (
     Axis,
     Point,
@@ -47,6 +39,7 @@ from forcectl.series.plan import (
     yaml_text,
 )
 from forcectl.series.progress import SweepProgress
+from forcectl.series.runs import Executor, RunReport, RunRequest, SeriesInterrupted, read_summary
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS, is_sweep_file, plan_from_file
 from forcectl.spec.yamlload import load_yaml
 from forcectl.stack import CompiledTask
@@ -125,9 +118,7 @@ def resume_plan(out_dir: Path) -> tuple[SweepPlan, dict[str, Any]]:
 
 def run_sweep(
     plan: SweepPlan,
-    executor: str = "local",
-    workers: int | None = None,
-    address: str | None = None,
+    executor: ExecutorChoice,
     results: Path = Path("results"),
     resume: tuple[Path, dict[str, Any]] | None = None,
     progress: SweepProgress | None = None,
@@ -145,21 +136,21 @@ def run_sweep(
     inputs = {str(p.resolve()): digest(p) for p in (base.path, base.robot_path)}
     if resume is not None:
         _same_inputs(resume[1].get("inputs", {}), inputs)
-    with open_executor(executor, workers, address) as ready:
+    with executor.open() as ready:
         out_dir = resume[0] if resume is not None else new_run_dir(results, f"sweep-{plan.name}")
         header: dict[str, Any] = {
             "forcectl": "sweep",
             "name": plan.name,
             "plan": plan_to_json(plan),
             "inputs": inputs,
-            "executor": {"kind": executor, "workers": ready.workers, "address": address},
+            "executor": executor.record(ready),
             "started": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         }
         try:
             reports = _kept(points, out_dir, resume[1] if resume is not None else {})
             for label, message in hopeless.items():
-                reports[label] = RunReport(
-                    label, "unreachable", EXIT_ERROR, message, None, out_dir / "runs" / label, 0.0
+                reports[label] = RunReport.not_run(
+                    label, out_dir / "runs" / label, message, "unreachable"
                 )
             write_sweep(out_dir, plan, points, reports, "running", header, final=False)
         except OSError as exc:

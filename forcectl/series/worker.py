@@ -23,7 +23,7 @@ def main(conn: Connection, flag: Any) -> None:
     # the driver starts workers with both held back (a mask survives exec): SIGTERM to a
     # worker must still finalise its run
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
-    from forcectl.series.executors import StopCheck, run_request
+    from forcectl.series.runs import StopCheck, run_request
 
     should_stop = StopCheck(lambda: int(flag.value))
     while True:

@@ -15,17 +15,16 @@ import pytest
 
 from forcectl.errors import ForcectlError
 from forcectl.run.signals import Terminated
-from forcectl.series.executors import (
+from forcectl.series.executors import execute, open_executor
+from forcectl.series.ray_cluster import check_reachable, task_inputs
+from forcectl.series.runs import (
     STOP_INTERRUPT,
     STOP_NONE,
     STOP_TERMINATE,
     RunReport,
     RunRequest,
     StopCheck,
-    execute,
-    open_executor,
 )
-from forcectl.series.ray_cluster import check_reachable, task_inputs
 from forcectl.series.sweep import _kept
 from forcectl.spec.load import load_task
 from tests.locations import ROBOTS, TASKS

@@ -5,7 +5,7 @@ becomes one baseline per point, named ``<file>/<label>``.
 
 A metric is a dotted path into the run's ``summary.json`` (``phases.wipe.force.error_rms``);
 a baseline with ``identify_friction`` also has ``identification.*``, the friction fitted to
-the run's log against the true friction (``forcectl.series.check``). Timings
+the run's log against the true friction (``forcectl.check.workflow``). Timings
 (``compute_time_us``) are never baselined: the machines are noisy.
 """
 

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from forcectl.series.baseline import load_baseline
-from forcectl.series.check import FAIL, OUTCOME, check_baseline
-from forcectl.series.executors import RunReport
+from forcectl.check.baseline import load_baseline
+from forcectl.check.workflow import FAIL, OUTCOME, check_baseline
+from forcectl.series.runs import RunReport
 from tests.clirun import forcectl
 from tests.locations import ROBOTS, ROOT, TASKS
 

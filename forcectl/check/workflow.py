@@ -18,13 +18,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from forcectl.check.baseline import IDENTIFICATION, Baseline, MetricSpec, load_baselines
+from forcectl.check.baseline_update import format_value, rewrite_values
+from forcectl.check.friction import identification_metrics
 from forcectl.errors import ForcectlError
 from forcectl.report.document import fmt
 from forcectl.run.session import new_run_dir
-from forcectl.series.baseline import IDENTIFICATION, Baseline, MetricSpec, load_baselines
-from forcectl.series.baseline_update import format_value, rewrite_values
-from forcectl.series.check_friction import identification_metrics
-from forcectl.series.executors import RunReport, RunRequest, execute
+from forcectl.series.executors import execute
+from forcectl.series.runs import RunReport, RunRequest
 
 PASS, FAIL, UPDATED = "pass", "FAIL", "updated"
 OUTCOME = "outcome.status"

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 import yaml
 
+from forcectl.check.baseline import MetricSpec, load_baseline, load_baselines
+from forcectl.check.baseline_update import format_value, rewrite_values
+from forcectl.check.workflow import evaluate, lookup, select_baselines
 from forcectl.errors import ForcectlError, SpecError
-from forcectl.series.baseline import MetricSpec, load_baseline, load_baselines
-from forcectl.series.baseline_update import format_value, rewrite_values
-from forcectl.series.check import evaluate, lookup, select_baselines
 from tests.locations import TASKS
 
 TASK = TASKS / "wipe_circle.yaml"

@@ -6,9 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from forcectl.check.junit import JUnitCase
+from forcectl.check.workflow import HEADER, CheckResult
 from forcectl.report.document import Document
-from forcectl.series.check import HEADER, CheckResult
-from forcectl.series.junit import JUnitCase
 
 
 def check_document(result: CheckResult) -> Document:
