@@ -49,22 +49,63 @@ def joint_state_cdr(
     effort: _F | None,
 ) -> bytes: ...
 
+class TrackingParams:
+    """The row weights of reference tracking (7.14)."""
+
+    wp: float
+    """√Qp, of the position rows."""
+    wv: float
+    """√Qv, of the velocity rows."""
+    def __init__(self) -> None: ...
+
+class ForceParams:
+    """The force loop (4.14–4.19) and the band it keeps the force in."""
+
+    stiffness: float
+    """K [N/m], the estimated stiffness."""
+    delta1: float
+    """δ1 [s], the dominant time constant."""
+    delta2: float
+    """δ2 [s]."""
+    lower: float
+    """f_lb [N]; lower == upper: a reference."""
+    upper: float
+    """f_ub [N]."""
+    def __init__(self) -> None: ...
+
+class PathLimitsParams:
+    """The path-abscissa limits (4.67–4.70)."""
+
+    sd_max: float
+    """ṡ_max [unit of s per s]."""
+    sdd_max: float
+    """s̈_max [unit of s per s²]."""
+    def __init__(self) -> None: ...
+
+class ClikParams:
+    """The CLIK's gains (4.53) and the normal's reference shift."""
+
+    kp: float
+    """Kp [1/s²]."""
+    kd: float
+    """Kd [1/s]."""
+    depth: float
+    """Added to the reference of row x [m]."""
+    def __init__(self) -> None: ...
+
 class RowProgram:
-    """A phase's compiled constraints: one entry per constraint, written at its row."""
+    """A phase's compiled constraints: one entry per constraint, written at its row; an
+    entry reads its params struct (kept alive by the program) every run."""
 
     def __init__(self) -> None: ...
     def __len__(self) -> int: ...
     def add_joint_limits(self, row: int, n: int) -> None: ...
     def add_min_joint_velocity(self, row: int, n: int) -> None: ...
-    def add_joint_tracking(self, row: int, n: int, wp: float, wv: float) -> None: ...
-    def add_path_tracking(self, row: int, wp: float, wv: float) -> None: ...
-    def add_path_limits(self, row: int, sd_max: float, sdd_max: float) -> None: ...
-    def add_force(
-        self, row: int, stiffness: float, delta1: float, delta2: float, lower: float, upper: float
-    ) -> None: ...
-    def add_clik(
-        self, row: int, index: NDArray[Any], kp: float, kd: float, depth: float
-    ) -> None: ...
+    def add_joint_tracking(self, row: int, n: int, params: TrackingParams) -> None: ...
+    def add_path_tracking(self, row: int, params: TrackingParams) -> None: ...
+    def add_path_limits(self, row: int, params: PathLimitsParams) -> None: ...
+    def add_force(self, row: int, params: ForceParams) -> None: ...
+    def add_clik(self, row: int, index: NDArray[Any], params: ClikParams) -> None: ...
     def set_joints(
         self, Ts: float, q: _F, qd: _F, q_lower: _F, q_upper: _F, qd_max: _F, qdd_max: _F
     ) -> None: ...

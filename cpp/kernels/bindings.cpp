@@ -26,10 +26,7 @@ namespace k = forcectl::kernels;
 namespace {
 
 using Vector = Eigen::VectorXd;
-// a 3-vector read where it lies: a numpy column of a rotation (stride 3) passes uncopied
-// (nanobind's by-value casters copy through numpy, 1-2 µs an argument; so would a 3 × 3
-// in column-major order, hence RowMatrix3 for rotations)
-using Vec3In = Eigen::Ref<const k::Vec3, 0, Eigen::InnerStride<>>;
+using k::Vec3In;
 
 void check(bool ok, const char* what) {
   if (!ok) throw nb::value_error(what);
@@ -274,85 +271,59 @@ NB_MODULE(_kernels, m) {
         chain.update(q, qd, out);
       }, nb::arg("q"), nb::arg("qd"), nb::arg("out").noconvert(),
          "Per tool, into out: position (3), rotation (3 x 3), J (6 x n), J̇ q̇ (6), row-major.");
+  // The parameter structs (rows.hpp, clik.hpp): one read-write attribute per field, the
+  // same names in forcectl/_kernels.pyi and in the constraints that fill them.
+  nb::class_<k::TrackingParams>(m, "TrackingParams",
+                                "The row weights of reference tracking (7.14).")
+      .def(nb::init<>())
+      .def_rw("wp", &k::TrackingParams::wp, "√Qp, of the position rows.")
+      .def_rw("wv", &k::TrackingParams::wv, "√Qv, of the velocity rows.");
+  nb::class_<k::ForceParams>(m, "ForceParams",
+                             "The force loop (4.14-4.19) and the band it keeps the force in.")
+      .def(nb::init<>())
+      .def_rw("stiffness", &k::ForceParams::stiffness, "K [N/m], the estimated stiffness.")
+      .def_rw("delta1", &k::ForceParams::delta1, "δ1 [s], the dominant time constant.")
+      .def_rw("delta2", &k::ForceParams::delta2, "δ2 [s].")
+      .def_rw("lower", &k::ForceParams::lower, "f_lb [N]; lower == upper: a reference.")
+      .def_rw("upper", &k::ForceParams::upper, "f_ub [N].");
+  nb::class_<k::PathLimitsParams>(m, "PathLimitsParams",
+                                  "The path-abscissa limits (4.67-4.70).")
+      .def(nb::init<>())
+      .def_rw("sd_max", &k::PathLimitsParams::sd_max, "ṡ_max [unit of s per s].")
+      .def_rw("sdd_max", &k::PathLimitsParams::sdd_max, "s̈_max [unit of s per s²].");
+  nb::class_<k::ClikParams>(m, "ClikParams",
+                            "The CLIK's gains (4.53) and the normal's reference shift.")
+      .def(nb::init<>())
+      .def_rw("kp", &k::ClikParams::kp, "Kp [1/s²].")
+      .def_rw("kd", &k::ClikParams::kd, "Kd [1/s].")
+      .def_rw("depth", &k::ClikParams::depth, "Added to the reference of row x [m].");
   using P = k::RowProgram;
-  using K = P::Kind;
+  // an entry reads its params struct every run: the program keeps it alive (keep_alive)
+  const auto keeps_params = nb::keep_alive<1, 3>();
   nb::class_<P>(m, "RowProgram",
                 "A phase's compiled constraints: each entry writes one constraint's rows at "
-                "its place in the stacked block; set the cycle's inputs, then run.")
+                "its place in the stacked block, reading its params struct every run; set "
+                "the cycle's inputs, then run.")
       .def(nb::init<>())
       .def("__len__", &P::size)
-      .def("add_joint_limits", [](P& p, Eigen::Index row, Eigen::Index n) {
-        p.add(K::kJointLimits, row, n, nullptr, 0);
-      }, nb::arg("row"), nb::arg("n"))
-      .def("add_min_joint_velocity", [](P& p, Eigen::Index row, Eigen::Index n) {
-        p.add(K::kVelocity, row, n, nullptr, 0);
-      }, nb::arg("row"), nb::arg("n"))
-      .def("add_joint_tracking", [](P& p, Eigen::Index row, Eigen::Index n, double wp, double wv) {
-        const double params[] = {wp, wv};
-        p.add(K::kJointTracking, row, 2 * n, params, 2);
-      }, nb::arg("row"), nb::arg("n"), nb::arg("wp"), nb::arg("wv"))
-      .def("add_path_tracking", [](P& p, Eigen::Index row, double wp, double wv) {
-        const double params[] = {wp, wv};
-        p.add(K::kPathTracking, row, 2, params, 2);
-      }, nb::arg("row"), nb::arg("wp"), nb::arg("wv"))
-      .def("add_path_limits", [](P& p, Eigen::Index row, double sd_max, double sdd_max) {
-        const double params[] = {sd_max, sdd_max};
-        p.add(K::kPathLimits, row, 1, params, 2);
-      }, nb::arg("row"), nb::arg("sd_max"), nb::arg("sdd_max"))
-      .def("add_force", [](P& p, Eigen::Index row, double K_est, double d1, double d2,
-                           double f_lo, double f_hi) {
-        const double params[] = {K_est, d1, d2, f_lo, f_hi};
-        p.add(K::kForce, row, 1, params, 5);
-      }, nb::arg("row"), nb::arg("stiffness"), nb::arg("delta1"), nb::arg("delta2"),
-         nb::arg("lower"), nb::arg("upper"))
-      .def("add_clik", [](P& p, Eigen::Index row, const k::Indices& index, double kp, double kd,
-                          double depth) {
-        for (Eigen::Index i = 0; i < index.size(); ++i)
-          check(index[i] >= 0 && index[i] < 6, "add_clik: a row is not among 0..5");
-        const double params[] = {kp, kd, depth};
-        p.add(K::kClik, row, index.size(), params, 3, index);
-      }, nb::arg("row"), nb::arg("index"), nb::arg("kp"), nb::arg("kd"), nb::arg("depth"))
-      .def("set_joints", [](P& p, double Ts, const Vector& q, const Vector& qd,
-                            const Vector& q_lower, const Vector& q_upper, const Vector& qd_max,
-                            const Vector& qdd_max) {
-        const auto n = q.size();
-        check(qd.size() == n && q_lower.size() == n && q_upper.size() == n &&
-                  qd_max.size() == n && qdd_max.size() == n,
-              "set_joints: every joint array needs one value per active joint");
-        k::Inputs& in = p.inputs();
-        in.Ts = Ts, in.q = q, in.qd = qd, in.q_lower = q_lower, in.q_upper = q_upper;
-        in.qd_max = qd_max, in.qdd_max = qdd_max, in.has_joints = true;
-      }, nb::arg("Ts"), nb::arg("q"), nb::arg("qd"), nb::arg("q_lower"), nb::arg("q_upper"),
-         nb::arg("qd_max"), nb::arg("qdd_max"))
-      .def("set_path", [](P& p, double s, double sd, double s_ref, double sd_ref,
-                          const Vec3In& g, const Vec3In& G, const Vec3In& dG,
-                          const Vec3In& phi_ref) {
-        k::Inputs& in = p.inputs();
-        in.s = s, in.sd = sd, in.s_ref = s_ref, in.sd_ref = sd_ref;
-        in.g = g, in.G = G, in.dG = dG, in.phi_ref = phi_ref, in.has_path = true;
-      }, nb::arg("s"), nb::arg("sd"), nb::arg("s_ref"), nb::arg("sd_ref"), nb::arg("g"),
-         nb::arg("G"), nb::arg("dG"), nb::arg("phi_ref"))
-      .def("set_tool", [](P& p, const k::StridedMatrix& J, const k::Vec6& bias,
-                          const k::Vec6& x, const k::Vec6& xd) {
-        check(J.rows() == 6, "set_tool: J must have 6 rows");
-        k::Inputs& in = p.inputs();
-        in.J = J, in.bias = bias, in.x = x, in.xd = xd, in.has_tool = true;
-      }, nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"))
-      .def("set_normal", [](P& p, const Vector& J_n, double bias, double force) {
-        k::Inputs& in = p.inputs();
-        in.J_n = J_n, in.normal_bias = bias, in.force = force, in.has_normal = true;
-      }, nb::arg("J_n"), nb::arg("bias"), nb::arg("force"))
-      .def("set_target", [](P& p, const Vector& q_ref, const Vector& qd_ref) {
-        check(q_ref.size() == qd_ref.size(), "set_target: q_ref and qd_ref differ in length");
-        k::Inputs& in = p.inputs();
-        in.q_ref = q_ref, in.qd_ref = qd_ref, in.has_target = true;
-      }, nb::arg("q_ref"), nb::arg("qd_ref"))
-      .def("run", [](const P& p, k::RowsOut A, k::BoundsOut lower, k::BoundsOut upper) {
-        try {
-          p.run(A, lower, upper);
-        } catch (const std::invalid_argument& e) {
-          throw nb::value_error(e.what());
-        }
-      }, nb::arg("A").noconvert(), nb::arg("lower").noconvert(), nb::arg("upper").noconvert(),
-         "Every entry's rows into A, lower, upper (in place).");
+      .def("add_joint_limits", &P::add_joint_limits, nb::arg("row"), nb::arg("n"))
+      .def("add_min_joint_velocity", &P::add_min_joint_velocity, nb::arg("row"), nb::arg("n"))
+      .def("add_joint_tracking", &P::add_joint_tracking, nb::arg("row"), nb::arg("n"),
+           nb::arg("params"), nb::keep_alive<1, 4>())
+      .def("add_path_tracking", &P::add_path_tracking, nb::arg("row"), nb::arg("params"),
+           keeps_params)
+      .def("add_path_limits", &P::add_path_limits, nb::arg("row"), nb::arg("params"),
+           keeps_params)
+      .def("add_force", &P::add_force, nb::arg("row"), nb::arg("params"), keeps_params)
+      .def("add_clik", &P::add_clik, nb::arg("row"), nb::arg("index"), nb::arg("params"),
+           nb::keep_alive<1, 4>())
+      .def("set_joints", &P::set_joints, nb::arg("Ts"), nb::arg("q"), nb::arg("qd"),
+           nb::arg("q_lower"), nb::arg("q_upper"), nb::arg("qd_max"), nb::arg("qdd_max"))
+      .def("set_path", &P::set_path, nb::arg("s"), nb::arg("sd"), nb::arg("s_ref"),
+           nb::arg("sd_ref"), nb::arg("g"), nb::arg("G"), nb::arg("dG"), nb::arg("phi_ref"))
+      .def("set_tool", &P::set_tool, nb::arg("J"), nb::arg("bias"), nb::arg("x"), nb::arg("xd"))
+      .def("set_normal", &P::set_normal, nb::arg("J_n"), nb::arg("bias"), nb::arg("force"))
+      .def("set_target", &P::set_target, nb::arg("q_ref"), nb::arg("qd_ref"))
+      .def("run", &P::run, nb::arg("A").noconvert(), nb::arg("lower").noconvert(),
+           nb::arg("upper").noconvert(), "Every entry's rows into A, lower, upper (in place).");
 }

@@ -20,26 +20,34 @@ inline double wrap_angle(double a) {
   return M_PI - m;
 }
 
+// The CLIK's gains and the normal's reference shift (its rows, which set how many rows it
+// has, are the program entry's, fixed when the entry is added).
+struct ClikParams {
+  double kp = kUnset;     // Kp [1/s²] of ë + Kd ė + Kp e = 0 (4.53)
+  double kd = kUnset;     // Kd [1/s]
+  double depth = kUnset;  // added to the reference of row x, the normal [m]
+};
+
 struct PathPoint {
   Vec3 g, G, dG;  // g(s), ∂g/∂s, ∂G/∂s in the path's frame (4.49–4.51)
   double sd;      // ṡ
 };
 
-// The chosen rows (0–2 x y z, 3–5 the XZX angles) into A (rows × n+1: the active joints,
-// then s̈) and b; `depth` is added to the reference of row x (the normal).
 // The tool's state in the path's frame (ToolStateOut's fields, read).
 struct ToolRead {
   const StridedMatrix& J;
   const Vec6 &bias, &x, &xd;
 };
 
+// The chosen rows (0–2 x y z, 3–5 the XZX angles) into A (rows × n+1: the active joints,
+// then s̈) and b; p.depth is added to the reference of row x (the normal).
 inline void clik_rows(const ToolRead& tool, const PathPoint& path, const Vec3& phi_ref,
-                      double kp, double kd, double depth, const Indices& rows, RowsOut A,
-                      BoundsOut b) {
+                      const ClikParams& p, const Indices& rows, RowsOut A, BoundsOut b) {
   const Eigen::Index n = tool.J.cols();
+  const double kp = p.kp, kd = p.kd;
   Vec6 x_ref, G, dG_sd;
   x_ref << path.g, phi_ref;
-  x_ref[0] += depth;
+  x_ref[0] += p.depth;
   G << path.G, Vec3::Zero();
   dG_sd << path.dG * (path.sd * path.sd), Vec3::Zero();
   Vec6 e = x_ref - tool.x;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <limits>
 
 namespace forcectl::kernels {
 
@@ -18,10 +19,17 @@ using StridedMatrix =
     Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
 using StridedVector = Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
 using VectorIn = Eigen::Ref<const Eigen::VectorXd>;
+// a 3-vector read where it lies: a numpy column of a rotation (stride 3) passes uncopied
+// (nanobind's by-value casters copy through numpy, 1-2 µs an argument; so would a 3 × 3
+// in column-major order, hence RowMatrix3 for rotations)
+using Vec3In = Eigen::Ref<const Vec3, 0, Eigen::InnerStride<>>;
 
 // Where rows are written: a block of rows of the stacked A (row-major), and its bounds.
 using RowsOut =
     Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 using BoundsOut = Eigen::Ref<Eigen::VectorXd>;
+
+// A parameter struct's field not yet set (rows.hpp): NaN, which the rows then carry.
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace forcectl::kernels

@@ -6,11 +6,26 @@ sets the cycle's inputs once and one call writes every entry's rows into the blo
 (``Stack.problem``). Alone (``rows``, ``write``), such a constraint runs a program of its
 own entry. The maths of each is in the kernel, with the equation numbers; its Python class
 holds the parameters, the checks and what it declares.
+
+Parameters are shared by name, and read every cycle. A constraint owns its kernel's params
+struct (``self.params``: a ``TrackingParams``, ``ForceParams``, ``PathLimitsParams`` or
+``ClikParams``, whose fields the kernel, the binding and ``forcectl/_kernels.pyi`` name
+alike); its parameters are ``Param`` attributes that live in that struct, and the
+program's entry holds the struct itself, not a copy of its values. So a parameter set
+inside a phase (``force.reference = 4.0``) is in the next cycle's rows, as it is for a
+constraint written in Python, at no cost a cycle. Fixed per phase is what sets the entry's
+place and size in the block (the joints, the CLIK's ``rows``, read-only); and, as for every
+constraint, what it declares to the phase when the phase is compiled (``force_target`` for
+the log and the constraints below it, ``path_speed_limits`` for the planner) is read then,
+once.
 """
 
 from __future__ import annotations
 
 import abc
+import math
+from collections.abc import Callable
+from typing import Any, overload
 
 from forcectl._kernels import RowProgram
 from forcectl.constraints.base import Constraint, CycleContext, RowBlock
@@ -18,6 +33,10 @@ from forcectl.constraints.base import Constraint, CycleContext, RowBlock
 
 class CompiledRows(Constraint):
     """A constraint whose rows a ``RowProgram`` entry writes."""
+
+    params: Any
+    """Its kernel's params struct, which its entries read every cycle (``Param``); the
+    constraints without parameters (joint limits, velocity minimisation) have none."""
 
     @abc.abstractmethod
     def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
@@ -29,6 +48,46 @@ class CompiledRows(Constraint):
         self.add_to(program, 0, ctx)
         load_inputs(program, ctx)
         program.run(out.A, out.lower, out.upper)
+
+
+class Param:
+    """A parameter of a ``CompiledRows`` kept in its params struct, in the field of its
+    own name (or ``field``). Setting it checks the value as the constructor does: finite,
+    or positive (``positive``), and ``check(constraint, value)`` where given."""
+
+    def __init__(
+        self,
+        *,
+        positive: bool = False,
+        field: str | None = None,
+        check: Callable[[Any, float], None] | None = None,
+    ) -> None:
+        self.positive = positive
+        self.field = field or ""
+        self.check = check
+        self.name = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+        self.field = self.field or name
+
+    @overload
+    def __get__(self, obj: None, owner: type | None = None) -> Param: ...
+    @overload
+    def __get__(self, obj: CompiledRows, owner: type | None = None) -> float: ...
+    def __get__(self, obj: CompiledRows | None, owner: type | None = None) -> Param | float:
+        if obj is None:
+            return self
+        value: float = getattr(obj.params, self.field)
+        return value
+
+    def __set__(self, obj: CompiledRows, value: float) -> None:
+        if not (value > 0 if self.positive else math.isfinite(value)):
+            what = "positive" if self.positive else "finite"
+            raise ValueError(f"{type(obj).__name__}: {self.name} must be {what}, got {value}")
+        if self.check is not None:
+            self.check(obj, value)
+        setattr(obj.params, self.field, value)
 
 
 def load_inputs(program: RowProgram, ctx: CycleContext) -> None:

@@ -7,8 +7,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import model_validator
 
-from forcectl._kernels import RowProgram
-from forcectl.analysis.stability import force_loop_poles, loop_poles
+from forcectl._kernels import ForceParams, RowProgram
 from forcectl.constraints.base import (
     CompileEnv,
     ConstraintSpec,
@@ -19,8 +18,9 @@ from forcectl.constraints.base import (
     SpecProblem,
     register,
 )
-from forcectl.constraints.compiled import CompiledRows
+from forcectl.constraints.compiled import CompiledRows, Param
 from forcectl.spec.base import Finite, Positive
+from forcectl.stability.poles import force_loop_poles, loop_poles
 
 
 class _ForceSpecBase(ConstraintSpec):
@@ -60,7 +60,7 @@ def check_force_loop(delta1: float, delta2: float, K: float, K_amb: float, Ts: f
     """Reject time constants that make the force loop unstable or marginal (``SpecProblem``).
 
     Poles of (4.27) for δ2 = Ts; for another δ2, of the same closed loop (4.24–4.25) with
-    δ2 kept (``forcectl.analysis.stability.loop_poles``).
+    δ2 kept (``forcectl.stability.poles.loop_poles``).
     """
     G, R = delta1 / Ts, K / K_amb
     poles = force_loop_poles(G, R) if delta2 == Ts else loop_poles(Ts, delta1, delta2, K, K_amb)
@@ -89,15 +89,23 @@ class ForceRow(CompiledRows):
     """Shared maths of (4.16): ``δ2 δ1 K J_Δ qdd = f* − f_mis − K (δ2 J_Δ + δ2 δ1 J̇_Δ + δ1 J_Δ) q̇``.
 
     ``K`` [N/m] is the *estimated* stiffness, independent of the true K_amb of the scene;
-    ``δ1``, ``δ2`` [s] are the time constants of (4.14).
+    ``δ1``, ``δ2`` [s] are the time constants of (4.14). The parameters live in a
+    ``ForceParams``, which the row's kernel reads every cycle (``compiled.Param``); a value
+    set later is checked as the constructor checks it, not for the loop's stability (4.27),
+    which the compiler checks on the task file's values.
     """
 
     needs = frozenset({Needs.PATH})
+    params: ForceParams
+    delta1 = Param(positive=True)
+    delta2 = Param(positive=True)
+    stiffness = Param(positive=True)
 
     def __init__(self, delta1: float, delta2: float, stiffness: float) -> None:
         for arg, value in (("delta1", delta1), ("delta2", delta2), ("stiffness", stiffness)):
             if not value > 0:
                 raise ValueError(f"{type(self).__name__}: {arg} must be positive, got {value}")
+        self.params = ForceParams()
         self.delta1 = delta1
         self.delta2 = delta2
         self.stiffness = stiffness
@@ -117,12 +125,12 @@ class ForceRow(CompiledRows):
     def row_count(self, ctx: CycleContext) -> int:
         return 1
 
-    def _add(self, program: RowProgram, row: int, ctx: CycleContext, lo: float, hi: float) -> None:
-        """The row of (4.16–4.19) asking ``lo <= f <= hi``; J̇_Δ q̇ is the normal's bias
-        acceleration (frame still, 4.7)."""
+    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
+        """The row of (4.16–4.19) asking ``params.lower <= f <= params.upper``; J̇_Δ q̇ is
+        the normal's bias acceleration (frame still, 4.7)."""
         if ctx.normal is None:
             raise ContextError(f"{self.name} needs the surface normal kinematics")
-        program.add_force(row, self.stiffness, self.delta1, self.delta2, lo, hi)
+        program.add_force(row, self.params)
 
 
 @register
@@ -134,16 +142,22 @@ class ForceReference(ForceRow):
 
     def __init__(self, reference: float, delta1: float, delta2: float, stiffness: float) -> None:
         super().__init__(delta1, delta2, stiffness)
-        if not np.isfinite(reference):
-            raise ValueError(f"ForceReference: reference must be finite, got {reference}")
         self.reference = reference
+
+    @property
+    def reference(self) -> float:
+        """f_ref [N]: both bounds of the row (``params.lower == params.upper``)."""
+        return self.params.lower
+
+    @reference.setter
+    def reference(self, value: float) -> None:
+        if not np.isfinite(value):
+            raise ValueError(f"ForceReference: reference must be finite, got {value}")
+        self.params.lower = self.params.upper = value
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
         return cls(spec.reference, *cls.loop_parameters(spec, env))
-
-    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
-        self._add(program, row, ctx, self.reference, self.reference)
 
     def describe(self) -> str:
         return f"force({self.reference:g} N)"
@@ -158,6 +172,10 @@ class ForceBounds(ForceRow):
 
     name = "force_bounds"
     Spec = ForceBoundsSpec
+    lower = Param(check=lambda self, value: _ordered(value, self.params.upper))
+    """f_lb [N]."""
+    upper = Param(check=lambda self, value: _ordered(self.params.lower, value))
+    """f_ub [N]."""
 
     def __init__(
         self, lower: float, upper: float, delta1: float, delta2: float, stiffness: float
@@ -165,8 +183,7 @@ class ForceBounds(ForceRow):
         super().__init__(delta1, delta2, stiffness)
         if not (np.isfinite(lower) and np.isfinite(upper)):
             raise ValueError(f"ForceBounds: bounds must be finite, got {lower}, {upper}")
-        if lower > upper:
-            raise ValueError(f"ForceBounds: lower = {lower} N is greater than upper = {upper} N")
+        _ordered(lower, upper)
         self.lower = lower
         self.upper = upper
 
@@ -174,11 +191,14 @@ class ForceBounds(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceBounds:
         return cls(spec.lower, spec.upper, *cls.loop_parameters(spec, env))
 
-    def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
-        self._add(program, row, ctx, self.lower, self.upper)
-
     def describe(self) -> str:
         return f"force_bounds({self.lower:g}..{self.upper:g} N)"
 
     def force_target(self) -> ForceTarget:
         return ForceTarget(lower=self.lower, upper=self.upper)
+
+
+def _ordered(lower: float, upper: float) -> None:
+    """Bounds in order (an unset one, NaN, compares as in order)."""
+    if lower > upper:
+        raise ValueError(f"ForceBounds: lower = {lower} N is greater than upper = {upper} N")

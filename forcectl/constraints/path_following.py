@@ -6,9 +6,10 @@ from collections.abc import Sequence
 from typing import Any, ClassVar, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import field_validator
 
-from forcectl._kernels import RowProgram
+from forcectl._kernels import ClikParams, RowProgram
 from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
@@ -16,7 +17,7 @@ from forcectl.constraints.base import (
     register,
     require_path,
 )
-from forcectl.constraints.compiled import CompiledRows
+from forcectl.constraints.compiled import CompiledRows, Param
 from forcectl.model.euler import wrap_angle
 from forcectl.spec.base import Positive
 from forcectl.types import Vector
@@ -72,11 +73,19 @@ class ClosedLoopIK(CompiledRows):
     """``[J_A  −G] u = Ġṡ − J̇_A q̇ + Kd (G ṡ − J_A q̇) + Kp e`` on the chosen rows (4.55–4.56).
 
     Rows are task-frame axes: x y z (position [m]) and rx ry rz, the XZX Euler angles (5.3).
+    ``kp``, ``kd`` and ``depth`` live in a ``ClikParams`` that the rows' kernel reads every
+    cycle (``compiled.Param``); the rows (``row_names``, ``index``) set the size of its
+    block, so they are fixed (read-only).
     """
 
     name = "clik"
     Spec: ClassVar[type[Any]] = ClikSpec
     needs = frozenset({Needs.PATH})
+    params: ClikParams
+    kp = Param(positive=True)
+    kd = Param(positive=True)
+    depth = Param()
+    """Added to the reference of row x, the normal [m] (``NormalPosition``)."""
 
     def __init__(self, rows: Sequence[str], kp: float = 50.0, kd: float = 50.0) -> None:
         who = type(self).__name__
@@ -85,12 +94,23 @@ class ClosedLoopIK(CompiledRows):
             raise ValueError(f"{who}: rows must be among {list(ROW_INDEX)}, got {list(rows)}")
         if not (kp > 0 and kd > 0):
             raise ValueError(f"{who}: kp and kd must be positive, got kp={kp}, kd={kd}")
-        self.row_names = tuple(rows)
-        self.index = np.array([ROW_INDEX[r] for r in rows])
+        self._row_names = tuple(rows)
+        self._index = np.array([ROW_INDEX[r] for r in rows])
+        self._index.setflags(write=False)
+        self.params = ClikParams()
         self.kp = kp
         self.kd = kd
         self.depth = 0.0
-        """Added to the reference of row x, the normal [m] (``NormalPosition``)."""
+
+    @property
+    def row_names(self) -> tuple[str, ...]:
+        """The path-frame rows it holds, in its rows' order."""
+        return self._row_names
+
+    @property
+    def index(self) -> NDArray[np.int64]:
+        """``row_names`` as indices 0–5 (read-only)."""
+        return self._index
 
     def row_count(self, ctx: CycleContext) -> int:
         return len(self.index)
@@ -101,7 +121,7 @@ class ClosedLoopIK(CompiledRows):
             raise ValueError("ClosedLoopIK needs exactly one path variable")
         # x_ref = [g(s); Φ_ref], G = [∂g/∂s; 0], Ġṡ = [∂G/∂s ṡ²; 0] (4.49–4.51) and the
         # rows (4.55–4.56): cpp/kernels/clik.hpp
-        program.add_clik(row, self.index, self.kp, self.kd, self.depth)
+        program.add_clik(row, self.index, self.params)
 
     def describe(self) -> str:
         return f"{self.name}({','.join(self.row_names)})"

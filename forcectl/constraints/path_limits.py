@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from forcectl._kernels import RowProgram
+from forcectl._kernels import PathLimitsParams, RowProgram
 from forcectl.constraints.base import (
     ConstraintSpec,
     CycleContext,
@@ -12,7 +12,7 @@ from forcectl.constraints.base import (
     register,
     require_path,
 )
-from forcectl.constraints.compiled import CompiledRows
+from forcectl.constraints.compiled import CompiledRows, Param
 from forcectl.spec.base import Positive
 
 
@@ -28,17 +28,23 @@ class PathLimitsSpec(ConstraintSpec):
 
 @register
 class PathLimits(CompiledRows):
-    """``max(lb, −s̈_max) <= s̈ <= min(ub, s̈_max)`` (4.70); also the path planner's limits."""
+    """``max(lb, −s̈_max) <= s̈ <= min(ub, s̈_max)`` (4.70); also the path planner's limits
+    (which the planner takes when the phase is compiled). ``sd_max``, ``sdd_max`` live in a
+    ``PathLimitsParams`` that the row's kernel reads every cycle (``compiled.Param``)."""
 
     name = "path_limits"
     Spec = PathLimitsSpec
     needs = frozenset({Needs.PATH})
+    params: PathLimitsParams
+    sd_max = Param(positive=True)
+    sdd_max = Param(positive=True)
 
     def __init__(self, sd_max: float, sdd_max: float) -> None:
         if not (sd_max > 0 and sdd_max > 0):
             raise ValueError(
                 f"PathLimits: sd_max and sdd_max must be positive, got {sd_max}, {sdd_max}"
             )
+        self.params = PathLimitsParams()
         self.sd_max = sd_max
         self.sdd_max = sdd_max
 
@@ -47,7 +53,7 @@ class PathLimits(CompiledRows):
 
     def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
         require_path(ctx, self.name)
-        program.add_path_limits(row, self.sd_max, self.sdd_max)  # (4.67–4.70) on s̈
+        program.add_path_limits(row, self.params)  # (4.67–4.70) on s̈
 
     def path_speed_limits(self) -> tuple[float, float]:
         return self.sd_max, self.sdd_max

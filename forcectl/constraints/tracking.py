@@ -6,7 +6,7 @@ from typing import Literal
 
 import numpy as np
 
-from forcectl._kernels import RowProgram
+from forcectl._kernels import RowProgram, TrackingParams
 from forcectl.constraints.base import (
     ConstraintSpec,
     ContextError,
@@ -15,7 +15,7 @@ from forcectl.constraints.base import (
     register,
     require_path,
 )
-from forcectl.constraints.compiled import CompiledRows
+from forcectl.constraints.compiled import CompiledRows, Param
 from forcectl.spec.base import Positive
 
 
@@ -40,11 +40,19 @@ class PathTrackingSpec(ConstraintSpec):
 
 
 class _Tracking(CompiledRows):
-    """``√Qv ẋ[k+1] = √Qv ẋ_ref`` and ``√Qp x[k+1] = √Qp x_ref`` with x[k+1] from (4.34–4.35)."""
+    """``√Qv ẋ[k+1] = √Qv ẋ_ref`` and ``√Qp x[k+1] = √Qp x_ref`` with x[k+1] from (4.34–4.35).
+
+    The row weights ``wp = √Qp``, ``wv = √Qv`` live in a ``TrackingParams`` that the rows'
+    kernel reads every cycle (``compiled.Param``)."""
+
+    params: TrackingParams
+    wp = Param(positive=True)
+    wv = Param(positive=True)
 
     def __init__(self, qp: float, qv: float) -> None:
         if not (qp > 0 and qv > 0):
             raise ValueError(f"{type(self).__name__}: qp and qv must be positive, got {qp}, {qv}")
+        self.params = TrackingParams()
         self.wp = float(np.sqrt(qp))
         self.wv = float(np.sqrt(qv))
 
@@ -63,7 +71,7 @@ class PathTracking(_Tracking):
 
     def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
         require_path(ctx, self.name)
-        program.add_path_tracking(row, self.wp, self.wv)  # on s̈ of the first path
+        program.add_path_tracking(row, self.params)  # on s̈ of the first path
 
 
 @register
@@ -80,4 +88,4 @@ class JointReference(_Tracking):
     def add_to(self, program: RowProgram, row: int, ctx: CycleContext) -> None:
         if ctx.joint_target is None:
             raise ContextError("joint_reference needs a joint move")
-        program.add_joint_tracking(row, ctx.n_joints, self.wp, self.wv)
+        program.add_joint_tracking(row, ctx.n_joints, self.params)

@@ -68,7 +68,7 @@ def test_tool_state_reads_any_layout_of_the_jacobian() -> None:
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 3)), 0.01, np.empty(3)),
         lambda: _kernels.friction_torque(np.zeros(3), np.zeros((3, 4)), 0.0, np.empty(3)),
         lambda: _kernels.external_wrench(np.zeros((6, 7)), np.zeros(6), 0.01, np.empty(6)),
-        lambda: _kernels.RowProgram().add_clik(0, np.array([0, 6]), 1.0, 1.0, 0.0),
+        lambda: _kernels.RowProgram().add_clik(0, np.array([0, 6]), _kernels.ClikParams()),
         lambda: _kernels.normal_kinematics(
             np.zeros(3),
             np.zeros(3),
@@ -101,7 +101,9 @@ def _joints(program: _kernels.RowProgram, n: int = 3) -> None:
 
 def test_a_program_refuses_to_run_without_its_inputs_or_outside_its_block() -> None:
     program = _kernels.RowProgram()
-    program.add_path_limits(0, 0.1, 0.5)
+    limits = _kernels.PathLimitsParams()
+    limits.sd_max, limits.sdd_max = 0.1, 0.5
+    program.add_path_limits(0, limits)
     A, lo, hi = np.zeros((1, 4)), np.empty(1), np.empty(1)
     with pytest.raises(ValueError, match="needs the joints"):
         program.run(A, lo, hi)
