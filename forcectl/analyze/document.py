@@ -7,7 +7,6 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.analysis.force_loop import Tuning
 from forcectl.analyze import figures
 from forcectl.analyze.workflow import (
     RAMP_RATE,
@@ -19,6 +18,7 @@ from forcectl.analyze.workflow import (
     state_text,
 )
 from forcectl.report.document import Document
+from forcectl.stability.force_loop import Tuning
 
 HEADER = ["loop", "G", "R", "poles", "state", "F bandwidth", "F(1)", "ramp error [N per mm/s]"]
 THESIS_G, THESIS_R, THESIS_K_AMB = 25.0, 1.0, 1000.0

@@ -1,6 +1,6 @@
 """The stability figures in the style of Fig. 4.2–4.6, and the responses of one loop.
 
-All from (4.27–4.30) with δ2 = Ts (``forcectl.analysis.force_loop``).
+All from (4.27–4.30) with δ2 = Ts (``forcectl.stability.force_loop``).
 """
 
 from __future__ import annotations
@@ -10,7 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from forcectl.analysis.force_loop import (
+from forcectl.report.plotting import pyplot, save_figure
+from forcectl.stability.force_loop import (
     LoopAnalysis,
     bandwidth,
     frequency_response,
@@ -18,8 +19,7 @@ from forcectl.analysis.force_loop import (
     s_polynomials,
     stability_bound,
 )
-from forcectl.analysis.stability import force_loop_poles
-from forcectl.report.plotting import pyplot, save_figure
+from forcectl.stability.poles import force_loop_poles
 
 
 def _unit_circle(ax: Any) -> None:

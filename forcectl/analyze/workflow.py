@@ -2,7 +2,7 @@
 
 A loop comes from ``G`` and ``R`` given directly, or from every force constraint of a task
 (δ1, δ2, K of the constraint, Ts of the task, K_amb of the scene). Each is analysed by
-``forcectl.analysis.force_loop`` (4.27–4.30), and a tuning is recommended for a contact
+``forcectl.stability.force_loop`` (4.27–4.30), and a tuning is recommended for a contact
 stiffness known only to lie in a range (default ×0.5 to ×2 of the declared K_amb).
 """
 
@@ -12,10 +12,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from forcectl.analysis.force_loop import LoopAnalysis, Tuning, recommend, well_behaved
-from forcectl.analysis.stability import loop_poles
 from forcectl.constraints.force import ForceRow
 from forcectl.errors import ForcectlError
+from forcectl.stability.force_loop import LoopAnalysis, Tuning, recommend, well_behaved
+from forcectl.stability.poles import loop_poles
 from forcectl.stack import CompiledTask
 
 DEFAULT_RANGE = (0.5, 2.0)

@@ -8,8 +8,6 @@ import math
 
 import numpy as np
 
-from forcectl.analysis.force_loop import LoopAnalysis, f_polynomials, frequency_response
-from forcectl.analysis.stability import force_loop_poles
 from forcectl.estimation.conditioning import weighted_deadzone
 from forcectl.recording.reader import RunLog
 from forcectl.reproduce import thesis
@@ -22,6 +20,8 @@ from forcectl.reproduce.evidence import (
     settle_time,
     wipe_force,
 )
+from forcectl.stability.force_loop import LoopAnalysis, f_polynomials, frequency_response
+from forcectl.stability.poles import force_loop_poles
 
 WAVY = {"amplitude": 0.005, "k": 2}
 """The waviness of (5.24–5.25)."""

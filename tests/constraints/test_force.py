@@ -211,7 +211,7 @@ def test_closed_loop_g_below_one_diverges() -> None:
 @pytest.mark.parametrize(("delta1", "delta2"), [(0.03, 0.008), (0.3, 0.02), (0.05, 0.004)])
 def test_closed_loop_decay_matches_the_poles_for_any_delta2(delta1: float, delta2: float) -> None:
     """``loop_poles`` (4.24–4.25 with δ2 kept) predicts the simulated error decay."""
-    from forcectl.analysis.stability import loop_poles
+    from forcectl.stability.poles import loop_poles
 
     radius = float(np.max(np.abs(loop_poles(TS, delta1, delta2, 1000.0, 1000.0))))
     errors, _ = simulate_force_loop(delta1 / TS, 1.0, 4000, delta2=delta2)

@@ -97,7 +97,7 @@ def test_estimated_stiffness_is_independent_of_the_true_one(tmp_path):
     """K in the force row (4.18–4.19) is an estimate: with K = 0.5 K_amb the loop is still
     stable by (4.27) (G = 7.5, R = 0.5) and its static gain is one (4.29), so the wipe still
     settles on 3 N of *true* force — at a different speed than with K = K_amb."""
-    from forcectl.analysis.stability import is_asymptotically_stable
+    from forcectl.stability.poles import is_asymptotically_stable
 
     assert is_asymptotically_stable(0.03 / 0.004, 0.5)
     runs = {}

@@ -48,8 +48,8 @@ import numpy as np
 import pytest
 import yaml
 
-from forcectl.analysis.force_loop import LoopAnalysis
 from forcectl.api import load, run
+from forcectl.stability.force_loop import LoopAnalysis
 from tests.clirun import forcectl
 from tests.locations import TASKS
 

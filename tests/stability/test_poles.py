@@ -22,7 +22,7 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from forcectl.analysis.stability import (
+from forcectl.stability.poles import (
     closed_loop_matrix,
     force_loop_poles,
     is_asymptotically_stable,

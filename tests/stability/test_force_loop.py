@@ -1,11 +1,11 @@
-"""F (4.29), S (4.30), the bandwidth and the tuning of ``forcectl.analysis.force_loop``.
+"""F (4.29), S (4.30), the bandwidth and the tuning of ``forcectl.stability.force_loop``.
 
 Every expected value comes from outside the module under test: the polynomials the thesis
 prints (seed, chapter 4, §4.1.3, typed in again here), a derivation by hand in the test's
 docstring, or a step-by-step simulation of the loop from the thesis' equations. The
 simulation here moves a tool position ε rather than the force (``simulated_contact``), so
 that a displacement of the surface can enter the contact; its poles are those of
-``tests/analysis/test_stability.py``'s force-state simulation (4.24)+(4.25).
+``tests/stability/test_poles.py``'s force-state simulation (4.24)+(4.25).
 
 Conventions found by the simulation (``test_surface_step_is_rejected_and_ramp_leaves_...``):
 the contact is f = K_amb (ε + d), ε the tool's position along the surface normal (into the
@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from forcectl.analysis.force_loop import (
+from forcectl.stability.force_loop import (
     LoopAnalysis,
     bandwidth,
     r_complex_bounds,
@@ -32,7 +32,7 @@ from forcectl.analysis.force_loop import (
     stability_bound,
     step_is_monotone,
 )
-from tests.analysis.test_stability import simulated_poles
+from tests.stability.test_poles import simulated_poles
 
 TS = 0.004
 """Cycle time [s], the thesis' (δ2 = Ts throughout, as in 4.26–4.30)."""

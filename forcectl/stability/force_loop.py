@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcectl.analysis.stability import force_loop_poles
+from forcectl.stability.poles import force_loop_poles
 from forcectl.types import Vector
 
 MONOTONE_TOL = 1e-9
