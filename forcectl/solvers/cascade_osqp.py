@@ -34,9 +34,13 @@ Numerics (documented, not hidden):
 Status: ``OPTIMAL`` when every QP reached ``solved`` (strict to the accuracy above). A QP
 that stopped at ``solved inaccurate``, or at the iteration limit with a primal residual
 below ``1e3·eps_abs``, gives ``HIERARCHY_NOT_HONOURED`` (the frozen values may be off by
-more than the tolerance) and is counted in ``stats.inaccurate_qps``; any other outcome is
-a failure. On hard random stacks ADMM does hit the
-iteration limit now and then (about 3 in 40 of the test generators' problems).
+more than the tolerance) and is counted; any other outcome is a failure. On hard random
+stacks ADMM does hit the iteration limit now and then (about 3 in 40 of the test
+generators' problems).
+
+Statistics: ``stats.qp_solves``, the OSQP QPs solved; ``stats.extras``:
+
+* ``inaccurate_qps``: those that stopped ``solved inaccurate`` or at the iteration limit.
 """
 
 from __future__ import annotations
@@ -173,7 +177,7 @@ class CascadeOSQP:
             SolveStatus.OPTIMAL if exact else SolveStatus.HIERARCHY_NOT_HONOURED,
             problem.residuals(x),
             time.perf_counter() - start,
-            SolveStats(qp_solves=tally.qps, inaccurate_qps=tally.inaccurate),
+            SolveStats(tally.qps, {"inaccurate_qps": tally.inaccurate}),
         )
 
     def _level(self, level: Level, above: _Rows, x0: Vector, tally: _Tally) -> Vector:

@@ -13,6 +13,11 @@ Warm start: one instance remembers each level's final working set and tries it f
 the next problem of the same shape (every cycle of a run), keeping it only if it passes
 the optimality conditions. The point is computed from the final working set alone, so a
 warm start changes the time, never the answer.
+
+Statistics (``stats.extras``; no QP package, so ``qp_solves`` is not counted):
+
+* ``levels_solved``: levels (the least-norm step counted as one) not already met at the
+  point from the levels above, so solved by the active-set method.
 """
 
 from __future__ import annotations
@@ -28,9 +33,9 @@ from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStats, 
 
 @functools.lru_cache(maxsize=64)
 def _stats(levels_solved: int) -> SolveStats:
-    """The solve's stats, one (immutable) object per count: a new ``SolveStats`` of ten
-    fields costs 2.5 µs, a tenth of this backend's overhead per solve."""
-    return SolveStats(levels_solved=levels_solved)
+    """The solve's stats, one (immutable) object per count, made once: building one is a
+    noticeable share of this backend's overhead per solve."""
+    return SolveStats(extras={"levels_solved": levels_solved})
 
 
 class StrictHQP:

@@ -25,7 +25,13 @@ the degenerate case above). When a level had to be relaxed (the normal case for
 conflicting levels; DAQP's exit flag 2, "soft optimal", which it also reports for slacks
 of 1e-11) the status is ``HIERARCHY_NOT_HONOURED``: the compromise is DAQP's, with rows
 normalised, and cannot be guaranteed to be the strict one of ``hqp-proxsuite``. Negative
-exit flags are failures. The exit flag and DAQP's iteration count are in ``stats``.
+exit flags are failures.
+
+Statistics (``stats.extras``, when DAQP was called: a problem whose rows are all zero is
+answered without it, with none):
+
+* ``exit_flag``: DAQP's exit flag;
+* ``iterations``: DAQP's iterations.
 """
 
 from __future__ import annotations
@@ -93,7 +99,9 @@ class DaqpHQP:
             primal_start=warm_start,
         )
         x = np.asarray(x, dtype=float)
-        stats = SolveStats(exit_flag=int(exitflag), iterations=int(info.get("iterations", 0)))
+        stats = SolveStats(
+            extras={"exit_flag": int(exitflag), "iterations": int(info.get("iterations", 0))}
+        )
         if exitflag < 1 or not np.isfinite(x).all():
             return Solution.failed(problem, time.perf_counter() - start, stats)
         # every (normalised) row met: the hierarchy holds trivially; otherwise levels were

@@ -24,8 +24,8 @@ How (cost does not grow like a full re-solve per level, unlike the cascade 3.11â
    bounded; its answer is then *polished* (``forcectl.solvers.polish``: a primal
    active-set method on the undamped QP, accepted only if it passes the optimality
    conditions), so neither the damping nor ProxSuite's tolerances bias the slack. If no
-   polish verifies, ProxSuite's own answer is used and counted in
-   ``stats.unverified_qps``. Rows with non-zero slack and equality rows are then
+   polish verifies, ProxSuite's own answer is used, counted, and the solution says so
+   (``caveat``). Rows with non-zero slack and equality rows are then
    frozen at their optimal values (3.14); inequality rows with zero slack are kept as
    inequalities for the levels below (3.15). The slack is unique, so this describes
    exactly the level's optimal set.
@@ -33,6 +33,11 @@ How (cost does not grow like a full re-solve per level, unlike the cascade 3.11â
    inequality would break).
 
 Rank decisions use ``forcectl.solvers.linalg.RANK_RTOL``.
+
+Statistics: ``stats.qp_solves``, the ProxSuite QPs solved; ``stats.extras``:
+
+* ``unverified_qps``: those whose answer no polish verified, used within ProxSuite's
+  tolerances (when there is one, ``Solution.caveat`` says so).
 """
 
 from __future__ import annotations
@@ -54,6 +59,9 @@ from forcectl.solvers.problem import (
     SolveStatus,
     Vector,
 )
+
+_UNVERIFIED = "answer not verified optimal (used within ProxSuite's tolerances)"
+"""``Solution.caveat`` of a solve with an unverified QP."""
 
 _DAMPING = 1e-8
 _SLACK_TOL = 1e-6
@@ -137,7 +145,8 @@ class ProxsuiteHQP:
             status=SolveStatus.OPTIMAL,
             residuals=problem.residuals(x),
             solve_time=time.perf_counter() - start,
-            stats=SolveStats(qp_solves=tally.qps, unverified_qps=tally.unverified),
+            stats=SolveStats(tally.qps, {"unverified_qps": tally.unverified}),
+            caveat=_UNVERIFIED if tally.unverified else None,
         )
 
     def _failed(self, problem: HierarchicalProblem, start: float, tally: _Tally) -> Solution:

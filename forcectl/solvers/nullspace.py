@@ -22,10 +22,15 @@ Limits (what the status reports):
   not necessarily optimal: the status is ``HIERARCHY_NOT_HONOURED``.
 * If violations remain after ``max_saturations`` the status is the same. Inequality rows
   broken at the answer (of any level, including rows a level simply cannot meet) are
-  counted in ``stats.violated_rows``, the saturations in ``stats.saturations``.
+  counted, and so are the saturations (``stats.extras``, below).
 * With no saturation and every inequality met at the answer, the answer is exactly the
   strict optimum (the equality-only optimum is feasible, hence optimal), and the status
   is ``OPTIMAL``.
+
+Statistics (``stats.extras``; no QP is solved):
+
+* ``saturations``: inequality rows pinned at a bound;
+* ``violated_rows``: inequality rows broken at the answer.
 """
 
 from __future__ import annotations
@@ -103,7 +108,7 @@ class NullSpaceProjection:
             SolveStatus.OPTIMAL if exact else SolveStatus.HIERARCHY_NOT_HONOURED,
             problem.residuals(x),
             time.perf_counter() - start,
-            SolveStats(saturations=saturations, violated_rows=violated),
+            SolveStats(extras={"saturations": saturations, "violated_rows": violated}),
         )
 
 

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import enum
 import functools
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
 
-from forcectl.solvers._lexqp import rows_usual
 from forcectl.types import Matrix, Vector
 
 __all__ = [
@@ -73,11 +74,20 @@ def _check_rows(name: str, A: Matrix, lower: Vector, upper: Vector) -> None:
         )
 
 
-def _usual(A: Matrix, lower: Vector, upper: Vector) -> bool:
-    """The cheap test that passes every valid level, in compiled code (1 µs; six numpy
-    reductions took 7): matching shapes, ``lower <= upper`` (false for NaN and for an
-    empty band), no ``+inf`` lower or ``-inf`` upper, A finite."""
-    return A.ndim == 2 and bool(rows_usual(A, lower, upper))
+_MAX = float(np.finfo(np.float64).max)
+
+
+def _rows_valid(A: Matrix, lower: Vector, upper: Vector) -> bool:
+    """The cheap test that passes every valid level (the caller names what is wrong when it
+    fails): matching shapes, ``max(lower, -MAX) <= min(upper, MAX)`` row by row (false for
+    NaN, for an empty band, for a ``+inf`` lower and for a ``-inf`` upper), A finite.
+    Comparisons only, so that bad input raises no floating-point warning."""
+    rows = A.shape[0]
+    if A.ndim != 2 or lower.shape[0] != rows or upper.shape[0] != rows:
+        return False
+    # count_nonzero: the cheapest numpy reduction of a boolean array
+    banded = np.maximum(lower, -_MAX) <= np.minimum(upper, _MAX)
+    return np.count_nonzero(banded) == rows and np.count_nonzero(np.isfinite(A)) == A.size
 
 
 def _need_levels(levels: Sequence[object]) -> None:
@@ -106,54 +116,129 @@ def _as_vector(a: object) -> Vector:
     return np.asarray(a, dtype=float).reshape(-1)
 
 
-@dataclass(frozen=True)
+Stacked = tuple[Matrix, Vector, Vector, NDArray[np.intp]]
+"""Every level's rows in one block: ``(A, lower, upper, level index of each row)``."""
+
+
 class Level:
     """One priority level: rows ``lower <= A x <= upper``.
 
     ``lower == upper`` marks an equality row, ``±inf`` a one-sided row. Rows are not
-    normalised: scaling a row by ``sqrt(Q)`` weights it inside its level (7.14).
+    normalised: scaling a row by ``sqrt(Q)`` weights it inside its level (7.14). Checked
+    when built (``InvalidLevel``); read-only.
     """
 
-    A: Matrix
-    lower: Vector
-    upper: Vector
-    name: str = ""
+    __slots__ = ("_A", "_eq", "_lower", "_name", "_upper")
 
-    def __post_init__(self) -> None:
-        A = _as_matrix(self.A)
-        lower = _as_vector(self.lower)
-        upper = _as_vector(self.upper)
-        if not _usual(A, lower, upper):
-            _check_rows(self.name, A, lower, upper)
-        object.__setattr__(self, "A", A)
-        object.__setattr__(self, "lower", lower)
-        object.__setattr__(self, "upper", upper)
-        object.__setattr__(self, "_eq", lower == upper)
+    def __init__(self, A: Matrix, lower: Vector, upper: Vector, name: str = "") -> None:
+        A = _as_matrix(A)
+        lower = _as_vector(lower)
+        upper = _as_vector(upper)
+        if not _rows_valid(A, lower, upper):
+            _check_rows(name, A, lower, upper)
+        self._A, self._lower, self._upper, self._name = A, lower, upper, name
+        self._eq = lower == upper
+
+    @property
+    def A(self) -> Matrix:
+        return self._A
+
+    @property
+    def lower(self) -> Vector:
+        return self._lower
+
+    @property
+    def upper(self) -> Vector:
+        return self._upper
+
+    @property
+    def name(self) -> str:
+        return self._name
 
     @property
     def n_rows(self) -> int:
-        return int(self.A.shape[0])
+        return int(self._A.shape[0])
 
     @property
     def is_equality(self) -> NDArray[np.bool_]:
         """Rows with ``lower == upper``."""
-        eq: NDArray[np.bool_] = self._eq  # type: ignore[attr-defined]
-        return eq
+        return self._eq
 
     def violation(self, x: Vector) -> Vector:
         """Per-row violation of ``lower <= A x <= upper`` in row units (0 inside the band)."""
-        y = self.A @ x
-        return np.maximum(self.lower - y, 0.0) + np.maximum(y - self.upper, 0.0)
+        y = self._A @ x
+        return np.maximum(self._lower - y, 0.0) + np.maximum(y - self._upper, 0.0)
+
+    def __repr__(self) -> str:
+        return f"Level({self._name!r}, {self.n_rows} rows x {self._A.shape[1]})"
 
 
-@dataclass(frozen=True)
+class _BlockLevel(Level):
+    """A level of a block that ``from_stacked`` checked as one: views of the block's rows,
+    not checked again."""
+
+    __slots__ = ()
+
+    def __init__(
+        self, A: Matrix, lower: Vector, upper: Vector, name: str, eq: NDArray[np.bool_]
+    ) -> None:
+        self._A, self._lower, self._upper, self._name, self._eq = A, lower, upper, name, eq
+
+
+class _BlockLevels(Sequence[Level]):
+    """The levels of one checked block, level ``i`` rows ``ends[i-1]:ends[i]``: made when
+    first read, so that a backend that takes the block (``hqp``, every cycle of a run)
+    never pays for them."""
+
+    __slots__ = ("_made", "ends", "names", "stacked")
+
+    def __init__(self, stacked: Stacked, ends: list[int], names: tuple[str, ...]) -> None:
+        self.stacked, self.ends, self.names = stacked, ends, names
+        self._made: tuple[Level, ...] | None = None
+
+    def _levels(self) -> tuple[Level, ...]:
+        if self._made is None:
+            A, lower, upper, _ = self.stacked
+            eq = lower == upper
+            bounds = [0, *self.ends]
+            self._made = tuple(
+                _BlockLevel(A[a:b], lower[a:b], upper[a:b], name, eq[a:b])
+                for name, a, b in zip(self.names, bounds[:-1], bounds[1:], strict=True)
+            )
+        return self._made
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    @overload
+    def __getitem__(self, index: int) -> Level: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> tuple[Level, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> Level | tuple[Level, ...]:
+        return self._levels()[index]
+
+    def __iter__(self) -> Iterator[Level]:
+        return iter(self._levels())
+
+
 class HierarchicalProblem:
-    """An ordered stack of levels over one decision vector; level 0 has the highest priority."""
+    """An ordered stack of levels over one decision vector; level 0 has the highest priority.
 
-    levels: Sequence[Level]
+    Read-only: what is derived from it (``stacked()``, ``level_ends``) is computed once.
+    """
 
-    def __post_init__(self) -> None:
-        levels = tuple(self.levels)
+    __slots__ = ("_ends", "_levels", "_stacked")
+
+    def __init__(self, levels: Sequence[Level]) -> None:
+        self._stacked: Stacked | None
+        self._ends: list[int] | None
+        if isinstance(levels, _BlockLevels):  # from_stacked: checked there, as one block
+            self._levels: Sequence[Level] = levels
+            self._stacked, self._ends = levels.stacked, levels.ends
+            return
+        levels = tuple(levels)
         _need_levels(levels)
         n = levels[0].A.shape[1]
         for level in levels:
@@ -162,7 +247,7 @@ class HierarchicalProblem:
                     f"level {level.name!r} has {level.A.shape[1]} columns, but the first "
                     f"level has {n}: every level is over the same decision vector"
                 )
-        object.__setattr__(self, "levels", levels)
+        self._levels, self._stacked, self._ends = levels, None, None
 
     @classmethod
     def from_stacked(
@@ -177,7 +262,8 @@ class HierarchicalProblem:
 
         What a controller builds every cycle: one check of the whole block instead of one
         per level (a bad row still raises ``InvalidLevel`` naming its level and row), the
-        levels are views of the block, and ``stacked()`` is the block itself.
+        levels are views of the block made when first read, and ``stacked()`` is the block
+        itself.
         """
         A = _as_matrix(A)
         lower, upper = _as_vector(lower), _as_vector(upper)
@@ -187,75 +273,52 @@ class HierarchicalProblem:
                 f"from_stacked: {len(ends)} level ends (the last {bounds[-1]}) and "
                 f"{len(names)} names for {A.shape[0]} rows"
             )
-        if not _usual(A, lower, upper):
+        if not _rows_valid(A, lower, upper):
             for name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
                 _check_rows(name, A[a:b], lower[a:b], upper[a:b])
         _need_levels(names)
-        problem = object.__new__(cls)
-        # ``levels`` is made from the block when first read (``__getattr__``): a backend
-        # that takes the block (``hqp``, every cycle of a run) never needs them
-        problem.__dict__.update(
-            _stacked=(A, lower, upper, _row_levels(tuple(ends))),
-            _ends=list(ends),
-            _names=tuple(names),
-        )
-        return problem
+        stacked = (A, lower, upper, _row_levels(tuple(ends)))
+        return cls(_BlockLevels(stacked, list(ends), tuple(names)))
 
-    def __getattr__(self, name: str) -> object:
-        """``levels`` of a problem made by ``from_stacked``: views of its block (checked
-        there as one block), so every level has A's columns."""
-        names = self.__dict__.get("_names")
-        if name != "levels" or names is None:
-            raise AttributeError(name)
-        A, lower, upper, _ = self.__dict__["_stacked"]
-        eq = lower == upper
-        bounds = [0, *self.__dict__["_ends"]]
-        levels = []
-        for level_name, a, b in zip(names, bounds[:-1], bounds[1:], strict=True):
-            level = object.__new__(Level)
-            level.__dict__.update(
-                A=A[a:b], lower=lower[a:b], upper=upper[a:b], name=level_name, _eq=eq[a:b]
-            )
-            levels.append(level)
-        self.__dict__["levels"] = tuple(levels)
-        return self.__dict__["levels"]
+    @property
+    def levels(self) -> Sequence[Level]:
+        return self._levels
 
     @property
     def n_variables(self) -> int:
-        stacked = self.__dict__.get("_stacked")
-        A = stacked[0] if stacked is not None else self.levels[0].A
+        A = self._stacked[0] if self._stacked is not None else self._levels[0].A
         return int(A.shape[1])
 
     @property
     def level_ends(self) -> list[int]:
         """One past each level's last row in ``stacked()`` (computed once)."""
-        ends = self.__dict__.get("_ends")
-        if ends is None:
-            ends = np.cumsum([level.n_rows for level in self.levels]).tolist()
-            object.__setattr__(self, "_ends", ends)
-        return list(ends)
+        if self._ends is None:
+            self._ends = np.cumsum([level.n_rows for level in self._levels]).tolist()
+        return list(self._ends)
 
-    def stacked(self) -> tuple[Matrix, Vector, Vector, NDArray[np.intp]]:
+    def stacked(self) -> Stacked:
         """Every level's rows in one block: ``(A, lower, upper, level index of each row)``.
 
-        Computed once per problem (the problem is immutable).
+        Computed once per problem.
         """
-        cached = self.__dict__.get("_stacked")
-        if cached is None:
-            A = np.vstack([level.A for level in self.levels])
-            lower = np.concatenate([level.lower for level in self.levels])
-            upper = np.concatenate([level.upper for level in self.levels])
-            index = np.repeat(np.arange(len(self.levels)), [lv.n_rows for lv in self.levels])
-            cached = (A, lower, upper, index)
-            object.__setattr__(self, "_stacked", cached)
-        return cached
+        if self._stacked is None:
+            levels = self._levels
+            A = np.vstack([level.A for level in levels])
+            lower = np.concatenate([level.lower for level in levels])
+            upper = np.concatenate([level.upper for level in levels])
+            index = np.repeat(np.arange(len(levels)), [lv.n_rows for lv in levels])
+            self._stacked = (A, lower, upper, index)
+        return self._stacked
 
     def residuals(self, x: Vector) -> Vector:
         """Norm of each level's violation at ``x``, in row units."""
         A, lower, upper, index = self.stacked()
         y = A @ x
         v = np.maximum(lower - y, 0.0) + np.maximum(y - upper, 0.0)
-        return np.sqrt(np.bincount(index, weights=v * v, minlength=len(self.levels)))
+        return np.sqrt(np.bincount(index, weights=v * v, minlength=len(self._levels)))
+
+    def __repr__(self) -> str:
+        return f"HierarchicalProblem({list(self._levels)!r})"
 
 
 class SolveStatus(enum.Enum):
@@ -269,34 +332,34 @@ class SolveStatus(enum.Enum):
     """Numerical failure; ``x`` is not to be used."""
 
 
+Extra = int | float | bool
+"""The type of a backend's own statistic (``SolveStats.extras``)."""
+
+_NO_EXTRAS: Mapping[str, Extra] = MappingProxyType({})
+
+
 @dataclass(frozen=True)
 class SolveStats:
-    """What a backend reports about one solve besides its answer.
-
-    Each backend fills the fields that apply to it; the others keep their defaults (zero,
-    ``None``, ``False``), so a field reads the same whichever backend solved.
-    """
+    """What a backend reports about one solve besides its answer: what every backend can
+    count, and its own figures by name (``extras``; each backend's docstring lists its
+    own), so that no reader needs to know which backend solved."""
 
     qp_solves: int = 0
-    """QPs solved (``hqp-proxsuite``, ``cascade-osqp``); on failure, those that succeeded."""
-    unverified_qps: int = 0
-    """``hqp-proxsuite``: QPs whose answer no polish verified, used within ProxSuite's
-    tolerances."""
-    inaccurate_qps: int = 0
-    """``cascade-osqp``: QPs that stopped ``solved inaccurate`` or at the iteration limit."""
-    saturations: int = 0
-    """``nullspace``: inequality rows pinned at a bound."""
-    violated_rows: int = 0
-    """``nullspace``: inequality rows broken at the answer."""
-    first_level_relaxed: bool = False
-    """``weighted``: the hard first level could not be met and was solved as a soft one."""
-    exit_flag: int | None = None
-    """``hqp-daqp``: DAQP's exit flag (``None`` when DAQP was not called)."""
-    iterations: int = 0
-    """``hqp-daqp``: DAQP's iterations."""
-    levels_solved: int = 0
-    """``hqp``: levels (the least-norm step counted as one) not already met at the point
-    from the levels above, so solved by the active-set method."""
+    """QPs solved (0 for a backend that solves none); on failure, those that succeeded."""
+    extras: Mapping[str, Extra] = field(default_factory=lambda: _NO_EXTRAS)
+    """The backend's own statistics by name (read-only)."""
+
+    def __post_init__(self) -> None:
+        if type(self.extras) is not MappingProxyType:  # a copy the caller cannot change
+            object.__setattr__(self, "extras", MappingProxyType(dict(self.extras)))
+
+    @property
+    def unverified_qps(self) -> int:
+        """``extras["unverified_qps"]`` (``hqp-proxsuite``), 0 elsewhere.
+
+        To be removed: it stays only until the run loop logs ``Solution.caveat`` instead.
+        """
+        return int(self.extras.get("unverified_qps", 0))
 
 
 class QPFailure(Exception):
@@ -318,6 +381,11 @@ class Solution:
     solve_time: float
     """Wall time of the solve [s]."""
     stats: SolveStats = SolveStats()
+    caveat: str | None = None
+    """Set by a backend whose answer is usable but not verified: a short phrase saying so
+    (e.g. ``hqp-proxsuite``: "answer not verified optimal (used within ProxSuite's
+    tolerances)"), for the run to report once; ``None`` for an answer the backend stands by,
+    and for a failure (its status says so)."""
 
     @property
     def ok(self) -> bool:

@@ -22,7 +22,7 @@ construction (with one level too: the damping biases its slack); ``compare`` sho
 it costs (force error, path error) against the strict
 backends. If the hard level cannot be met (the QP is infeasible, or it does not converge
 and the hard level alone has a non-zero least slack), it is solved as a soft level instead
-and ``stats.first_level_relaxed`` is true; a QP that does not converge otherwise is a
+(``first_level_relaxed``, below); a QP that does not converge otherwise is a
 failure, not a relaxation.
 
 Solved by ProxSuite's dense QP (the product's QP engine), with its slack variables. The
@@ -32,6 +32,11 @@ weights span ``ratio^(p-1)``, and the QP's conditioning with them: on random sta
 default ratio, 100, puts the shipped stacks (up to five soft levels) at a span of 1e8: they
 run to the end with it, while at a ratio of 10 the joint-velocity level holds the path
 back enough that the approach does not reach the surface in time.
+
+Statistics (``stats.extras``; ``qp_solves`` is not counted):
+
+* ``first_level_relaxed``: the hard first level could not be met and was solved as a soft
+  one.
 """
 
 from __future__ import annotations
@@ -96,7 +101,7 @@ class WeightedQP:
         if outcome == _INFEASIBLE:  # the top level cannot be met: solve it as a soft one
             relaxed = True
             outcome, x = self._qp(problem, False)
-        stats = SolveStats(first_level_relaxed=relaxed)
+        stats = SolveStats(extras={"first_level_relaxed": relaxed})
         if outcome != _SOLVED:
             return Solution.failed(problem, time.perf_counter() - start, stats)
         # the damping biases even a single level's slack: never claimed exact, except when

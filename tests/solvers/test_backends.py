@@ -478,7 +478,8 @@ def test_nullspace_status_says_when_the_answer_is_exact(family):
 
     def check(seed: int) -> None:
         problem, sol = make(family, seed), solved("nullspace", family, seed)
-        saturations, violated = sol.stats.saturations, sol.stats.violated_rows
+        saturations = sol.stats.extras["saturations"]
+        violated = sol.stats.extras["violated_rows"]
         # its tolerance is 1e-8 (1 + |a x|): bracket the count between a looser and a tighter one
         assert _violated_inequality_rows(problem, sol.x, 1e-6) <= violated
         assert violated <= _violated_inequality_rows(problem, sol.x, 1e-10)
@@ -507,7 +508,7 @@ def test_nullspace_saturation_misses_the_strict_optimum():
     np.testing.assert_allclose(ref.x, [2.0, 3.0], atol=1e-6)
     sol = get_solver("nullspace").solve(p)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.stats.saturations == 2
+    assert sol.stats.extras["saturations"] == 2
     np.testing.assert_allclose(sol.x, [2.0, 2.0], atol=1e-9)
     excess = p.residuals(sol.x) - ref.residuals
     assert excess[0] == pytest.approx(0.0, abs=1e-8)
@@ -523,7 +524,7 @@ def test_nullspace_single_saturated_joint_limit_is_the_strict_answer():
     sol = get_solver("nullspace").solve(p)
     np.testing.assert_allclose(sol.x, [1.0, 0.5], atol=1e-12)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.stats == SolveStats(saturations=1, violated_rows=0)
+    assert sol.stats == SolveStats(extras={"saturations": 1, "violated_rows": 0})
 
 
 def test_nullspace_inactive_inequalities_give_an_optimal_answer():
@@ -708,9 +709,9 @@ def test_weighted_two_soft_levels_1d(ratio):
 def test_weighted_objective_is_the_documented_one(hard_first):
     """The answer minimises (3.16) with the documented weights: its objective is the closed
     form's. Level 0 hard when ``hard_first`` and it can be met (and then it holds); if it
-    cannot, ``stats.first_level_relaxed`` is set and every level is soft. Ratio 10 keeps
-    every stack's span within ``WEIGHTED_SPAN_LIMIT`` (the default ratio: the top-level
-    test above)."""
+    cannot, ``first_level_relaxed`` is set (``stats.extras``) and every level is soft. Ratio
+    10 keeps every stack's span within ``WEIGHTED_SPAN_LIMIT`` (the default ratio: the
+    top-level test above)."""
     ratio = 10.0
     seen = {"hard": 0, "relaxed": 0}
 
@@ -726,13 +727,13 @@ def test_weighted_objective_is_the_documented_one(hard_first):
         hard = applies and holds_level_0_hard(problem)
         if hard:
             seen["hard"] += 1
-            assert not sol.stats.first_level_relaxed
+            assert not sol.stats.extras["first_level_relaxed"]
             assert problem.residuals(sol.x)[top_index(problem)] <= 1e-8 * (
                 1 + np.abs(top.lower).max()
             )
         elif applies:
             seen["relaxed"] += 1
-            assert sol.stats.first_level_relaxed
+            assert sol.stats.extras["first_level_relaxed"]
         weights = soft_weights(problem, ratio, hard)
         optimum = weighted_optimum(problem, weights, top if hard else None)
         f_star = weighted_objective(problem, optimum, weights)
@@ -749,7 +750,7 @@ def test_weighted_hard_first_holds_the_limits():
     p = HierarchicalProblem([L([[1]], [-INF], [1]), L([[1]], [3], [3])])
     hard = get_solver("weighted", hard_first=True).solve(p)
     soft = get_solver("weighted", hard_first=False).solve(p)
-    assert not hard.stats.first_level_relaxed
+    assert not hard.stats.extras["first_level_relaxed"]
     assert hard.x[0] == pytest.approx(1.0, abs=1e-8)
     assert soft.x[0] > 1.0 + 1e-4
 
@@ -762,7 +763,7 @@ def test_weighted_hard_first_holds_robot_limits():
     def check(seed: int) -> None:
         problem = make("robot_like", seed)
         sol = get_solver("weighted", ratio=10.0).solve(problem)
-        assert not sol.stats.first_level_relaxed, "relaxed a level 0 that can be met"
+        assert not sol.stats.extras["first_level_relaxed"], "relaxed a level 0 that can be met"
         assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
         assert problem.residuals(sol.x)[0] <= 1e-8
 
@@ -775,7 +776,7 @@ def test_weighted_relaxes_only_a_level_0_that_cannot_be_met():
     problem = make("robot_like", 0)
     assert problem.residuals(np.zeros(problem.n_variables))[0] == 0.0
     sol = get_solver("weighted").solve(problem)
-    assert not sol.stats.first_level_relaxed
+    assert not sol.stats.extras["first_level_relaxed"]
 
 
 @pytest.mark.parametrize("ratio", [1e2, 1e3, 1e5])
@@ -786,7 +787,7 @@ def test_weighted_hard_first_relaxes_an_infeasible_top_level(ratio):
     p = HierarchicalProblem([L([[1], [1]], [-INF, 1], [-1, INF]), L([[1]], [3], [3])])
     sol = get_solver("weighted", ratio=ratio, damping=WEIGHTED_DAMPING, hard_first=True).solve(p)
     assert sol.status is SolveStatus.HIERARCHY_NOT_HONOURED
-    assert sol.stats.first_level_relaxed
+    assert sol.stats.extras["first_level_relaxed"]
     assert sol.x[0] == pytest.approx(3.0 / (2.0 * ratio + 1.0 + WEIGHTED_DAMPING), abs=1e-8)
 
 

@@ -88,10 +88,11 @@ def test_nullspace_is_exact_when_it_says_optimal(recorded):
         statuses.add(sol.status)
         assert sol.ok and np.isfinite(sol.x).all()
         if sol.status is SolveStatus.OPTIMAL:
-            assert sol.stats.saturations == 0
+            assert sol.stats.extras["saturations"] == 0
             assert_matches_reference(problem, sol.x, reference_solve(problem), f"{phase} #{k}: ")
         else:
-            assert sol.stats.saturations > 0 or sol.stats.violated_rows > 0
+            extras = sol.stats.extras
+            assert extras["saturations"] > 0 or extras["violated_rows"] > 0
     assert SolveStatus.OPTIMAL in statuses  # free-space joint moves need no saturation
 
 

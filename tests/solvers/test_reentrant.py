@@ -31,7 +31,6 @@ and ``x`` within ``X_NOISE``.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import inspect
 import os
@@ -45,7 +44,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from forcectl.solvers.problem import HierarchicalProblem, Solution, SolveStats
+from forcectl.solvers.problem import HierarchicalProblem, Solution
 from forcectl.solvers.registry import Backend, available_solvers, backend_info, get_solver
 from tests.solvers.problems import (
     equality_stack,
@@ -71,8 +70,9 @@ PROBLEMS = (
     ("equality_stack", 0),  # nullspace: no saturation (OPTIMAL); hqp-proxsuite: no QP
     ("unsatisfiable", 0),
 )
-"""(family, seed) of the problems solved, chosen so that every field of ``SolveStats`` that a
-shipped backend reports takes at least two values on them."""
+"""(family, seed) of the problems solved, chosen so that every statistic (``SolveStats``'
+``qp_solves`` and ``extras``) that a shipped backend reports takes at least two values on
+them."""
 
 ALONE = 3
 """Solves of each problem one by one, before any interleaving."""
@@ -152,21 +152,20 @@ def _describe(name: str, k: int, got: Solution) -> str:
 
 
 def _reported_values(name: str) -> dict[str, list[object]]:
-    """Per field ``name`` reports (not at its default on some problem), its value on each
-    problem alone."""
-    default = SolveStats()
-    values = {}
-    for field in dataclasses.fields(SolveStats):
-        per_problem = [getattr(runs[0].stats, field.name) for runs in _alone(name)]
-        if any(v != getattr(default, field.name) for v in per_problem):
-            values[field.name] = per_problem
-    return values
+    """Per statistic ``name`` reports (``qp_solves`` or an extra, non-zero and not false on
+    some problem), its value on each problem alone (``None`` where it is not reported)."""
+    per_problem = [
+        {"qp_solves": runs[0].stats.qp_solves, **runs[0].stats.extras} for runs in _alone(name)
+    ]
+    keys = sorted(set().union(*per_problem))
+    values = {key: [stats.get(key) for stats in per_problem] for key in keys}
+    return {key: v for key, v in values.items() if any(x not in (None, 0, False) for x in v)}
 
 
 @pytest.mark.parametrize("name", available_solvers())
 def test_the_answers_alone_repeat_and_tell_the_problems_apart(name: str):
     """What the comparisons rest on: a backend outside ``VARYING_PACKAGES`` repeats itself bit
-    for bit, and every field it reports takes two values on ``PROBLEMS``."""
+    for bit, and every statistic it reports takes two values on ``PROBLEMS``."""
     if not _varies(name):
         differ = [
             PROBLEMS[k]
