@@ -1,8 +1,8 @@
 """Run every shipped task and keep its summary.json; or compare two such folders.
 
 For refactors that must not change behaviour: run it before and after, then compare.
-Compute times are left out of the comparison (the machine is noisy); everything else,
-events and warnings included, must be identical. Prints figures, asserts nothing.
+Compute times (the machine is noisy) and the commit are left out of the comparison;
+everything else, events and warnings included, must be identical. Prints figures, asserts nothing.
 
     python benchmarks/summaries.py run /tmp/before     # every tasks/*.yaml, full length
     python benchmarks/summaries.py compare /tmp/before /tmp/after
@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-IGNORED = {"compute_time_us"}
+IGNORED = {"compute_time_us", "commit"}
+"""Compute times (the machine is noisy) and the commit the run was made at."""
 
 
 def run_all(out: Path) -> None:

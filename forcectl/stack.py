@@ -32,11 +32,11 @@ from forcectl.estimation.sensing import SensingSetup, load_sensing
 from forcectl.joint_targets import joint_move_target, tool_pose_target
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
-from forcectl.sim.scene import Scene
 from forcectl.solvers import HierarchicalProblem
 from forcectl.solvers.registry import known_solvers
 from forcectl.spec import task as ts
 from forcectl.spec.load import LoadedTask
+from forcectl.world.kinematic.scene import Scene
 
 DEFAULT_JOINT_MOVE_STACK: list[list[Any]] = [
     [CONSTRAINTS["joint_limits"].Spec()],

@@ -1,9 +1,11 @@
 """The force the controller sees: the true contact force, or its sensorless estimate.
 
-``ideal``: the measured normal force is the contact model's.
+``ideal``: the measured normal force is the tool's force sensor's (the world's
+``Observation.contact``; in the kinematic simulator, the contact model's).
 
-``observer`` (ch. 6, 7.2–7.3): the joint torques a torque-sensing arm reports (simulated by
-``forcectl.sim.torques`` with the "true" friction, noise and bias; or a real robot's) go
+``observer`` (ch. 6, 7.2–7.3): the joint torques a torque-sensing arm reports (the world's
+``Observation.torques``: simulated by ``forcectl.world.kinematic.torques`` with the "true"
+friction, noise and bias, or a real robot's) go
 through the momentum observer (6.6), which turns them into residuals ``r ≈ τ_ext``; the
 residuals are conditioned (deadzone 6.14–6.16); the task arm's residuals give the tool wrench by the
 damped ``pinv(Jᵀ)`` of (6.10); its force, in the surface frame, pressing into the surface,
@@ -21,7 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -42,6 +44,9 @@ from forcectl.model.vectors import cross
 from forcectl.spec.task import CorrectionSpec, SensingSpec
 from forcectl.types import Vector
 
+if TYPE_CHECKING:
+    from forcectl.world.seam import Observation
+
 
 @dataclass(frozen=True)
 class ForceReading:
@@ -56,21 +61,20 @@ class ForceReading:
 
 
 class ForceSensing(Protocol):
-    def read(
-        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
-    ) -> ForceReading:
-        """This cycle's force from the true contact force [N] (ideal sensing) or the
-        measured joint torques (observer), with the cycle's kinematics and surface frame."""
+    def read(self, kin: Kinematics, seen: Observation, surface: FramePose) -> ForceReading:
+        """This cycle's force from the world's observation ``seen``: its force sensor
+        (ideal sensing) or its measured joint torques (observer), with the cycle's
+        kinematics and the nominal surface frame."""
         ...
 
 
 class IdealSensing:
-    """The contact model's force, as is."""
+    """The force sensor's reading, as is."""
 
-    def read(
-        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
-    ) -> ForceReading:
-        return ForceReading(f_true)
+    def read(self, kin: Kinematics, seen: Observation, surface: FramePose) -> ForceReading:
+        if seen.contact is None:
+            raise ValueError("ideal sensing needs a force sensor: the world reports none")
+        return ForceReading(seen.contact.force)
 
 
 def correct_onto_normal(f: Vector, correction: CorrectionSpec) -> Vector:
@@ -130,9 +134,8 @@ class ObserverSensing:
             return apply_component_deadzones(r, self.tau_max_arm, self.two_sigma)  # (6.14)
         return apply_weighted_deadzone(r, self.tau_max_arm, self.deadzone_w)  # (6.15–6.16)
 
-    def read(
-        self, kin: Kinematics, f_true: float, torques: Vector | None, surface: FramePose
-    ) -> ForceReading:
+    def read(self, kin: Kinematics, seen: Observation, surface: FramePose) -> ForceReading:
+        torques = seen.torques
         if torques is None:
             raise ValueError("ObserverSensing needs the measured joint torques")
         J = kin.arm(self.arm).J

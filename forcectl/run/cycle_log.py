@@ -1,7 +1,9 @@
-"""What one control cycle writes to the log, as one row (``forcectl.recording.cycle_row``):
-the joint state with the motor torques (6.1, ``forcectl.run.motor_torques``), the path
-state, the tool in the surface frame with its reference and path error, the force and the
-solver's figures (channels in ``forcectl.recording.schemas``)."""
+"""What a run writes to the log: each control cycle as one row
+(``forcectl.recording.cycle_row``) — the joint state with the motor torques (6.1,
+``forcectl.run.motor_torques``), the path state, the tool in the surface frame with its
+reference and path error, the force and the solver's figures (channels in
+``forcectl.recording.schemas``) — and the run's events, recorded problems and the joint
+states of a stop's braking (``forcectl.recording.cycle``)."""
 
 from __future__ import annotations
 
@@ -11,18 +13,17 @@ from collections.abc import Sequence
 import numpy as np
 
 from forcectl import _kernels
-from forcectl.constraints import CycleContext
-from forcectl.estimation.sensing import ForceReading
-from forcectl.model.frames import FramePose, ToolState
-from forcectl.model.kinematics import ArmKinematics, Kinematics
+from forcectl.model.frames import ToolState
 from forcectl.recording import cycle_row as rows
+from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.cycle_row import CycleRow, RowLayout
 from forcectl.recording.writer import MessageLog
+from forcectl.run.cycle import CycleTimes, Decision, Sensed
 from forcectl.run.motor_torques import MotorTorques
 from forcectl.run.phase import PhaseRun
-from forcectl.sim.plant import Plant
-from forcectl.solvers import Solution
+from forcectl.solvers import HierarchicalProblem
 from forcectl.types import Vector
+from forcectl.world.seam import Observation
 
 
 def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | None:
@@ -38,12 +39,14 @@ def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | Non
 class CycleLog:
     """Fills a cycle's row (``CycleRow``) and hands it to the log; its τ from the applied
     acceleration (6.1) with ``torques``, or by the log (None: a log process fills them). A
-    phase's rows share a layout: its name, levels and the joints."""
+    phase's rows share a layout: its name, levels and the joints. Events, problems and a
+    stop's joint states go through its ``CycleRecorder``."""
 
     def __init__(
         self, log: MessageLog, joints: Sequence[str], torques: MotorTorques | None
     ) -> None:
         self.log = log
+        self.messages = CycleRecorder(log, joints)
         self.torques = torques
         self.joints = tuple(joints)
         self._run: PhaseRun | None = None
@@ -69,38 +72,48 @@ class CycleLog:
             )
         return self._row
 
+    def event(self, t: float, phase: str, kind: str, message: str) -> None:
+        self.messages.event(t, phase, kind, message)
+
+    def problem(self, t: float, phase: str, problem: HierarchicalProblem) -> None:
+        """The cycle's problem, bit-exact (``--record-problems``)."""
+        self.messages.problem(t, phase, problem)
+
+    def braking(self, t: float, phase: str, q: Vector, qd: Vector, qdd: Vector) -> None:
+        """The joint state of one step of a stop's braking."""
+        self.messages.joint_state(t, phase, q, qd, qdd)
+
     def write(
         self,
         t: float,
-        plant: Plant,
         run: PhaseRun,
-        ctx: CycleContext,
-        kin: Kinematics,
-        tool_arm: ArmKinematics,
-        solution: Solution,
-        reading: ForceReading,
-        force: tuple[float, float, float],
-        times: tuple[float, float, float, float],
-        surface: FramePose,
-        contact_force: Vector,
-        reference: Vector | None,
-        error: float | None,
+        seen: Observation,
+        sensed: Sensed,
+        decision: Decision,
+        times: CycleTimes,
     ) -> None:
-        """``kin``: the cycle's kinematics, ``tool_arm`` its tool's; ``force``: (measured,
-        true, depth along the normal); ``times``: model, constraints (with the planner),
-        solve and the whole cycle [s]; ``contact_force``: the true contact's force on the
-        tool [N, world]; ``reference``: g(s) in the path's frame (None in a joint move);
-        ``error``: the path error (``path_error``)."""
-        phase = run.phase
+        """The cycle at ``t`` [s]: the world's observation, what the controller sensed and
+        decided, and its compute ``times``. The true contact is the world's truth (NaN
+        where it has none: a robot, not a simulator)."""
+        phase, ctx, solution = run.phase, decision.ctx, decision.solution
+        assert solution is not None
+        reading = sensed.reading
+        surface = sensed.surface
         row = self._row_for(run)
         d, n = row.data, len(phase.active)
         flags = 0
-        np.copyto(row.position, plant.q)
-        np.copyto(row.velocity, plant.qd)
+        np.copyto(row.position, seen.q)
+        np.copyto(row.velocity, seen.qd)
         qdd = row.acceleration
         qdd.fill(0.0)
         qdd[phase.active] = solution.x[:n]
-        np.copyto(row.contact_force, contact_force)
+        truth = seen.truth
+        if truth is not None:
+            np.copyto(row.contact_force, truth.on_tool)
+            f_true = truth.contact.force
+        else:
+            row.contact_force.fill(0.0)
+            f_true = math.nan
         if reading.torques is not None:
             flags |= rows.EFFORT
             np.copyto(row.effort, reading.torques)
@@ -108,6 +121,7 @@ class CycleLog:
             assert run.frame is not None and run.path is not None
             assert phase.speed_limits is not None
             frame = surface if phase.moving_surface else run.frame  # the path's frame now
+            reference = decision.reference
             assert reference is not None  # g(s), in every path phase's cycle
             flags |= rows.PATH | rows.POSITION_REF
             _kernels.point_between(  # g(s) from the path's frame into the surface's
@@ -115,27 +129,33 @@ class CycleLog:
                 row.position_ref,
             )  # fmt: skip
             d[rows.PATH_VALUES] = (
-                plant.s, plant.sd, float(solution.x[n]), ctx.path.s_ref, ctx.path.sd_ref,
+                run.s, run.sd, float(solution.x[n]), ctx.path.s_ref, ctx.path.sd_ref,
                 phase.speed_limits[0], run.path.s_end,
             )  # fmt: skip
-        if error is not None:
+        if decision.error is not None:
             flags |= rows.PATH_ERROR
-            d[rows.AT_PATH_ERROR] = error
+            d[rows.AT_PATH_ERROR] = decision.error
         # the tool in the surface frame: its position (5.5) and XZX angles (5.3)
+        tool = sensed.tool
         _kernels.pose_in_frame(
-            surface.position, surface.rotation, tool_arm.position, tool_arm.rotation,
+            surface.position, surface.rotation, tool.position, tool.rotation,
             row.tool_position, row.orientation_xzx,
         )  # fmt: skip
-        f_meas, f_true, depth = force
         target_flags, bounds = self._target
         flags |= target_flags
-        d[rows.FORCE_VALUES] = (f_meas, f_true, *bounds, depth)
+        d[rows.FORCE_VALUES] = (reading.normal, f_true, *bounds, sensed.normal.depth)
         if reading.tangential is not None:
             flags |= rows.TANGENTIAL
             np.copyto(row.tangential, reading.tangential)
         np.copyto(row.residuals, solution.residuals)
-        d[rows.SOLVER_VALUES] = (*times, solution.stats.qp_solves)
+        d[rows.SOLVER_VALUES] = (
+            times.model,
+            times.constraints,
+            times.solve,
+            times.total,
+            solution.stats.qp_solves,
+        )
         d[rows.HEAD] = (t, flags, rows.STATUS_INDEX[solution.status])
         if self.torques is not None:  # after q, q̇, q̈, the force and its size
-            self.torques.fill(row, kin)
+            self.torques.fill(row, sensed.kin)
         self.log.write_cycle(row)

@@ -1,8 +1,10 @@
 """The phase state machine and the cycle loop (ch. 2, §5.1): one ``Runner.run()`` per run.
 
-Every cycle: kinematics -> sensing -> phase events -> planner -> constraint rows ->
-hierarchical QP -> plant integration, recorded as it goes. The log is always finalised:
-also on a solver failure (the robot is braked to rest first), Ctrl-C, or a crash.
+Every cycle the world reports (``World.observe``); the controller computes its kinematics
+and senses the force, checks the phase's events, plans, builds the constraint rows, solves
+the hierarchical QP, and hands the world its command (``World.apply``), recorded as it
+goes. The log is always finalised: also on a solver failure (the robot is braked to rest
+first), Ctrl-C, or a crash.
 """
 
 from __future__ import annotations
@@ -18,17 +20,12 @@ import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
 from forcectl.estimation.sensing import ForceReading
+from forcectl.model.contact import contact_jacobian
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.model.frames import FramePose, NormalKinematics, ToolState, tool_state
-from forcectl.model.kinematics import ArmKinematics, Kinematics
-from forcectl.recording.cycle import CycleRecorder
+from forcectl.model.frames import tool_state
 from forcectl.recording.writer import MessageLog
-from forcectl.run.contact import (
-    contact_jacobian,
-    joint_dynamics,
-    surface_motion,
-    tracked_tool,
-)
+from forcectl.run.contact import joint_dynamics, surface_motion, tracked_tool
+from forcectl.run.cycle import CycleTimes, Decision, Sensed, Tracked
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
 from forcectl.run.motor_torques import MotorTorques
@@ -45,11 +42,10 @@ from forcectl.run.outcome import (
 from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
-from forcectl.sim.plant import Plant
-from forcectl.sim.torques import JointTorqueSensor
-from forcectl.solvers import Backend, InvalidLevel, Solution, SolveStatus
+from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
-from forcectl.types import Matrix, Vector
+from forcectl.world.kinematic.world import KinematicWorld
+from forcectl.world.seam import NO_PATH, Command, Observation, World
 
 
 class _Abort(Exception):
@@ -58,7 +54,21 @@ class _Abort(Exception):
         self.kind = kind
 
 
+def _as_failed(solution: Solution, n_u: int) -> Solution:
+    """A failed or non-finite answer as the log keeps it: no acceleration, finite
+    residuals (-1 where there were none)."""
+    return dataclasses.replace(
+        solution,
+        x=np.zeros(n_u),
+        status=SolveStatus.FAILED,
+        residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
+    )
+
+
 class Runner:
+    """One run of a compiled task against a ``World`` (default: the thesis' kinematic
+    simulator of the task's scene)."""
+
     def __init__(
         self,
         task: CompiledTask,
@@ -68,6 +78,7 @@ class Runner:
         should_stop: Callable[[], bool] | None = None,
         record_problems: bool = False,
         time_limit: float | None = None,
+        world: World | None = None,
     ) -> None:
         self.task = task
         self.record_problems = record_problems
@@ -78,43 +89,39 @@ class Runner:
         self.solver = solver
         self.progress = progress
         self.should_stop = should_stop
-        self.scene = task.scene
-        self.plant = Plant(task.q0, self.Ts)
+        self.world: World = KinematicWorld.for_task(task) if world is None else world
         self.t = 0.0
-        """Simulated time [s]: the plant's steps times Ts (a cycle that only switches
-        phase does not step the plant, so it does not advance the clock)."""
+        """The controller's time [s]: the commands applied times Ts (a cycle that only
+        switches phase applies none, so it does not advance the clock)."""
         self.steps = 0
         self.arm = self.spec.task_arm
         holder = task.surface.spec.held_by
         self.holder = None if holder == self.arm else holder
         """The arm that holds the surface (None: a fixed surface), which feels −f."""
         self.warnings: list[str] = []
-        self.rec = CycleRecorder(log, self.model.names)
-        dynamics = RobotDynamics(self.model) if task.sensing.needs_torques else None
-        self.torque_sensor = (
-            None if dynamics is None else JointTorqueSensor.simulating(task.sensing, dynamics)
+        self.sensing = task.sensing.start(
+            RobotDynamics(self.model) if task.sensing.needs_torques else None, self.arm, self.Ts
         )
-        self.sensing = task.sensing.start(dynamics, self.arm, self.Ts)
         self.dynamics = RobotDynamics(self.model)
         """The controller's and the log's (6.1): torque rows, and τ on /joint_state."""
         torques = MotorTorques(self.dynamics, self.arm, self.holder)
-        self.cycle_log = CycleLog(
+        self.log = CycleLog(
             log, self.model.names, None if log.fills_torques(torques.recipe) else torques
         )
         self.reading = ForceReading(0.0)
-        self._read_at: float | None = None
+        self._read_stamp: int | None = None
 
     # --- events ------------------------------------------------------------------------
 
     def _event(self, kind: str, message: str, phase: str) -> None:
-        self.rec.event(self.t, phase, kind, message)
+        self.log.event(self.t, phase, kind, message)
 
     def _warn(self, message: str, phase: str) -> None:
         self.warnings.append(message)
         self._event("warning", message, phase)
 
-    def _enter(self, phase: Phase) -> PhaseRun:
-        run = enter_phase(self.task, phase, self.plant, self.t)
+    def _enter(self, phase: Phase, seen: Observation) -> PhaseRun:
+        run = enter_phase(self.task, phase, seen.q, seen.qd, self.t)
         self._event(
             "phase_start",
             f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'",
@@ -126,9 +133,9 @@ class Runner:
 
     def run(self) -> Outcome:
         phases = self.task.phases
+        index = 0
         try:
-            index = 0
-            run = self._enter(phases[0])
+            run = self._enter(phases[0], self.world.observe(NO_PATH))
             cycle = 0
             while True:
                 if self.should_stop is not None and self.should_stop():
@@ -163,185 +170,156 @@ class Runner:
             return Outcome("crashed", EXIT_CRASH, message, self.warnings, detail)
 
     def _cycle(self, run: PhaseRun, index: int, cycle: int) -> tuple[bool, PhaseRun, int]:
+        """kinematics → sensing → events → planner → rows → QP → the world's step."""
+        seen = self.world.observe(run.hint)
         c0 = time.perf_counter()
-        model, plant, phase = self.model, self.plant, run.phase
-        kin = model.kinematics(plant.q, plant.qd)
-        surface = self.task.surface.pose(kin)  # nominal: what the controller is told
-        active = phase.active
-        tool_arm = kin.arm(self.arm)
-        frame_motion = self.task.surface.motion(kin) if phase.moving_surface else None
-        normal, track = tracked_tool(
-            tool_arm, surface, frame_motion, phase.spec.relative_terms, active, plant.qd
-        )
-        contact = self.scene.true_contact(
-            tool_arm.position, surface, self.t, plant.s, run.on_surface
-        )
-        f_true = contact.force
-        contact_force = -f_true * contact.normal  # the surface's force on the tool [N]
-        # both arms' share of the contact (the holding arm's Jacobian): where the torques
-        # are simulated or constrained; the log's τ gets it after the cycle's clock
-        needs_J = (f_true and self.torque_sensor is not None) or phase.needs_dynamics
-        contact_J = contact_jacobian(kin, tool_arm, self.holder) if needs_J else None
-        # the torques read now reflect the acceleration of the cycle just ended; a cycle
-        # that only switches phase does not step the plant, so the state is read once
-        if self._read_at != self.t:
-            torques = None
-            if self.torque_sensor is not None:  # the contact's torques on both arms (6.1)
-                J_c = contact_J if contact_J is not None else tool_arm.J[:3]
-                # a force at the contact point, no moment: J_cᵀ f
-                torques = self.torque_sensor.measure(
-                    plant.q, plant.qd, plant.qdd, J_c, contact_force
-                )
-            self.reading = self.sensing.read(kin, f_true, torques, surface)
-            self._read_at = self.t
-        f_meas = self.reading.normal
+        sensed = self._sense(run, seen)
         t_model = time.perf_counter() - c0
 
-        # planner
         c1 = time.perf_counter()
-        step = run.plan(plant)
-        if run.ended(
-            self.t, self.plant, step.finished, f_meas, self.spec.sensing.contact_threshold
-        ):
+        step = run.plan(seen.q, seen.qd)
+        phase = run.phase
+        threshold = self.spec.sensing.contact_threshold
+        if run.ended(self.t, seen.qd, step.finished, sensed.reading.normal, threshold):
             self._event("phase_end", f"'{phase.name}' ended: {until_text(phase.until)}", phase.name)
             if index + 1 >= len(self.task.phases):
                 return True, run, index
-            index += 1
-            run = self._enter(self.task.phases[index])
-            return False, run, index
-        if self.time_limit is not None and self.t > self.time_limit:
-            raise _Abort("time_limit", f"stopped at the run's time limit of {self.time_limit:g} s")
-        if self.t - run.start_t > phase.spec.timeout:
-            raise _Abort(
-                "timeout",
-                f"phase '{phase.name}' did not reach '{until_text(phase.until)}' within "
-                f"{phase.spec.timeout:g} s",
-            )
-        ctx, tool = self._context(
-            run, step, f_meas, normal, tool_arm, surface, contact_J, track, frame_motion
-        )
-        try:
-            problem = phase.stack.problem(ctx)
-        except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
-            raise _Abort(
-                "invalid_rows",
-                f"phase '{phase.name}' at t = {self.t:.3f} s built rows no solver can take: {exc}",
-            ) from exc
+            return False, self._enter(self.task.phases[index + 1], seen), index + 1
+        self._check_time(run)
+        decision = self._context(run, step, seen, sensed)
+        problem = self._problem(run, decision.ctx)
         t_constraints = time.perf_counter() - c1
 
         solution = self.solver.solve(problem)
-        t_total = time.perf_counter() - c0
+        times = CycleTimes(t_model, t_constraints, solution.solve_time, time.perf_counter() - c0)
         if self.record_problems:  # after the clock: recording is not part of the cycle
-            self.rec.problem(self.t, phase.name, problem)
-        if solution.stats.unverified_qps > 0 and not run.solver_warned:
-            run.solver_warned = True
-            self._warn(
-                f"solver answer not verified optimal in phase '{phase.name}' at "
-                f"t = {self.t:.2f} s (used within ProxSuite's tolerances)",
-                phase.name,
-            )
-        times = (t_model, t_constraints, solution.solve_time, t_total)
-
-        def record(answer: Solution) -> None:
-            self._record(
-                run, ctx, tool, kin, tool_arm, answer, (f_meas, f_true, normal.depth), times,
-                surface, contact_force,
-            )  # fmt: skip
-
-        if not solution.ok or not math.isfinite(solution.x.sum()):  # a NaN or inf in x: in its sum
-            # the failed answer is not applied: record it as "no acceleration"
-            failed = dataclasses.replace(
-                solution,
-                x=np.zeros(ctx.n_u),
-                status=SolveStatus.FAILED,
-                residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
-            )
-            record(failed)
+            self.log.problem(self.t, phase.name, problem)
+        usable = solution.ok and math.isfinite(solution.x.sum())  # a NaN or inf: in the sum
+        # a failed answer is not applied: it is recorded as "no acceleration"
+        decision.solution = solution if usable else _as_failed(solution, decision.ctx.n_u)
+        self._record(run, seen, sensed, decision, times)
+        if not usable:
             raise _Abort(
                 "solver_failure",
                 f"solver {self.solver.name} failed at t = {self.t:.3f} s "
                 f"in phase '{phase.name}' ({solution.status.value})",
             )
-        record(solution)
-        if phase.limit_levels:
-            self._check_limits(phase, ctx, solution)
-        if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
-            raise _Abort(
-                "stall",
-                stall_message(self.model, phase.active, self.plant.q, phase, self.plant.s),
-            )
-        n = len(active)
-        plant.step(active, solution.x[:n], float(solution.x[n]) if phase.is_path else 0.0)
+        self._check_faults(run, seen, solution, decision.ctx)
+        n = len(phase.active)
+        self.world.apply(Command(phase.active, solution.x[:n]))
+        if phase.is_path:
+            run.advance(float(solution.x[n]), self.Ts)
         self.steps += 1
         self.t = self.steps * self.Ts
         if self.progress is not None and cycle % 50 == 0:
-            self.progress(RunProgress(self.t, index, phase.name, run.fraction(self.t, plant)))
+            self.progress(RunProgress(self.t, index, phase.name, run.fraction(self.t)))
         return False, run, index
 
+    def _sense(self, run: PhaseRun, seen: Observation) -> Sensed:
+        """The cycle's kinematics, the nominal surface, the tool along its normal, and the
+        force: read anew once per sample of the world (a cycle that only switches phase
+        reads the same sample, and its torques must not reach the observer twice)."""
+        phase = run.phase
+        kin = self.model.kinematics(seen.q, seen.qd)
+        surface = self.task.surface.pose(kin)  # nominal: what the controller is told
+        tool = kin.arm(self.arm)
+        frame_motion = self.task.surface.motion(kin) if phase.moving_surface else None
+        normal, track = tracked_tool(
+            tool, surface, frame_motion, phase.spec.relative_terms, phase.active, seen.qd
+        )
+        if self._read_stamp != seen.stamp:
+            self.reading = self.sensing.read(kin, seen, surface)
+            self._read_stamp = seen.stamp
+        tracked = None if track is None else Tracked(*track)
+        return Sensed(kin, tool, surface, normal, tracked, frame_motion, self.reading)
+
+    def _check_time(self, run: PhaseRun) -> None:
+        if self.time_limit is not None and self.t > self.time_limit:
+            raise _Abort("time_limit", f"stopped at the run's time limit of {self.time_limit:g} s")
+        spec = run.phase.spec
+        if self.t - run.start_t > spec.timeout:
+            raise _Abort(
+                "timeout",
+                f"phase '{run.phase.name}' did not reach '{until_text(run.phase.until)}' "
+                f"within {spec.timeout:g} s",
+            )
+
+    def _problem(self, run: PhaseRun, ctx: CycleContext) -> HierarchicalProblem:
+        try:
+            return run.phase.stack.problem(ctx)
+        except InvalidLevel as exc:  # a non-finite state or a bad constraint parameter
+            raise _Abort(
+                "invalid_rows",
+                f"phase '{run.phase.name}' at t = {self.t:.3f} s built rows no solver can "
+                f"take: {exc}",
+            ) from exc
+
     def _context(
-        self,
-        run: PhaseRun,
-        step: PlannedStep,
-        f_meas: float,
-        normal: NormalKinematics,
-        tool_arm: ArmKinematics,
-        surface: FramePose,
-        contact_J: Matrix | None,
-        track: tuple[ArmKinematics, FramePose] | None = None,
-        frame_motion: ArmKinematics | None = None,
-    ) -> tuple[CycleContext, ToolState | None]:
-        """This cycle's context; ``contact_J`` maps the contact force to both arms' joint
-        torques (``contact_jacobian``), ``track`` replaces (the tool, the path frame) when
-        the tool is followed in the moving surface frame, ``frame_motion`` is that frame's
-        motion."""
-        model, plant, phase = self.model, self.plant, run.phase
+        self, run: PhaseRun, step: PlannedStep, seen: Observation, sensed: Sensed
+    ) -> Decision:
+        """The rows' context of this cycle, and the path error it watches (the
+        solution still to come)."""
+        phase = run.phase
         active = phase.active
         dynamics = None
         if phase.needs_dynamics:
-            assert contact_J is not None  # computed for a phase that needs the dynamics
             # the contact as the controller knows it: the measured (or estimated) force,
             # against the nominal surface normal (x of the surface frame), on the tool
-            force = -f_meas * surface.rotation[:, 0]
+            force = -sensed.reading.normal * sensed.surface.rotation[:, 0]
+            contact_J = contact_jacobian(sensed.kin, sensed.tool, self.holder)
             dynamics = joint_dynamics(
-                self.dynamics, plant.q, plant.qd, active, contact_J, force, model.tau_max
+                self.dynamics, seen.q, seen.qd, active, contact_J, force, self.model.tau_max
             )
         q_lower, q_upper, qd_max, qdd_max = phase.joint_limits
-        qd = plant.qd[active]
+        qd = seen.qd[active]
         common = dict(
             Ts=self.Ts,
-            q=plant.q[active],
+            q=seen.q[active],
             qd=qd,
             q_lower=q_lower,
             q_upper=q_upper,
             qd_max=qd_max,
             qdd_max=qdd_max,
-            force=f_meas,
+            force=sensed.reading.normal,
             dynamics=dynamics,
             posture=run.posture,
         )
         if not phase.is_path:
-            return CycleContext(
-                **common, joint_target=JointTarget(step.position, step.velocity)
-            ), None
+            target = JointTarget(step.position, step.velocity)
+            return Decision(CycleContext(**common, joint_target=target))
         assert run.path is not None and run.frame is not None and run.orientation_ref is not None
-        arm, frame = track if track is not None else (tool_arm, run.frame)
-        tool = tool_state(arm, active, frame, qd)
+        tracked = sensed.tracked or Tracked(sensed.tool, run.frame)
+        tool = tool_state(tracked.tool, active, tracked.frame, qd)
         moving = None
-        if frame_motion is not None:
+        if sensed.frame_motion is not None:
             assert run.surface_start is not None
-            t_phase = self.t - run.start_t
-            moving = surface_motion(frame_motion, active, plant.qd, run.surface_start, t_phase)
-        path_state = PathState(
+            moving = surface_motion(
+                sensed.frame_motion, active, seen.qd, run.surface_start, self.t - run.start_t
+            )
+        path = PathState(
             run.path,
-            plant.s,
-            plant.sd,
+            run.s,
+            run.sd,
             float(step.position[0]),
             float(step.velocity[0]),
             run.orientation_ref,
         )
-        return CycleContext(
-            **common, n_paths=1, path=path_state, tool=tool, normal=normal, surface=moving
-        ), tool
+        ctx = CycleContext(
+            **common, n_paths=1, path=path, tool=tool, normal=sensed.normal, surface=moving
+        )
+        reference = path.point[0]  # g(s): the error and the log's reference
+        return Decision(ctx, tool, reference, path_error(run, tool, reference))
+
+    def _check_faults(
+        self, run: PhaseRun, seen: Observation, solution: Solution, ctx: CycleContext
+    ) -> None:
+        """A hardware limit no admissible acceleration keeps, a stalled path: each a
+        fault that stops the run."""
+        phase = run.phase
+        if phase.limit_levels:
+            self._check_limits(phase, ctx, solution)
+        if run.watch is not None and run.watch.stalled_for(self.t) >= phase.spec.stall_timeout:
+            raise _Abort("stall", stall_message(self.model, phase.active, seen.q, phase, run.s))
 
     def _check_limits(self, phase: Phase, ctx: CycleContext, solution: Solution) -> None:
         """Every hardware limit of the stack met, or a fault: no admissible acceleration
@@ -362,39 +340,41 @@ class Runner:
     def _record(
         self,
         run: PhaseRun,
-        ctx: CycleContext,
-        tool: ToolState | None,
-        kin: Kinematics,
-        tool_arm: ArmKinematics,
-        solution: Solution,
-        force: tuple[float, float, float],
-        times: tuple[float, float, float, float],
-        surface: FramePose,
-        contact_force: Vector,
+        seen: Observation,
+        sensed: Sensed,
+        decision: Decision,
+        times: CycleTimes,
     ) -> None:
-        """The cycle's messages (``CycleLog``), and the stall watch on the path error."""
-        error = reference = None
-        if ctx.path is not None:
-            assert tool is not None and run.path is not None and run.watch is not None
-            reference = ctx.path.point[0]  # g(s): the error and the log's reference
-            error = path_error(run, tool, reference)
-            message = run.watch.update(self.t, self.plant.s, error, run.path.s_end)
+        """The cycle's messages (``CycleLog``), the solver's caveat once a phase, and the
+        stall watch on the path error."""
+        solution = decision.solution
+        assert solution is not None
+        caveat = solution.caveat
+        if caveat is not None and not run.solver_warned:
+            run.solver_warned = True
+            self._warn(
+                f"solver {self.solver.name}: {caveat} in phase '{run.phase.name}' "
+                f"at t = {self.t:.2f} s",
+                run.phase.name,
+            )
+        if decision.reference is not None:
+            assert run.watch is not None and run.path is not None
+            message = run.watch.update(self.t, run.s, decision.error, run.path.s_end)
             if message is not None:
                 self._warn(message, run.phase.name)
-        self.cycle_log.write(
-            self.t, self.plant, run, ctx, kin, tool_arm, solution, self.reading, force, times,
-            surface, contact_force, reference, error,
-        )  # fmt: skip
+        self.log.write(self.t, run, seen, sensed, decision, times)
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""
-        plant, model = self.plant, self.model
+        model, world = self.model, self.world
         all_joints = np.arange(model.n)
+        seen = world.observe(NO_PATH)
         for _ in range(100000):
-            if float(np.max(np.abs(plant.qd))) <= 0.0 and abs(plant.sd) <= 0.0:
+            if float(np.max(np.abs(seen.qd))) <= 0.0:
                 break
-            qdd = np.clip(-plant.qd / self.Ts, -model.acc_max, model.acc_max)
-            plant.step(all_joints, qdd, -plant.sd / self.Ts)
+            qdd = np.clip(-seen.qd / self.Ts, -model.acc_max, model.acc_max)
+            world.apply(Command(all_joints, qdd))
             self.t += self.Ts
-            self.rec.joint_state(self.t, phase_name, plant.q, plant.qd, qdd)
+            seen = world.observe(NO_PATH)
+            self.log.braking(self.t, phase_name, seen.q, seen.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from forcectl.model.contact import contact_external
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.kinematics import Kinematics
 from forcectl.model.robot import RobotModel
 from forcectl.recording.cycle_row import SCALARS, CycleRow
-from forcectl.run.contact import contact_external
 
 TRUE_FORCE = SCALARS.index("true")
 """Where a row has the contact force's size [N] (0: no contact)."""

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 from pydantic import Field, create_model, field_validator, model_validator
 
 from forcectl.constraints import ConstraintSpec, constraint_specs
-from forcectl.sim.disturbances import DISTURBANCES
 from forcectl.spec.base import Fraction, NonNegative, Positive, Strict, Vec3
+from forcectl.world.disturbances import DISTURBANCES
 
 if TYPE_CHECKING:
     StackItem = ConstraintSpec
@@ -230,7 +230,7 @@ class SurfaceSpec(Strict):
 
 class _SceneBase(Strict):
     """The surface and, each under its own key, the disturbances only the simulator knows
-    (``forcectl.sim.disturbances``: one optional key per registered disturbance)."""
+    (``forcectl.world.disturbances``: one optional key per registered disturbance)."""
 
     surface: SurfaceSpec
 

@@ -11,7 +11,7 @@ from forcectl.estimation.identification import (
     differentiate,
     identify_friction,
 )
-from forcectl.sim.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from tests.locations import ROBOTS
 
 TS = 0.004

@@ -8,7 +8,7 @@ import pytest
 from forcectl.estimation.friction import load_friction
 from forcectl.estimation.observer import MomentumObserver
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.sim.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from tests.locations import ROBOTS
 
 TS = 0.004

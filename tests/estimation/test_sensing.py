@@ -84,9 +84,9 @@ def test_the_state_is_read_once_per_plant_step(tmp_path: Path):
     reads: list[float] = []
     inner = runner.sensing.read
 
-    def counting(kin, f_true, torques, surface):
+    def counting(kin, seen, surface):
         reads.append(runner.t)
-        return inner(kin, f_true, torques, surface)
+        return inner(kin, seen, surface)
 
     runner.sensing.read = counting  # type: ignore[method-assign]
     assert runner.run().status == "completed"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from forcectl.estimation.friction import load_friction
-from forcectl.sim.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from tests.locations import ROBOTS
 
 

@@ -14,7 +14,6 @@ import pytest
 from forcectl.api import load
 from forcectl.run.paths import BackAndForth, path_from_spec, stops
 from forcectl.run.phase import enter_phase
-from forcectl.sim.plant import Plant
 from forcectl.spec.task import PathSpec
 from tests.locations import TASKS
 
@@ -69,12 +68,12 @@ def test_the_planner_stops_at_every_turn_and_finishes_only_at_the_end():
         [f"phases.wipe.path={PATH}", "phases.wipe.stack.2.path_limits.sd_max=0.02"],
     )
     wipe = task.phases[2]
-    plant = Plant(task.q0, task.Ts)
-    run = enter_phase(task, wipe, plant, 0.0)
+    q, qd = np.array(task.q0, dtype=float), np.zeros(len(task.q0))
+    run = enter_phase(task, wipe, q, qd, 0.0)
     s, sd, trace = 0.0, 0.0, []
     for _ in range(5000):
-        plant.s, plant.sd = s, sd
-        step = run.plan(plant)
+        run.s, run.sd = s, sd
+        step = run.plan(q, qd)
         # an ideal path integrator: take the planner's next state
         s, sd = float(step.position[0]), float(step.velocity[0])
         trace.append((s, sd, step.finished))

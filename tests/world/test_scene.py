@@ -9,10 +9,10 @@ import pytest
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
 from forcectl.model.surface import Surface
-from forcectl.sim.contact import ElasticContact
-from forcectl.sim.disturbances import DISTURBANCES
-from forcectl.sim.scene import Scene
 from forcectl.spec.task import SceneSpec
+from forcectl.world.disturbances import DISTURBANCES
+from forcectl.world.kinematic.contact import ElasticContact
+from forcectl.world.kinematic.scene import Scene
 
 K_AMB = 1000.0
 PLATE = FramePose(np.array([0.7, 0.1, 0.9]), rpy_matrix(np.radians([10.0, 80.0, -20.0])))

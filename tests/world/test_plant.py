@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from forcectl import _kernels
-from forcectl.sim.plant import Plant
+from forcectl.world.kinematic.plant import Plant
 
 
 def test_a_step_is_the_closed_form_to_the_bit_with_idle_joints_at_rest() -> None:
@@ -22,11 +22,10 @@ def test_a_step_is_the_closed_form_to_the_bit_with_idle_joints_at_rest() -> None
         qdd[active] = qdd_active
         q = q + (Ts * qd + 0.5 * Ts**2 * qdd)  # (2.2), numpy's order of operations
         qd = qd + Ts * qdd  # (2.3)
-        plant.step(active, qdd_active, 0.3)
+        plant.step(active, qdd_active)
         np.testing.assert_array_equal(plant.q, q)
         np.testing.assert_array_equal(plant.qd, qd)
         np.testing.assert_array_equal(plant.qdd, qdd)
-    assert plant.sdd == 0.3
 
 
 def test_a_step_refuses_mismatched_joints() -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forcectl.sim.disturbances.base import Disturbance, DisturbanceSpec, register
+from forcectl.world.disturbances.base import Disturbance, DisturbanceSpec, register
 
 
 class WavinessSpec(DisturbanceSpec):

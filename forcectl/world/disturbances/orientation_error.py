@@ -7,7 +7,7 @@ from pydantic import field_validator
 
 from forcectl.model.euler import rot_z
 from forcectl.model.frames import FramePose
-from forcectl.sim.disturbances.base import Disturbance, DisturbanceSpec, register
+from forcectl.world.disturbances.base import Disturbance, DisturbanceSpec, register
 
 
 class OrientationErrorSpec(DisturbanceSpec):

@@ -13,11 +13,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from forcectl.estimation.friction import FrictionModel
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.types import Matrix, Vector
 
 if TYPE_CHECKING:
+    from forcectl.estimation.friction import FrictionModel
     from forcectl.estimation.sensing import SensingSetup
 
 

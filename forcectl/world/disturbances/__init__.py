@@ -4,10 +4,10 @@ Adding a disturbance: a new module here whose class is decorated with ``@registe
 its name in the import line below (which is what registers it).
 """
 
-from forcectl.sim.disturbances import (  # noqa: F401  (importing a module registers it)
+from forcectl.world.disturbances import (  # noqa: F401  (importing a module registers it)
     orientation_error,
     waviness,
 )
-from forcectl.sim.disturbances.base import DISTURBANCES, Disturbance, DisturbanceSpec
+from forcectl.world.disturbances.base import DISTURBANCES, Disturbance, DisturbanceSpec
 
 __all__ = ["DISTURBANCES", "Disturbance", "DisturbanceSpec"]

@@ -8,21 +8,12 @@ is); the contact force comes from the surface as the disturbances make it
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from forcectl.model.frames import FramePose
-from forcectl.sim.contact import ElasticContact
-from forcectl.sim.disturbances import DISTURBANCES, Disturbance
 from forcectl.spec.task import SceneSpec
 from forcectl.types import Vector
-
-
-@dataclass(frozen=True)
-class Contact:
-    """The true contact: the normal force [N] and the true normal (world, into the surface)."""
-
-    force: float
-    normal: Vector
+from forcectl.world.disturbances import DISTURBANCES, Disturbance
+from forcectl.world.kinematic.contact import ElasticContact
+from forcectl.world.seam import Contact
 
 
 class Scene:

@@ -1,0 +1,125 @@
+"""The seam between the controller and the world it acts on.
+
+Each 4 ms cycle the run loop (``forcectl.run.loop``) asks its ``World`` what a robot would
+report (``observe``), decides, and hands it the cycle's command (``apply``): joint
+accelerations held over one cycle, the thesis' command (2.2–2.3). Nothing else of the
+world is seen by the controller: not the simulator's plant, its scene, its contact model
+or its sensors. What stands behind the seam today is the thesis' kinematic simulator
+(``forcectl.world.kinematic``); a second implementation is one package beside it.
+
+What a ``World`` must provide
+-----------------------------
+- ``observe(hint)`` at the start of every cycle: an ``Observation`` with the joint state
+  of the whole robot (robot-file order), the tool's measured contact force where the robot
+  has a force sensor, the measured joint torques where it has torque sensors (for the
+  momentum observer of ch. 6), and, in simulation only, the ``Truth`` the log keeps (the
+  true contact). ``stamp`` counts the world's samples: the controller reads its sensors
+  anew when it changes, once per applied command, as a real sensor's reading is read once.
+  A cycle that only switches phase calls ``observe`` again without ``apply``: the joint
+  state and the sensors are the same sample, the truth may be recomputed.
+- ``apply(command)``: the accelerations of the command's joints over one cycle ``Ts``;
+  the joints it does not name are held (q̈ = 0). After it, the next ``observe`` is the
+  state one cycle later.
+- ``Ts`` [s], the cycle the world is stepped at, and ``joint_names`` (robot-file order).
+
+A physics engine (MuJoCo: ``../shared/docs/mujoco.md``) steps at its own rate inside the
+cycle: ``apply`` integrates the command into a reference (q, q̇ at the cycle's end) that
+its inner drive tracks over several engine steps; ``observe`` reads the engine's joint
+state, its contact force on the tool (its sensor, or the contact solver's force as the
+truth) and its joint torques. A real robot's driver streams joint states at its own
+clock: ``observe`` returns the latest sample (``stamp`` its sequence number), ``apply``
+sends the command as the position/velocity reference the robot's interface takes at the
+cycle's end; ``truth`` is ``None`` (the log then has no true force).
+
+``PathHint`` is the one thing the controller tells the world besides the command: where
+the tool is along a path drawn on the surface, which the kinematic simulator's waviness
+(5.24) is defined over. Other worlds ignore it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from forcectl.types import Vector
+
+
+@dataclass(slots=True)
+class Contact:
+    """A contact force on the tool: its size [N] along ``normal`` (world, into the
+    surface), pressing the tool against the surface when positive."""
+
+    force: float
+    normal: Vector
+
+    @property
+    def on_tool(self) -> Vector:
+        """The surface's force on the tool [N, world]: ``−force · normal``."""
+        return -self.force * self.normal
+
+
+@dataclass(slots=True)
+class Truth:
+    """What only a simulated world knows, for the log: the true contact."""
+
+    contact: Contact
+    on_tool: Vector
+    """``contact.on_tool``, computed once [N, world]."""
+
+
+@dataclass(slots=True)
+class Observation:
+    """What the world reports at the start of a cycle."""
+
+    stamp: int
+    """The sample's sequence number: a new value, a new reading of the sensors."""
+    q: Vector
+    """Joint positions of the whole robot [rad], robot-file order."""
+    qd: Vector
+    """Joint velocities [rad/s]."""
+    contact: Contact | None
+    """The tool's force sensor (``None``: the robot has none)."""
+    torques: Vector | None
+    """Measured joint torques [N·m], robot-file order (``None``: no torque sensors)."""
+    truth: Truth | None
+    """The simulator's truth (``None`` on a real robot)."""
+
+
+@dataclass(slots=True)
+class PathHint:
+    """Where the tool is along the phase's path: abscissa ``s`` [m], and whether the path
+    is drawn on the surface (the waviness of 5.24 applies along it)."""
+
+    s: float = 0.0
+    on_surface: bool = False
+
+
+NO_PATH = PathHint()
+"""A joint move, or a path not drawn on the surface."""
+
+
+@dataclass(slots=True)
+class Command:
+    """One cycle's command: accelerations ``qdd`` [rad/s²] of the ``joints`` (indices in
+    robot-file order), held for one cycle; every other joint is held at q̈ = 0."""
+
+    joints: np.ndarray
+    qdd: Vector
+
+
+class World(Protocol):
+    """What the run loop talks to: a simulator, a physics engine or a robot's driver."""
+
+    Ts: float
+    """The cycle [s]."""
+    joint_names: tuple[str, ...]
+
+    def observe(self, hint: PathHint) -> Observation:
+        """What the robot reports now."""
+        ...
+
+    def apply(self, command: Command) -> None:
+        """Carry out ``command`` over one cycle."""
+        ...
