@@ -1,7 +1,7 @@
 """One control cycle's values, each a named object: what the controller sensed, what it
-decided, and how long that took. What the world reported is its ``Observation``
-(``forcectl.world.seam``). The loop, the log and the monitors take these, not argument
-lists."""
+decided, and how long that took; what the world reported is its ``Observation``
+(``forcectl.world.seam``). A ``Cycle`` holds them all. The loop, the log and the monitors
+take these, not argument lists."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from forcectl.model.frames import FramePose, NormalKinematics, ToolState
 from forcectl.model.kinematics import ArmKinematics, Kinematics
 from forcectl.solvers import Solution
 from forcectl.types import Vector
+from forcectl.world.seam import Observation
 
 
 @dataclass(slots=True)
@@ -69,3 +70,15 @@ class CycleTimes:
     constraints: float
     solve: float
     total: float
+
+
+@dataclass(slots=True)
+class Cycle:
+    """One control cycle at ``t`` [s]: what the world reported, what the controller
+    sensed and decided, and how long that took."""
+
+    t: float
+    seen: Observation
+    sensed: Sensed
+    decision: Decision
+    times: CycleTimes

@@ -18,12 +18,11 @@ from forcectl.recording import cycle_row as rows
 from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.cycle_row import CycleRow, RowLayout
 from forcectl.recording.writer import MessageLog
-from forcectl.run.cycle import CycleTimes, Decision, Sensed
+from forcectl.run.cycle import Cycle
 from forcectl.run.motor_torques import MotorTorques
 from forcectl.run.phase import PhaseRun
 from forcectl.solvers import HierarchicalProblem
 from forcectl.types import Vector
-from forcectl.world.seam import Observation
 
 
 def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | None:
@@ -83,18 +82,10 @@ class CycleLog:
         """The joint state of one step of a stop's braking."""
         self.messages.joint_state(t, phase, q, qd, qdd)
 
-    def write(
-        self,
-        t: float,
-        run: PhaseRun,
-        seen: Observation,
-        sensed: Sensed,
-        decision: Decision,
-        times: CycleTimes,
-    ) -> None:
-        """The cycle at ``t`` [s]: the world's observation, what the controller sensed and
-        decided, and its compute ``times``. The true contact is the world's truth (NaN
-        where it has none: a robot, not a simulator)."""
+    def write(self, run: PhaseRun, cycle: Cycle) -> None:
+        """One cycle of ``run``'s phase. The true contact is the world's truth (NaN where
+        it has none: a robot, not a simulator)."""
+        seen, sensed, decision, times = cycle.seen, cycle.sensed, cycle.decision, cycle.times
         phase, ctx, solution = run.phase, decision.ctx, decision.solution
         assert solution is not None
         reading = sensed.reading
@@ -155,7 +146,7 @@ class CycleLog:
             times.total,
             solution.stats.qp_solves,
         )
-        d[rows.HEAD] = (t, flags, rows.STATUS_INDEX[solution.status])
+        d[rows.HEAD] = (cycle.t, flags, rows.STATUS_INDEX[solution.status])
         if self.torques is not None:  # after q, q̇, q̈, the force and its size
             self.torques.fill(row, sensed.kin)
         self.log.write_cycle(row)

@@ -25,7 +25,7 @@ from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import tool_state
 from forcectl.recording.writer import MessageLog
 from forcectl.run.contact import joint_dynamics, surface_motion, tracked_tool
-from forcectl.run.cycle import CycleTimes, Decision, Sensed, Tracked
+from forcectl.run.cycle import Cycle, CycleTimes, Decision, Sensed, Tracked
 from forcectl.run.cycle_log import CycleLog, path_error
 from forcectl.run.monitor import stall_message
 from forcectl.run.motor_torques import MotorTorques
@@ -197,7 +197,7 @@ class Runner:
         usable = solution.ok and math.isfinite(solution.x.sum())  # a NaN or inf: in the sum
         # a failed answer is not applied: it is recorded as "no acceleration"
         decision.solution = solution if usable else _as_failed(solution, decision.ctx.n_u)
-        self._record(run, seen, sensed, decision, times)
+        self._record(run, Cycle(self.t, seen, sensed, decision, times))
         if not usable:
             raise _Abort(
                 "solver_failure",
@@ -337,16 +337,10 @@ class Runner:
 
     # --- monitoring and recording --------------------------------------------------
 
-    def _record(
-        self,
-        run: PhaseRun,
-        seen: Observation,
-        sensed: Sensed,
-        decision: Decision,
-        times: CycleTimes,
-    ) -> None:
+    def _record(self, run: PhaseRun, cycle: Cycle) -> None:
         """The cycle's messages (``CycleLog``), the solver's caveat once a phase, and the
         stall watch on the path error."""
+        decision = cycle.decision
         solution = decision.solution
         assert solution is not None
         caveat = solution.caveat
@@ -362,7 +356,7 @@ class Runner:
             message = run.watch.update(self.t, run.s, decision.error, run.path.s_end)
             if message is not None:
                 self._warn(message, run.phase.name)
-        self.log.write(self.t, run, seen, sensed, decision, times)
+        self.log.write(run, cycle)
 
     def _brake(self, phase_name: str) -> None:
         """Bring every joint to rest as fast as its acceleration limit allows."""

@@ -8,7 +8,7 @@ import pytest
 from forcectl.estimation.friction import load_friction
 from forcectl.estimation.observer import MomentumObserver
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.world.kinematic.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
 from tests.locations import ROBOTS
 
 TS = 0.004
@@ -35,7 +35,7 @@ def test_residual_at_rest_is_the_exact_first_order_step_response(baxter_dynamics
     observer = MomentumObserver(dyn, TS, gain=K_O)
     tau_ext = J.T @ wrench
     for k in range(200):
-        r = observer.update(q, qd, sensor.measure(q, qd, 0 * qd, J, wrench))
+        r = observer.update(q, qd, sensor.measure(q, qd, 0 * qd, ContactLoad(J, wrench)))
         expected = tau_ext * (1.0 - np.exp(-K_O * k * TS))
         np.testing.assert_allclose(r, expected, atol=1e-9)
     assert np.abs(r - tau_ext).max() < 1e-4 * np.abs(tau_ext).max()  # settled after 0.8 s
@@ -52,7 +52,7 @@ def test_time_constant_is_one_over_the_gain(baxter_dynamics):
     sensor = JointTorqueSensor(dyn)
     steps = round(1.0 / gain / TS)  # 10 cycles = 40 ms = 1/K_o
     for _ in range(steps + 1):
-        r = observer.update(q, qd, sensor.measure(q, qd, 0 * qd, J, wrench))
+        r = observer.update(q, qd, sensor.measure(q, qd, 0 * qd, ContactLoad(J, wrench)))
     tau_ext = J.T @ wrench
     np.testing.assert_allclose(r, tau_ext * (1 - np.exp(-1.0)), rtol=1e-9, atol=1e-12)
 
@@ -74,7 +74,7 @@ def test_moving_arm_with_friction_finds_the_contact_torque(baxter_dynamics):
     for k in range(150):
         J = _tool_jacobian(dyn, q, qd)
         tau_ext = J.T @ wrench
-        r = observer.update(q, qd, sensor.measure(q, qd, qdd, J, wrench))
+        r = observer.update(q, qd, sensor.measure(q, qd, qdd, ContactLoad(J, wrench)))
         if k * TS > 5.0 / K_O:
             errors.append(np.abs(r - tau_ext).max() / np.abs(tau_ext).max())
         q = q + TS * qd + 0.5 * TS**2 * qdd  # (2.2)

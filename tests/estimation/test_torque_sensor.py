@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from forcectl.estimation.friction import load_friction
-from forcectl.world.kinematic.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
 from tests.locations import ROBOTS
 
 
@@ -19,7 +19,7 @@ def test_torque_is_inverse_dynamics_plus_friction_minus_contact(baxter_dynamics)
     robot.update(q, qd)
     J = robot.tool_jacobian("left")
     wrench = np.array([1.0, 2.0, 3.0, 0.0, 0.0, 0.5])
-    tau = JointTorqueSensor(dyn, friction).measure(q, qd, qdd, J, wrench)
+    tau = JointTorqueSensor(dyn, friction).measure(q, qd, qdd, ContactLoad(J, wrench))
     expected = (
         dyn.mass_matrix(q) @ qdd
         + dyn.coriolis_matrix(q, qd) @ qd

@@ -9,6 +9,7 @@ point), so that ``τ_ext = Jᵀ f_contact`` of (6.9) is what the observer should
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -19,6 +20,15 @@ from forcectl.types import Matrix, Vector
 if TYPE_CHECKING:
     from forcectl.estimation.friction import FrictionModel
     from forcectl.estimation.sensing import SensingSetup
+
+
+@dataclass(slots=True)
+class ContactLoad:
+    """The environment's wrench on the tool and the Jacobian it acts through: a 6 × n
+    Jacobian with ``[f; m]``, or the contact point's 3 × n with the force alone [N]."""
+
+    jacobian: Matrix
+    wrench: Vector
 
 
 class JointTorqueSensor:
@@ -55,30 +65,19 @@ class JointTorqueSensor:
         )
 
     def true_torque(
-        self,
-        q: Vector,
-        qd: Vector,
-        qdd: Vector,
-        jacobian: Matrix | None = None,
-        wrench: Vector | None = None,
+        self, q: Vector, qd: Vector, qdd: Vector, load: ContactLoad | None = None
     ) -> Vector:
-        """τ of (6.1) without noise or bias [N·m]; ``jacobian`` and ``wrench`` as pairs: a
-        6 × n Jacobian with ``[f; m]``, or the point's 3 × n with the force alone."""
+        """τ of (6.1) without noise or bias [N·m], with the contact's ``load``."""
         tau = self.dynamics.inverse_dynamics(q, qd, qdd)
         if self.friction is not None:
             tau = tau + self.friction.torque(qd)
-        if jacobian is not None and wrench is not None:
-            tau = tau - jacobian.T @ wrench  # τ_ext = Jᵀ f (6.9)
+        if load is not None:
+            tau = tau - load.jacobian.T @ load.wrench  # τ_ext = Jᵀ f (6.9)
         return tau
 
     def measure(
-        self,
-        q: Vector,
-        qd: Vector,
-        qdd: Vector,
-        jacobian: Matrix | None = None,
-        wrench: Vector | None = None,
+        self, q: Vector, qd: Vector, qdd: Vector, load: ContactLoad | None = None
     ) -> Vector:
         """What the sensors read: the true torque plus bias and noise."""
-        tau = self.true_torque(q, qd, qdd, jacobian, wrench)
+        tau = self.true_torque(q, qd, qdd, load)
         return tau + self.bias + self.noise_std * self.rng.standard_normal(tau.shape)

@@ -17,7 +17,7 @@ from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.scene import Scene
-from forcectl.world.kinematic.torques import JointTorqueSensor
+from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
 from forcectl.world.seam import Command, Observation, PathHint, Truth
 
 if TYPE_CHECKING:
@@ -82,7 +82,8 @@ class KinematicWorld:
             assert tool is not None
             # a force at the contact point, no moment: J_cᵀ f on both arms (6.1)
             J_c = contact_jacobian(kin, tool, self.holder) if contact.force else tool.J[:3]
-            self._torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, J_c, on_tool)
+            load = ContactLoad(J_c, on_tool)
+            self._torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, load)
             self._torques_at = self.steps
         return Observation(
             self.steps, plant.q, plant.qd, contact, self._torques, Truth(contact, on_tool)
