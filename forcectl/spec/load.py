@@ -13,9 +13,25 @@ from pydantic import BaseModel, ValidationError
 
 from forcectl.constraints import CONSTRAINTS
 from forcectl.errors import ForcectlError, SpecError
-from forcectl.spec.keys import check_key
+from forcectl.spec.keys import (
+    Index,
+    Item,
+    Key,
+    Level,
+    LevelOutline,
+    Phase,
+    Step,
+    TypedItem,
+    check_key,
+    find_item,
+    find_level,
+    find_named,
+    find_type,
+    not_a_container,
+    parse_key,
+)
 from forcectl.spec.robot import RobotSpec
-from forcectl.spec.task import TaskSpec
+from forcectl.spec.task import TaskSpec, file_level, item_type
 from forcectl.spec.yamlload import LocatedDocument, Location, format_loc, load_yaml
 
 M = TypeVar("M", bound=BaseModel)
@@ -34,8 +50,9 @@ class LoadedTask:
     overrides: tuple[str, ...] = ()
 
     def error(self, loc: Location, message: str) -> SpecError:
-        """A ``SpecError`` pointing at ``loc`` of the task file."""
-        return located_error(self.doc, loc, message)
+        """A ``SpecError`` pointing at ``loc`` of the task (``stack, j, k``: item k of
+        level j, whether the file names the level or not)."""
+        return located_error(self.doc, _in_file(loc, self.doc.data), message)
 
     def robot_error(self, loc: Location, message: str) -> SpecError:
         return located_error(self.robot_doc, loc, message)
@@ -45,11 +62,35 @@ def located_error(doc: LocatedDocument, loc: Location, message: str) -> SpecErro
     return SpecError(f"{doc.path}:{doc.line_of(loc)}: {format_loc(loc)}: {message}")
 
 
+def _in_file(loc: Location, data: Any) -> Location:
+    """``loc`` with the ``items`` key of the named levels it passes through."""
+    out: list[str | int] = []
+    node = data
+    for part in loc:
+        if _named_level_items(node, part):
+            out.append("items")
+            node = node["items"]
+        out.append(part)
+        fits = (isinstance(node, dict) and part in node) or (
+            isinstance(node, list) and isinstance(part, int) and -len(node) <= part < len(node)
+        )
+        node = node[part] if fits else None
+    return tuple(out)
+
+
+def _named_level_items(node: Any, part: str | int) -> bool:
+    """At a named level ``{name, items}``, an index is one of its items."""
+    return isinstance(part, int) and isinstance(node, dict) and file_level(node)[0] is not None
+
+
 def _yaml_loc(loc: tuple[str | int, ...], data: Any) -> Location:
     """Drop pydantic's union tags (``literal[...]``, class names) that are not YAML keys."""
     out: list[str | int] = []
     node = data
     for part in loc:
+        if _named_level_items(node, part) and isinstance(node["items"], list):
+            out.append("items")
+            node = node["items"]
         is_key = isinstance(node, dict) and part in node
         is_index = isinstance(node, list) and isinstance(part, int) and part < len(node)
         if is_key or is_index:
@@ -104,9 +145,11 @@ def validate(model: type[M], doc: LocatedDocument, data: Any = None) -> M:
 def apply_override(data: dict[str, Any], assignment: str) -> None:
     """Apply ``dotted.key=value`` (value parsed as YAML) to raw task data in place.
 
-    List items are addressed by index, or by ``name`` for phases, or by constraint type
-    inside a stack level: ``phases.wipe.stack.3.force.reference=2`` (or ``…stack.3.0.
-    reference=2``: a stack item's fields are its parameters either way).
+    The key's steps are ``keys.parse_key``'s: ``phases.wipe.force.reference=2`` (the
+    phase's one ``force`` item), ``phases.wipe.stack.contact.force.reference=2`` (a named
+    level), ``phases.2.stack.3.0.reference=2``. An item addressed by type takes the value
+    as its parameters (``phases.wipe.force={reference: 2}``); by index, as the item.
+    Missing mappings on the way are created.
     """
     if "=" not in assignment:
         raise SpecError(f"--set {assignment!r}: expected dotted.key=value")
@@ -115,56 +158,95 @@ def apply_override(data: dict[str, Any], assignment: str) -> None:
         value = yaml.safe_load(raw) if raw.strip() else raw
     except yaml.YAMLError:
         value = raw
-    parts = [p for p in key.strip().split(".") if p]
-    if not parts:
-        raise SpecError(f"--set {assignment!r}: empty key")
+    try:
+        _assign(data, parse_key(key), value)
+    except ForcectlError as exc:
+        raise SpecError(f"--set {assignment!r}: {exc}") from None
+
+
+def _assign(data: dict[str, Any], steps: Sequence[Step], value: Any) -> None:
+    """Walk ``steps`` over the raw data and set the last one's slot to ``value``."""
     node: Any = data
-    skip = -1
-    for i, part in enumerate(parts):
-        if i == skip:
-            continue
-        last = i == len(parts) - 1
-        where = ".".join(parts[: i + 1])
-        if isinstance(node, list):
-            index = _list_index(node, part)
-            if index is None:
-                raise SpecError(f"--set {assignment!r}: no item {part!r} at {where}")
+    phase: Any = None
+    for n, step in enumerate(steps):
+        last = n == len(steps) - 1
+        if isinstance(step, Key | Index) and isinstance(node, dict):
+            name = step.name if isinstance(step, Key) else str(step.index)
             if last:
-                node[index] = value
+                node[name] = value
                 return
-            item = node[index]
-            if isinstance(item, str) and item in CONSTRAINTS:  # a bare name: give it params
-                node[index] = item = {item: {}}
-            if isinstance(item, dict) and len(item) == 1:
-                ((tag, params),) = item.items()
-                if tag in CONSTRAINTS:  # a stack item, by type or by index: its parameters
-                    if params is None:
-                        item[tag] = params = {}
-                    item = params
-                    if i + 1 < len(parts) - 1 and parts[i + 1] == tag:
-                        skip = i + 1  # ``stack.3.0.force.reference``: the type, again
-            node = item
-        elif isinstance(node, dict):
+            if node.get(name) is None:
+                node[name] = {}
+            node = node[name]
+        elif isinstance(step, Key | Index) and isinstance(node, list):
+            if isinstance(step, Key):
+                raise ForcectlError(f"no item {step.name!r} in {step.at}")
+            i = find_named([None] * len(node), step.index, step.at)
             if last:
-                node[part] = value
+                node[i] = value
                 return
-            if part not in node or node[part] is None:
-                node[part] = {}
-            node = node[part]
-        else:
-            raise SpecError(f"--set {assignment!r}: {'.'.join(parts[:i])} is not a mapping")
+            node = node[i]
+        elif isinstance(step, Key | Index):
+            raise not_a_container(step.at, node)
+        elif isinstance(step, Phase):
+            if not isinstance(node, list):
+                raise ForcectlError(f"{step.at} is not a list of phases")
+            names = [p.get("name") if isinstance(p, dict) else None for p in node]
+            i = find_named(names, step.ref, step.at)
+            if last:
+                node[i] = value
+                return
+            node = phase = node[i]
+        elif isinstance(step, Level):
+            if not isinstance(node, list):
+                what = "not in the file: set it as a whole" if node == {} else "not a list"
+                raise ForcectlError(f"{step.at} is {what}")
+            j = find_level(_outline(node), step.ref, step.at)
+            level_name, items = file_level(node[j])
+            if last:  # a named level given a list keeps its name
+                keep = level_name is not None and isinstance(value, list)
+                node[j] = {"name": level_name, "items": value} if keep else value
+                return
+            node = items
+        elif isinstance(step, Item):
+            if not isinstance(node, list):
+                raise ForcectlError(f"{step.at} is not a list")
+            level = LevelOutline(None, tuple(item_type(i) for i in node))
+            k = find_item(level, step.ref, step.at, step.type)
+            if last and isinstance(step.ref, int):
+                node[k] = value
+                return
+            node = _parameters(node, k, last, value, f"{step.at}.{step.ref}")
+        elif isinstance(step, TypedItem):
+            stack = phase.get("stack") if isinstance(phase, dict) else None
+            if not isinstance(stack, list):
+                raise ForcectlError(f"no {step.type!r} item in {step.at}: it has no stack")
+            j, k = find_type(_outline(stack), step.type, step.at)
+            items = file_level(stack[j])[1]
+            node = _parameters(items, k, last, value, f"{step.at}.{step.type}")
 
 
-def _list_index(items: list[Any], part: str) -> int | None:
-    if part.lstrip("-").isdigit():
-        index = int(part)
-        return index if -len(items) <= index < len(items) else None
-    for i, item in enumerate(items):
-        if isinstance(item, dict) and item.get("name") == part:
-            return i
-        if item == part or (isinstance(item, dict) and len(item) == 1 and part in item):
-            return i
-    return None
+def _outline(stack: list[Any]) -> list[LevelOutline]:
+    """The levels of a file's stack, as keys find them."""
+    levels = [file_level(level) for level in stack]
+    return [
+        LevelOutline(name, tuple(item_type(i) for i in items) if isinstance(items, list) else ())
+        for name, items in levels
+    ]
+
+
+def _parameters(items: list[Any], k: int, last: bool, value: Any, at: str) -> Any:
+    """Item ``k``'s parameters, as a mapping in place (a bare name or a null mapping is
+    given one); or, ``last``, set to ``value``."""
+    tag = item_type(items[k])
+    if tag is None:
+        raise ForcectlError(f"{at} is not a constraint ({items[k]!r})")
+    if last:
+        items[k] = {tag: value}
+        return None
+    if not isinstance(items[k], dict) or items[k][tag] is None:
+        items[k] = {tag: {}}
+    return items[k][tag]
 
 
 def load_robot(path: Path) -> tuple[RobotSpec, LocatedDocument]:

@@ -2,16 +2,32 @@
 
 A stack is a list of levels (highest priority first); a level is a list of constraints,
 each written as a bare name (``joint_limits``) or a one-key mapping
-(``force: {reference: 3, delta1: 0.03}``).
+(``force: {reference: 3, delta1: 0.03}``), or a mapping that also names it
+(``{name: contact, items: [...]}``).
 """
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
-from pydantic import Field, create_model, field_validator, model_validator
+from pydantic import (
+    Discriminator,
+    Field,
+    GetJsonSchemaHandler,
+    PrivateAttr,
+    SerializerFunctionWrapHandler,
+    Tag,
+    ValidationError,
+    create_model,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import CoreSchema, InitErrorDetails, PydanticCustomError
 
-from forcectl.constraints import ConstraintSpec, constraint_specs
+from forcectl.constraints import CONSTRAINTS, ConstraintSpec, constraint_specs
 from forcectl.spec.base import Fraction, NonNegative, Positive, Strict, Vec3
 from forcectl.world.disturbances import DISTURBANCES
 
@@ -33,6 +49,89 @@ def _normalise_item(item: Any) -> Any:
         if isinstance(params, dict):
             return {"type": name, **params}
     return item
+
+
+def _normalise_items(items: Any) -> Any:
+    return [_normalise_item(i) for i in items] if isinstance(items, list) else items
+
+
+# --- stack levels ----------------------------------------------------------------------
+
+
+LEVEL_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
+
+
+class NamedLevel(Strict):
+    """A stack level with a name: ``{name: contact, items: [force: {reference: 3}]}``.
+    ``--set phases.<phase>.stack.contact.…`` addresses it wherever it stands."""
+
+    name: Annotated[str, Field(json_schema_extra={"pattern": LEVEL_NAME.pattern})]
+    """Unique in its phase; a letter or ``_`` first, then letters, digits, ``_`` or ``-``
+    (never a number: a number is a level's position)."""
+    items: list[StackItem]
+    """The level's constraints, as an unnamed level lists them."""
+
+    @field_validator("name")
+    @classmethod
+    def _name(cls, name: str) -> str:
+        if not LEVEL_NAME.fullmatch(name):
+            raise ValueError(
+                f"a level name starts with a letter or '_' and has only letters, digits, "
+                f"'_' and '-' (got {name!r})"
+            )
+        return name
+
+    @field_validator("items", mode="before")
+    @classmethod
+    def _items(cls, items: Any) -> Any:
+        return _normalise_items(items)
+
+
+def _level_form(level: Any) -> str:
+    """A level mapping with ``name`` or ``items`` is a named level; anything else is read
+    as a list of items (and told it should be one)."""
+    named = isinstance(level, NamedLevel) or (
+        isinstance(level, dict) and ("name" in level or "items" in level)
+    )
+    return "named" if named else "list"
+
+
+def file_level(level: Any) -> tuple[str | None, Any]:
+    """A level as a file writes it: (its name, its items); (None, ``level``) for a level
+    that is not a named one."""
+    if isinstance(level, dict) and _level_form(level) == "named":
+        return level.get("name"), level.get("items")
+    return None, level
+
+
+def item_type(item: Any) -> str | None:
+    """The constraint type of a stack item as a file writes it (None: not an item)."""
+    tag = item if isinstance(item, str) else next(iter(item)) if isinstance(item, dict) else None
+    single = isinstance(item, str) or (isinstance(item, dict) and len(item) == 1)
+    return tag if single and tag in CONSTRAINTS else None
+
+
+class _LevelSchema:
+    """A level's JSON Schema: the items of a list (the constraint union, as before named
+    levels) or a named level, ``{items: …, anyOf: [{type: array}, NamedLevel]}``: ``items``
+    constrains arrays only, so this is the ``oneOf`` pydantic writes, one level shallower."""
+
+    def __get_pydantic_json_schema__(
+        self, core: CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        listed, named = handler(core)["oneOf"]
+        return {"items": listed["items"], "anyOf": [{"type": "array"}, named]}
+
+
+if TYPE_CHECKING:
+    StackLevel = list[StackItem]
+else:
+    # as written: a list of items, or a named level; validated, every level is a list
+    StackLevel = Annotated[
+        Union[Annotated[list[StackItem], Tag("list")], Annotated[NamedLevel, Tag("named")]],  # noqa: UP007
+        Discriminator(_level_form),
+        _LevelSchema(),
+    ]
 
 
 # --- paths and phases ------------------------------------------------------------------
@@ -145,10 +244,11 @@ class PhaseSpec(Strict):
     """With the holding arm in the problem: the rows take the surface frame's motion into
     account (false: as if the frame were still at its current pose, the still-frame J_Δ,
     for comparison)."""
-    stack: list[list[StackItem]] | None = None
-    """Levels of constraints, highest priority first; an item is a bare name
-    (``joint_limits``) or ``{name: {parameters}}``. A joint move's default: joint limits,
-    joint reference, minimum joint velocity."""
+    stack: list[StackLevel] | None = None
+    """Levels of constraints, highest priority first; a level is a list of items, or
+    ``{name: <level name>, items: [...]}``; an item is a bare name (``joint_limits``) or
+    ``{name: {parameters}}``. A joint move's default: joint limits, joint reference,
+    minimum joint velocity."""
     until: Until | None = None
     """When the phase ends: ``contact``, ``path_done``, ``motion_done`` or ``{time: s}``;
     default ``path_done`` for paths, ``motion_done`` for joint moves."""
@@ -158,15 +258,55 @@ class PhaseSpec(Strict):
     """A path phase whose abscissa has not progressed for this long aborts the run safely,
     naming the joint nearest to its limit [s] (an out-of-reach path stalls)."""
 
+    _level_names: tuple[str | None, ...] = PrivateAttr(default=())
+
+    @property
+    def level_names(self) -> tuple[str | None, ...]:
+        """Each level's name (None: an unnamed level), in the stack's order."""
+        if self.stack is None:
+            return ()
+        return self._level_names or (None,) * len(self.stack)
+
     @field_validator("stack", mode="before")
     @classmethod
     def _items(cls, stack: Any) -> Any:
         if isinstance(stack, list):
-            return [
-                [_normalise_item(i) for i in level] if isinstance(level, list) else level
-                for level in stack
-            ]
+            return [_normalise_items(level) for level in stack]
         return stack
+
+    @model_validator(mode="after")
+    def _named_levels(self) -> PhaseSpec:
+        """Named levels become lists of items like the others; their names, unique in the
+        phase, are kept beside the stack (``level_names``)."""
+        stack: list[Any] | None = self.stack
+        if not stack or not any(isinstance(level, NamedLevel) for level in stack):
+            return self
+        names: list[str | None] = []
+        for j, level in enumerate(stack):
+            name = level.name if isinstance(level, NamedLevel) else None
+            if name is not None and name in names:
+                raise _located(
+                    ("stack", j, "name"),
+                    f"level name {name!r} is given twice (levels {names.index(name)} and "
+                    f"{j}); a phase's level names are unique",
+                    {"name": name},
+                )
+            names.append(name)
+        levels = [list(lv.items) if isinstance(lv, NamedLevel) else lv for lv in stack]
+        object.__setattr__(self, "stack", levels)  # frozen: set once, while validating
+        self._level_names = tuple(names)
+        return self
+
+    @model_serializer(mode="wrap")
+    def _dump_level_names(self, handler: SerializerFunctionWrapHandler) -> Any:
+        """Named levels are dumped as the file writes them (the resolved configuration)."""
+        out = handler(self)
+        if any(self.level_names) and isinstance(out, dict) and isinstance(out["stack"], list):
+            out["stack"] = [
+                level if name is None else {"name": name, "items": level}
+                for name, level in zip(self.level_names, out["stack"], strict=True)
+            ]
+        return out
 
     @model_validator(mode="after")
     def _motion(self) -> PhaseSpec:
@@ -188,6 +328,13 @@ class PhaseSpec(Strict):
         elif self.until in ("contact", "path_done"):
             raise ValueError(f"phase {self.name!r} is a joint move; it ends at 'motion_done'")
         return self
+
+
+def _located(loc: tuple[str | int, ...], message: str, value: Any) -> ValidationError:
+    """A check across fields, as an error at ``loc`` (below the model's own location)."""
+    error = PydanticCustomError("value_error", "{message}", {"message": message})
+    details = InitErrorDetails(type=error, loc=loc, input=value)
+    return ValidationError.from_exception_data("PhaseSpec", [details])
 
 
 # --- scene and task --------------------------------------------------------------------

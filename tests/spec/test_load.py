@@ -192,9 +192,9 @@ def test_override_values_are_yaml(raw: str, value: Any):
         ("cycle_time", "expected dotted.key=value"),
         ("=3", "empty key"),
         ("...=3", "empty key"),
-        ("phases.nosuch.timeout=1", "no item 'nosuch' at phases.nosuch"),
-        ("phases.7.timeout=1", "no item '7' at phases.7"),
-        ("cycle_time.x=1", "cycle_time is not a mapping"),
+        ("phases.nosuch.timeout=1", "no item 'nosuch' in phases (it has home, wipe)"),
+        ("phases.7.timeout=1", "no item '7' in phases (it has home, wipe)"),
+        ("cycle_time.x=1", "cycle_time is a value (0.004), not a mapping or a list"),
     ],
 )
 def test_override_errors(assignment: str, message: str):

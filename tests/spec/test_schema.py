@@ -139,3 +139,29 @@ def test_each_constraint_in_its_file_forms(spec, validator) -> None:
     assert not with_item({name: params})
     assert with_item({name: {**params, "no_such_parameter": 1}})
     assert bool(with_item(name)) == bool(required)
+
+
+@pytest.mark.parametrize(
+    ("level", "valid"),
+    [
+        ({"name": "contact", "items": [{"force": {"reference": 3}}, "clik"]}, True),
+        ({"name": "_low-2", "items": ["min_joint_velocity"]}, True),
+        ({"name": "3", "items": ["clik"]}, False),  # a number is a level's position
+        ({"name": "a.b", "items": ["clik"]}, False),  # a dot splits a --set key
+        ({"name": "contact"}, False),
+        ({"items": ["clik"]}, False),
+        ({"name": "contact", "items": ["clik"], "weight": 2}, False),
+        ({"name": "contact", "items": [{"force": {"reference": 3, "no_such": 1}}]}, False),
+    ],
+)
+def test_a_named_level_in_the_schema_as_in_the_model(level, valid: bool, validator) -> None:
+    """The schema's named level takes what the model takes, and refuses what it refuses."""
+    doc = _load(TASKS / "wipe_circle.yaml")
+    doc["phases"][2]["stack"].append(level)
+    assert (not list(validator.iter_errors(doc))) == valid
+    try:
+        TaskSpec.model_validate(doc)
+    except ValidationError:
+        assert not valid
+    else:
+        assert valid
