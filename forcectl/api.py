@@ -26,10 +26,15 @@ from forcectl.stack import CompiledTask, compile_task
 from forcectl.types import StageProgress
 
 if TYPE_CHECKING:
+    from forcectl.analyze.document import StabilityResult
     from forcectl.bench.document import Table
+    from forcectl.check.workflow import CheckProgress, CheckResult
     from forcectl.compare.solvers import Comparison
     from forcectl.identify.workflow import Identification
     from forcectl.model.inspect import RobotCheck
+    from forcectl.reproduce.workflow import Reproduction
+    from forcectl.series.progress import SweepProgress
+    from forcectl.series.sweep import SweepResult
 
 
 __all__ = [
@@ -176,11 +181,6 @@ def compare_solvers(
         return document.closed_loop_document(target, runs, out_dir, notes)
 
 
-if TYPE_CHECKING:
-    from forcectl.series.progress import SweepProgress
-    from forcectl.series.sweep import SweepResult
-
-
 def sweep(
     target: str | Path | None = None,
     grid: Sequence[str] = (),
@@ -211,21 +211,16 @@ def sweep(
     with ``multiprocessing``.
     """
     from forcectl.series.executors import ExecutorChoice
-    from forcectl.series.sweep import plan_sweep, resume_plan, run_sweep
+    from forcectl.series.sweep import choose_plan, run_sweep
 
-    if resume is not None:
-        if target is not None or grid or zip_axes or overrides or name is not None:
-            raise ForcectlError(
-                "--resume takes the task, axes, overrides and name from the sweep it "
-                "continues: drop TASK, --grid, --zip, --set and --name"
-            )
-        plan, stored = resume_plan(Path(resume))
-        state: tuple[Path, dict[str, Any]] | None = (Path(resume), stored)
-    elif target is None:
-        raise ForcectlError("give a task file with --grid, a sweep file, or --resume DIR")
-    else:
-        plan = plan_sweep(Path(target), grid, zip_axes, overrides, name)
-        state = None
+    plan, state = choose_plan(
+        None if target is None else Path(target),
+        grid,
+        zip_axes,
+        overrides,
+        name,
+        None if resume is None else Path(resume),
+    )
     where = ExecutorChoice(executor, workers, address)
     return run_sweep(plan, where, Path(results), state, progress, run_unreachable)
 
@@ -326,17 +321,6 @@ def identify_friction(
     return IdentifyResult(out_dir, ident, TABLE_HEADER, rows, friction_file)
 
 
-@dataclass
-class StabilityResult:
-    out_dir: Path
-    verdicts: list[Any]
-    """``forcectl.analyze.workflow.Verdict`` per loop."""
-    header: list[str]
-    rows: list[list[str]]
-    data: dict[str, Any]
-    """What ``stability.json`` holds."""
-
-
 def analyze_stability(
     task: str | Path | None = None,
     G: float | None = None,
@@ -351,19 +335,14 @@ def analyze_stability(
     ``R`` (with ``Ts`` [s] and ``K_amb`` [N/m]); recommends δ1 and K for a contact stiffness
     in ``K_amb_range`` [N/m] (default ×0.5 to ×2 of the declared one). Writes
     ``results/stability-<UTC time>/`` with ``stability.json``, ``report.md`` and figures."""
-    from forcectl.analyze.document import HEADER, write_stability
+    from forcectl.analyze.document import write_stability
     from forcectl.analyze.workflow import choose_loops, judge
 
     compiled = load(task, overrides) if task is not None else None
     loops, source = choose_loops(compiled, G, R, Ts, K_amb)
     verdicts = [judge(loop, K_amb_range) for loop in loops]
     with _output_dir(results, "stability") as out_dir:
-        rows, data = write_stability(verdicts, out_dir, source)
-    return StabilityResult(out_dir, verdicts, HEADER, rows, data)
-
-
-if TYPE_CHECKING:
-    from forcectl.reproduce.workflow import Reproduction
+        return write_stability(verdicts, out_dir, source)
 
 
 def reproduce(
@@ -385,10 +364,6 @@ def reproduce(
     return run_findings(select(only), quick, where, Path(results), progress)
 
 
-if TYPE_CHECKING:
-    from forcectl.check.workflow import CheckProgress, CheckResult
-
-
 def check(
     baselines: Sequence[str | Path] = (),
     update: bool = False,
@@ -407,22 +382,14 @@ def check(
     ``ForcectlError`` before anything runs, or, for a metric the summary lacks, after.
     The runs are local worker processes (``workers``, default the number of cores): a
     script that calls this needs ``if __name__ == "__main__":``."""
-    from forcectl.check.document import junit_cases, wall_times, write_check
-    from forcectl.check.junit import write_junit
+    from forcectl.check.document import check_outputs, write_check
     from forcectl.check.workflow import run_check, select_baselines
 
     if workers is not None and workers < 1:
         raise ForcectlError(f"--workers must be >= 1, got {workers}")
-    outputs = [Path(p) for p in (junit, markdown) if p is not None]
-    for out in outputs:
-        if not out.parent.is_dir():
-            raise ForcectlError(f"{out}: the folder {out.parent} does not exist")
+    junit_path, markdown_path = (None if p is None else Path(p) for p in (junit, markdown))
+    check_outputs(junit_path, markdown_path)
     chosen, skipped = select_baselines([Path(p) for p in baselines])
     result = run_check(chosen, skipped, Path(results), workers, update, progress)
-    try:
-        write_check(result, Path(markdown) if markdown is not None else None)
-        if junit is not None:
-            write_junit(Path(junit), "forcectl.check", junit_cases(result), wall_times(result))
-    except OSError as exc:
-        raise ForcectlError(f"cannot write the check's results: {exc}") from exc
+    write_check(result, markdown_path, junit_path)
     return result

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -85,10 +86,19 @@ def verdict_json(v: Verdict) -> dict[str, Any]:
     }
 
 
-def write_stability(
-    verdicts: list[Verdict], out_dir: Path, source: str
-) -> tuple[list[list[str]], dict[str, Any]]:
-    """Write the folder; returns the table's rows and what ``stability.json`` holds."""
+@dataclass
+class StabilityResult:
+    out_dir: Path
+    verdicts: list[Verdict]
+    """One per loop."""
+    header: list[str]
+    rows: list[list[str]]
+    data: dict[str, Any]
+    """What ``stability.json`` holds."""
+
+
+def write_stability(verdicts: list[Verdict], out_dir: Path, source: str) -> StabilityResult:
+    """Write the folder: ``stability.json``, ``report.md`` and the figures."""
     Ts = verdicts[0].loop.Ts
     figures.root_contour(out_dir / "roots_over_G.png", "G", np.geomspace(0.5, 1000, 300), 1.0)
     figures.root_contour(out_dir / "roots_over_R.png", "R", np.geomspace(0.005, 100, 300), THESIS_G)
@@ -151,4 +161,4 @@ def write_stability(
     )
     data = {"source": source, "loops": [verdict_json(v) for v in verdicts]}
     doc.write(out_dir, "stability.json", data)
-    return table, data
+    return StabilityResult(out_dir, verdicts, HEADER, table, data)

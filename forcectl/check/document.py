@@ -6,8 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from forcectl.check.junit import JUnitCase
+from forcectl.check.junit import JUnitCase, write_junit
 from forcectl.check.workflow import HEADER, CheckResult
+from forcectl.errors import ForcectlError
 from forcectl.report.document import Document
 
 
@@ -80,13 +81,29 @@ def check_data(result: CheckResult) -> dict[str, Any]:
     }
 
 
-def write_check(result: CheckResult, markdown: Path | None = None) -> Document:
+def check_outputs(*outputs: Path | None) -> None:
+    """A ``ForcectlError`` for an output file (``--junit``, ``--markdown``) whose folder
+    does not exist: said before anything runs."""
+    for out in outputs:
+        if out is not None and not out.parent.is_dir():
+            raise ForcectlError(f"{out}: the folder {out.parent} does not exist")
+
+
+def write_check(
+    result: CheckResult, markdown: Path | None = None, junit: Path | None = None
+) -> Document:
     """``check.json`` and ``report.md`` in the check's folder; the same Markdown to
-    ``markdown`` too."""
+    ``markdown`` and the JUnit XML to ``junit`` too (an ``OSError`` becomes a
+    ``ForcectlError``)."""
     doc = check_document(result)
-    doc.write(result.out_dir, "check.json", check_data(result))
-    if markdown is not None:
-        markdown.write_text(doc.markdown(), encoding="utf-8")
+    try:
+        doc.write(result.out_dir, "check.json", check_data(result))
+        if markdown is not None:
+            markdown.write_text(doc.markdown(), encoding="utf-8")
+        if junit is not None:
+            write_junit(junit, "forcectl.check", junit_cases(result), wall_times(result))
+    except OSError as exc:
+        raise ForcectlError(f"cannot write the check's results: {exc}") from exc
     return doc
 
 

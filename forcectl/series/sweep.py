@@ -100,6 +100,29 @@ def plan_sweep(
     )
 
 
+def choose_plan(
+    target: Path | None,
+    grids: Sequence[str],
+    zip_axes: bool,
+    overrides: Sequence[str],
+    name: str | None,
+    resume: Path | None,
+) -> tuple[SweepPlan, tuple[Path, dict[str, Any]] | None]:
+    """The plan of a new sweep (``plan_sweep``), or, ``resume``, the one stored in that
+    folder with its state (a ``ForcectlError`` if a new sweep's inputs are given too)."""
+    if resume is not None:
+        if target is not None or grids or zip_axes or overrides or name is not None:
+            raise ForcectlError(
+                "--resume takes the task, axes, overrides and name from the sweep it "
+                "continues: drop TASK, --grid, --zip, --set and --name"
+            )
+        plan, stored = resume_plan(resume)
+        return plan, (resume, stored)
+    if target is None:
+        raise ForcectlError("give a task file with --grid, a sweep file, or --resume DIR")
+    return plan_sweep(target, grids, zip_axes, overrides, name), None
+
+
 def resume_plan(out_dir: Path) -> tuple[SweepPlan, dict[str, Any]]:
     """The plan and the stored state of the sweep in ``out_dir``."""
     path = out_dir / "sweep.json"
