@@ -1,5 +1,5 @@
 """Where encoded messages go (``MessageSink``), and the joint state that both a cycle's
-row (``forcectl.recording.cycle_row``) and a stop's braking (``forcectl.recording.cycle``)
+row (``forcectl.recording.cycle_row``) and a stop's braking (``forcectl.run.cycle_log``)
 write: the JSON ``/joint_state`` and the standard ROS 2 ``/joint_states`` beside it."""
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 ``forcectl.run.motor_torques``), the path state, the tool in the surface frame with its
 reference and path error, the force and the solver's figures (channels in
 ``forcectl.recording.schemas``) — and the run's events, recorded problems and the joint
-states of a stop's braking (``forcectl.recording.cycle``)."""
+states of a stop's braking."""
 
 from __future__ import annotations
 
@@ -15,8 +15,9 @@ import numpy as np
 from forcectl import _kernels
 from forcectl.model.frames import ToolState
 from forcectl.recording import cycle_row as rows
-from forcectl.recording.cycle import CycleRecorder
 from forcectl.recording.cycle_row import CycleRow, RowLayout
+from forcectl.recording.problems import encode_problem
+from forcectl.recording.sink import write_joint_state
 from forcectl.recording.writer import MessageLog
 from forcectl.run.cycle import Cycle
 from forcectl.run.motor_torques import MotorTorques
@@ -39,13 +40,12 @@ class CycleLog:
     """Fills a cycle's row (``CycleRow``) and hands it to the log; its τ from the applied
     acceleration (6.1) with ``torques``, or by the log (None: a log process fills them). A
     phase's rows share a layout: its name, levels and the joints. Events, problems and a
-    stop's joint states go through its ``CycleRecorder``."""
+    stop's joint states are messages of their own; each carries ``t`` [s] and the phase."""
 
     def __init__(
         self, log: MessageLog, joints: Sequence[str], torques: MotorTorques | None
     ) -> None:
         self.log = log
-        self.messages = CycleRecorder(log, joints)
         self.torques = torques
         self.joints = tuple(joints)
         self._run: PhaseRun | None = None
@@ -72,15 +72,15 @@ class CycleLog:
         return self._row
 
     def event(self, t: float, phase: str, kind: str, message: str) -> None:
-        self.messages.event(t, phase, kind, message)
+        self.log.write("/events", t, {"t": t, "phase": phase, "kind": kind, "message": message})
 
     def problem(self, t: float, phase: str, problem: HierarchicalProblem) -> None:
         """The cycle's problem, bit-exact (``--record-problems``)."""
-        self.messages.problem(t, phase, problem)
+        self.log.write("/problem", t, {"t": t, "phase": phase, **encode_problem(problem)})
 
     def braking(self, t: float, phase: str, q: Vector, qd: Vector, qdd: Vector) -> None:
         """The joint state of one step of a stop's braking."""
-        self.messages.joint_state(t, phase, q, qd, qdd)
+        write_joint_state(self.log, t, phase, list(self.joints), q, qd, qdd, None, None)
 
     def write(self, run: PhaseRun, cycle: Cycle) -> None:
         """One cycle of ``run``'s phase. The true contact is the world's truth (NaN where
