@@ -44,6 +44,7 @@ from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.kinematic.world import KinematicWorld
 from forcectl.world.seam import NO_PATH, Command, Observation, World
 
@@ -52,6 +53,16 @@ class _Abort(Exception):
     def __init__(self, kind: str, message: str) -> None:
         super().__init__(message)
         self.kind = kind
+
+
+def kinematic_world(task: CompiledTask) -> KinematicWorld:
+    """The thesis' simulator of a compiled task: its robot, surface, scene and start
+    posture, and the torque sensors its sensing simulates (``sensing: observer``)."""
+    sensor = None
+    if task.sensing.needs_torques:
+        sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
+    arm = task.task.spec.task_arm
+    return KinematicWorld(task.model, task.surface, task.scene, task.q0, task.Ts, arm, sensor)
 
 
 def _as_failed(solution: Solution, n_u: int) -> Solution:
@@ -89,7 +100,7 @@ class Runner:
         self.solver = solver
         self.progress = progress
         self.should_stop = should_stop
-        self.world: World = KinematicWorld.for_task(task) if world is None else world
+        self.world: World = kinematic_world(task) if world is None else world
         self.t = 0.0
         """The controller's time [s]: the commands applied times Ts (a cycle that only
         switches phase applies none, so it does not advance the clock)."""

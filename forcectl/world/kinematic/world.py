@@ -9,20 +9,14 @@ the torque sensors read (6.1) with the true friction, noise and bias
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from forcectl.model.contact import contact_jacobian
-from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
+from forcectl.types import Vector
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
 from forcectl.world.seam import Command, Observation, PathHint, Truth
-
-if TYPE_CHECKING:
-    from forcectl.stack import CompiledTask
-    from forcectl.types import Vector
 
 
 class KinematicWorld:
@@ -52,16 +46,6 @@ class KinematicWorld:
         self.steps = 0
         self._torques: Vector | None = None
         self._torques_at = -1
-
-    @classmethod
-    def for_task(cls, task: CompiledTask) -> KinematicWorld:
-        """The world a compiled task describes: its robot, surface, scene, start posture,
-        and the torque sensors its sensing simulates (``sensing: observer``)."""
-        sensor = None
-        if task.sensing.needs_torques:
-            sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
-        arm = task.task.spec.task_arm
-        return cls(task.model, task.surface, task.scene, task.q0, task.Ts, arm, sensor)
 
     @property
     def t(self) -> float:
