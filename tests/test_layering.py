@@ -1,12 +1,13 @@
 """The import graph of ``forcectl/`` keeps the layering the README's Layout states.
 
-Every module is parsed with ``ast``: its imports at module level and inside functions
-count (an import inside a function is still a dependency, only a later one); those under
-``if TYPE_CHECKING:`` count only among the modules of one package (they never run, so
-they cannot tie layers into a knot at import time). Each module belongs to the component
-of ``LAYERS`` whose prefix names it most closely; a component may import its own modules,
-the components of lower rows, and, within its row, the others as long as no cycle forms.
-``RULES`` add what the rows alone allow but the design forbids.
+Every module is parsed with ``ast`` and every import of it counts: at module level,
+inside functions (still a dependency, only a later one) and under ``if TYPE_CHECKING:``
+(never run, but a lower layer that names an upper one's type depends on it all the same:
+it declares a protocol of what it needs instead, as ``model.kinematics.ToolFrames``).
+Each module belongs to the component of ``LAYERS`` whose prefix names it most closely; a
+component may import its own modules, the components of lower rows, and, within its row,
+the others as long as no cycle forms. ``RULES`` add what the rows alone allow but the
+design forbids.
 """
 
 from __future__ import annotations
@@ -96,42 +97,22 @@ def _modules() -> dict[str, Path]:
 MODULES = _modules()
 
 
-def _is_type_checking(node: ast.If) -> bool:
-    test = node.test
-    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
-        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
-    )
-
-
-def _imported(module: str, path: Path, type_checking: bool = False) -> Iterator[tuple[str, int]]:
-    """The absolute names ``module`` imports (a module's, or ``module.name`` for a name
-    from a module) with their lines; ``TYPE_CHECKING`` blocks only if ``type_checking``."""
+def _imported(module: str, path: Path) -> Iterator[tuple[str, int]]:
+    """The absolute names ``module`` imports anywhere (a module's, or ``module.name`` for
+    a name from a module) with their lines."""
     package = module if path.name.startswith("__init__") else module.rpartition(".")[0]
-
-    def visit(node: ast.AST) -> Iterator[tuple[str, int]]:
-        for child in ast.iter_child_nodes(node):
-            if not type_checking and isinstance(child, ast.If) and _is_type_checking(child):
-                for other in child.orelse:
-                    yield from visit_one(other)
-                continue
-            yield from visit_one(child)
-
-    def visit_one(node: ast.AST) -> Iterator[tuple[str, int]]:
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 yield alias.name, node.lineno
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
+            source = node.module or ""
+            if node.level:  # relative: from the package, up ``level - 1`` more
                 base = ["forcectl", *package.split(".")] if package else ["forcectl"]
                 base = base[: len(base) - node.level + 1]
                 source = ".".join([*base, *([node.module] if node.module else [])])
-            else:
-                source = node.module or ""
             for alias in node.names:
                 yield f"{source}.{alias.name}", node.lineno
-        yield from visit(node)
-
-    yield from visit(ast.parse(path.read_text(), str(path)))
 
 
 def _target(name: str) -> str | None:
@@ -145,13 +126,12 @@ def _target(name: str) -> str | None:
 
 
 @cache
-def graph(type_checking: bool = False) -> dict[str, dict[str, int]]:
-    """``{module: {module it imports: line}}`` over forcectl's modules (with the imports
-    for type checkers only if ``type_checking``)."""
+def graph() -> dict[str, dict[str, int]]:
+    """``{module: {module it imports: line}}`` over forcectl's modules."""
     edges: dict[str, dict[str, int]] = {}
     for module, path in MODULES.items():
         out = edges.setdefault(module, {})
-        for name, line in _imported(module, path, type_checking):
+        for name, line in _imported(module, path):
             target = _target(name)
             if target is not None and target != module:
                 out.setdefault(target, line)
@@ -240,12 +220,11 @@ def test_no_cycle_between_components() -> None:
 
 @pytest.mark.parametrize("package", sorted({_package(m) for m in MODULES}))
 def test_no_cycle_inside_a_package(package: str) -> None:
-    """Among a folder's own modules, counting the imports for type checkers too (a module
-    that needs another's type, the other its code, is one piece in two files); a package
-    importing its modules from its ``__init__`` is not a cycle unless one of them imports
-    the ``__init__`` back."""
+    """Among a folder's own modules (two that import each other, if only for a type, are
+    one piece in two files); a package importing its modules from its ``__init__`` is not
+    a cycle unless one of them imports the ``__init__`` back."""
     inside = {m for m in MODULES if m != package and _package(m) == package} | {package}
-    edges = {m: {t for t in graph(type_checking=True)[m] if t in inside} for m in inside}
+    edges = {m: {t for t in graph()[m] if t in inside} for m in inside}
     assert _cycle(edges) is None
 
 
@@ -287,11 +266,9 @@ def test_solvers_import_numpy_their_package_and_the_standard_library_only() -> N
     assert wrong == []
 
 
-def test_the_checker_sees_imports_inside_functions_and_skips_type_checking(
-    tmp_path: Path,
-) -> None:
-    """The parser itself: a function's import counts, a ``TYPE_CHECKING`` one does not,
-    relative imports resolve against the package."""
+def test_the_checker_sees_every_import(tmp_path: Path) -> None:
+    """The parser itself: imports inside functions and for type checkers count, relative
+    ones resolve against the package."""
     source = tmp_path / "mod.py"
     source.write_text(
         "from typing import TYPE_CHECKING\n"
@@ -300,9 +277,14 @@ def test_the_checker_sees_imports_inside_functions_and_skips_type_checking(
         "def f():\n"
         "    from forcectl.stack import compile_task\n"
         "from . import plan\n"
+        "from ..model.frames import FramePose\n"
     )
     names = {name for name, _ in _imported("series.mod", source)}
-    assert "forcectl.stack.compile_task" in names
-    assert "forcectl.series.plan" in names
-    assert not any(n.startswith("forcectl.run") for n in names)
-    assert "forcectl.run.loop" in {name for name, _ in _imported("series.mod", source, True)}
+    assert {
+        "forcectl.run.loop",
+        "forcectl.stack.compile_task",
+        "forcectl.series.plan",
+        "forcectl.model.frames.FramePose",
+    } <= names
+    assert _target("forcectl.model.frames.FramePose") == "model.frames"
+    assert _target("numpy.linalg") is None
