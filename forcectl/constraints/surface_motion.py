@@ -18,6 +18,7 @@ below, the wipe wins when both cannot be met.
 
 from __future__ import annotations
 
+import abc
 import math
 from typing import Literal
 
@@ -40,22 +41,6 @@ from forcectl.types import Matrix, Vector
 _AXES = {"x": 0, "y": 1, "z": 2}
 
 
-def _write(
-    out: RowBlock,
-    s: SurfaceMotion,
-    p_des: Vector,
-    R_des: Matrix,
-    v_des: Vector,
-    a_ff: Vector,
-    kp: float,
-    kd: float,
-) -> None:
-    """The surface frame's CLIK rows, ``J_s q̈ = a_des − J̇_s q̇`` (6, as 4.55–4.56)."""
-    error = np.concatenate([p_des - s.position, pin.log3(R_des @ s.rotation.T)])
-    a_des = a_ff + kd * (v_des - s.velocity) + kp * error
-    out.equal(s.J, a_des - s.bias)
-
-
 class _SurfaceTaskSpec(ConstraintSpec):
     """The gains of a task on the surface frame's pose (as the CLIK's)."""
 
@@ -65,20 +50,19 @@ class _SurfaceTaskSpec(ConstraintSpec):
     """Velocity gain [1/s]."""
 
 
-class HoldSpec(_SurfaceTaskSpec):
-    """Keep the surface frame at its pose of the phase's start (6 rows)."""
+class _SurfaceTask(Constraint):
+    """Six rows that make the surface frame follow a pose: ``J_s q̈ = a_des − J̇_s q̇``
+    (as 4.55–4.56); a subclass says which pose (``target``)."""
 
-    type: Literal["hold"] = "hold"
-
-
-@register
-class Hold(Constraint):
-    name = "hold"
-    Spec = HoldSpec
     needs = frozenset({Needs.SURFACE})
 
     def __init__(self, kp: float = 50.0, kd: float = 50.0) -> None:
         self.kp, self.kd = kp, kd
+
+    @abc.abstractmethod
+    def target(self, s: SurfaceMotion) -> tuple[Matrix, Vector, Vector]:
+        """``(R_des, v_des, a_ff)`` now: the frame's rotation (its position stays that of
+        the phase's start), its velocity ``[v; ω]`` and feed-forward acceleration (6 each)."""
 
     def row_count(self, ctx: CycleContext) -> int:
         return 6
@@ -86,8 +70,26 @@ class Hold(Constraint):
     def write(self, ctx: CycleContext, out: RowBlock) -> None:
         s = ctx.surface
         assert s is not None
+        R_des, v_des, a_ff = self.target(s)
+        error = np.concatenate([s.start.position - s.position, pin.log3(R_des @ s.rotation.T)])
+        a_des = a_ff + self.kd * (v_des - s.velocity) + self.kp * error
+        out.equal(s.J, a_des - s.bias)
+
+
+class HoldSpec(_SurfaceTaskSpec):
+    """Keep the surface frame at its pose of the phase's start (6 rows)."""
+
+    type: Literal["hold"] = "hold"
+
+
+@register
+class Hold(_SurfaceTask):
+    name = "hold"
+    Spec = HoldSpec
+
+    def target(self, s: SurfaceMotion) -> tuple[Matrix, Vector, Vector]:
         zero = np.zeros(6)
-        _write(out, s, s.start.position, s.start.rotation, zero, zero, self.kp, self.kd)
+        return s.start.rotation, zero, zero
 
 
 class PresentSpec(_SurfaceTaskSpec):
@@ -103,32 +105,24 @@ class PresentSpec(_SurfaceTaskSpec):
 
 
 @register
-class Present(Constraint):
+class Present(_SurfaceTask):
     name = "present"
     Spec = PresentSpec
-    needs = frozenset({Needs.SURFACE})
 
     def __init__(
         self, axis: str, tilt_deg: float, period: float, kp: float = 50.0, kd: float = 50.0
     ) -> None:
+        super().__init__(kp, kd)
         self.axis, self.theta0, self.period = axis, math.radians(tilt_deg), period
-        self.kp, self.kd = kp, kd
 
-    def row_count(self, ctx: CycleContext) -> int:
-        return 6
-
-    def write(self, ctx: CycleContext, out: RowBlock) -> None:
-        s = ctx.surface
-        assert s is not None
+    def target(self, s: SurfaceMotion) -> tuple[Matrix, Vector, Vector]:
         theta, theta_d, theta_dd = self.tilt(s.t)
         local = np.zeros(3)
         local[_AXES[self.axis]] = 1.0
         u = s.start.rotation @ local  # the tilt axis, fixed in the world
         R_des = pin.exp3(u * theta) @ s.start.rotation
         zero = np.zeros(3)
-        v_des = np.concatenate([zero, u * theta_d])
-        a_ff = np.concatenate([zero, u * theta_dd])
-        _write(out, s, s.start.position, R_des, v_des, a_ff, self.kp, self.kd)
+        return R_des, np.concatenate([zero, u * theta_d]), np.concatenate([zero, u * theta_dd])
 
     def tilt(self, t: float) -> tuple[float, float, float]:
         """θ, θ̇, θ̈ at ``t`` [s] since the phase started."""

@@ -56,17 +56,10 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
+from forcectl.solvers.levelwise import QPTally, RowStack
 from forcectl.solvers.linalg import independent_rows
-from forcectl.solvers.problem import (
-    HierarchicalProblem,
-    Level,
-    Matrix,
-    QPFailure,
-    Solution,
-    SolveStats,
-    SolveStatus,
-    Vector,
-)
+from forcectl.solvers.problem import HierarchicalProblem, Level, QPFailure, Solution, SolveStatus
+from forcectl.types import Vector
 
 _OSQP_INF = 1e30
 """OSQP's "no bound"; a finite bound beyond it is one in effect."""
@@ -113,27 +106,13 @@ _quiet_stdout = _Silencer()
 """Silence OSQP's C-level ``printf`` (its polishing reports even with verbose off)."""
 
 
-class _Tally:
-    """What one solve counts (per solve, so that one instance can serve several threads)."""
-
-    def __init__(self) -> None:
-        self.qps = 0
-        self.inaccurate = 0
-
-
-class _Rows:
-    """The constraints the higher levels leave for the lower ones (full-space rows)."""
+class _Rows(RowStack):
+    """The constraints the higher levels leave for the lower ones (full-space rows), and
+    the rows frozen among them (3.14)."""
 
     def __init__(self, n: int) -> None:
-        self.C = np.zeros((0, n))
-        self.lower = np.zeros(0)
-        self.upper = np.zeros(0)
+        super().__init__(n)
         self.frozen = np.zeros((0, n))
-
-    def add(self, C: Matrix, lower: Vector, upper: Vector) -> None:
-        self.C = np.vstack([self.C, C])
-        self.lower = np.concatenate([self.lower, lower])
-        self.upper = np.concatenate([self.upper, upper])
 
 
 class CascadeOSQP:
@@ -159,7 +138,7 @@ class CascadeOSQP:
         n = problem.n_variables
         above = _Rows(n)
         x = np.zeros(n) if warm_start is None else np.asarray(warm_start, dtype=float)
-        tally = _Tally()
+        tally = QPTally()  # inexact: the QPs that stopped inaccurate
         try:
             for level in problem.levels:
                 if level.n_rows == 0:
@@ -169,18 +148,17 @@ class CascadeOSQP:
             x = self._least_norm(above, x, n, tally)
             tally.qps += 1
         except QPFailure:
-            stats = SolveStats(qp_solves=tally.qps)
-            return Solution.failed(problem, time.perf_counter() - start, stats)
-        exact = tally.inaccurate == 0
+            return tally.failed(problem, start)
+        exact = tally.inexact == 0
         return Solution(
             x,
             SolveStatus.OPTIMAL if exact else SolveStatus.HIERARCHY_NOT_HONOURED,
             problem.residuals(x),
             time.perf_counter() - start,
-            SolveStats(tally.qps, {"inaccurate_qps": tally.inaccurate}),
+            tally.stats("inaccurate_qps"),
         )
 
-    def _level(self, level: Level, above: _Rows, x0: Vector, tally: _Tally) -> Vector:
+    def _level(self, level: Level, above: _Rows, x0: Vector, tally: QPTally) -> Vector:
         n, m, k = above.C.shape[1], level.n_rows, above.C.shape[0]
         P = sp.block_diag([self.regularization * sp.eye(n), sp.eye(m)], format="csc")
         C = sp.vstack(
@@ -203,7 +181,7 @@ class CascadeOSQP:
         above.add(level.A[~frozen], level.lower[~frozen], level.upper[~frozen])  # (3.15)
         return x
 
-    def _least_norm(self, above: _Rows, x0: Vector, n: int, tally: _Tally) -> Vector:
+    def _least_norm(self, above: _Rows, x0: Vector, n: int, tally: QPTally) -> Vector:
         if above.C.shape[0] == 0:
             return np.zeros(n)
         return self._qp(
@@ -224,7 +202,7 @@ class CascadeOSQP:
         lo: Vector,
         hi: Vector,
         x0: Vector,
-        tally: _Tally,
+        tally: QPTally,
     ) -> Vector:
         """One OSQP solve; an inaccurate but usable answer is counted in ``tally``."""
         solver = osqp.OSQP()
@@ -258,6 +236,6 @@ class CascadeOSQP:
             status in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
             or close
         ):
-            tally.inaccurate += 1
+            tally.inexact += 1
             return z
         raise QPFailure(result.info.status)

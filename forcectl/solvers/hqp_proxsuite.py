@@ -47,18 +47,11 @@ import time
 import numpy as np
 import proxsuite
 
+from forcectl.solvers.levelwise import QPTally, RowStack
 from forcectl.solvers.linalg import min_norm_lstsq, null_space
-from forcectl.solvers.polish import polish
-from forcectl.solvers.problem import (
-    HierarchicalProblem,
-    Level,
-    Matrix,
-    QPFailure,
-    Solution,
-    SolveStats,
-    SolveStatus,
-    Vector,
-)
+from forcectl.solvers.polish import QP, polish
+from forcectl.solvers.problem import HierarchicalProblem, Level, QPFailure, Solution, SolveStatus
+from forcectl.types import Matrix, Vector
 
 _UNVERIFIED = "answer not verified optimal (used within ProxSuite's tolerances)"
 """``Solution.caveat`` of a solve with an unverified QP."""
@@ -68,19 +61,8 @@ _SLACK_TOL = 1e-6
 _FEAS_TOL = 1e-8
 
 
-class _Kept:
+class _Kept(RowStack):
     """Inequality rows carried down from higher levels (full-space rows)."""
-
-    def __init__(self, n: int) -> None:
-        self.C = np.zeros((0, n))
-        self.lower = np.zeros(0)
-        self.upper = np.zeros(0)
-
-    def add(self, C: Matrix, lower: Vector, upper: Vector) -> None:
-        if C.shape[0]:
-            self.C = np.vstack([self.C, C])
-            self.lower = np.concatenate([self.lower, lower])
-            self.upper = np.concatenate([self.upper, upper])
 
     def in_null_space(self, x: Vector, Z: Matrix) -> tuple[Matrix, Vector, Vector]:
         """Kept rows as constraints on ``dz`` in ``x + Z dz``: ``(C Z, lower, upper)``.
@@ -104,14 +86,6 @@ class _Kept:
         return bool((excess <= _FEAS_TOL * (1.0 + np.abs(y))).all())
 
 
-class _Tally:
-    """What one solve counts (per solve, so that one instance can serve several threads)."""
-
-    def __init__(self) -> None:
-        self.qps = 0
-        self.unverified = 0
-
-
 class ProxsuiteHQP:
     """Strict hierarchical QP on ProxSuite (see the module docstring for the semantics)."""
 
@@ -129,7 +103,7 @@ class ProxsuiteHQP:
         x = np.zeros(n)
         Z = np.eye(n)
         kept = _Kept(n)
-        tally = _Tally()
+        tally = QPTally()  # inexact: the QPs no polish verified
         try:
             for level in problem.levels:
                 if Z.shape[1] == 0:
@@ -137,24 +111,20 @@ class ProxsuiteHQP:
                 x, Z = self._level(level, x, Z, kept, tally)
             x = self._least_norm(x, Z, kept, tally)
         except QPFailure:
-            return self._failed(problem, start, tally)
+            return tally.failed(problem, start)
         if not np.isfinite(x).all():
-            return self._failed(problem, start, tally)
+            return tally.failed(problem, start)
         return Solution(
             x=x,
             status=SolveStatus.OPTIMAL,
             residuals=problem.residuals(x),
             solve_time=time.perf_counter() - start,
-            stats=SolveStats(tally.qps, {"unverified_qps": tally.unverified}),
-            caveat=_UNVERIFIED if tally.unverified else None,
+            stats=tally.stats("unverified_qps"),
+            caveat=_UNVERIFIED if tally.inexact else None,
         )
 
-    def _failed(self, problem: HierarchicalProblem, start: float, tally: _Tally) -> Solution:
-        stats = SolveStats(qp_solves=tally.qps)
-        return Solution.failed(problem, time.perf_counter() - start, stats)
-
     def _level(
-        self, level: Level, x: Vector, Z: Matrix, kept: _Kept, tally: _Tally
+        self, level: Level, x: Vector, Z: Matrix, kept: _Kept, tally: QPTally
     ) -> tuple[Vector, Matrix]:
         A, lower, upper = level.A, level.lower, level.upper
         if level.n_rows == 0:
@@ -225,7 +195,7 @@ class ProxsuiteHQP:
         x: Vector,
         Z: Matrix,
         kept: _Kept,
-        tally: _Tally,
+        tally: QPTally,
     ) -> tuple[Vector, Vector]:
         m, r = AZ.shape
         H = np.zeros((r + m, r + m))
@@ -242,7 +212,7 @@ class ProxsuiteHQP:
         y = self._qp(H, np.zeros(r + m), C, lo_all, hi_all, tally, damp=r, feasible=start)
         return y[:r], y[r:]
 
-    def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept, tally: _Tally) -> Vector:
+    def _least_norm(self, x: Vector, Z: Matrix, kept: _Kept, tally: QPTally) -> Vector:
         if Z.shape[1] == 0:
             return x
         dz = -Z.T @ x
@@ -277,7 +247,7 @@ class ProxsuiteHQP:
         C: Matrix,
         lo: Vector,
         hi: Vector,
-        tally: _Tally,
+        tally: QPTally,
         damp: int = 0,
         feasible: Vector | None = None,
     ) -> Vector:
@@ -308,7 +278,7 @@ class ProxsuiteHQP:
             if not np.isfinite(y).all():
                 continue
             z = np.asarray(result.z, dtype=float)
-            exact = polish(H, g, C, lo, hi, y, z, feasible)
+            exact = polish(QP(H, g, C, lo, hi), y, z, feasible)
             if exact is not None:
                 tally.qps += 1
                 return exact
@@ -317,6 +287,6 @@ class ProxsuiteHQP:
         if fallback is not None:
             # ProxSuite's own answer, optimal to its tolerances but not verified exactly
             tally.qps += 1
-            tally.unverified += 1
+            tally.inexact += 1
             return fallback
         raise QPFailure(str(result.info.status))

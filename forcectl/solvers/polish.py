@@ -12,6 +12,7 @@ signs); ``None`` otherwise, and the caller decides.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,6 +26,16 @@ level slack is then exact far below the 1e-6 freezing threshold)."""
 _MAX_ITER = 100
 _STEP_TOL = 1e-9
 """A step this small (relative) is the numerical zero of the KKT solve: check optimality."""
+
+
+class QP(NamedTuple):
+    """``min ½ yᵀHy + gᵀy  s.t.  lo <= C y <= hi`` (H positive semi-definite)."""
+
+    H: Matrix
+    g: Vector
+    C: Matrix
+    lo: Vector
+    hi: Vector
 
 
 def _kkt_step(H: Matrix, g: Vector, Cw: Matrix, y: Vector) -> tuple[Vector, Vector]:
@@ -59,44 +70,32 @@ def _null_space_step(H: Matrix, g: Vector, Cw: Matrix, y: Vector) -> tuple[Vecto
     return np.asarray(p, dtype=float), np.asarray(lam, dtype=float)
 
 
-def polish(
-    H: Matrix,
-    g: Vector,
-    C: Matrix,
-    lo: Vector,
-    hi: Vector,
-    y: Vector,
-    z: Vector,
-    feasible: Vector | None = None,
-) -> Vector | None:
-    """An exact optimum near ``y`` (``z``: the solver's multipliers of ``C y``), or None.
+def polish(qp: QP, y: Vector, z: Vector, feasible: Vector | None = None) -> Vector | None:
+    """An exact optimum of ``qp`` near ``y`` (``z``: the solver's multipliers of C y), or None.
 
     Two numerically different solves of the equality-constrained steps are tried (the
     null-space method, then the full KKT system); the first answer that verifies wins.
     ``feasible``, a point known to meet every row, is the start of last resort when the
     solver's answer is not feasible enough to start from.
     """
-    if _kkt_holds(H, g, C, lo, hi, y, z):
+    if _kkt_holds(qp, y, z):
         return y
     starts = [(y, z)] if feasible is None else [(y, z), (feasible, np.zeros_like(z))]
     for y0, z0 in starts:
         for step in (_null_space_step, _kkt_step):
-            out = _active_set(H, g, C, lo, hi, y0, z0, step)
+            out = _active_set(qp, y0, z0, step)
             if out is not None:
                 return out
     return None
 
 
 def _active_set(
-    H: Matrix,
-    g: Vector,
-    C: Matrix,
-    lo: Vector,
-    hi: Vector,
+    qp: QP,
     y: Vector,
     z: Vector,
     step: Callable[[Matrix, Vector, Matrix, Vector], tuple[Vector, Vector]],
 ) -> Vector | None:
+    H, g, C, lo, hi = qp
     m = C.shape[0]
     eq = lo == hi
     Cy = C @ y
@@ -127,7 +126,7 @@ def _active_set(
             lam_tol = _TOL * (1.0 + np.abs(lam).max(initial=0.0))
             wrong = working & ~eq & np.where(upper, lam_full < -lam_tol, lam_full > lam_tol)
             if not wrong.any():
-                return y if _optimal(H, g, C, lo, hi, y, lam, working) else None
+                return y if _optimal(qp, y, lam, working) else None
             working[int(np.argmax(np.where(wrong, np.abs(lam_full), -1.0)))] = False
             continue
         # ratio test over the rows outside the working set
@@ -146,17 +145,9 @@ def _active_set(
     return None
 
 
-def _feasible_and_stationary(
-    H: Matrix,
-    g: Vector,
-    C: Matrix,
-    lo: Vector,
-    hi: Vector,
-    y: Vector,
-    Ct_lam: Vector,
-    tol: float,
-) -> bool:
+def _feasible_and_stationary(qp: QP, y: Vector, Ct_lam: Vector, tol: float) -> bool:
     """``lo <= C y <= hi`` and ``H y + g + Cᵀλ = 0``, both to a relative ``tol``."""
+    H, g, C, lo, hi = qp
     Cy = C @ y
     band = tol * (1.0 + np.abs(Cy))
     if (Cy < lo - band).any() or (Cy > hi + band).any():
@@ -166,11 +157,10 @@ def _feasible_and_stationary(
     return bool(np.abs(grad + Ct_lam).max(initial=0.0) <= tol * scale)
 
 
-def _kkt_holds(
-    H: Matrix, g: Vector, C: Matrix, lo: Vector, hi: Vector, y: Vector, z: Vector
-) -> bool:
+def _kkt_holds(qp: QP, y: Vector, z: Vector) -> bool:
     """The optimality conditions at ``(y, z)`` as given: nothing to polish."""
-    if not _feasible_and_stationary(H, g, C, lo, hi, y, C.T @ z, _KKT_TOL):
+    _, _, C, lo, hi = qp
+    if not _feasible_and_stationary(qp, y, C.T @ z, _KKT_TOL):
         return False
     # complementarity: a multiplier only on a bound the row sits on
     Cy = C @ y
@@ -190,15 +180,6 @@ def _project(y: Vector, C: Matrix, bound: Vector, working: np.ndarray) -> Vector
     return y + np.linalg.lstsq(Cw, r, rcond=1e-10)[0]
 
 
-def _optimal(
-    H: Matrix,
-    g: Vector,
-    C: Matrix,
-    lo: Vector,
-    hi: Vector,
-    y: Vector,
-    lam: Vector,
-    working: np.ndarray,
-) -> bool:
+def _optimal(qp: QP, y: Vector, lam: Vector, working: np.ndarray) -> bool:
     """Primal feasibility and stationarity to tolerance (signs were checked by the caller)."""
-    return _feasible_and_stationary(H, g, C, lo, hi, y, C[working].T @ lam, 10 * _TOL)
+    return _feasible_and_stationary(qp, y, qp.C[working].T @ lam, 10 * _TOL)
