@@ -6,7 +6,7 @@ set:
   phases.wipe.path.circle.turns: 0.1
   scene.waviness: {amplitude: 0.005, k: 2}
 axes:
-  - key: phases.wipe.stack.3.force.delta1
+  - key: phases.wipe.force.delta1
     values: [0.03, 0.1, 0.3]
     labels: [delta1-0.03, delta1-0.1, delta1-0.3]
 metrics: [phases.wipe.force.steady_mean_abs_error, phases.wipe.force.error_max]

@@ -71,10 +71,10 @@ def test_defaults_of_the_force_loop_come_from_the_scene() -> None:
         ("phases.home.stack=[[joint_limits], [force: {reference: 1}]]", "needs a path"),
         ("phases.wipe.stack.5=[joint_reference]", "'joint_reference' needs a joint move"),
         (
-            "phases.wipe.stack.3.force.delta1=0.004",
+            "phases.wipe.force.delta1=0.004",
             r"stack\[3\]\[0\]\.force\.delta1: delta1 = 0.004 s must be greater",
         ),
-        ("phases.wipe.stack.3.force.delta2=0.05", r"force\.delta2: delta2 = 0.05 s exceeds"),
+        ("phases.wipe.force.delta2=0.05", r"force\.delta2: delta2 = 0.05 s exceeds"),
         ("phases.wipe.stack.1=[]", "a level needs at least one constraint"),
     ],
 )
@@ -99,7 +99,7 @@ def test_the_stack_item_union_is_the_registry() -> None:
 def test_a_force_reference_outside_higher_bounds_is_warned_about() -> None:
     """Strict priority: bounds 1..5 N at level 1 win over a 6 N reference at level 3."""
     assert load(WIPE).warnings == []
-    (warning,) = load(WIPE, ["phases.wipe.stack.3.force.reference=6"]).warnings
+    (warning,) = load(WIPE, ["phases.wipe.force.reference=6"]).warnings
     line = line_of(WIPE, "[force: {reference: 3")
     assert warning.startswith(f"{WIPE}:{line}: phase 'wipe'")
     assert "outside the bounds 1..5 N" in warning

@@ -15,8 +15,8 @@ from forcectl.reproduce.evidence import Finding, Study
 from forcectl.reproduce.judges import SEGMENT, SEGMENT_SPEED, TILT_DEG, WAVY
 
 TILT = f"scene.orientation_error={{z_deg: {TILT_DEG}}}"
-D1_REF = "phases.wipe.stack.3.force.delta1"
-K_REF = "phases.wipe.stack.3.force.stiffness"
+D1_REF = "phases.wipe.force.delta1"
+K_REF = "phases.wipe.force.stiffness"
 
 
 def _stack(delta1: float, sd_max: float, sdd_max: float, limit: bool) -> list[Any]:
@@ -61,7 +61,7 @@ FINDINGS: tuple[Finding, ...] = (
                 axes=(
                     ("scene.waviness", (None, WAVY), ("flat", "wavy")),
                     (
-                        "phases.wipe.stack.1.force_bounds.delta1",
+                        "phases.wipe.force_bounds.delta1",
                         (0.03, 0.3),
                         ("δ1 0.03 s", "δ1 0.3 s"),
                     ),
@@ -134,7 +134,7 @@ FINDINGS: tuple[Finding, ...] = (
                 (f"scene.waviness={WAVY}", "phases.wipe.timeout=300"),  # 2π/0.05 = 126 s
                 axes=(
                     (
-                        "phases.wipe.stack.2.path_limits.sd_max",
+                        "phases.wipe.path_limits.sd_max",
                         (0.2, 0.1, 0.05),
                         ("sd_max 0.2", "sd_max 0.1", "sd_max 0.05"),
                     ),

@@ -198,7 +198,7 @@ def test_a_sweep_baseline_is_one_baseline_per_named_point(tmp_path: Path) -> Non
         "phases.wipe.path.circle.turns=0.1",  # the sweep file's set:
         "scene.waviness={amplitude: 0.005, k: 2}",
         "phases.wipe.path.circle.turns=0.05",  # the baseline's overrides
-        "phases.wipe.stack.3.force.delta1=0.03",  # the point's axis value
+        "phases.wipe.force.delta1=0.03",  # the point's axis value
     )
     assert b.metrics["contact_peak"].max == 6
     assert a.task.spec.phases[2].path.circle.turns == 0.05

@@ -100,7 +100,7 @@ def test_sweep_and_check(tmp_path) -> None:
         str(TASKS / "wipe_circle.yaml"),
         *SHORT,
         "--grid",
-        "phases.wipe.stack.3.force.delta1=0.03,0.3",
+        "phases.wipe.force.delta1=0.03,0.3",
         "--results",
         str(tmp_path / "s"),
         timeout=300,

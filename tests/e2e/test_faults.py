@@ -104,7 +104,7 @@ def test_estimated_stiffness_is_independent_of_the_true_one(tmp_path):
     for K in (500.0, 1000.0):
         task = load(
             TASKS / "wipe_circle.yaml",
-            [*SHORT, f"phases.wipe.stack.3.force.stiffness={K}"],
+            [*SHORT, f"phases.wipe.force.stiffness={K}"],
         )
         assert task.phases[2].stack.levels[3].constraints[0].stiffness == K
         runs[K] = run(task, results=tmp_path / str(K))

@@ -71,7 +71,7 @@ def test_hold_keeps_the_surface_where_it_was(tmp_path):
         ("phases.wipe.arms=[left, middle]", "no arm 'middle'"),
         ("phases.wipe.arms=[right]", "the task arm 'left' must be in the problem"),
         ("phases.wipe.arms=[left]", "'present' needs the arm that holds the surface"),
-        ("phases.wipe.stack.0.present.tilt_deg=90", "tilt_deg"),
+        ("phases.wipe.present.tilt_deg=90", "tilt_deg"),
         ("phases.approach.stack.0=[joint_limits, hold]", "'hold' needs the arm that holds"),
         ("scene.surface.held_by=left", "the task arm cannot also hold the surface"),
     ],

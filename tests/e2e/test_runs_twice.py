@@ -13,8 +13,8 @@ SHORT = "phases.wipe.path.circle.turns=0.05"
 CH8 = [
     SHORT,
     "scene.orientation_error.z_deg=-10",
-    "phases.wipe.stack.3.force.delta1=0.5",
-    "phases.wipe.stack.1.force_bounds.delta1=0.5",
+    "phases.wipe.force.delta1=0.5",
+    "phases.wipe.force_bounds.delta1=0.5",
     "phases.wipe.stack.4=[{dynamic_velocity_limit: {}}, {path_tracking: {}}]",
 ]
 

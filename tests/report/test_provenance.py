@@ -44,13 +44,13 @@ def test_the_commit_of_a_checkout_and_none_elsewhere(tmp_path):
 
 @pytest.mark.slow
 def test_a_run_records_its_overrides_solver_and_versions(tmp_path):
-    overrides = ["phases.wipe.path.circle.turns=0.02", "phases.wipe.stack.3.force.reference=2.5"]
+    overrides = ["phases.wipe.path.circle.turns=0.02", "phases.wipe.force.reference=2.5"]
     result = run(load(TASKS / "wipe_circle.yaml", overrides), results=tmp_path, solver="hqp-daqp")
     summary = json.loads((result.out_dir / "summary.json").read_text())["provenance"]
     assert summary["overrides"] == overrides and summary["solver"] == "hqp-daqp"
     assert summary["proxsuite"] == version("proxsuite") and summary["pin"] == version("pin")
     report = (result.out_dir / "report.md").read_text()
-    assert "`--set phases.wipe.stack.3.force.reference=2.5`" in report
+    assert "`--set phases.wipe.force.reference=2.5`" in report
     assert f"forcectl {version('forcectl')}" in report and f"ruckig {version('ruckig')}" in report
     # rebuilt from the log alone: the same record
     (result.out_dir / "summary.json").unlink()

@@ -65,7 +65,7 @@ def test_bad_back_and_forth_specs_are_refused(bad):
 def test_the_planner_stops_at_every_turn_and_finishes_only_at_the_end():
     task = load(
         TASKS / "wipe_circle.yaml",
-        [f"phases.wipe.path={PATH}", "phases.wipe.stack.2.path_limits.sd_max=0.02"],
+        [f"phases.wipe.path={PATH}", "phases.wipe.path_limits.sd_max=0.02"],
     )
     wipe = task.phases[2]
     q, qd = np.array(task.q0, dtype=float), np.zeros(len(task.q0))

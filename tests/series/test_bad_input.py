@@ -15,7 +15,7 @@ from forcectl.cli import app
 from tests.locations import TASKS
 
 WIPE = str(TASKS / "wipe_circle.yaml")
-DELTA1 = "phases.wipe.stack.3.force.delta1"
+DELTA1 = "phases.wipe.force.delta1"
 
 runner = CliRunner()
 
@@ -41,10 +41,10 @@ def sweep_file(tmp_path: Path, text: str) -> Path:
 
 
 def test_an_unknown_key_names_the_nearest(tmp_path: Path) -> None:
-    message = one_error(tmp_path, WIPE, "--grid", "phases.wipe.stack.3.force.delta_1=0.03,0.3")
+    message = one_error(tmp_path, WIPE, "--grid", "phases.wipe.force.delta_1=0.03,0.3")
     assert message == (
-        "error: --grid phases.wipe.stack.3.force.delta_1: no key 'delta_1' in "
-        "phases.wipe.stack.3.force (did you mean 'delta1'?)"
+        "error: --grid phases.wipe.force.delta_1: no key 'delta_1' in "
+        "phases.wipe.force (did you mean 'delta1'?)"
     )
 
 
@@ -176,7 +176,7 @@ def test_a_sweep_file_error_names_file_line_and_field(tmp_path: Path) -> None:
         (
             f"axes:\n  - key: {DELTA1.replace('delta1', 'delta_1')}\n    values: [0.03]\n",
             3,
-            "axes[0].key: no key 'delta_1' in phases.wipe.stack.3.force (did you mean 'delta1'?)",
+            "axes[0].key: no key 'delta_1' in phases.wipe.force (did you mean 'delta1'?)",
         ),
         (
             f"set:\n  phases.wipe.path.circle.turn: 0.1\naxes:\n  - key: {DELTA1}\n"

@@ -30,7 +30,7 @@ from forcectl.spec.load import load_task
 from tests.locations import ROBOTS, TASKS
 
 WIPE = TASKS / "wipe_circle.yaml"
-BAD = ("phases.wipe.stack.3.force.delta1=-1",)
+BAD = ("phases.wipe.force.delta1=-1",)
 
 
 def test_a_run_that_cannot_start_is_reported_and_the_series_goes_on(tmp_path: Path) -> None:

@@ -84,8 +84,8 @@ def test_bad_grids(text: str, message: str) -> None:
 
 def test_short_keys_are_the_shortest_distinct_tails() -> None:
     keys = [
-        "phases.wipe.stack.3.force.delta1",
-        "phases.wipe.stack.1.force_bounds.delta1",
+        "phases.wipe.force.delta1",
+        "phases.wipe.force_bounds.delta1",
         "scene.surface.stiffness",
     ]
     assert short_keys(keys) == ["force.delta1", "force_bounds.delta1", "stiffness"]
@@ -143,7 +143,7 @@ def wipe_spec():  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize(
     "key",
     [
-        "phases.wipe.stack.3.force.delta1",
+        "phases.wipe.force.delta1",
         "phases.wipe.timeout",  # absent from the file: a default
         "phases.wipe.stack.3.force.delta2",
         "scene.waviness",
@@ -161,8 +161,8 @@ def test_keys_a_task_may_hold(wipe_spec, key: str) -> None:  # type: ignore[no-u
     ("key", "message"),
     [
         (
-            "phases.wipe.stack.3.force.delta_1",
-            "no key 'delta_1' in phases.wipe.stack.3.force (did you mean 'delta1'?)",
+            "phases.wipe.force.delta_1",
+            "no key 'delta_1' in phases.wipe.force (did you mean 'delta1'?)",
         ),
         ("phases.wpe.timeout", "no item 'wpe' in phases (did you mean 'wipe'?)"),
         (

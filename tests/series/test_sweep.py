@@ -26,7 +26,7 @@ from forcectl.series.document import is_timing
 from tests.clirun import FORCECTL, forcectl
 from tests.locations import TASKS
 
-DELTA1 = "phases.wipe.stack.3.force.delta1"
+DELTA1 = "phases.wipe.force.delta1"
 STEADY = "phases.wipe.force.steady_mean_abs_error"
 SWEEP = [
     str(TASKS / "wipe_circle.yaml"),

@@ -19,9 +19,9 @@ from tests.locations import ROBOTS, TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
 SHIPPED = sorted(TASKS.glob("*.yaml"))
-FORCE = "phases.wipe.stack.3.force"
+FORCE = "phases.wipe.force"
 """The force-reference constraint of wipe_circle.yaml."""
-BOUNDS = "phases.wipe.stack.1.force_bounds"
+BOUNDS = "phases.wipe.force_bounds"
 """The force-bounds constraint of wipe_circle.yaml."""
 FORCE_LINE = line_of(WIPE, "[force: {reference: 3")
 BOUNDS_LINE = line_of(WIPE, "[force_bounds: {lower: 1")
