@@ -10,6 +10,7 @@ from forcectl.constraints import CONSTRAINTS, Needs
 from forcectl.errors import SpecError
 from forcectl.spec.task import TaskSpec
 from tests.constraints.ctxhelp import random_context
+from tests.constraints.test_force import thesis_row
 from tests.locations import TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
@@ -126,3 +127,36 @@ def test_a_cycles_block_is_each_constraints_rows_and_outlives_the_next_cycle() -
             np.testing.assert_array_equal(level.lower, np.concatenate([r.lower for r in alone]))
             np.testing.assert_array_equal(level.upper, np.concatenate([r.upper for r in alone]))
             assert level.name == compiled.name
+
+
+def test_a_parameter_changed_inside_a_phase_reaches_its_rows() -> None:
+    """The compiled constraints read their parameters every cycle (``constraints.compiled``):
+    after a change, with the block's layout already made, every level's rows are again
+    each constraint's rows alone, and the force row is (4.18)–(4.19) with the new f_ref."""
+    wipe = phase(load(WIPE), "wipe")
+    ctx = random_context(np.random.default_rng(8))
+    before = wipe.stack.problem(ctx)
+    by_name = {c.name: c for c in wipe.constraints}
+    by_name["force"].reference = 4.0  # type: ignore[attr-defined]
+    by_name["clik"].kp = 20.0  # type: ignore[attr-defined]
+    by_name["path_limits"].sd_max = 0.02  # type: ignore[attr-defined]
+    by_name["path_tracking"].wv = 2.0  # type: ignore[attr-defined]
+    after = wipe.stack.problem(ctx)
+    for level, compiled, old in zip(after.levels, wipe.stack.levels, before.levels, strict=True):
+        alone = [c.rows(ctx) for c in compiled.constraints]
+        np.testing.assert_array_equal(level.A, np.vstack([r.A for r in alone]))
+        np.testing.assert_array_equal(level.lower, np.concatenate([r.lower for r in alone]))
+        np.testing.assert_array_equal(level.upper, np.concatenate([r.upper for r in alone]))
+        changed = {c.name for c in compiled.constraints} & {"force", "clik", "path_limits"}
+        if changed or level.name == "path_tracking":
+            rows, old_rows = (np.c_[lv.A, lv.lower, lv.upper] for lv in (level, old))
+            assert not np.array_equal(rows, old_rows), level.name
+    force = by_name["force"]
+    (row,) = [
+        lv
+        for lv, compiled in zip(after.levels, wipe.stack.levels, strict=True)
+        if force in compiled.constraints
+    ]
+    A, b = thesis_row(ctx, 4.0, force.delta1, force.delta2, force.stiffness)  # type: ignore[attr-defined]
+    np.testing.assert_allclose(row.A[0, : ctx.n_joints], A, rtol=1e-13)
+    assert row.lower[0] == row.upper[0] == pytest.approx(b, rel=1e-12, abs=1e-12)

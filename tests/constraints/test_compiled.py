@@ -55,19 +55,21 @@ def test_an_unset_field_is_nan_and_an_unknown_one_an_error(name: str) -> None:
         params.reference = 1.0  # not a field of any struct
 
 
-CONSTRAINTS = [
-    ForceReference(3.0, 0.03, 0.004, 1000.0),
-    ForceBounds(1.0, 5.0, 0.03, 0.004, 1000.0),
-    ClosedLoopIK(["y", "z", "rx"], 40.0, 30.0),
-    NormalPosition(20.0, 10.0, 0.002),
-    PathLimits(0.1, 0.5),
-    PathTracking(0.01, 1.0),
-    JointReference(0.04, 2.0),
-]
+MAKERS = {  # made in each test: a struct alive at the interpreter's exit is a nanobind leak
+    "force": lambda: ForceReference(3.0, 0.03, 0.004, 1000.0),
+    "force_bounds": lambda: ForceBounds(1.0, 5.0, 0.03, 0.004, 1000.0),
+    "clik": lambda: ClosedLoopIK(["y", "z", "rx"], 40.0, 30.0),
+    "normal_position": lambda: NormalPosition(20.0, 10.0, 0.002),
+    "path_limits": lambda: PathLimits(0.1, 0.5),
+    "path_tracking": lambda: PathTracking(0.01, 1.0),
+    "joint_reference": lambda: JointReference(0.04, 2.0),
+}
 
 
-@pytest.mark.parametrize("constraint", CONSTRAINTS, ids=lambda c: c.name)
-def test_a_constraint_fills_every_field_of_its_struct(constraint: CompiledRows) -> None:
+@pytest.mark.parametrize("name", MAKERS)
+def test_a_constraint_fills_every_field_of_its_struct(name: str) -> None:
+    constraint = MAKERS[name]()
+    assert isinstance(constraint, CompiledRows) and constraint.name == name
     params = constraint.params
     values = {f: getattr(params, f) for f in bound_fields(type(params))}
     assert not any(math.isnan(v) for v in values.values()), values
