@@ -54,6 +54,10 @@ class LoadedTask:
         level j, whether the file names the level or not)."""
         return located_error(self.doc, _in_file(loc, self.doc.data), message)
 
+    def line_of(self, loc: Location) -> int:
+        """The task file's line of ``loc`` (as ``error`` finds it)."""
+        return self.doc.line_of(_in_file(loc, self.doc.data))
+
     def robot_error(self, loc: Location, message: str) -> SpecError:
         return located_error(self.robot_doc, loc, message)
 

@@ -132,7 +132,9 @@ def test_a_type_on_two_levels_is_ambiguous_and_names_both(tmp_path: Path) -> Non
         "it may be phases.wipe.stack.3.force or phases.wipe.stack.4.force"
     )
     # either one, by its level
-    assert wipe(path, "phases.wipe.stack.4.force.delta1=0.3").stack[4][0].delta1 == 0.3  # type: ignore[index]
+    phase = wipe(path, "phases.wipe.stack.4.force.delta1=0.3")
+    assert phase.stack is not None
+    assert (phase.stack[3][0].delta1, phase.stack[4][0].delta1) == (0.03, 0.3)
 
 
 def test_an_ambiguous_type_names_the_levels_by_name(tmp_path: Path) -> None:
@@ -225,6 +227,15 @@ def test_a_named_level_is_addressed_by_its_name(tmp_path: Path) -> None:
     assert phase.stack is not None and phase.stack[4][0].qp == 0.5
 
 
+def test_a_named_level_keeps_its_meaning_when_the_stack_is_reordered(tmp_path: Path) -> None:
+    named_level = "      - {name: contact, items: [force: {reference: 3, delta1: 0.03}]}\n"
+    limits = "      - [path_limits: {sd_max: 0.1"
+    path = variant(tmp_path, (FORCE_LEVEL, ""), (limits, named_level + limits))
+    phase = wipe(path, "phases.wipe.stack.contact.force.delta1=0.3")
+    assert phase.level_names[2] == "contact"
+    assert phase.stack is not None and phase.stack[2][0].delta1 == 0.3
+
+
 def test_a_named_level_replaced_by_a_list_keeps_its_name(tmp_path: Path) -> None:
     phase = wipe(named(tmp_path), "phases.wipe.stack.contact=[force: {reference: 2}]")
     assert phase.level_names[3] == "contact"
@@ -299,6 +310,9 @@ def test_errors_inside_a_named_level_point_at_its_item(tmp_path: Path) -> None:
         (FORCE_LEVEL, "      - name: contact\n        items:\n          - force: {reference: 3}\n"),
     )
     line = line_of(path, "- force: {reference: 3}")
+    item = ("phases", 2, "stack", 3, 0, "force")
+    assert load_task(path).line_of(item) == line
+    assert load_task(WIPE).line_of(item) == line_of(WIPE, FORCE_LEVEL.strip())
     with pytest.raises(SpecError) as info:
         api.load(path, ["phases.wipe.force.delta1=0.004"])
     assert str(info.value).startswith(f"{path}:{line}: phases[2].stack[3].items[0].force.delta1: ")
