@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import inspect
 import re
 import sys
@@ -40,9 +41,15 @@ def _main(
 
 
 def _no_flag_type(display: Callable[[Any, Any], str | None]) -> Callable[[Any, Any], str | None]:
-    """typer 0.29 prints a type after every option (``--quiet <bool>``); a flag takes no
-    value, so it gets none."""
+    """typer's rich help prints a type after every option (``--quiet <bool>``, typer 0.29);
+    a flag takes no value, so it gets none.
 
+    A patch of typer's ``TyperOption.display_type_rich``, which typer does not document:
+    neither typer nor click has an option for it (a ``metavar`` would have to be given to
+    every flag, and typer's own ``--help`` takes none). ``tests/cli/test_common.py`` fails
+    when typer changes under it."""
+
+    @functools.wraps(display)
     def shown(option: Any, ctx: Any) -> str | None:
         return None if getattr(option, "is_flag", False) else display(option, ctx)
 

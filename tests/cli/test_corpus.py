@@ -57,19 +57,6 @@ def parse_header(path: Path) -> Case:
 
 CASES = [parse_header(p) for p in sorted(CORPUS.glob("bad_*.yaml"))]
 
-# Cases that fail today; strict, so each turns into a failure once the bug is fixed.
-KNOWN_BUGS = {}
-
-
-def _params() -> list[object]:
-    out = []
-    for case in CASES:
-        marks = []
-        if case.name in KNOWN_BUGS:
-            marks.append(pytest.mark.xfail(reason=KNOWN_BUGS[case.name], strict=True))
-        out.append(pytest.param(case, id=case.name, marks=marks))
-    return out
-
 
 runner = CliRunner()
 
@@ -125,7 +112,6 @@ def test_the_corpus_covers_every_case():
         "bad_empty",
     }
     assert required <= {c.name for c in CASES}
-    assert set(KNOWN_BUGS) <= {c.name for c in CASES}
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
@@ -145,12 +131,12 @@ def test_each_file_is_the_valid_task_with_one_defect(case: Case):
 # --- validate and run -------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("case", _params())
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_validate_rejects_with_one_line(case: Case):
     assert_one_clear_line(invoke("validate", str(case.path)), case)
 
 
-@pytest.mark.parametrize("case", _params())
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_run_rejects_and_leaves_no_results_folder(case: Case, tmp_path: Path):
     if invoke("validate", str(case.path)).exit_code == 0:
         pytest.fail("validate accepts this file; not running it (a run takes ~20 s)")

@@ -4,14 +4,15 @@ checks all come before the first run (and before Ray is asked for anything)."""
 from __future__ import annotations
 
 import json
+import socket
 import sys
-import time
 from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from forcectl.cli import app
+from forcectl.series import ray_cluster
 from tests.locations import TASKS
 
 WIPE = str(TASKS / "wipe_circle.yaml")
@@ -104,13 +105,24 @@ def test_zip_with_axes_of_different_lengths(tmp_path: Path) -> None:
     )
 
 
-def test_an_unreachable_ray_address_fails_within_a_bounded_wait(tmp_path: Path) -> None:
-    start = time.monotonic()
+def test_an_unreachable_ray_address_fails_within_a_bounded_wait(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The address is tried once, waiting at most ``CONNECT_TIMEOUT``, before Ray is asked
+    for anything (Ray's own wait for a head that does not answer is minutes)."""
+    waits: list[float] = []
+    connect = socket.create_connection
+    monkeypatch.setattr(
+        ray_cluster.socket,
+        "create_connection",
+        lambda address, timeout, *rest: waits.append(timeout) or connect(address, timeout, *rest),
+    )
     message = one_error(
         tmp_path, WIPE, "--grid", f"{DELTA1}=0.03", "--executor", "ray", "--address", "127.0.0.1:1"
     )
-    assert time.monotonic() - start < 15
+    assert waits == [ray_cluster.CONNECT_TIMEOUT]
     assert "cannot reach Ray at 127.0.0.1:1" in message
+    assert f"(waited at most {ray_cluster.CONNECT_TIMEOUT:g} s)" in message
 
 
 def test_ray_not_installed_gives_the_install_command(

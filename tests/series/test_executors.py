@@ -7,14 +7,15 @@ import json
 import multiprocessing
 import os
 import signal
+import socket
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 from forcectl.errors import ForcectlError
 from forcectl.run.signals import Terminated
+from forcectl.series import ray_cluster
 from forcectl.series.executors import execute, open_executor
 from forcectl.series.ray_cluster import check_reachable, task_inputs
 from forcectl.series.runs import (
@@ -116,13 +117,19 @@ def test_an_address_nobody_answers(address: str) -> None:
 
 
 def test_auto_names_a_head_that_is_gone(monkeypatch: pytest.MonkeyPatch) -> None:
-    """``auto`` resolves as Ray does (here through RAY_ADDRESS) and is then checked: Ray
-    itself would wait minutes for a dead head."""
+    """``auto`` resolves as Ray does (here through RAY_ADDRESS) and is then checked, once,
+    waiting at most ``CONNECT_TIMEOUT``: Ray itself would wait minutes for a dead head."""
     monkeypatch.setenv("RAY_ADDRESS", "127.0.0.1:1")
-    start = time.monotonic()
+    waits: list[float] = []
+    connect = socket.create_connection
+    monkeypatch.setattr(
+        ray_cluster.socket,
+        "create_connection",
+        lambda address, timeout, *rest: waits.append(timeout) or connect(address, timeout, *rest),
+    )
     with pytest.raises(ForcectlError, match=r"cannot reach Ray at auto \(.*:1\): "):
         check_reachable("auto")
-    assert time.monotonic() - start < 10
+    assert waits == [ray_cluster.CONNECT_TIMEOUT]
 
 
 def test_a_resumed_sweep_keeps_only_runs_that_ended_by_themselves(tmp_path: Path) -> None:

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
@@ -28,6 +30,7 @@ from forcectl.solvers.problem import (
     Vector,
 )
 from forcectl.solvers.registry import (
+    Backend,
     available_solvers,
     backend_info,
     get_solver,
@@ -144,10 +147,24 @@ def make(family: str, seed: int) -> HierarchicalProblem:
     return FAMILIES[family](np.random.default_rng(seed))
 
 
+def timed_solve(
+    solver: Backend, problem: HierarchicalProblem, warm_start: Vector | None = None
+) -> tuple[Solution, float]:
+    """``solver.solve(problem)`` and the wall time [s] measured around the call."""
+    start = time.perf_counter()
+    sol = solver.solve(problem, warm_start=warm_start)
+    return sol, time.perf_counter() - start
+
+
 @functools.cache
+def timed_solved(name: str, family: str, seed: int) -> tuple[Solution, float]:
+    """One solve per (backend, problem), shared by the tests that look at it, and its wall
+    time (``timed_solve``)."""
+    return timed_solve(get_solver(name), make(family, seed))
+
+
 def solved(name: str, family: str, seed: int) -> Solution:
-    """One solve per (backend, problem), shared by the tests that look at it."""
-    return get_solver(name).solve(make(family, seed))
+    return timed_solved(name, family, seed)[0]
 
 
 @functools.cache
@@ -208,12 +225,16 @@ def check_all(seeds: Iterable[int], check: Callable[[int], None]) -> None:
     assert not failures, f"{len(failures)} seed(s) failed:\n" + "\n".join(failures)
 
 
-def assert_contract(problem: HierarchicalProblem, sol: Solution, context: str = "") -> None:
-    """What every answer of every backend must meet (``Solution``'s docstring)."""
+def assert_contract(
+    problem: HierarchicalProblem, sol: Solution, wall: float, context: str = ""
+) -> None:
+    """What every answer of every backend must meet (``Solution``'s docstring); ``wall``:
+    the wall time [s] measured around the call, which holds the solve's own."""
     assert isinstance(sol.status, SolveStatus), context
     assert sol.x.shape == (problem.n_variables,), context
     assert np.isfinite(sol.x).all(), f"{context}x is not finite: {sol.x}"
-    assert sol.solve_time > 0.0, context
+    assert math.isfinite(sol.solve_time), context
+    assert 0.0 < sol.solve_time <= wall, f"{context}solve_time {sol.solve_time} s, wall {wall} s"
     # the problem's own measure at x, to rounding (hqp computes it in its compiled core)
     np.testing.assert_allclose(
         sol.residuals, problem.residuals(sol.x), rtol=1e-12, atol=1e-12, err_msg=context
@@ -391,8 +412,8 @@ def test_warm_start_does_not_change_the_strict_answer(name, seed):
     problem = make("robot_like", seed)
     x0 = 3.0 * np.random.default_rng(seed).standard_normal(problem.n_variables)
     cold = solved(name, "robot_like", seed)
-    warm = get_solver(name).solve(problem, warm_start=x0)
-    assert_contract(problem, warm)
+    warm, wall = timed_solve(get_solver(name), problem, warm_start=x0)
+    assert_contract(problem, warm, wall)
     if promised(name, cold) and promised(name, warm):
         assert relative_error(warm.x, cold.x) <= tolerance(name).closed_form
     else:
@@ -837,26 +858,17 @@ EDGE_CASES: dict[str, HierarchicalProblem] = {
 }
 """Small problems at the edges; the expected answers come from the reference."""
 
-KNOWN_BUGS: dict[tuple[str, str], str] = {}
-"""``(backend, case)`` pairs that are known to fail, as strict xfails (none at present)."""
-
 
 def _edge_params(names: Iterable[str]) -> list[object]:
-    params = []
-    for name in names:
-        for case in EDGE_CASES:
-            reason = KNOWN_BUGS.get((name, case))
-            marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-            params.append(pytest.param(name, case, marks=marks, id=f"{name}-{case}"))
-    return params
+    return [pytest.param(name, case, id=f"{name}-{case}") for name in names for case in EDGE_CASES]
 
 
 @pytest.mark.parametrize(("name", "case"), _edge_params(BACKENDS))
 def test_edge_cases_keep_the_contract(name, case):
     """Finite ``x``, residuals of that ``x``; the dedicated HQPs never fail on these."""
     problem = EDGE_CASES[case]
-    sol = get_solver(name).solve(problem)
-    assert_contract(problem, sol)
+    sol, wall = timed_solve(get_solver(name), problem)
+    assert_contract(problem, sol, wall)
     if name == "hqp-proxsuite":
         assert sol.status is SolveStatus.OPTIMAL
     if name == "hqp-daqp":
@@ -902,7 +914,7 @@ def test_empty_and_free_levels_change_nothing(name, seed):
 @pytest.mark.parametrize("family", list(FAMILIES))
 def test_solution_contract_on_generated_problems(backend_name, family):
     def check(seed: int) -> None:
-        assert_contract(make(family, seed), solved(backend_name, family, seed))
+        assert_contract(make(family, seed), *timed_solved(backend_name, family, seed))
 
     check_all(CONTRACT_SEEDS, check)
 
@@ -915,7 +927,7 @@ FORCED_FAILURES = {"weighted": {"max_iter": 1}, "cascade-osqp": {"max_iter": 1}}
 def test_a_failed_solve_returns_zeros(name):
     """FAILED comes with ``x = 0`` and the residuals of ``x = 0``."""
     problem = make("robot_like", 0)
-    sol = get_solver(name, **FORCED_FAILURES[name]).solve(problem)
+    sol, wall = timed_solve(get_solver(name, **FORCED_FAILURES[name]), problem)
     assert sol.status is SolveStatus.FAILED
     assert not sol.ok
-    assert_contract(problem, sol)
+    assert_contract(problem, sol, wall)

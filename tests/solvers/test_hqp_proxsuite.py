@@ -7,6 +7,9 @@ here; nothing is pasted from a backend's output.
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 import pytest
 
@@ -37,8 +40,12 @@ def L(A, lower, upper, name: str = "") -> Level:
 
 
 def solve_ok(backend, problem: HierarchicalProblem):
-    """Solve and check the parts of the contract every answer must meet."""
+    """Solve and check the parts of the contract every answer must meet: OPTIMAL, ``x``
+    finite, and the solve's time within the wall time measured around the call."""
+    start = time.perf_counter()
     sol = backend.solve(problem)
+    wall = time.perf_counter() - start
+    assert math.isfinite(sol.solve_time) and 0.0 < sol.solve_time <= wall, (sol.solve_time, wall)
     assert sol.status is SolveStatus.OPTIMAL, (
         f"{backend.name}: status {sol.status.name} (stats {sol.stats}) on a problem that has "
         f"a solution"
@@ -204,7 +211,6 @@ def test_solution_contract(backend, make):
     problem = make()
     sol = solve_ok(backend, problem)
     assert sol.ok
-    assert sol.solve_time > 0.0
     assert sol.residuals.shape == (len(problem.levels),)
     # the problem's own measure at x, to rounding (hqp computes it in its compiled core)
     np.testing.assert_allclose(sol.residuals, problem.residuals(sol.x), rtol=1e-12, atol=1e-12)

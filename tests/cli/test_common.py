@@ -1,0 +1,20 @@
+"""What every command shares (``forcectl/cli/common.py``), where it leans on typer."""
+
+from __future__ import annotations
+
+import typer.core
+from typer.testing import CliRunner
+
+from forcectl.cli import app
+
+
+def test_flags_show_no_type_in_help():
+    """``common`` patches typer's ``TyperOption.display_type_rich`` (not documented by
+    typer) so that a flag shows no ``<bool>``: this fails when typer renames or stops using
+    it, and then the patch must follow typer or go."""
+    assert hasattr(typer.core.TyperOption.display_type_rich, "__wrapped__"), "not patched"
+    result = CliRunner().invoke(app, ["run", "--help"], env={"COLUMNS": "120"})
+    assert result.exit_code == 0, result.output
+    assert "--quiet" in result.stdout and "--help" in result.stdout
+    assert "<bool>" not in result.stdout
+    assert "<path>" in result.stdout  # an option that takes a value keeps its type
