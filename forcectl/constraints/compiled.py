@@ -16,8 +16,8 @@ inside a phase (``force.reference = 4.0``) is in the next cycle's rows, as it is
 constraint written in Python, at no cost a cycle. Fixed per phase is what sets the entry's
 place and size in the block (the joints, the CLIK's ``rows``, read-only); and, as for every
 constraint, what it declares to the phase when the phase is compiled (``force_target`` for
-the log and the constraints below it, ``path_speed_limits`` for the planner) is read then,
-once.
+the log and the constraints below it, ``path_speed_limits`` for the planner, ``describe``
+for its level's name) is read then, once.
 """
 
 from __future__ import annotations
