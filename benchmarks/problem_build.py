@@ -56,7 +56,7 @@ def main() -> None:
     cases = {
         "from_stacked": build,
         "from_stacked + stacked() + level_ends": block,
-        "from_stacked + levels": lambda: build().levels,
+        "from_stacked + levels": lambda: tuple(build().levels),  # what the other backends read
         "Level(A, lower, upper, name)": lambda: Level(first.A, first.lower, first.upper, "a"),
         "HierarchicalProblem(levels)": lambda: HierarchicalProblem(problem.levels),
         "hqp.solve(from_stacked(...))": lambda: hqp.solve(build()),

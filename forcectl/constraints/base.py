@@ -124,8 +124,8 @@ class SurfaceMotion:
 
 
 # Made every cycle, so not frozen: a frozen dataclass' __init__ sets each field through
-# object.__setattr__ (0.1 µs a field; the cycle's value types took 5 µs of its time). What
-# reads them (the constraints, the log) never writes them.
+# object.__setattr__, which the cycle's value types felt (benchmarks/NOTES.md). What reads
+# them (the constraints, the log) never writes them.
 @dataclass
 class PathState:
     """The path abscissa now and the planner's next reference (§1 of the digest)."""

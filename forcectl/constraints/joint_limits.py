@@ -22,8 +22,8 @@ def braking_bounds(
     """Bounds on qdd from (4.43)–(4.47), combined by (4.48), one pair per joint.
 
     The bounds of ``JointLimits``' rows, from the same compiled entry a run uses
-    (``cpp/kernels/braking.hpp``; as scalar Python on an arm's 7 joints it took 30 µs a
-    cycle). For each joint:
+    (``cpp/kernels/braking.hpp``; as scalar Python on an arm's 7 joints it was a large share
+    of the cycle). For each joint:
 
     - (4.43): the largest qdd keeping ``q[k+1] + max(qd[k+1], 0)² / (2 a) <= q_sup`` (4.38).
       The braking parabola (4.36) matters only when moving towards the limit, so it is

@@ -29,8 +29,8 @@ def external_wrench(J: Matrix, r: Vector, sigma_min: float = SIGMA_MIN) -> Vecto
 
     Jᵀ = V S Uᵀ, so its damped pseudo-inverse is U S⁺ Vᵀ; compiled
     (``cpp/kernels/estimation.hpp``) from the eigen-decomposition of J Jᵀ, which gives the
-    same U and S² (numpy's SVD of a 6 × 7 matrix and the products around it took 25 µs,
-    most of it overhead)."""
+    same U and S² (numpy's SVD of a 6 × 7 matrix and the products around it are mostly
+    overhead)."""
     f = np.empty(J.shape[0])
     _kernels.external_wrench(J, np.asarray(r, dtype=float), sigma_min, f)
     return f

@@ -72,7 +72,7 @@ class FrictionModel:
 
     def torque(self, qd: Vector) -> Vector:
         """fr(q̇) per joint [N·m] (6.11); ``qd`` in ``joints`` order. Compiled
-        (``cpp/kernels/estimation.hpp``): the regressor's masks cost 17 µs a call, and
+        (``cpp/kernels/estimation.hpp``): the regressor's masks in numpy were costly, and
         the simulated sensor and the observer each call it every cycle."""
         out = np.empty(len(self.joints))
         _kernels.friction_torque(np.asarray(qd, dtype=float), self.theta, self.band, out)

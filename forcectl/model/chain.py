@@ -4,8 +4,9 @@ Pinocchio builds the reduced model from the URDF once; its joints' placements, a
 parents, and the tools' frames, go to the kernel, which then gives every arm's tool pose,
 world-aligned Jacobian (5.2) and J̇ q̇ in one call a cycle: what ``forwardKinematics``,
 ``computeJointJacobians``, ``updateFramePlacements`` and a ``getFrame…`` call per arm and
-quantity gave, at 2-3 µs instead of about 12 (each Python call into Pinocchio costs about
-a microsecond). ``tests/model/test_chain.py`` holds it to Pinocchio's own answers.
+quantity gave, at a fraction of their cost (each Python call into Pinocchio costs about
+a microsecond; ``benchmarks/NOTES.md``). ``tests/model/test_chain.py`` holds it to
+Pinocchio's own answers.
 """
 
 from __future__ import annotations

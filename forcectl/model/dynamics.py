@@ -34,7 +34,7 @@ class RobotDynamics:
 
     def inverse_dynamics(self, q: Vector, qd: Vector, qdd: Vector) -> Vector:
         """τ = B(q) q̈ + C(q, q̇) q̇ + g(q) [N·m] (6.1 without friction and contact)."""
-        to_pin = self.robot.to_pin  # every cycle's log: 2 µs of wrapping in 5 were spared
+        to_pin = self.robot.to_pin  # every cycle's log: no second float conversion
         tau = pin.rnea(self.robot.model, self.data, to_pin(q), to_pin(qd), to_pin(qdd))
         return self.robot.from_pin(tau)
 

@@ -50,7 +50,7 @@ def tool_state(
     Compiled (``cpp/kernels/tool_state.hpp``): R_rel = R_fᵀ R, Φ = XZX(R_rel), J_A =
     [R_fᵀ J_v; T(Φ) R_fᵀ J_ω], J̇_A q̇ = [R_fᵀ a_v; T R_fᵀ a_ω + Ṫ ω] with ω = R_fᵀ J_ω q̇
     and x = [R_fᵀ (p − p_f); Φ]. In numpy these were about 40 calls on 3- to 14-element
-    arrays (39 µs); compiled, 7.6 µs with the five arrays it fills (measured alone).
+    arrays, each mostly overhead: one compiled call instead (``benchmarks/NOTES.md``).
     """
     x, xd, bias = np.empty(6), np.empty(6), np.empty(6)
     J, rotation = np.empty((6, len(active))), np.empty((3, 3))
@@ -73,7 +73,7 @@ class NormalKinematics:
 
 def normal_kinematics(arm: ArmKinematics, active: Vector, surface: FramePose) -> NormalKinematics:
     """The tool point (the contact point, M = I by 5.11) along the surface normal."""
-    J_n = np.empty(len(active))  # compiled: 4 µs, numpy's four products 7 µs
+    J_n = np.empty(len(active))  # compiled: numpy's four products cost more in overhead
     depth, bias = _kernels.normal_kinematics(
         arm.position, surface.rotation[:, 0], surface.position, arm.J, active, arm.bias, J_n
     )

@@ -178,7 +178,7 @@ class RobotModel:
         self._snapshot = np.zeros(self._chain.size)
         self.in_pin_order = bool(np.array_equal(self._perm, np.arange(self.n)))
         """The robot file's joint order is Pinocchio's (Baxter, Panda): vectors and
-        matrices pass without a permutation (about 1.5 µs a fancy index)."""
+        matrices pass without a permutation (a fancy index costs as much as a small kernel)."""
         self.lower = np.asarray(model.lowerPositionLimit)[self._perm].copy()
         self.upper = np.asarray(model.upperPositionLimit)[self._perm].copy()
         self.vel_max = np.array(vel)

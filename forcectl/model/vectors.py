@@ -1,5 +1,5 @@
-"""3-vector helpers for the per-cycle kinematics (numpy's ``cross`` costs about 15 µs a
-call on 3-vectors; these cost about one)."""
+"""3-vector helpers for the per-cycle kinematics (numpy's ``cross`` on 3-vectors costs an
+order of magnitude more than these; ``benchmarks/NOTES.md``)."""
 
 from __future__ import annotations
 

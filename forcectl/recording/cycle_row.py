@@ -2,8 +2,8 @@
 
 The run fills the row (its views take the kernels' output directly) and hands it to its
 log whole: ``LogWriter`` makes the cycle's messages at once, a log process
-(``forcectl.recording.process``) gets the row's bytes (0.9 kB for ``wipe_circle`` against
-2.6 kB of JSON) and makes the same messages on its own core. Either way the messages are
+(``forcectl.recording.process``) gets the row's bytes (about a third of the size of the
+JSON messages) and makes the same messages on its own core. Either way the messages are
 made here, by one function, so the log is the same record for record.
 
 A row has its scalars first, then its vectors; what a cycle does not have (no path, no

@@ -1,7 +1,7 @@
 """The log written by a process of its own beside the run (``forcectl run``'s default).
 
 A control cycle's messages reach the log's process as one row of doubles
-(``forcectl.recording.cycle_row``, 0.9 kB for ``wipe_circle`` against 2.6 kB of JSON);
+(``forcectl.recording.cycle_row``, about a third of the size of its JSON messages);
 the others (events, a stop's braking, recorded problems, metadata) as encoded JSON. Both
 are framed into a buffer that goes down the pipe every 64 KiB, as much as the pipe takes:
 the run never waits for a log process that is behind (``BACKLOG_BYTES``). The log's
@@ -9,9 +9,9 @@ process fills each row's motor torques (``forcectl.run.motor_torques``), makes t
 messages from the row, writes the MCAP file with ``LogWriter`` (Foxglove's SDK, its chunks
 compressed with zstd) and keeps the messages, so that what comes after the run (the
 report) needs no reading back. Its cores are virtual: when the host is busy, the second
-process' work stalls the first (a cycle p99 of 2-3 ms against 0.3), so the API's
+process' work stalls the first (the cycle's p99 grows several-fold), so the API's
 ``run_task`` (sweeps, which use every core already) keeps one process. The README's
-Performance section has the figures.
+Performance section and ``benchmarks/NOTES.md`` have the figures.
 
 The log is as before, record for record: the same channels, schemas, metadata and bytes.
 If the run's process dies (SIGKILL, a crash of Python itself), the log's process sees the

@@ -68,8 +68,9 @@ def encode_joint_state(
     frame_id: str = "",
 ) -> bytes:
     """CDR bytes of a ``sensor_msgs/msg/JointState`` stamped ``t`` [s]: the layout cached
-    for the names and sizes, its stamp and doubles filled in by a compiled kernel (one call;
-    in Python the bytearray, the stamp and three ``tobytes`` took 17 µs a cycle)."""
+    for the names and sizes, its stamp and doubles filled in by a compiled kernel (one call,
+    where the bytearray, the stamp and three ``tobytes`` in Python cost a share of every
+    cycle)."""
     sizes = (len(position), len(velocity), 0 if effort is None else len(effort))
     template, (p_at, v_at, e_at) = _layout(frame_id, names, sizes)
     sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)

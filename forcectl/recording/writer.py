@@ -2,14 +2,15 @@
 standard ROS 2 ``/joint_states`` channel (CDR).
 
 The file is written by Foxglove's own SDK (``foxglove-sdk``: the Rust ``mcap`` crate behind
-a Python binding, no further dependencies): about 1.3 µs a message against 5 µs for the
-pure-Python ``mcap`` writer, which the recording of every 4 ms cycle (six messages) felt.
-Reading uses the ``mcap`` package for the summary, the index and the chunks, and splits
-the chunks' message records itself (``forcectl.recording.chunks``); both follow the same
-specification, and the tests read logs back with the package's own iterator too.
+a Python binding, no further dependencies), a fraction of the pure-Python ``mcap``
+writer's cost a message, which the recording of every 4 ms cycle (six messages) felt
+(``benchmarks/NOTES.md``). Reading uses the ``mcap`` package for the summary, the index
+and the chunks, and splits the chunks' message records itself
+(``forcectl.recording.chunks``); both follow the same specification, and the tests read
+logs back with the package's own iterator too.
 
-Messages are encoded with orjson: the five JSON messages of a cycle take 2.4 µs instead of
-the standard library's 43 µs (measured on this 2-core machine). JSON has no NaN or
+Messages are encoded with orjson, an order of magnitude faster than the standard library's
+``json`` on a cycle's five JSON messages (``benchmarks/NOTES.md``). JSON has no NaN or
 infinity: orjson writes them as null, which the reader reads back as NaN (the standard
 library, with ``allow_nan=False``, raised instead and crashed the run)."""
 
@@ -117,8 +118,8 @@ class LogWriter:
             topic: channel.base.log for topic, channel in self._channels.items()
         }
         """Each channel's native ``log`` (encoded bytes, log time [ns]): what
-        ``Channel.log`` calls after checking the message's type, 3.5 µs of the 6 a message
-        took (a log process writes six a cycle)."""
+        ``Channel.log`` calls after checking the message's type, which was most of the time
+        a message took (a log process writes six a cycle; ``benchmarks/NOTES.md``)."""
         self._keeping = None if kept is None else _Keeping(self, kept)
         self._closed = False
 

@@ -111,7 +111,7 @@ def save_with_margins(
 ) -> None:
     """Write at 110 dpi with these margins [in] and gaps (fractions of an axes), then
     close: the run's figures have labels of known size, so their layout is set rather than
-    measured (``tight_layout`` draws every text once more, a third of a figure's time)."""
+    measured (``tight_layout`` draws every text once more)."""
     w, h = fig.get_size_inches()
     fig.subplots_adjust(
         left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,

@@ -1,7 +1,6 @@
 """A local worker process's entry point (``spawn``). It imports nothing heavy before it
 has limited the BLAS libraries to one thread: with one run per core, their own threads
-only compete for the cores (measured on 2 cores, 8 short runs of ``wipe_circle``: 18 s on
-2 workers with OpenBLAS's default threads, 11 s with one thread each, 22 s on 1 worker)."""
+only compete for the cores (``benchmarks/NOTES.md`` has the figures)."""
 
 from __future__ import annotations
 
