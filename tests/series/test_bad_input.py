@@ -4,7 +4,6 @@ checks all come before the first run (and before Ray is asked for anything)."""
 from __future__ import annotations
 
 import json
-import socket
 import sys
 from pathlib import Path
 
@@ -14,6 +13,7 @@ from typer.testing import CliRunner
 from forcectl.cli import app
 from forcectl.series import ray_cluster
 from tests.locations import TASKS
+from tests.series.connect_waits import record_connect_waits
 
 WIPE = str(TASKS / "wipe_circle.yaml")
 DELTA1 = "phases.wipe.force.delta1"
@@ -110,13 +110,7 @@ def test_an_unreachable_ray_address_fails_within_a_bounded_wait(
 ) -> None:
     """The address is tried once, waiting at most ``CONNECT_TIMEOUT``, before Ray is asked
     for anything (Ray's own wait for a head that does not answer is minutes)."""
-    waits: list[float] = []
-    connect = socket.create_connection
-    monkeypatch.setattr(
-        ray_cluster.socket,
-        "create_connection",
-        lambda address, timeout, *rest: waits.append(timeout) or connect(address, timeout, *rest),
-    )
+    waits = record_connect_waits(monkeypatch)
     message = one_error(
         tmp_path, WIPE, "--grid", f"{DELTA1}=0.03", "--executor", "ray", "--address", "127.0.0.1:1"
     )

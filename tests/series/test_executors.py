@@ -7,7 +7,6 @@ import json
 import multiprocessing
 import os
 import signal
-import socket
 import sys
 from pathlib import Path
 
@@ -29,6 +28,7 @@ from forcectl.series.runs import (
 from forcectl.series.sweep import _kept
 from forcectl.spec.load import load_task
 from tests.locations import ROBOTS, TASKS
+from tests.series.connect_waits import record_connect_waits
 
 WIPE = TASKS / "wipe_circle.yaml"
 BAD = ("phases.wipe.force.delta1=-1",)
@@ -120,13 +120,7 @@ def test_auto_names_a_head_that_is_gone(monkeypatch: pytest.MonkeyPatch) -> None
     """``auto`` resolves as Ray does (here through RAY_ADDRESS) and is then checked, once,
     waiting at most ``CONNECT_TIMEOUT``: Ray itself would wait minutes for a dead head."""
     monkeypatch.setenv("RAY_ADDRESS", "127.0.0.1:1")
-    waits: list[float] = []
-    connect = socket.create_connection
-    monkeypatch.setattr(
-        ray_cluster.socket,
-        "create_connection",
-        lambda address, timeout, *rest: waits.append(timeout) or connect(address, timeout, *rest),
-    )
+    waits = record_connect_waits(monkeypatch)
     with pytest.raises(ForcectlError, match=r"cannot reach Ray at auto \(.*:1\): "):
         check_reachable("auto")
     assert waits == [ray_cluster.CONNECT_TIMEOUT]
