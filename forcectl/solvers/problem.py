@@ -74,7 +74,9 @@ def _check_rows(name: str, A: Matrix, lower: Vector, upper: Vector) -> None:
         )
 
 
-_MAX = float(np.finfo(np.float64).max)
+_MAX, _MINUS_MAX = np.array(np.finfo(np.float64).max), np.array(-np.finfo(np.float64).max)
+"""The largest finite float and its opposite, as arrays: a Python float given to a ufunc is
+converted on every call."""
 
 
 def _rows_valid(A: Matrix, lower: Vector, upper: Vector) -> bool:
@@ -86,7 +88,7 @@ def _rows_valid(A: Matrix, lower: Vector, upper: Vector) -> bool:
     if A.ndim != 2 or lower.shape[0] != rows or upper.shape[0] != rows:
         return False
     # count_nonzero: the cheapest numpy reduction of a boolean array
-    banded = np.maximum(lower, -_MAX) <= np.minimum(upper, _MAX)
+    banded = np.maximum(lower, _MINUS_MAX) <= np.minimum(upper, _MAX)
     return np.count_nonzero(banded) == rows and np.count_nonzero(np.isfinite(A)) == A.size
 
 
