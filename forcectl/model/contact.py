@@ -29,7 +29,7 @@ def contact_external(
     """τ_ext = J_cᵀ f (``contact_jacobian``) of the surface's force ``f`` [N] on the tool
     and, reversed, on the arm that holds the surface, for the log's τ (6.1), by a kernel
     that does not form J_c; ``magnitude``: the force's size [N], 0 without contact."""
-    if not magnitude:  # no contact (numpy's any() on the vector: 1.5 µs)
+    if not magnitude:  # no contact (a float, not numpy's any() on the vector)
         return np.zeros(tool.J.shape[1])
     if holder is None:
         return contact_torques(tool.J, force)

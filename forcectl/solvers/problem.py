@@ -355,14 +355,6 @@ class SolveStats:
         if type(self.extras) is not MappingProxyType:  # a copy the caller cannot change
             object.__setattr__(self, "extras", MappingProxyType(dict(self.extras)))
 
-    @property
-    def unverified_qps(self) -> int:
-        """``extras["unverified_qps"]`` (``hqp-proxsuite``), 0 elsewhere.
-
-        To be removed: it stays only until the run loop logs ``Solution.caveat`` instead.
-        """
-        return int(self.extras.get("unverified_qps", 0))
-
 
 class QPFailure(Exception):
     """A QP inside a backend failed; the backend's ``solve`` returns ``Solution.failed``.

@@ -80,11 +80,6 @@ def test_stats_are_frozen_and_their_extras_read_only():
     assert stats.extras == {"saturations": 1}
 
 
-def test_unverified_qps_reads_the_extras_until_the_run_loop_moves_to_caveat():
-    assert SolveStats(2, {"unverified_qps": 1}).unverified_qps == 1
-    assert SolveStats(2).unverified_qps == 0
-
-
 @pytest.mark.parametrize("name", BACKENDS)
 def test_stats_are_typed(name):
     for stats in _stats(name):
