@@ -1,7 +1,7 @@
 """The Python API the CLI is a thin layer over: load, override, run, read back.
 
 from forcectl.api import load, run
-task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.stack.3.force.reference=2"])
+task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.force.reference=2"])
 result = run(task)                      # writes results/<task>-<UTC time>/
 result.metrics["phases"]["wipe"]["force"]["error_rms"]
 result.log.column("/force", "measured")

@@ -32,6 +32,19 @@ def test_levels_follow_the_file_in_priority_order() -> None:
     ]
 
 
+def test_a_named_level_keeps_its_name_in_the_stack(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    text = WIPE.read_text().replace(
+        "      - [force: {reference: 3, delta1: 0.03}]\n",
+        "      - {name: contact, items: [force: {reference: 3, delta1: 0.03}]}\n",
+    )
+    assert "name: contact" in text
+    named = tmp_path / "wipe_named.yaml"
+    named.write_text(text.replace("../robots/", f"{TASKS.parent / 'robots'}/"))
+    wipe = phase(load(named), "wipe")
+    assert wipe.stack.names[3] == "contact"
+    assert wipe.stack.names[1] == "force_bounds(1..5 N)+clik(y,z,rx,ry,rz)"  # unnamed
+
+
 def test_what_the_constraints_declare_reaches_the_phase() -> None:
     """Force bounds (level 1) and reference (level 3) merge into one target; the planner's
     limits come from path_limits; the path error is measured on the CLIK's y and z only."""

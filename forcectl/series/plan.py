@@ -167,7 +167,7 @@ def safe_name(text: str) -> str:
 
 def short_keys(keys: Sequence[str]) -> list[str]:
     """Each key's shortest dotted tail that no other key ends with
-    (``phases.wipe.stack.3.force.delta1`` -> ``delta1``)."""
+    (``phases.wipe.force.delta1`` -> ``delta1``)."""
     out = []
     for key in keys:
         parts = key.split(".")

@@ -6,7 +6,7 @@ name: delta1                              # default: this file's name
 set: {phases.wipe.path.circle.turns: 0.1, scene.waviness: {amplitude: 0.005, k: 2}}
 mode: product                             # or zip: the i-th values together
 axes:
-  - key: phases.wipe.stack.3.force.delta1
+  - key: phases.wipe.force.delta1
     values: [0.03, 0.3]
     labels: [fast, slow]                  # optional, one per value
 metrics: [phases.wipe.force.steady_mean_abs_error]    # dotted paths into summary.json
@@ -44,7 +44,7 @@ DEFAULT_FIGURES = ("force_time", "force_s")
 
 class AxisSpec(Strict):
     key: str = Field(min_length=1)
-    """A ``--set`` key (``phases.wipe.stack.3.force.delta1``)."""
+    """A ``--set`` key (``phases.wipe.force.delta1``)."""
     values: list[Any] = Field(min_length=1)
     labels: list[str] | None = None
     """One per value: the run folders' names (default: ``key=value``)."""

@@ -157,8 +157,10 @@ class _PhaseCompiler:
             i, ph, Stack([]), active, (lower, upper, vel, acc), target, moving_surface=moving
         )
         levels = ph.stack if ph.stack is not None else DEFAULT_JOINT_MOVE_STACK
-        for j, level in enumerate(levels):
-            phase.stack.levels.append(self._level(phase, level, (*loc, "stack", j), provided))
+        names = ph.level_names if ph.stack is not None else (None,) * len(levels)
+        for j, (level, name) in enumerate(zip(levels, names, strict=True)):
+            built = self._level(phase, level, (*loc, "stack", j), provided, name)
+            phase.stack.levels.append(built)
         phase.finish()
         rows = {r for c in phase.constraints for r in c.tracked_position_rows()}
         phase.tracked_rows = tuple(sorted(rows))
@@ -184,14 +186,19 @@ class _PhaseCompiler:
         return _path_joints(ph, loc, self.task, self.model), None, "path"
 
     def _level(
-        self, phase: Phase, level: list[Any], loc: tuple[Any, ...], provided: _Provided
+        self,
+        phase: Phase,
+        level: list[Any],
+        loc: tuple[Any, ...],
+        provided: _Provided,
+        name: str | None,
     ) -> CompiledLevel:
         """A level of the stack, its constraints built in order (each sees what the ones
-        above it declared)."""
+        above it declared), named as the task file names it or by its constraints."""
         if not level:
             raise self.task.error(loc, "a level needs at least one constraint")
         built = [self._item(phase, c, (*loc, k, c.type), provided) for k, c in enumerate(level)]
-        return CompiledLevel("+".join(c.describe() for c in built), tuple(built))
+        return CompiledLevel(name or "+".join(c.describe() for c in built), tuple(built))
 
     def _item(
         self, phase: Phase, spec: Any, loc: tuple[Any, ...], provided: _Provided
@@ -209,8 +216,7 @@ class _PhaseCompiler:
             _check_torque_limits(self.model, phase.active, self.task, loc)
         warning = _conflicting_force(phase.force_target, constraint, phase.name)
         if warning is not None:
-            doc = self.task.doc
-            self.warnings.append(f"{doc.path}:{doc.line_of(loc)}: {warning}")
+            self.warnings.append(f"{self.task.doc.path}:{self.task.line_of(loc)}: {warning}")
         phase.force_target = phase.force_target.merged(constraint.force_target() or ForceTarget())
         phase.speed_limits = constraint.path_speed_limits() or phase.speed_limits
         return constraint
