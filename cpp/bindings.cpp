@@ -33,23 +33,6 @@ NB_MODULE(_lexqp, m) {
   m.doc() = "The compiled core of the `hqp` backend: a strict hierarchical least-squares "
             "solver (dense primal active set per level, in shrinking null spaces).";
   m.attr("RANK_RTOL") = LexQP::kRankRtol;
-  m.def(
-      "rows_usual",
-      [](nb::DRef<const Eigen::MatrixXd> A, nb::DRef<const Vector> lower,
-         nb::DRef<const Vector> upper) {
-        const auto rows = A.rows();
-        if (lower.size() != rows || upper.size() != rows) return false;
-        constexpr double inf = std::numeric_limits<double>::infinity();
-        for (Eigen::Index i = 0; i < rows; ++i) {
-          // false for NaN and an empty band; +inf lower and -inf upper are the only
-          // infinite bounds it leaves
-          if (!(lower[i] <= upper[i]) || lower[i] == inf || upper[i] == -inf) return false;
-        }
-        return A.allFinite();
-      },
-      nb::arg("A"), nb::arg("lower"), nb::arg("upper"),
-      "True for rows every backend takes: matching shapes, lower <= upper, no NaN, no +inf "
-      "lower or -inf upper, A finite (the cheap test; the caller names what is wrong).");
   nb::class_<LexQP>(m, "LexQP")
       .def(nb::init<>())
       .def_rw("warm_start", &LexQP::warm_start,

@@ -8,6 +8,7 @@ from numpy.typing import NDArray
 
 _F = NDArray[np.float64]
 
+def rows_valid(A: _F, lower: _F, upper: _F) -> bool: ...
 def tool_state(
     p: _F,
     R: _F,

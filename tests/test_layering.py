@@ -60,8 +60,11 @@ LAYERS: tuple[Row, ...] = (
 most closely (``world.disturbances`` is not ``world``); the README's Layout states the
 same order."""
 
-NEUTRAL = ("types", "errors")
-"""What a solver or the seam may import of forcectl besides its own package."""
+NEUTRAL = ("types", "errors", "_kernels")
+"""What a solver or the seam may import of forcectl besides its own package: the shared
+types, the errors, and the compiled kernels, which sit below every layer (the problem
+module's row check is one; a backend's own compiled core, as ``hqp``'s ``_lexqp``, is its
+own package's)."""
 
 RULES: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("constraints", ("solvers", "world", "seam", "disturbances"), "a constraint never "

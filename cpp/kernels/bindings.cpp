@@ -17,6 +17,7 @@
 #include "chain.hpp"
 #include "clik.hpp"
 #include "estimation.hpp"
+#include "levels.hpp"
 #include "program.hpp"
 #include "tool_state.hpp"
 
@@ -59,6 +60,9 @@ NB_MODULE(_kernels, m) {
             "(braking 4.43-4.48, CLIK 4.55-4.56, force 4.16-4.19, tracking 7.14, path limits "
             "4.67-4.70), joint friction (6.11), the observer's damped wrench (6.10) and the "
             "CDR joint state.";
+  m.def("rows_valid", &k::rows_valid, nb::arg("A"), nb::arg("lower"), nb::arg("upper"),
+        "True for rows every backend takes: matching shapes, lower <= upper, no NaN, no +inf "
+        "lower or -inf upper, A finite (the caller names what is wrong).");
   m.def(
       "tool_state",
       [](const Vec3In& p, const k::RowMatrix3& R, const k::StridedMatrix& J,

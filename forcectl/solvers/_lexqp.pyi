@@ -27,7 +27,3 @@ class LexQP:
         x: NDArray[np.float64],
         out: NDArray[np.float64],
     ) -> None: ...
-
-def rows_usual(
-    A: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64]
-) -> bool: ...

@@ -16,6 +16,7 @@ from typing import overload
 import numpy as np
 from numpy.typing import NDArray
 
+from forcectl._kernels import rows_valid
 from forcectl.types import Matrix, Vector
 
 __all__ = [
@@ -74,22 +75,12 @@ def _check_rows(name: str, A: Matrix, lower: Vector, upper: Vector) -> None:
         )
 
 
-_MAX, _MINUS_MAX = np.array(np.finfo(np.float64).max), np.array(-np.finfo(np.float64).max)
-"""The largest finite float and its opposite, as arrays: a Python float given to a ufunc is
-converted on every call."""
-
-
 def _rows_valid(A: Matrix, lower: Vector, upper: Vector) -> bool:
     """The cheap test that passes every valid level (the caller names what is wrong when it
-    fails): matching shapes, ``max(lower, -MAX) <= min(upper, MAX)`` row by row (false for
-    NaN, for an empty band, for a ``+inf`` lower and for a ``-inf`` upper), A finite.
-    Comparisons only, so that bad input raises no floating-point warning."""
-    rows = A.shape[0]
-    if A.ndim != 2 or lower.shape[0] != rows or upper.shape[0] != rows:
-        return False
-    # count_nonzero: the cheapest numpy reduction of a boolean array
-    banded = np.maximum(lower, _MINUS_MAX) <= np.minimum(upper, _MAX)
-    return np.count_nonzero(banded) == rows and np.count_nonzero(np.isfinite(A)) == A.size
+    fails): matching shapes, lower <= upper row by row (false for NaN, for an empty band),
+    no ``+inf`` lower and no ``-inf`` upper, A finite; compiled (``cpp/kernels/levels.hpp``),
+    once per problem built."""
+    return A.ndim == 2 and rows_valid(A, lower, upper)
 
 
 def _need_levels(levels: Sequence[object]) -> None:
