@@ -51,6 +51,11 @@ def _module_at(rev: str, folder: Path) -> ModuleType:
         text=True,
         check=True,
     ).stdout
+    # before the row check moved into the neutral kernels it was hqp's core's, the same test
+    text = text.replace(
+        "from forcectl.solvers._lexqp import rows_usual",
+        "from forcectl._kernels import rows_valid as rows_usual",
+    )
     path = folder / f"problem_{rev}.py"
     path.write_text(text)
     spec = importlib.util.spec_from_file_location(path.stem, path)
