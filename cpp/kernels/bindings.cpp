@@ -1,5 +1,5 @@
 // Python bindings of the cycle's compiled kernels (module forcectl._kernels): the per-cycle
-// arithmetic on 3- to 14-element arrays that costs about 1 µs a numpy call in Python.
+// arithmetic on 3- to 14-element arrays, where a numpy call's overhead outweighs its work.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
@@ -83,8 +83,8 @@ NB_MODULE(_kernels, m) {
       nb::arg("frame_p"), nb::arg("frame_R"), nb::arg("qd"), nb::arg("x").noconvert(),
       nb::arg("xd").noconvert(), nb::arg("J_A").noconvert(), nb::arg("bias").noconvert(),
       nb::arg("rotation").noconvert(),
-      "The tool in the frame into x, xd, J_A, bias, rotation (the caller's arrays: returning "
-      "new ones costs 1.3 µs each): the columns of J named by active, a = J̇ q̇ (6), qd the "
+      "The tool in the frame into x, xd, J_A, bias, rotation (the caller's arrays: nothing "
+      "is allocated a cycle): the columns of J named by active, a = J̇ q̇ (6), qd the "
       "active joints' velocities.");
   m.def(
       "pose_in_frame",

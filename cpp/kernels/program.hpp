@@ -1,7 +1,7 @@
 // A phase's compiled constraints as one program: each entry writes one constraint's rows
 // (rows.hpp, clik.hpp) at its place in the stacked block, from the cycle's inputs, set
 // once a cycle by group (joints, path, tool, normal, joint target). One call then writes
-// them all, where a call per constraint from Python cost 3–12 µs each.
+// them all, instead of a call per constraint from Python.
 //
 // An entry holds its constraint's parameters by reference: the TrackingParams,
 // ForceParams, PathLimitsParams or ClikParams that the Python constraint owns (the binding

@@ -20,8 +20,8 @@ using StridedMatrix =
 using StridedVector = Eigen::Ref<const Eigen::VectorXd, 0, Eigen::InnerStride<Eigen::Dynamic>>;
 using VectorIn = Eigen::Ref<const Eigen::VectorXd>;
 // a 3-vector read where it lies: a numpy column of a rotation (stride 3) passes uncopied
-// (nanobind's by-value casters copy through numpy, 1-2 µs an argument; so would a 3 × 3
-// in column-major order, hence RowMatrix3 for rotations)
+// (nanobind's by-value casters would copy it through numpy; so they would a 3 × 3 in
+// column-major order, hence RowMatrix3 for rotations)
 using Vec3In = Eigen::Ref<const Vec3, 0, Eigen::InnerStride<>>;
 
 // Where rows are written: a block of rows of the stacked A (row-major), and its bounds.

@@ -34,7 +34,7 @@ def _warm_up() -> None:
     the robot model first (its first rows wait for it), then matplotlib (a second)."""
     try:
         importlib.import_module("forcectl.run.motor_torques")  # first: the rows wait for it
-        import numpy.ma  # noqa: F401  (numpy's median imports it on first use: 0.04 s)
+        import numpy.ma  # noqa: F401  (numpy's median imports it on first use)
 
         import forcectl.report.document  # noqa: F401  (its metrics and figures)
         from forcectl.report.plotting import pyplot

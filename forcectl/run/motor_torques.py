@@ -6,7 +6,7 @@ One function fills them into a cycle's row (``forcectl.recording.cycle_row``) fr
 q, q̇, q̈ and contact force. A run that writes its own log calls it with the cycle's
 kinematics. With a log process, the run leaves the row's τ to it: the log's process builds
 the same robot model from ``MotorTorques.recipe()`` and calls it there, on its own core
-(about 8 µs a cycle the run does not spend). The same arithmetic on the same values: the
+(work the run's cycle does not do). The same arithmetic on the same values: the
 log is the same either way, to the bit (``tests/recording/test_cycle_row.py``).
 """
 

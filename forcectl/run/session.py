@@ -84,7 +84,8 @@ def run_task(
     ``log_process`` writes the log, then the report, in a process of their own
     (``forcectl.run.log_process``), on another core: the run's wall time is shorter, but
     where the machine's cores are virtual and share the host's (this project's 2-core
-    machine), the second process' work stalls the cycle at times (a p99 of 2-3 ms).
+    machine), the second process' work stalls the cycle at times (its p99 with and without:
+    ``benchmarks/NOTES.md``).
     """
     spec = task.task.spec
     if solver is None or isinstance(solver, str):

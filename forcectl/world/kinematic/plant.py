@@ -21,5 +21,5 @@ class Plant:
 
     def step(self, active: Vector, qdd_active: Vector) -> None:
         """Apply ``qdd_active`` to the ``active`` joints (others get 0) over one cycle."""
-        # (2.2), (2.3) in one compiled call: six numpy operations took 5 µs
+        # (2.2), (2.3) in one compiled call, not six numpy operations
         _kernels.plant_step(self.q, self.qd, self.qdd, active, qdd_active, self.Ts, self._half_Ts2)
