@@ -42,13 +42,13 @@ LAYERS: tuple[Row, ...] = (
     (("report", ("report",)),),  # what a run writes, and nothing below it
     (("recording", ("recording",)),),
     (("stack", ("stack", "joint_targets")),),  # the compiler: spec -> phases -> Stack
-    (("world", ("world", "sim")),),  # behind the seam: the kinematic simulator
+    (("world", ("world",)),),  # behind the seam: the kinematic simulator
     (("estimation", ("estimation",)),),  # sensing, observer, friction
-    (("seam", ("world.seam", "world.base")),),  # what a world reports and takes
+    (("seam", ("world.seam",)),),  # what a world reports and takes
     (("task spec", ("spec", "spec.task", "spec.load", "spec.schema", "spec.keys")),),
     (  # the registries whose specs spec.task collects
         ("constraints", ("constraints",)),
-        ("disturbances", ("world.disturbances", "sim.disturbances")),
+        ("disturbances", ("world.disturbances",)),
     ),
     (("stability", ("stability",)),),  # the force loop's maths (4.20-4.30)
     (("model", ("model",)),),  # the robot model, kinematics, frames, the surface
@@ -210,6 +210,15 @@ def test_every_module_is_in_a_layer_and_every_component_is_used() -> None:
     assert sorted(top - named) == []
     used = {component(m) for m in MODULES}
     assert sorted(set(ROW) - used) == []
+    # and every prefix names a module (none is left over from a module since moved)
+    stale = [
+        prefix
+        for row in LAYERS
+        for _, prefixes in row
+        for prefix in prefixes
+        if prefix and not any(m == prefix or m.startswith(prefix + ".") for m in MODULES)
+    ]
+    assert stale == []
 
 
 def test_no_cycle_between_components() -> None:

@@ -82,8 +82,8 @@ class Param:
         return value
 
     def __set__(self, obj: CompiledRows, value: float) -> None:
-        if not (value > 0 if self.positive else math.isfinite(value)):
-            what = "positive" if self.positive else "finite"
+        if not (math.isfinite(value) and (value > 0 or not self.positive)):
+            what = "finite and positive" if self.positive else "finite"
             raise ValueError(f"{type(obj).__name__}: {self.name} must be {what}, got {value}")
         if self.check is not None:
             self.check(obj, value)

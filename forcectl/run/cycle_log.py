@@ -83,8 +83,9 @@ class CycleLog:
         write_joint_state(self.log, t, phase, list(self.joints), q, qd, qdd, None, None)
 
     def write(self, run: PhaseRun, cycle: Cycle) -> None:
-        """One cycle of ``run``'s phase. The true contact is the world's truth (NaN where
-        it has none: a robot, not a simulator)."""
+        """One cycle of ``run``'s phase. The true force is the world's truth; where it has
+        none (a robot, not a simulator) it is NaN, and the contact force the motor torques
+        take is the force sensor's (none without one)."""
         seen, sensed, decision, times = cycle.seen, cycle.sensed, cycle.decision, cycle.times
         phase, ctx, solution = run.phase, decision.ctx, decision.solution
         assert solution is not None
@@ -103,8 +104,11 @@ class CycleLog:
             np.copyto(row.contact_force, truth.on_tool)
             f_true = truth.contact.force
         else:
-            row.contact_force.fill(0.0)
             f_true = math.nan
+            if seen.contact is not None:
+                np.copyto(row.contact_force, seen.contact.on_tool)
+            else:
+                row.contact_force.fill(0.0)
         if reading.torques is not None:
             flags |= rows.EFFORT
             np.copyto(row.effort, reading.torques)

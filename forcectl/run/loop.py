@@ -19,6 +19,7 @@ from collections.abc import Callable
 import numpy as np
 
 from forcectl.constraints import CycleContext, JointTarget, PathState
+from forcectl.errors import ForcectlError
 from forcectl.estimation.sensing import ForceReading
 from forcectl.model.contact import contact_jacobian
 from forcectl.model.dynamics import RobotDynamics
@@ -44,9 +45,10 @@ from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
+from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.kinematic.world import KinematicWorld
-from forcectl.world.seam import NO_PATH, Command, Observation, World
+from forcectl.world.seam import Command, JointState, Observation, World
 
 
 class _Abort(Exception):
@@ -56,23 +58,26 @@ class _Abort(Exception):
 
 
 def kinematic_world(task: CompiledTask) -> KinematicWorld:
-    """The thesis' simulator of a compiled task: its robot, surface, scene and start
-    posture, and the torque sensors its sensing simulates (``sensing: observer``)."""
+    """The thesis' simulator of a compiled task: its robot, surface, start posture, the
+    scene its task file declares (the contact, the disturbances the controller does not
+    know) and the torque sensors its sensing simulates (``sensing: observer``)."""
     sensor = None
     if task.sensing.needs_torques:
         sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
     arm = task.task.spec.task_arm
-    return KinematicWorld(task.model, task.surface, task.scene, task.q0, task.Ts, arm, sensor)
+    scene = Scene(task.task.spec.scene)
+    return KinematicWorld(task.model, task.surface, scene, task.q0, task.Ts, arm, sensor)
 
 
 def _as_failed(solution: Solution, n_u: int) -> Solution:
     """A failed or non-finite answer as the log keeps it: no acceleration, finite
-    residuals (-1 where there were none)."""
+    residuals (-1 where there were none), no caveat."""
     return dataclasses.replace(
         solution,
         x=np.zeros(n_u),
         status=SolveStatus.FAILED,
         residuals=np.nan_to_num(solution.residuals, nan=-1.0, posinf=-1.0),
+        caveat=None,
     )
 
 
@@ -101,14 +106,20 @@ class Runner:
         self.progress = progress
         self.should_stop = should_stop
         self.world: World = kinematic_world(task) if world is None else world
+        if self.world.Ts != task.Ts or tuple(self.world.joint_names) != tuple(task.model.names):
+            raise ForcectlError(
+                f"the world steps at {self.world.Ts:g} s with joints "
+                f"{list(self.world.joint_names)}; the task's cycle is {task.Ts:g} s with "
+                f"joints {list(task.model.names)}"
+            )
         self.t = 0.0
         """The controller's time [s]: the commands applied times Ts (a cycle that only
         switches phase applies none, so it does not advance the clock)."""
         self.steps = 0
         self.arm = self.spec.task_arm
-        holder = task.surface.spec.held_by
-        self.holder = None if holder == self.arm else holder
-        """The arm that holds the surface (None: a fixed surface), which feels −f."""
+        self.holder = task.surface.spec.held_by
+        """The arm that holds the surface (None: a fixed surface; never the task arm), which
+        feels −f."""
         self.warnings: list[str] = []
         self.sensing = task.sensing.start(
             RobotDynamics(self.model) if task.sensing.needs_torques else None, self.arm, self.Ts
@@ -131,8 +142,8 @@ class Runner:
         self.warnings.append(message)
         self._event("warning", message, phase)
 
-    def _enter(self, phase: Phase, seen: Observation) -> PhaseRun:
-        run = enter_phase(self.task, phase, seen.q, seen.qd, self.t)
+    def _enter(self, phase: Phase, joints: JointState | Observation) -> PhaseRun:
+        run = enter_phase(self.task, phase, joints.q, joints.qd, self.t)
         self._event(
             "phase_start",
             f"phase {phase.index + 1}/{len(self.task.phases)} '{phase.name}'",
@@ -146,7 +157,7 @@ class Runner:
         phases = self.task.phases
         index = 0
         try:
-            run = self._enter(phases[0], self.world.observe(NO_PATH))
+            run = self._enter(phases[0], self.world.joint_state())
             cycle = 0
             while True:
                 if self.should_stop is not None and self.should_stop():
@@ -370,16 +381,17 @@ class Runner:
         self.log.write(run, cycle)
 
     def _brake(self, phase_name: str) -> None:
-        """Bring every joint to rest as fast as its acceleration limit allows."""
+        """Bring every joint to rest as fast as its acceleration limit allows (the path
+        abscissa is the controller's: it ends with the run)."""
         model, world = self.model, self.world
         all_joints = np.arange(model.n)
-        seen = world.observe(NO_PATH)
+        joints = world.joint_state()
         for _ in range(100000):
-            if float(np.max(np.abs(seen.qd))) <= 0.0:
+            if float(np.max(np.abs(joints.qd))) <= 0.0:
                 break
-            qdd = np.clip(-seen.qd / self.Ts, -model.acc_max, model.acc_max)
+            qdd = np.clip(-joints.qd / self.Ts, -model.acc_max, model.acc_max)
             world.apply(Command(all_joints, qdd))
             self.t += self.Ts
-            seen = world.observe(NO_PATH)
-            self.log.braking(self.t, phase_name, seen.q, seen.qd, qdd)
+            joints = world.joint_state()
+            self.log.braking(self.t, phase_name, joints.q, joints.qd, qdd)
         self._event("stopped", "robot braked to rest", phase_name)

@@ -48,12 +48,12 @@ class PhaseRun:
     posture: np.ndarray | None = None
     """The active joints' positions when the phase started [rad] (``joint_posture``)."""
     s: float = 0.0
-    """The path abscissa [m] (0 in a joint move)."""
+    """The path abscissa [m along a segment, rad around a circle] (0 in a joint move)."""
     sd: float = 0.0
-    """ṡ [m/s]."""
+    """ṡ [its unit per s]."""
 
     def advance(self, sdd: float, Ts: float) -> None:
-        """Integrate s̈ [m/s²] over one cycle ``Ts`` [s] (4.34–4.35, as 2.2–2.3)."""
+        """Integrate s̈ over one cycle ``Ts`` [s] (4.34–4.35, as 2.2–2.3)."""
         self.s += Ts * self.sd + 0.5 * Ts**2 * sdd
         self.sd += Ts * sdd
 

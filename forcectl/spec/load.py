@@ -217,7 +217,7 @@ def _assign(data: dict[str, Any], steps: Sequence[Step], value: Any) -> None:
                 raise ForcectlError(f"{step.at} is not a list")
             level = LevelOutline(None, tuple(item_type(i) for i in node))
             k = find_item(level, step.ref, step.at, step.type)
-            if last and isinstance(step.ref, int):
+            if last and isinstance(step.ref, int) and step.type is None:  # the whole item
                 node[k] = value
                 return
             node = _parameters(node, k, last, value, f"{step.at}.{step.ref}")

@@ -37,7 +37,6 @@ from forcectl.spec import task as ts
 from forcectl.spec.load import LoadedTask
 from forcectl.stack.layout import CompiledLevel, Stack
 from forcectl.stack.phase import CompiledTask, Phase
-from forcectl.world.kinematic.scene import Scene
 
 DEFAULT_JOINT_MOVE_STACK: list[list[Any]] = [
     [CONSTRAINTS["joint_limits"].Spec()],
@@ -50,7 +49,7 @@ Kind = Literal["joint_move", "path"]
 
 
 def compile_task(task: LoadedTask) -> CompiledTask:
-    """Bind the task to its robot and scene; every phase gets its stack of constraints."""
+    """Bind the task to its robot and surface; every phase gets its stack of constraints."""
     model = _robot(task)
     _check_task(task, model)
     sensing = _sensing(task, model)
@@ -60,7 +59,6 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         task,
         model,
         compiler.surface,
-        Scene(task.spec.scene),
         sensing,
         phases,
         compiler.q0,

@@ -1,5 +1,5 @@
 """What the compiler makes of a task: its phases, each with its stack and what the run
-loop asks of it, and the robot, surface, scene and sensing they are bound to."""
+loop asks of it, and the robot, surface and sensing they are bound to."""
 
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ from forcectl.model.surface import Surface
 from forcectl.spec import task as ts
 from forcectl.spec.load import LoadedTask
 from forcectl.stack.layout import Stack
-from forcectl.world.kinematic.scene import Scene
 
 
 @dataclass
@@ -76,8 +75,6 @@ class CompiledTask:
     model: RobotModel
     surface: Surface
     """The nominal surface frame: what the controller works with."""
-    scene: Scene
-    """The simulator's contact and disturbances, which the controller does not know."""
     sensing: SensingSetup
     phases: list[Phase]
     q0: np.ndarray

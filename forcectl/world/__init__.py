@@ -3,6 +3,24 @@ kinematic simulator (``forcectl.world.kinematic``) today, a physics engine or a 
 driver beside it; and the scene's disturbances (``forcectl.world.disturbances``), which
 only the world knows."""
 
-from forcectl.world.seam import NO_PATH, Command, Contact, Observation, PathHint, Truth, World
+from forcectl.world.seam import (
+    NO_PATH,
+    Command,
+    Contact,
+    JointState,
+    Observation,
+    PathHint,
+    Truth,
+    World,
+)
 
-__all__ = ["NO_PATH", "Command", "Contact", "Observation", "PathHint", "Truth", "World"]
+__all__ = [
+    "NO_PATH",
+    "Command",
+    "Contact",
+    "JointState",
+    "Observation",
+    "PathHint",
+    "Truth",
+    "World",
+]

@@ -17,19 +17,21 @@ What a ``World`` must provide
   anew when it changes, once per applied command, as a real sensor's reading is read once.
   A cycle that only switches phase calls ``observe`` again without ``apply``: the joint
   state and the sensors are the same sample, the truth may be recomputed.
+- ``joint_state()``: the latest joint state alone, without a reading of the sensors (for
+  a phase's set-up and a stop's braking).
 - ``apply(command)``: the accelerations of the command's joints over one cycle ``Ts``;
   the joints it does not name are held (q̈ = 0). After it, the next ``observe`` is the
   state one cycle later.
 - ``Ts`` [s], the cycle the world is stepped at, and ``joint_names`` (robot-file order).
 
-A physics engine (MuJoCo: ``../shared/docs/mujoco.md``) steps at its own rate inside the
-cycle: ``apply`` integrates the command into a reference (q, q̇ at the cycle's end) that
-its inner drive tracks over several engine steps; ``observe`` reads the engine's joint
-state, its contact force on the tool (its sensor, or the contact solver's force as the
-truth) and its joint torques. A real robot's driver streams joint states at its own
-clock: ``observe`` returns the latest sample (``stamp`` its sequence number), ``apply``
-sends the command as the position/velocity reference the robot's interface takes at the
-cycle's end; ``truth`` is ``None`` (the log then has no true force).
+A physics engine (MuJoCo, for one) steps at its own rate inside the cycle: ``apply``
+integrates the command into a reference (q, q̇ at the cycle's end) that its inner drive
+tracks over several engine steps; ``observe`` reads the engine's joint state, its contact
+force on the tool (its sensor, or the contact solver's force as the truth) and its joint
+torques. A real robot's driver streams joint states at its own clock: ``observe`` returns
+the latest sample (``stamp`` its sequence number), ``apply`` sends the command as the
+position/velocity reference the robot's interface takes at the cycle's end; ``truth`` is
+``None`` (the log then has no true force).
 
 ``PathHint`` is the one thing the controller tells the world besides the command: where
 the tool is along a path drawn on the surface, which the kinematic simulator's waviness
@@ -44,6 +46,15 @@ from typing import Protocol
 import numpy as np
 
 from forcectl.types import Vector
+
+
+@dataclass(slots=True)
+class JointState:
+    """The joint positions [rad] and velocities [rad/s] of the whole robot, robot-file
+    order."""
+
+    q: Vector
+    qd: Vector
 
 
 @dataclass(slots=True)
@@ -76,7 +87,8 @@ class Observation:
     stamp: int
     """The sample's sequence number: a new value, a new reading of the sensors."""
     q: Vector
-    """Joint positions of the whole robot [rad], robot-file order."""
+    """Joint positions of the whole robot [rad], robot-file order (valid until the next
+    ``apply``)."""
     qd: Vector
     """Joint velocities [rad/s]."""
     contact: Contact | None
@@ -89,8 +101,9 @@ class Observation:
 
 @dataclass(slots=True)
 class PathHint:
-    """Where the tool is along the phase's path: abscissa ``s`` [m], and whether the path
-    is drawn on the surface (the waviness of 5.24 applies along it)."""
+    """Where the tool is along the phase's path: its abscissa ``s`` (the path's own unit:
+    m along a segment, rad around a circle), and whether the path is drawn on the surface (the
+    waviness of 5.24 applies along it)."""
 
     s: float = 0.0
     on_surface: bool = False
@@ -118,6 +131,10 @@ class World(Protocol):
 
     def observe(self, hint: PathHint) -> Observation:
         """What the robot reports now."""
+        ...
+
+    def joint_state(self) -> JointState:
+        """The latest joint state, the sensors not read."""
         ...
 
     def apply(self, command: Command) -> None:

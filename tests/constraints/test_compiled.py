@@ -136,9 +136,25 @@ def test_a_changed_reference_gives_the_thesis_row() -> None:
         (lambda: ForceReference(3.0, 0.03, 0.004, 1e3), "delta1", 0.0, "ForceReference: delta1 "),
         (lambda: ForceBounds(1.0, 5.0, 0.03, 0.004, 1e3), "lower", 6.0, "lower = 6.0 N is greater"),
         (lambda: ForceBounds(1.0, 5.0, 0.03, 0.004, 1e3), "upper", math.inf, "upper must be fin"),
-        (lambda: ClosedLoopIK(["x"]), "kd", -1.0, "ClosedLoopIK: kd must be positive, got -1.0"),
-        (lambda: PathLimits(0.1, 0.5), "sd_max", math.nan, "PathLimits: sd_max must be positive"),
-        (lambda: PathTracking(0.01, 1.0), "wv", 0.0, "PathTracking: wv must be positive, got 0"),
+        (
+            lambda: ClosedLoopIK(["x"]),
+            "kd",
+            -1.0,
+            "ClosedLoopIK: kd must be finite and positive, got -1.0",
+        ),
+        (
+            lambda: PathLimits(0.1, 0.5),
+            "sd_max",
+            math.nan,
+            "PathLimits: sd_max must be finite and positive",
+        ),
+        (lambda: PathLimits(0.1, 0.5), "sd_max", math.inf, "sd_max must be finite and positive"),
+        (
+            lambda: PathTracking(0.01, 1.0),
+            "wv",
+            0.0,
+            "PathTracking: wv must be finite and positive, got 0",
+        ),
     ],
 )
 def test_a_bad_value_is_refused_and_the_old_one_kept(make, name, value, message) -> None:  # type: ignore[no-untyped-def]

@@ -13,14 +13,24 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from forcectl.api import load
+from forcectl.errors import ForcectlError
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.writer import LogWriter
 from forcectl.run.loop import Runner
 from forcectl.solvers import get_solver
 from forcectl.stack import CompiledTask
-from forcectl.world.seam import Command, Contact, Observation, PathHint, Truth, World
+from forcectl.world.seam import (
+    Command,
+    Contact,
+    JointState,
+    Observation,
+    PathHint,
+    Truth,
+    World,
+)
 from tests.locations import TASKS
 
 
@@ -41,6 +51,10 @@ class ReplayWorld:
         normal = np.array([0.0, 0.0, -1.0])
         contact = Contact(float(self.force[k]), normal)
         return Observation(k, self.q[k], self.qd[k], contact, None, Truth(contact, contact.on_tool))
+
+    def joint_state(self) -> JointState:
+        k = min(len(self.applied), len(self.q) - 1)
+        return JointState(self.q[k], self.qd[k])
 
     def apply(self, command: Command) -> None:
         self.applied.append(Command(command.joints.copy(), command.qdd.copy()))
@@ -78,3 +92,14 @@ def test_a_replayed_world_gets_the_same_decisions_through_the_unchanged_loop(tmp
     events = [(e["t"], e["phase"], e["kind"]) for e in first.events]
     assert [(e["t"], e["phase"], e["kind"]) for e in replayed.events] == events
     assert {e[1] for e in events} == {"home", "approach", "wipe", "retract"}
+
+
+def test_a_world_of_another_cycle_or_other_joints_is_refused(tmp_path: Path):
+    task = load(TASKS / "wipe_circle.yaml")
+    first = ReplayWorld.__new__(ReplayWorld)
+    for Ts, names in ((0.001, tuple(task.model.names)), (task.Ts, ("a", "b"))):
+        first.Ts, first.joint_names = Ts, names
+        log = LogWriter(tmp_path / "x.mcap")
+        with pytest.raises(ForcectlError, match="the world steps at"):
+            Runner(task, log, get_solver("hqp"), world=first)
+        log.close()

@@ -145,7 +145,7 @@ def wipe_spec():  # type: ignore[no-untyped-def]
     [
         "phases.wipe.force.delta1",
         "phases.wipe.timeout",  # absent from the file: a default
-        "phases.wipe.stack.3.force.delta2",
+        "phases.wipe.force.delta2",
         "scene.waviness",
         "scene.waviness.amplitude",  # waviness is null in the file
         "phases.2.path.circle.turns",

@@ -125,6 +125,16 @@ def test_a_type_given_a_value_takes_it_as_its_parameters() -> None:
     assert (force.type, force.reference, force.delta1) == ("force", 2, 0.03)  # the default
 
 
+@pytest.mark.parametrize(
+    "key", ["phases.wipe.stack.3.force", "phases.wipe.stack.3.0.force", "phases.wipe.force"]
+)
+def test_an_item_given_a_value_by_its_place_and_type_stays_that_type(key: str) -> None:
+    phase = wipe(WIPE, f"{key}={{reference: 2}}")
+    assert phase.stack is not None
+    force = phase.stack[3][0]
+    assert (force.type, force.reference) == ("force", 2)
+
+
 def test_a_type_on_two_levels_is_ambiguous_and_names_both(tmp_path: Path) -> None:
     path = variant(tmp_path, (WIPE_TAIL, FORCE_LEVEL + "      - [force: {reference: 2}]\n"))
     assert set_error(path, "phases.wipe.force.delta1=0.3") == (

@@ -16,7 +16,7 @@ from forcectl.types import Vector
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
-from forcectl.world.seam import Command, Observation, PathHint, Truth
+from forcectl.world.seam import Command, JointState, Observation, PathHint, Truth
 
 
 class KinematicWorld:
@@ -39,8 +39,7 @@ class KinematicWorld:
         self.scene = scene
         self.plant = Plant(q0, Ts)
         self.tool_arm = tool_arm
-        holder = surface.spec.held_by
-        self.holder = None if holder == tool_arm else holder
+        self.holder = surface.spec.held_by
         """The arm that holds the surface (None: a fixed surface), which feels −f."""
         self.torque_sensor = torque_sensor
         self.steps = 0
@@ -72,6 +71,9 @@ class KinematicWorld:
         return Observation(
             self.steps, plant.q, plant.qd, contact, self._torques, Truth(contact, on_tool)
         )
+
+    def joint_state(self) -> JointState:
+        return JointState(self.plant.q, self.plant.qd)
 
     def apply(self, command: Command) -> None:
         self.plant.step(command.joints, command.qdd)
