@@ -47,8 +47,8 @@ class Sensed:
 
 @dataclass(slots=True)
 class Decision:
-    """What the controller decided: the rows' context with the path error it watches, and
-    the solver's answer."""
+    """What the controller decided: the rows' context, the solver's answer, and the path
+    error it watches (computed after the cycle's clock, with the log)."""
 
     ctx: CycleContext
     tool: ToolState | None = None

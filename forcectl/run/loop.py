@@ -279,8 +279,8 @@ class Runner:
     def _context(
         self, run: PhaseRun, step: PlannedStep, seen: Observation, sensed: Sensed
     ) -> Decision:
-        """The rows' context of this cycle, and the path error it watches (the
-        solution still to come)."""
+        """The rows' context of this cycle (the solution and the path error still to
+        come)."""
         phase = run.phase
         active = phase.active
         dynamics = None
@@ -329,8 +329,7 @@ class Runner:
         ctx = CycleContext(
             **common, n_paths=1, path=path, tool=tool, normal=sensed.normal, surface=moving
         )
-        reference = path.point[0]  # g(s): the error and the log's reference
-        return Decision(ctx, tool, reference, path_error(run, tool, reference))
+        return Decision(ctx, tool, path.point[0])  # g(s): the path error's and the log's
 
     def _check_faults(
         self, run: PhaseRun, seen: Observation, solution: Solution, ctx: CycleContext
@@ -373,8 +372,9 @@ class Runner:
                 f"at t = {self.t:.2f} s",
                 run.phase.name,
             )
-        if decision.reference is not None:
-            assert run.watch is not None and run.path is not None
+        if decision.reference is not None:  # after the cycle's clock, as the log
+            assert run.watch is not None and run.path is not None and decision.tool is not None
+            decision.error = path_error(run, decision.tool, decision.reference)
             message = run.watch.update(self.t, run.s, decision.error, run.path.s_end)
             if message is not None:
                 self._warn(message, run.phase.name)
