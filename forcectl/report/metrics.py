@@ -232,8 +232,10 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             [s for s, p in zip(statuses, status_phases, strict=True) if p == name]
         )
         out_phases[name] = entry
+    # every phase's: a contact outside the force phases (an approach, a retract) counts
     contact_peak = max(
-        (p["force"]["peak"] for p in out_phases.values() if "force" in p), default=0.0
+        (p["force"]["peak"] if "force" in p else p["force_peak"] for p in out_phases.values()),
+        default=0.0,
     )
     outcome = log.metadata.get("outcome", {})
     code = str(outcome.get("exit_code", ""))
