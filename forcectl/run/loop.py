@@ -65,7 +65,7 @@ def kinematic_world(task: CompiledTask) -> KinematicWorld:
     if task.sensing.needs_torques:
         sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
     arm = task.task.spec.task_arm
-    scene = Scene(task.task.spec.scene)
+    scene = Scene.of(task.task.spec)
     return KinematicWorld(task.model, task.surface, scene, task.q0, task.Ts, arm, sensor)
 
 
@@ -193,7 +193,7 @@ class Runner:
 
     def _cycle(self, run: PhaseRun, index: int, cycle: int) -> tuple[bool, PhaseRun, int]:
         """kinematics → sensing → events → planner → rows → QP → the world's step."""
-        seen = self.world.observe(run.hint)
+        seen = self.world.observe()
         c0 = time.perf_counter()
         sensed = self._sense(run, seen)
         t_model = time.perf_counter() - c0

@@ -17,12 +17,11 @@ import numpy as np
 from forcectl.model.euler import xzx_from_matrix
 from forcectl.model.frames import FramePose
 from forcectl.run.monitor import PathWatch
-from forcectl.run.paths import Circle, Path, path_from_spec, stops
+from forcectl.run.paths import Path, path_from_spec, stops
 from forcectl.run.planner import PlannedStep, Planner
 from forcectl.spec import task as ts
 from forcectl.stack import CompiledTask, Phase
 from forcectl.types import Vector
-from forcectl.world.seam import NO_PATH, PathHint
 
 
 @dataclass
@@ -34,8 +33,6 @@ class PhaseRun:
     frame: FramePose | None = None
     orientation_ref: np.ndarray | None = None
     tracked_rows: np.ndarray | None = None
-    on_surface: bool = False
-    """Waviness (5.24) applies: a circle in the surface frame."""
     watch: PathWatch | None = None
     solver_warned: bool = False
     planned_end: float | None = None
@@ -56,11 +53,6 @@ class PhaseRun:
         """Integrate s̈ over one cycle ``Ts`` [s] (4.34–4.35, as 2.2–2.3)."""
         self.s += Ts * self.sd + 0.5 * Ts**2 * sdd
         self.sd += Ts * sdd
-
-    @property
-    def hint(self) -> PathHint:
-        """Where the tool is along the path, for the world (``forcectl.world.seam``)."""
-        return PathHint(self.s, True) if self.on_surface else NO_PATH
 
     def fraction(self, t: float) -> float | None:
         """How far the phase is, 0..1 (``RunProgress.fraction``)."""
@@ -140,7 +132,6 @@ def enter_phase(task: CompiledTask, phase: Phase, q: Vector, qd: Vector, t: floa
         frame,
         xzx_from_matrix(frame.rotation.T @ tool.rotation),
         np.array(phase.tracked_rows, dtype=int),
-        on_surface=isinstance(path, Circle) and phase.spec.path.frame == "surface",
         watch=PathWatch(phase.name, spec.path_error_warning, sd_max),
         stops=path_stops,
         surface_start=surface,

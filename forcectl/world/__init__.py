@@ -4,23 +4,19 @@ driver beside it; and the scene's disturbances (``forcectl.world.disturbances``)
 only the world knows."""
 
 from forcectl.world.seam import (
-    NO_PATH,
     Command,
     Contact,
     JointState,
     Observation,
-    PathHint,
     Truth,
     World,
 )
 
 __all__ = [
-    "NO_PATH",
     "Command",
     "Contact",
     "JointState",
     "Observation",
-    "PathHint",
     "Truth",
     "World",
 ]

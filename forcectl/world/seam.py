@@ -9,7 +9,7 @@ or its sensors. What stands behind the seam today is the thesis' kinematic simul
 
 What a ``World`` must provide
 -----------------------------
-- ``observe(hint)`` at the start of every cycle: an ``Observation`` with the joint state
+- ``observe()`` at the start of every cycle: an ``Observation`` with the joint state
   of the whole robot (robot-file order), the tool's measured contact force where the robot
   has a force sensor, the measured joint torques where it has torque sensors (for the
   momentum observer of ch. 6), and, in simulation only, the ``Truth`` the log keeps (the
@@ -33,9 +33,8 @@ the latest sample (``stamp`` its sequence number), ``apply`` sends the command a
 position/velocity reference the robot's interface takes at the cycle's end; ``truth`` is
 ``None`` (the log then has no true force).
 
-``PathHint`` is the one thing the controller tells the world besides the command: where
-the tool is along a path drawn on the surface, which the kinematic simulator's waviness
-(5.24) is defined over. Other worlds ignore it.
+The controller tells the world nothing but the command: what the world is (the surface's
+waviness, say) is the world's own, the same whatever the controller is doing.
 """
 
 from __future__ import annotations
@@ -100,20 +99,6 @@ class Observation:
 
 
 @dataclass(slots=True)
-class PathHint:
-    """Where the tool is along the phase's path: its abscissa ``s`` (the path's own unit:
-    m along a segment, rad around a circle), and whether the path is drawn on the surface (the
-    waviness of 5.24 applies along it)."""
-
-    s: float = 0.0
-    on_surface: bool = False
-
-
-NO_PATH = PathHint()
-"""A joint move, or a path not drawn on the surface."""
-
-
-@dataclass(slots=True)
 class Command:
     """One cycle's command: accelerations ``qdd`` [rad/s²] of the ``joints`` (indices in
     robot-file order), held for one cycle; every other joint is held at q̈ = 0."""
@@ -129,7 +114,7 @@ class World(Protocol):
     """The cycle [s]."""
     joint_names: tuple[str, ...]
 
-    def observe(self, hint: PathHint) -> Observation:
+    def observe(self) -> Observation:
         """What the robot reports now."""
         ...
 

@@ -83,7 +83,7 @@ def test_entering_a_path_phase_starts_at_the_tool(task: CompiledTask) -> None:
     np.testing.assert_allclose(
         run.path.g(0.0), surface.to_local(kin.arm("left").position), atol=1e-12
     )
-    assert run.start_t == 7.0 and run.on_surface
+    assert run.start_t == 7.0
     assert list(run.tracked_rows) == [1, 2]
 
 

@@ -27,7 +27,6 @@ from forcectl.world.seam import (
     Contact,
     JointState,
     Observation,
-    PathHint,
     Truth,
     World,
 )
@@ -46,7 +45,7 @@ class ReplayWorld:
         self.force = log.column("/force", "true")
         self.applied: list[Command] = []
 
-    def observe(self, hint: PathHint) -> Observation:
+    def observe(self) -> Observation:
         k = min(len(self.applied), len(self.q) - 1)
         normal = np.array([0.0, 0.0, -1.0])
         contact = Contact(float(self.force[k]), normal)

@@ -8,6 +8,11 @@ from forcectl.world.disturbances import (  # noqa: F401  (importing a module reg
     orientation_error,
     waviness,
 )
-from forcectl.world.disturbances.base import DISTURBANCES, Disturbance, DisturbanceSpec
+from forcectl.world.disturbances.base import (
+    DISTURBANCES,
+    Disturbance,
+    DisturbanceSpec,
+    SceneGeometry,
+)
 
-__all__ = ["DISTURBANCES", "Disturbance", "DisturbanceSpec"]
+__all__ = ["DISTURBANCES", "Disturbance", "DisturbanceSpec", "SceneGeometry"]

@@ -6,36 +6,46 @@ A disturbance is known to the simulator only: the controller keeps the nominal s
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, ClassVar, TypeVar
 
 from forcectl.model.frames import FramePose
 from forcectl.spec.base import Strict
+from forcectl.types import Vector
 
 
 class DisturbanceSpec(Strict):
     """The parameters of one disturbance, written under its key in ``scene:``."""
 
 
+@dataclass(frozen=True)
+class SceneGeometry:
+    """What a disturbance may know of the task beyond its own spec, for its defaults."""
+
+    circle_radius: float | None = None
+    """The radius [m] of the task's first circle drawn on the surface (None: none)."""
+
+
 class Disturbance:
     """A change of the simulated world the controller is not told about.
 
     A subclass sets ``key`` (its name under ``scene:``) and ``Spec``, and overrides what it
-    disturbs: the true surface pose, or the surface height along the path.
+    disturbs: the true surface pose, or the surface's height over its own plane.
     """
 
     key: ClassVar[str]
     Spec: ClassVar[type[DisturbanceSpec]]
 
-    def __init__(self, spec: Any) -> None:
+    def __init__(self, spec: Any, geometry: SceneGeometry) -> None:
         self.spec = spec
 
     def surface_pose(self, nominal: FramePose, t: float) -> FramePose:
         """The true surface frame at time ``t`` [s], given the nominal one."""
         return nominal
 
-    def height(self, s: float) -> float:
-        """Surface height Δ [m] added to the penetration at path abscissa ``s`` (5.25);
-        applies on paths drawn on the surface."""
+    def height(self, local: Vector) -> float:
+        """Surface height Δ [m] added to the penetration (5.25) at ``local``, a point in
+        the true surface frame [m] (x the normal, the surface plane y–z)."""
         return 0.0
 
 

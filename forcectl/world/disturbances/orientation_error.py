@@ -7,7 +7,12 @@ from pydantic import field_validator
 
 from forcectl.model.euler import rot_z
 from forcectl.model.frames import FramePose
-from forcectl.world.disturbances.base import Disturbance, DisturbanceSpec, register
+from forcectl.world.disturbances.base import (
+    Disturbance,
+    DisturbanceSpec,
+    SceneGeometry,
+    register,
+)
 
 
 class OrientationErrorSpec(DisturbanceSpec):
@@ -36,8 +41,8 @@ class OrientationError(Disturbance):
     key = "orientation_error"
     Spec = OrientationErrorSpec
 
-    def __init__(self, spec: OrientationErrorSpec) -> None:
-        super().__init__(spec)
+    def __init__(self, spec: OrientationErrorSpec, geometry: SceneGeometry) -> None:
+        super().__init__(spec, geometry)
         self.rotation = rot_z(float(np.radians(spec.z_deg)))
 
     def surface_pose(self, nominal: FramePose, t: float) -> FramePose:

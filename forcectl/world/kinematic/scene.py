@@ -9,9 +9,9 @@ is); the contact force comes from the surface as the disturbances make it
 from __future__ import annotations
 
 from forcectl.model.frames import FramePose
-from forcectl.spec.task import SceneSpec
+from forcectl.spec.task import SceneSpec, TaskSpec
 from forcectl.types import Vector
-from forcectl.world.disturbances import DISTURBANCES, Disturbance
+from forcectl.world.disturbances import DISTURBANCES, Disturbance, SceneGeometry
 from forcectl.world.kinematic.contact import ElasticContact
 from forcectl.world.seam import Contact
 
@@ -22,24 +22,38 @@ class Scene:
     Stateless: a compiled task's scene serves each of its runs unchanged.
     """
 
-    def __init__(self, spec: SceneSpec) -> None:
+    def __init__(self, spec: SceneSpec, geometry: SceneGeometry | None = None) -> None:
         surface = spec.surface
         self.contact = ElasticContact(surface.stiffness, surface.extent, surface.thickness)
+        geometry = geometry or SceneGeometry()
         self.disturbances: tuple[Disturbance, ...] = tuple(
-            cls(getattr(spec, key))
+            cls(getattr(spec, key), geometry)
             for key, cls in DISTURBANCES.items()
             if getattr(spec, key, None) is not None
         )
 
-    def true_contact(
-        self, tool: Vector, nominal: FramePose, t: float, s: float, on_surface_path: bool
-    ) -> Contact:
+    @classmethod
+    def of(cls, task: TaskSpec) -> Scene:
+        """The scene of a task file, with what its disturbances' defaults read of the
+        task (the first circle drawn on the surface)."""
+        radius = next(
+            (
+                p.path.circle.radius
+                for p in task.phases
+                if p.path is not None and p.path.circle is not None and p.path.frame == "surface"
+            ),
+            None,
+        )
+        return cls(task.scene, SceneGeometry(circle_radius=radius))
+
+    def true_contact(self, tool: Vector, nominal: FramePose, t: float) -> Contact:
         """The contact at world point ``tool`` [m], given the nominal surface frame, at time
-        ``t`` [s] and path abscissa ``s`` (surface heights apply on paths drawn on the
-        surface)."""
-        pose, height = nominal, 0.0
+        ``t`` [s]: the disturbed surface's pose, its height there (5.25), its spring (5.6)."""
+        pose = nominal
         for disturbance in self.disturbances:
             pose = disturbance.surface_pose(pose, t)
-            if on_surface_path:
-                height += disturbance.height(s)
-        return Contact(self.contact.force(pose.to_local(tool), height), pose.rotation[:, 0])
+        local = pose.to_local(tool)
+        height = 0.0
+        for disturbance in self.disturbances:
+            height += disturbance.height(local)
+        return Contact(self.contact.force(local, height), pose.rotation[:, 0])

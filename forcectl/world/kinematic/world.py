@@ -16,7 +16,7 @@ from forcectl.types import Vector
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import ContactLoad, JointTorqueSensor
-from forcectl.world.seam import Command, JointState, Observation, PathHint, Truth
+from forcectl.world.seam import Command, JointState, Observation, Truth
 
 
 class KinematicWorld:
@@ -51,13 +51,13 @@ class KinematicWorld:
         """The simulated time [s]: the steps taken times Ts."""
         return self.steps * self.Ts
 
-    def observe(self, hint: PathHint) -> Observation:
+    def observe(self) -> Observation:
         plant = self.plant
         kin = self.model.kinematics(plant.q, plant.qd)
         tool = kin.arm(self.tool_arm) if self.torque_sensor is not None else None
         position = tool.position if tool is not None else kin.pose(self.tool_arm)[0]
         nominal = self.surface.pose(kin)
-        contact = self.scene.true_contact(position, nominal, self.t, hint.s, hint.on_surface)
+        contact = self.scene.true_contact(position, nominal, self.t)
         on_tool = contact.on_tool
         # the torques read now reflect the acceleration of the cycle just ended: read once
         # per step, with the contact of the cycle that reads them

@@ -24,7 +24,7 @@ from forcectl.run.loop import Runner, kinematic_world
 from forcectl.solvers import get_solver
 from forcectl.stack import CompiledTask
 from forcectl.world.kinematic.world import KinematicWorld
-from forcectl.world.seam import Command, JointState, Observation, PathHint
+from forcectl.world.seam import Command, JointState, Observation
 from tests.locations import TASKS
 
 QUIET = [  # no noise nor bias: the reading is the model's torque
@@ -53,8 +53,8 @@ class Recording:
         self.Ts, self.joint_names = inner.Ts, inner.joint_names
         self.samples: list[Sample] = []
 
-    def observe(self, hint: PathHint) -> Observation:
-        seen = self.inner.observe(hint)
+    def observe(self) -> Observation:
+        seen = self.inner.observe()
         assert seen.contact is not None and seen.torques is not None
         self.samples.append(
             Sample(
