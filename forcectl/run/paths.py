@@ -145,13 +145,19 @@ def stops(path: Path) -> tuple[float, ...]:
     return path.stops if isinstance(path, BackAndForth) else (path.s_end,)
 
 
-def path_from_spec(spec: PathSpec, start: Vector, surface_origin: Vector) -> Path:
-    """The phase's path in its frame, starting at the tool's current position ``start``."""
+def path_from_spec(
+    spec: PathSpec, start: Vector, surface_origin: Vector, surface_normal: Vector
+) -> Path:
+    """The phase's path in its frame, starting at the tool's current position ``start``;
+    the surface's origin and unit normal (its x axis) in the same frame."""
     if spec.segment is not None:
         seg = spec.segment
         if seg.by is not None:
             end = start + np.array(seg.by)
-        elif seg.to == "surface":
+        elif seg.to == "surface":  # along the normal, to the foot of the perpendicular
+            n = np.asarray(surface_normal, dtype=float)
+            end = start - float(np.dot(start - surface_origin, n)) * n
+        elif seg.to == "surface_origin":
             end = np.array(surface_origin, dtype=float)
         else:
             end = np.array(seg.to, dtype=float)

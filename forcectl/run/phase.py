@@ -119,7 +119,10 @@ def enter_phase(task: CompiledTask, phase: Phase, q: Vector, qd: Vector, t: floa
     frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
     tool = kin.arm(spec.task_arm)
     path = path_from_spec(
-        phase.spec.path, frame.to_local(tool.position), frame.to_local(surface.position)
+        phase.spec.path,
+        frame.to_local(tool.position),
+        frame.to_local(surface.position),
+        frame.rotation.T @ surface.rotation[:, 0],
     )
     sd_max, sdd_max = phase.speed_limits
     path_stops = stops(path)

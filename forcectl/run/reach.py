@@ -111,7 +111,10 @@ def _follow(task: CompiledTask, phase: Phase, q: Vector) -> Unreachable | None:
     frame = surface if phase.spec.path.frame == "surface" else FramePose(np.zeros(3), np.eye(3))
     tool = kin.arm(arm)
     path = path_from_spec(
-        phase.spec.path, frame.to_local(tool.position), frame.to_local(surface.position)
+        phase.spec.path,
+        frame.to_local(tool.position),
+        frame.to_local(surface.position),
+        frame.rotation.T @ surface.rotation[:, 0],
     )
     orientation = xzx_from_matrix(frame.rotation.T @ tool.rotation)
     previous, touched = 0.0, False

@@ -140,8 +140,10 @@ else:
 class SegmentSpec(Strict):
     """Straight segment (5.7–5.8) from the tool's position at the phase start."""
 
-    to: Literal["surface"] | Vec3 | None = None
-    """End point in the path frame [m], or ``surface``: the surface frame's origin."""
+    to: Literal["surface", "surface_origin"] | Vec3 | None = None
+    """End point in the path frame [m]; ``surface``: the foot of the perpendicular from the
+    start to the surface plane (an approach along the normal); ``surface_origin``: the
+    surface frame's origin (an approach aimed at it, oblique from a start beside it)."""
     by: Vec3 | None = None
     """Or a displacement from the start [m] in the path frame."""
     overshoot: NonNegative = 0.0

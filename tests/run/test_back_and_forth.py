@@ -23,7 +23,7 @@ PATH = {"frame": "surface", "back_and_forth": {"length": L, "passes": 3}}
 
 def test_the_path_goes_there_and_back():
     start = np.array([0.0, 0.2, 0.3])
-    path = path_from_spec(PathSpec.model_validate(PATH), start, np.zeros(3))
+    path = path_from_spec(PathSpec.model_validate(PATH), start, np.zeros(3), np.array([1.0, 0, 0]))
     assert isinstance(path, BackAndForth)
     y = np.array([0.0, 1.0, 0.0])
     assert path.s_end == pytest.approx(3 * L)
@@ -49,7 +49,7 @@ def test_the_path_goes_there_and_back():
 
 def test_the_z_axis_and_a_single_pass():
     spec = PathSpec.model_validate({"back_and_forth": {"length": 0.1, "passes": 1, "axis": "z"}})
-    path = path_from_spec(spec, np.zeros(3), np.zeros(3))
+    path = path_from_spec(spec, np.zeros(3), np.zeros(3), np.array([1.0, 0, 0]))
     np.testing.assert_allclose(path.g(0.1), [0.0, 0.0, 0.1])
     assert stops(path) == pytest.approx((0.1,))
 

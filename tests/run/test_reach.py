@@ -106,7 +106,7 @@ def test_a_small_circle_is_checked_at_points_2_mm_apart():
     task = load(TASKS / "wipe_circle.yaml")
     wipe = task.phases[2]
     assert wipe.spec.path is not None
-    path = path_from_spec(wipe.spec.path, np.zeros(3), np.zeros(3))
+    path = path_from_spec(wipe.spec.path, np.zeros(3), np.zeros(3), np.array([1.0, 0, 0]))
     s = rc._samples(path)
     gaps = np.linalg.norm(np.diff([path.g(v) for v in s], axis=0), axis=1)
     assert np.max(gaps) <= rc.ARC_STEP + 1e-9
