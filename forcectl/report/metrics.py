@@ -216,8 +216,9 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             entry["force"] = force_metrics(t[m], f[m], ref[m], lo[m], hi[m])
             if observer:
                 entry["force"].update(true_force_metrics(t[m], f[m], f_true[m], ref[m]))
-        else:
-            entry["force_peak"] = float(np.max(f[m]))
+        else:  # the contact, not an observer's estimate no row uses (the truth if known)
+            seen = f_true[m] if np.all(np.isfinite(f_true[m])) else f[m]
+            entry["force_peak"] = float(np.max(seen))
         pe = path_error[tool_masks.get(name, np.zeros_like(tool_t, dtype=bool))]
         if _finite(pe).size:
             # [mm], as the tables show it (the log keeps metres, like every position)

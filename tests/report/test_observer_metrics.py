@@ -122,3 +122,17 @@ def test_observer_runs_get_the_true_force_and_ideal_runs_do_not() -> None:
     wipe_row = rows[1]
     assert wipe_row[len(PHASE_HEADER) :] == ["3", "0", "0.05", "0.05"]
     assert rows[0][len(PHASE_HEADER) :] == ["–"] * 4  # the approach has no force target
+
+
+def test_a_phase_without_force_rows_peaks_at_its_true_contact() -> None:
+    """Outside the force phases no row uses the estimate: a phantom estimate (friction the
+    observer reads as force, surface out of reach) is not a contact; ``contact_peak``
+    covers every phase, the approach's true contact too."""
+    log = synthetic_log("observer")
+    for row in log.messages["/force"]:
+        if row["phase"] == "approach":
+            row["measured"], row["true"] = 6.5, 0.0  # estimate only
+    log.messages["/force"][100]["true"] = 4.0  # a true touch in the approach
+    summary = run_metrics(log)
+    assert summary["phases"]["approach"]["force_peak"] == 4.0
+    assert summary["contact_peak"] == 4.0  # above the wipe's 3.05
