@@ -15,6 +15,10 @@ from forcectl.report.plotting import envelope, pyplot, quiet_place, save_with_ma
 MIN_LABELLED_SPAN = 0.04
 """With many phases, only those wider than this fraction of the time axis are named."""
 
+DISTURBED = ("waviness", "orientation_error")
+"""Scene keys that put the true surface off the declared plane: the penetration from the
+declared plane is then not the force over K_amb."""
+
 
 def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
     """Shade alternate phases; name each at the top, staggered so short phases stay legible
@@ -163,64 +167,132 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
     zoom.set_ylabel("penetration [mm]")
     zoom.set_title("force-controlled phases: no position reference", fontsize=9)
     zoom.grid(alpha=0.3)
-    stiffness = log.task.get("scene", {}).get("surface", {}).get("stiffness")
-    if stiffness:  # the right axis reads the same curve as K_amb · x (5.6)
+    scene = log.task.get("scene", {})
+    stiffness = scene.get("surface", {}).get("stiffness")
+    flat = not any(scene.get(key) for key in DISTURBED)
+    if stiffness and flat:  # the right axis reads the same curve as K_amb · x (5.6)
         k = float(stiffness) / 1000.0  # N per mm
         right = zoom.secondary_yaxis("right", functions=(lambda x: k * x, lambda f: f / k))
         right.set_ylabel(f"K_amb · x [N] (K_amb = {float(stiffness):g} N/m)")
-    save_with_margins(fig, path, right=0.95 if stiffness else 0.2)
+    elif stiffness:  # x is from the declared plane; the true surface is elsewhere
+        true = np.interp(t, log.column("/force", "t"), log.column("/force", "true"))
+        depth = np.where(forced, true / float(stiffness), np.nan) * 1000
+        zoom.plot(t[keep], depth[keep], color="tab:green", lw=1.0, label="f_true / K_amb")
+        zoom.plot([], [], color="tab:blue", lw=1.2, label="x (declared plane)")
+        zoom.legend(fontsize=8, loc=quiet_place(zoom, 2))
+    save_with_margins(fig, path, right=0.95 if stiffness and flat else 0.2)
+
+
+def path_gain(log: RunLog) -> np.ndarray:
+    """|G| = |∂g/∂s| at every /path sample: 1 on segments (s in metres), r·k on circles
+    (s an angle over k, 5.16–5.17), so |G| ṡ is the speed along the path [m/s]."""
+    gains = {}
+    for phase in log.task.get("phases", []):
+        circle = (phase.get("path") or {}).get("circle")
+        gains[phase.get("name")] = float(circle["radius"]) * float(circle["k"]) if circle else 1.0
+    return np.array([gains.get(p, 1.0) for p in log.strings("/path", "phase")])
 
 
 def path_speed_figure(log: RunLog, path: Path) -> None:
-    """ṡ against the planner's ṡ_ref and ṡ_max per path phase, and ṡ − ṡ_ref below (the
-    three curves lie on top of each other where ṡ follows the plan at full speed)."""
+    """The speed along the path |G| ṡ against the planner's and its limit, per path phase,
+    in mm/s whatever the path (ṡ itself is m/s on a segment, rad/s on a circle), and its
+    gap to the plan below (the curves lie on top of each other at full speed)."""
     plt = pyplot()
-    sd, sd_ref = log.column("/path", "sd"), log.column("/path", "sd_ref")
+    gain = path_gain(log) * 1000  # mm per unit of s
+    sd, sd_ref = log.column("/path", "sd") * gain, log.column("/path", "sd_ref") * gain
     series: list[Series] = [
         (
-            log.column("/path", "sd_max"),
-            {"color": "tab:red", "lw": 1.0, "ls": "--", "label": "ṡ_max"},
+            log.column("/path", "sd_max") * gain,
+            {"color": "tab:red", "lw": 1.0, "ls": "--", "label": "limit |G| ṡ_max"},
         ),
-        (sd_ref, {"color": "tab:orange", "lw": 2.5, "alpha": 0.6, "label": "planner ṡ_ref"}),
-        (sd, {"color": "tab:blue", "lw": 1.0, "label": "ṡ"}),
+        (sd_ref, {"color": "tab:orange", "lw": 2.5, "alpha": 0.6, "label": "planned |G| ṡ_ref"}),
+        (sd, {"color": "tab:blue", "lw": 1.0, "label": "|G| ṡ"}),
     ]
     fig, (ax, err) = plt.subplots(
         2, 1, figsize=(8, 4.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
-    _time_axes(ax, log, "/path", series, "ṡ [m/s on segments,\nrad/s on circles]")
+    _time_axes(ax, log, "/path", series, "speed along the path [mm/s]")
     ax.set_xlabel("")
-    _time_axes(err, log, "/path", [(sd - sd_ref, {"color": "tab:blue", "lw": 1.0})], "ṡ − ṡ_ref")
-    save_with_margins(fig, path)
+    gap = [(sd - sd_ref, {"color": "tab:blue", "lw": 1.0})]
+    _time_axes(err, log, "/path", gap, "gap to plan\n[mm/s]")
+    save_with_margins(fig, path, left=1.0)
+
+
+def path_plane_figure(log: RunLog, path: Path) -> None:
+    """The tool's path in the surface plane (y, z of the surface frame) against the
+    reference g(s) of each path phase, and the path error against time (log scale)."""
+    plt = pyplot()
+    pos, ref = log.matrix("/tool", "position"), log.matrix("/tool", "position_ref")
+    error = log.column("/tool", "path_error") * 1000
+    fig, (plane, ax) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1, 1.6]})
+    on_path = np.isfinite(ref[:, 0]) if ref.size else np.zeros(0, dtype=bool)
+    if on_path.any():
+        keep = envelope(int(on_path.sum()), pos[on_path, 1])
+        y, z = pos[on_path][keep, 1] * 1000, pos[on_path][keep, 2] * 1000
+        plane.plot(ref[on_path, 1] * 1000, ref[on_path, 2] * 1000, color="tab:red", lw=2.0,
+                   alpha=0.5, label="reference g(s)")  # fmt: skip
+        plane.plot(y, z, color="tab:blue", lw=0.9, label="tool")
+        plane.legend(fontsize=8, loc=quiet_place(plane, 2))
+    plane.set_aspect("equal", adjustable="datalim")
+    plane.set_xlabel("y [mm] (surface frame)")
+    plane.set_ylabel("z [mm]")
+    plane.grid(alpha=0.3)
+    positive = np.where(error > 0, error, np.nan)
+    _time_axes(ax, log, "/tool", [(positive, {"color": "tab:blue", "lw": 1.0})], "path error [mm]")
+    if np.isfinite(positive).any():  # six decades below the worst: a nanometre is noise
+        ax.set_yscale("log")
+        top = float(np.nanmax(positive))
+        ax.set_ylim(max(float(np.nanmin(positive)), top * 1e-6) / 2, top * 2)
+    save_with_margins(fig, path, wspace=0.25)
+
+
+def cycle_bins(cycle: np.ndarray, budget: float, count: int = 60) -> np.ndarray:
+    """Log-spaced histogram edges from the shortest cycle to the longest or the budget
+    [µs]: a cycle a hundred times the median does not squeeze the rest into one bar."""
+    low, high = float(cycle.min()), max(float(cycle.max()), budget)
+    return np.geomspace(low, high * 1.0001, count) if high > low else np.array([low, low + 1])
 
 
 def compute_time_figure(log: RunLog, path: Path, budget: float) -> None:
-    """Per-cycle compute time split into model / constraints / solve, and its histogram."""
+    """Per-cycle compute time (the cycle and its parts: model, constraints, solve) and its
+    histogram, both on log axes: the bulk of the cycles and their rare outliers (a
+    preempted cycle is a hundred times the median) show on the same picture."""
     plt = pyplot()
     t = log.column("/solver", "t")
     parts = {k: log.column("/solver", f"{k}_time") * 1e6 for k in ("model", "constraints", "solve")}
     cycle = log.column("/solver", "cycle_time") * 1e6
     fig, (ax, hx) = plt.subplots(1, 2, figsize=(10, 3.4), gridspec_kw={"width_ratios": [3, 1]})
-    if t.size:
-        ax.stackplot(t, *parts.values(), labels=list(parts), alpha=0.8)
-        top = max(float(np.percentile(cycle, 99.9)) * 1.3, 1.0)
-        if budget * 1e6 <= top:
-            ax.axhline(budget * 1e6, color="tab:red", ls="--", lw=1.0, label="cycle budget")
-        ax.set_ylim(0, top)
+    finite = cycle[np.isfinite(cycle) & (cycle > 0)]
+    if finite.size:
+        keep = envelope(t.size, cycle)
+        ax.plot(t[keep], cycle[keep], color="k", lw=0.7, label="cycle")
+        for (name, values), colour in zip(parts.items(), ("tab:blue", "tab:orange", "tab:green"),
+                                          strict=True):  # fmt: skip
+            kept = envelope(t.size, values)
+            ax.plot(t[kept], np.where(values[kept] > 0, values[kept], np.nan), color=colour,
+                    lw=0.6, alpha=0.8, label=name)  # fmt: skip
+        ax.axhline(budget * 1e6, color="tab:red", ls="--", lw=1.0, label="cycle budget")
+        ax.set_yscale("log")
         ax.set_title(
-            f"median {np.median(cycle):.0f} µs, p99 {np.percentile(cycle, 99):.0f} µs "
+            f"median {np.median(finite):.0f} µs, p99 {np.percentile(finite, 99):.0f} µs "
             f"(budget {budget * 1e6:.0f} µs)",
             fontsize=9,
         )
-        hx.hist(cycle, bins=60, histtype="stepfilled", color="tab:blue", alpha=0.8)
-        hx.axvline(float(np.median(cycle)), color="k", lw=1, label="median")
-        hx.axvline(float(np.percentile(cycle, 99)), color="tab:orange", lw=1, label="p99")
+        hx.hist(finite, bins=cycle_bins(finite, budget * 1e6), histtype="stepfilled",
+                color="tab:blue", alpha=0.8)  # fmt: skip
+        hx.set_xscale("log")
+        hx.set_yscale("log")
+        hx.axvline(float(np.median(finite)), color="k", lw=1, label="median")
+        hx.axvline(float(np.percentile(finite, 99)), color="tab:orange", lw=1, label="p99")
+        hx.axvline(budget * 1e6, color="tab:red", ls="--", lw=1.0)
         hx.legend(fontsize=8)
+        ax.legend(loc="upper right", fontsize=7, ncol=5)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("compute time [µs]")
-    ax.legend(loc="upper right", fontsize=8)
-    ax.grid(alpha=0.3)
+    ax.grid(alpha=0.3, which="both")
     hx.set_xlabel("cycle time [µs]")
-    save_with_margins(fig, path)
+    hx.set_ylabel("cycles")
+    save_with_margins(fig, path, wspace=0.25)
 
 
 def tangential_force_figure(log: RunLog, path: Path) -> bool:
@@ -283,13 +355,21 @@ def all_figures(
             "normal_position.png",
             "Tool position along the surface normal, with its reference where a phase controls "
             "it; in force-controlled phases, the penetration and the force it means at K_amb "
+            "(on a wavy or tilted surface, the true force over K_amb beside it) "
             "(cf. Fig. 5.3, 5.7).",
             when(_has_path, normal_position_figure),
         ),
         (
             "path_speed.png",
-            "Path speed ṡ against the planner's ṡ_ref and ṡ_max, and ṡ − ṡ_ref.",
+            "Speed along the path |G| ṡ [mm/s] against the planner's and its limit |G| ṡ_max "
+            "(ṡ_max as declared: m/s on a segment, rad/s on a circle), and the gap to the plan.",
             when(_has_path, path_speed_figure),
+        ),
+        (
+            "path_plane.png",
+            "The tool's path in the surface plane against the reference g(s), and the path "
+            "error against time.",
+            when(_has_path, path_plane_figure),
         ),
         (
             "force_tangential.png",
@@ -298,7 +378,8 @@ def all_figures(
         ),
         (
             "compute_time.png",
-            "Compute time per cycle: model, constraints (incl. planner), solve.",
+            "Compute time per cycle and its parts (model, constraints incl. planner, solve), "
+            "log axes, with the cycle budget.",
             compute_time,
         ),
     ]

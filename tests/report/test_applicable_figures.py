@@ -30,6 +30,7 @@ def joint_moves_only(tmp_path_factory):
 def test_figures_that_do_not_apply_are_left_out(joint_moves_only):
     out = joint_moves_only.out_dir
     assert not (out / "path_speed.png").exists()  # no path phase
+    assert not (out / "path_plane.png").exists()
     assert not (out / "normal_position.png").exists()
     assert not (out / "force.png").exists()  # nothing touched, ideal sensing: no force
     report = (out / "report.md").read_text()
