@@ -15,6 +15,8 @@ from typing import Any
 
 from forcectl.recording import foxglove
 from forcectl.recording.reader import RunLog, read_log
+from forcectl.report.check_rules import run_checks
+from forcectl.report.checks import FAIL, NOT_APPLICABLE, checks_json
 from forcectl.report.figures import all_figures
 from forcectl.report.metrics import run_metrics
 
@@ -210,6 +212,85 @@ def _contact_line(metrics: dict[str, Any]) -> str:
     return f"contact peak{what}: {fmt(metrics['contact_peak'])} N"
 
 
+CHECK_HEADER = ["check", "declared", "status", "worst", "limit", "margin", "tolerance", "where"]
+LINE_WIDTH = 80
+"""The terminal's lines of failed checks fit in this many columns."""
+
+
+def _check_where(check: dict[str, Any]) -> str:
+    """``phase, t = 1.234 s, joint`` of a check's worst value (what it has of them)."""
+    parts = [check.get("phase") or ""]
+    if check.get("t") is not None:
+        parts.append(f"t = {check['t']:.3f} s")
+    parts.append(check.get("joint") or "")
+    return ", ".join(p for p in parts if p)
+
+
+def _worst_against_limit(check: dict[str, Any]) -> str:
+    """``60.23 N·m > 50``: the worst value beside its limit, on the side it broke."""
+    worst, limit, unit = check.get("worst"), check.get("limit"), check.get("unit", "")
+    sign = ">" if worst is not None and limit is not None and worst > limit else "<"
+    return f"{fmt(worst, digits=4)} {unit} {sign} {fmt(limit, digits=4)}".replace("  ", " ")
+
+
+def check_line(name: str, check: dict[str, Any]) -> str:
+    """One failed check in at most ``LINE_WIDTH`` columns: what, the worst value against
+    its limit, the margin, then where: joint, phase, t (cut short with "…" if the line is
+    too long)."""
+    head = f"✗ {name} {_worst_against_limit(check)}, margin {fmt(check.get('margin'))}"
+    t = check.get("t")
+    where = [check.get("joint"), check.get("phase"), None if t is None else f"{t:.3f} s"]
+    if not any(where):
+        return head
+    line = f"{head} ({', '.join(w for w in where if w)})"
+    return line if len(line) <= LINE_WIDTH else line[: LINE_WIDTH - 2] + "…)"
+
+
+def checks_verdict(checks: dict[str, dict[str, Any]]) -> str:
+    """``all 8 declared limits held`` or ``2 of 8 declared limits not held``, with the
+    checks that did not apply."""
+    applicable = [n for n, c in checks.items() if c.get("status") != NOT_APPLICABLE]
+    failed = [n for n in applicable if checks[n].get("status") == FAIL]
+    skipped = [n for n in checks if n not in applicable]
+    verdict = (
+        f"{len(failed)} of {len(applicable)} declared limits not held"
+        if failed
+        else f"all {len(applicable)} declared limits held"
+    )
+    return verdict + (f" (not applicable: {', '.join(skipped)})" if skipped else "")
+
+
+def check_rows(checks: dict[str, dict[str, Any]], only_failed: bool = False) -> list[list[str]]:
+    """The rows of ``CHECK_HEADER``: every check, or the failed ones."""
+    return [
+        [
+            name,
+            c.get("declared", ""),
+            c.get("status", ""),
+            f"{fmt(c.get('worst'), digits=4)} {c.get('unit', '')}".strip(),
+            fmt(c.get("limit"), digits=4),
+            fmt(c.get("margin"), digits=4),
+            fmt(c.get("tolerance"), digits=2),
+            _check_where(c) or "–",
+        ]
+        for name, c in checks.items()
+        if not only_failed or c.get("status") == FAIL
+    ]
+
+
+def _checks_first(doc: Document, checks: dict[str, dict[str, Any]]) -> None:
+    """The report's first lines: all declared limits held, or a table of those that were
+    not."""
+    failed = _failed(checks)
+    doc.paragraph(f"**{checks_verdict(checks)}{':' if failed else '.'}**")
+    if failed:
+        doc.table(CHECK_HEADER, check_rows(checks, only_failed=True))
+
+
+def _failed(checks: dict[str, dict[str, Any]]) -> bool:
+    return any(c.get("status") == FAIL for c in checks.values())
+
+
 def _made_by(made_by: dict[str, str]) -> str:
     """forcectl's version and commit, and the packages', as one line."""
     if not made_by:
@@ -239,6 +320,7 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
 
     def compute_metrics() -> None:  # while a forked child draws the first figures
         metrics.update(run_metrics(log))
+        metrics["checks"] = checks_json(run_checks(log))
 
     figures = all_figures(log, run_dir, budget, fork, compute_metrics)
     metrics["task"] = {"path": task.get("path", ""), "name": task.get("name", "")}
@@ -251,6 +333,7 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
     }
     outcome = metrics["outcome"]
     doc = Document(f"forcectl run: {task.get('name', run_dir.name)}")
+    _checks_first(doc, metrics["checks"])
     doc.bullets(
         [
             f"task file: `{task.get('path', '?')}`",
@@ -270,6 +353,14 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
     doc.section("Phases")
     doc.table(*phase_table(metrics))
     doc.paragraph(f"Steady values are taken {metrics['transient']:g} s after a phase starts.")
+    doc.section("Declared limits")
+    doc.table(CHECK_HEADER, check_rows(metrics["checks"]))
+    doc.paragraph(
+        "A check passes while its margin (how far inside its limit the worst value "
+        "stayed) is at least −tolerance: floating-point slack for the limits the solver "
+        "holds as rows, the 2 % settling band for the force."
+    )
+    doc.bullets(f"{name}: {c['note']}" for name, c in metrics["checks"].items() if c.get("note"))
     if metrics["limits"]:
         doc.section("Limits")
         doc.bullets(_limit_lines(metrics["limits"]))
