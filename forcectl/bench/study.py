@@ -67,7 +67,7 @@ def recorded(
             keep = np.unique(np.linspace(0, len(problems) - 1, max_problems).astype(int))
             problems = [problems[i] for i in keep]
 
-        def replayed(done: int, total: int, name: str = name) -> None:
+        def replayed(done: int, total: int, _spent: object, name: str = name) -> None:
             if progress is not None:
                 progress(f"replay {name}", done / total)
 
@@ -92,7 +92,7 @@ def _study(
         for _ in range(repeats)
     ]
 
-    def step(done: int, total: int) -> None:
+    def step(done: int, total: int, _spent: object) -> None:
         if progress is not None:
             progress(label, done / total)
 

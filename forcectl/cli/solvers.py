@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -18,6 +19,16 @@ from forcectl.cli.common import (
     print_tables,
     progress_bar,
 )
+
+
+def time_left(elapsed: float, fraction: float) -> str:
+    """``, about 2 min left``: the rest at the pace so far (nothing before 2 % or 2 s,
+    when the pace is not known yet)."""
+    if fraction < 0.02 or elapsed < 2.0 or fraction >= 1.0:
+        return ""
+    left = elapsed * (1.0 - fraction) / fraction
+    return f", about {left:.0f} s left" if left < 90 else f", about {left / 60:.0f} min left"
+
 
 compare_app = typer.Typer(no_args_is_help=True, help="Compare solver backends on a task.")
 app.add_typer(compare_app, name="compare")
@@ -49,12 +60,13 @@ def compare_solvers(
     from forcectl import api
     from forcectl.errors import ForcectlError
 
+    started = time.monotonic()
     try:
         with progress_bar(quiet, "compare", 1.0) as show:
 
             def progress(what: str, value: float) -> None:
-                if what == "replay":
-                    show("replay", f"{value:.0%}", value)
+                if what.startswith("replay"):
+                    show(what, f"{value:.0%}{time_left(time.monotonic() - started, value)}", value)
                 else:
                     show(what, f"t = {value:6.2f} s", None)
 

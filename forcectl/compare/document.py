@@ -21,11 +21,11 @@ OPEN_HEADER = [
     "p99 [µs]",
     "max [µs]",
     "failed",
-    "not honoured",
-    "agree",
+    "priority not kept",
+    "same as ref.",
     "worse",
     "better",
-    "max |Δu| [u]",
+    "max |u − u_ref|",
     "first worse at",
 ]
 CLOSED_HEADER = [
@@ -73,6 +73,18 @@ def limit_notes(backends: dict[str, dict[str, Any]]) -> list[str]:
     return out
 
 
+def _reference_failures(summary: dict[str, Any]) -> str:
+    """The problems the reference found no optimal answer to (left out of the agreement
+    counts), or nothing."""
+    failed = summary["reference_failures"]
+    if not failed:
+        return ""
+    return (
+        f"; `{REFERENCE}` found no optimal answer to {failed} of the {summary['problems']} "
+        "problems: those are left out of *same as ref.*"
+    )
+
+
 def _semantics(doc: Document, names: Sequence[str]) -> None:
     """What each backend's answer means, and whether it is built for strict priority."""
     doc.section("What each backend promises")
@@ -106,7 +118,7 @@ def _open_rows(summary: dict[str, Any]) -> list[list[str]]:
                 fmt_us(b["time"]["p99"]),
                 fmt_us(b["time"]["max"]),
                 str(b["failures"]),
-                str(b["statuses"].get("hierarchy_not_honoured", 0)),
+                f"{b['statuses'].get('hierarchy_not_honoured', 0)}/{summary['problems']}",
                 f"{b['agree']}/{b['compared']}",
                 str(b["worse"]),
                 str(b["better"]),
@@ -150,8 +162,8 @@ def open_loop_document(
             f"recorded problems: `{summary['source']}` ({summary['problems']} replayed, "
             f"stride {summary['stride']})",
             f"reference: `{REFERENCE}`; residuals equal when within "
-            f"{summary['agree_tol']:g}·(1 + r_ref) row units; the reference did not solve "
-            f"{summary['reference_failures']} problem(s), left out of *agree*",
+            f"{summary['agree_tol']:g}·(1 + r_ref) row units"
+            + _reference_failures(summary),
             "every backend solved the same problems in interleaved rounds, in one process",
             *notes,
         ]
@@ -162,11 +174,13 @@ def open_loop_document(
         budget_notes({n: b["time"] for n, b in summary["backends"].items()}, budget, "solve")
     )
     doc.paragraph(
-        "*not honoured*: solves whose backend reported `hierarchy_not_honoured` (it knows "
-        "its answer may break strict priority; a non-strict backend says so every time). "
-        "*max |Δu|*: the largest difference from the reference's solution over the problems, "
-        "in the units of u = [q̈; s̈] (rad/s², and the unit of s per s²). "
-        "*agree*: problems where every level's residual equals the reference's. At the first "
+        "*priority not kept*: of the problems, those whose answer the backend itself "
+        "reported as `hierarchy_not_honoured` (it knows the answer may break strict "
+        "priority; a non-strict backend says so of every answer). "
+        "*max |u − u_ref|*: the largest difference from the reference's solution over the "
+        "problems, u = [q̈; s̈] (rad/s² for q̈; for s̈ m/s² on a segment, rad/s² on a circle). "
+        "*same as ref.*: of the problems both solved, those where every level's residual "
+        "equals the reference's. At the first "
         "level that differs, the backend is *worse* (it left the reference's hierarchy there) "
         "or *better*: the reference was not optimal there (worth a report), or the backend "
         "gave up less than the tolerance at a higher level to gain it (a non-strict backend "

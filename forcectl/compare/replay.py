@@ -89,10 +89,14 @@ class StackReplay:
         return len(first.times)
 
 
+ReplayProgress = Callable[[int, int, dict[str, float]], None]
+"""(problems done, problems in all, each backend's solve time so far [s])."""
+
+
 def replay(
     problems: Sequence[tuple[str, HierarchicalProblem]],
     backends: Sequence[str],
-    progress: Callable[[int, int], None] | None = None,
+    progress: ReplayProgress | None = None,
 ) -> list[StackReplay]:
     """Solve every ``(phase, problem)`` with every backend (interleaved rounds), measured
     against ``REFERENCE``; one ``StackReplay`` per phase, in order of appearance."""
@@ -100,6 +104,7 @@ def replay(
     solvers: dict[str, Backend] = {name: get_solver(name) for name in names}
     reference_solver = solvers.get(REFERENCE) or get_solver(REFERENCE)
     stacks: dict[str, StackReplay] = {}
+    spent = dict.fromkeys(names, 0.0)
     for i, (phase, problem) in enumerate(problems):
         stack = stacks.get(phase)
         if stack is None:
@@ -119,8 +124,9 @@ def replay(
             reference = None
         for name in names:
             stack.backends[name].record(answers[name], reference)
+            spent[name] += answers[name].solve_time
         if progress is not None:
-            progress(i + 1, len(problems))
+            progress(i + 1, len(problems), spent)
     return list(stacks.values())
 
 

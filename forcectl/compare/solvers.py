@@ -54,6 +54,15 @@ def is_recorded_run(target: Path) -> bool:
     return target.is_dir() or target.suffix == ".mcap"
 
 
+def replay_stage(spent: dict[str, float]) -> str:
+    """What the replay is doing, for a progress line: which backend costs the most."""
+    total = sum(spent.values())
+    if total <= 0.0:
+        return "replay"
+    slowest = max(spent, key=lambda name: spent[name])
+    return f"replay ({slowest}: {spent[slowest] / total:.0%} of the solve time)"
+
+
 def replay_recorded(
     target: Path, names: Sequence[str], stride: int, progress: StageProgress | None = None
 ) -> tuple[dict[str, Any], list[StackReplay]]:
@@ -69,9 +78,9 @@ def replay_recorded(
         )
     problems = [(phase, problem) for _, phase, problem in recorded[::stride]]
 
-    def step(done: int, total: int) -> None:
+    def step(done: int, total: int, spent: dict[str, float]) -> None:
         if progress is not None:
-            progress("replay", done / total)
+            progress(replay_stage(spent), done / total)
 
     stacks = replay(problems, names, step)
     summary = summarise(stacks)

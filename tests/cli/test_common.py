@@ -18,3 +18,11 @@ def test_flags_show_no_type_in_help():
     assert "--quiet" in result.stdout and "--help" in result.stdout
     assert "<bool>" not in result.stdout
     assert "<path>" in result.stdout  # an option that takes a value keeps its type
+
+
+def test_the_time_left_is_the_rest_at_the_pace_so_far() -> None:
+    from forcectl.cli.solvers import time_left
+
+    assert time_left(10.0, 0.25) == ", about 30 s left"  # 10 s for a quarter
+    assert time_left(60.0, 0.2) == ", about 4 min left"
+    assert time_left(1.0, 0.5) == "" and time_left(30.0, 0.01) == ""  # pace not known yet

@@ -61,7 +61,7 @@ def test_open_loop_compare_replays_every_nth_problem(recorded: Path, tmp_path: P
         timeout=300,
     )
     assert proc.returncode == 0, proc.stderr
-    assert "hqp-daqp" in proc.stdout and "agree" in proc.stdout
+    assert "hqp-daqp" in proc.stdout and "same as ref." in proc.stdout
     (out,) = tmp_path.glob("compare-*")
     summary = json.loads((out / "compare.json").read_text())
     n = len(read_log(recorded / "log.mcap").problems())

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from forcectl.compare.replay import NOT_COMPARED, REFERENCE, replay, summarise
+from forcectl.compare.solvers import replay_stage
 from forcectl.solvers import HierarchicalProblem, Level, get_solver
 
 
@@ -82,3 +83,19 @@ def test_phases_are_kept_apart_and_times_recorded():
             assert all(t > 0 for t in r.times)
             assert NOT_COMPARED not in r.first_deviation
     assert summarise(stacks)["problems"] == 3
+
+
+def test_the_replay_reports_each_backends_solve_time_so_far() -> None:
+    """The progress gets, after every problem, each backend's summed solve time: the
+    sum of the times it recorded (what the progress line names the slowest by)."""
+    seen: list[tuple[int, int, dict[str, float]]] = []
+    stacks = replay(
+        [("p", _trade_off())] * 3,
+        [REFERENCE, "weighted"],
+        lambda done, total, spent: seen.append((done, total, dict(spent))),
+    )
+    assert [(d, t) for d, t, _ in seen] == [(1, 3), (2, 3), (3, 3)]
+    for name, r in stacks[0].backends.items():
+        assert seen[-1][2][name] == pytest.approx(sum(r.times), rel=1e-12)
+    assert replay_stage(seen[-1][2]).startswith("replay (")
+    assert replay_stage({"a": 0.0}) == "replay"
