@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import typing
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +28,7 @@ from forcectl.spec.keys import (
     find_level,
     find_named,
     find_type,
+    nearest,
     not_a_container,
     parse_key,
 )
@@ -129,6 +131,29 @@ def _describe(error: Any) -> str:
     return msg
 
 
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The spec models an annotation may hold (through Optional, unions, lists, mappings,
+    Annotated)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in typing.get_args(annotation) for m in _models_in(arg)]
+
+
+def _fields_at(model: type[BaseModel], loc: Sequence[Any]) -> list[str]:
+    """The field names a mapping at ``loc`` (pydantic's location, union tags and list
+    indices included) may hold: those of every model that may stand there."""
+    here: list[type[BaseModel]] = [model]
+    for step in loc:
+        if not isinstance(step, str):
+            continue  # a list index: the same models
+        inner = [m for c in here if step in c.model_fields for m in _models_in(
+            c.model_fields[step].annotation)]  # fmt: skip
+        tagged = [c for c in here if "type" in c.model_fields and
+                  c.model_fields["type"].default == step]  # fmt: skip
+        here = inner or tagged or here  # a tag pydantic added: that union member
+    return sorted({name for m in here for name in m.model_fields})
+
+
 def validate(model: type[M], doc: LocatedDocument, data: Any = None) -> M:
     data = doc.data if data is None else data
     if not isinstance(data, dict):
@@ -142,8 +167,12 @@ def validate(model: type[M], doc: LocatedDocument, data: Any = None) -> M:
         items = raw_loc
         # stack items are normalised to {"type": name, ...}: map back to the YAML key
         loc = _yaml_loc(items, data)
+        what = _describe(first)
+        if first["type"] == "extra_forbidden":  # the nearest field it may have meant
+            known = [f for f in _fields_at(model, raw_loc[:-1]) if f != raw_loc[-1]]
+            what += nearest(str(raw_loc[-1]), known)
         more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
-        raise located_error(doc, loc, _describe(first) + more) from None
+        raise located_error(doc, loc, what + more) from None
 
 
 def apply_override(data: dict[str, Any], assignment: str) -> None:

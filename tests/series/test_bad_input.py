@@ -153,7 +153,8 @@ def test_bad_options(tmp_path: Path, args: list[str], message: str) -> None:
 
 def test_a_sweep_file_error_names_file_line_and_field(tmp_path: Path) -> None:
     path = sweep_file(tmp_path, f"axes:\n  - key: {DELTA1}\n    values: [0.03]\n    lables: [a]\n")
-    assert one_error(tmp_path, str(path)) == f"error: {path}:5: axes[0].lables: unknown key"
+    expected = f"error: {path}:5: axes[0].lables: unknown key (did you mean 'labels'?)"
+    assert one_error(tmp_path, str(path)) == expected
 
 
 @pytest.mark.parametrize(

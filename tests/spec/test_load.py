@@ -403,3 +403,36 @@ def test_a_stack_item_by_index_reaches_its_parameters():
         f"{FORCE}.delta1",
     ):
         assert load_task(WIPE, [f"{key}=0.3"]).spec.phases[2].stack[3][0].delta1 == 0.3
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "suggested"),
+    [
+        ("stiffness: 1000}   # K_amb", "stifness: 1000}   # K_amb", "stiffness"),  # scene
+        # inside a stack item: that constraint's fields
+        (
+            "[force: {reference: 3, delta1: 0.03}]",
+            "[force: {reference: 3, delta11: 0.03}]",
+            "delta1",
+        ),
+        ("solver: hqp", "solvr: hqp", "solver"),
+        ("[force: {reference: 3, delta1: 0.03}]", "[force: {reference: 3, kp: 0.03}]", None),
+    ],
+)
+def test_an_unknown_key_names_the_nearest_field_there(
+    tmp_path: Path, old: str, new: str, suggested: str | None
+) -> None:
+    """A typo of a field gets "did you mean" with the field of that very model (force
+    has no kp, though clik has: no suggestion from another constraint)."""
+    text = WIPE.read_text()
+    assert old in text
+    path = tmp_path / "typo.yaml"
+    path.write_text(text.replace(old, new).replace("../robots/", f"{ROBOTS}/"))
+    with pytest.raises(SpecError) as info:
+        load_task(path)
+    message = str(info.value)
+    assert "unknown key" in message
+    if suggested:
+        assert message.endswith(f"(did you mean {suggested!r}?)")
+    else:
+        assert "did you mean" not in message
