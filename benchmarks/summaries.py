@@ -18,8 +18,9 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-IGNORED = {"compute_time_us", "commit"}
-"""Compute times (the machine is noisy) and the commit the run was made at."""
+IGNORED = {"compute_time_us", "cycle_budget", "commit"}
+"""Compute times (the machine is noisy: also the cycle budget among the checks) and the
+commit the run was made at."""
 
 
 def run_all(out: Path) -> None:

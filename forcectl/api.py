@@ -372,14 +372,17 @@ def check(
     workers: int | None = None,
     results: str | Path = "results",
     progress: CheckProgress | None = None,
+    strict: bool = False,
 ) -> CheckResult:
     """Rerun the baselines (files, or folders of them; default: the default set of
     ``results/baselines/``) and test their metrics; ``CheckResult.exit_code`` is 0 when
-    everything holds, 1 on a regression. Writes ``results/check-<UTC time>/`` (the runs,
-    ``check.json``, ``report.md``), JUnit XML to ``junit`` and the Markdown summary to
-    ``markdown``. ``update`` stores this run's values in the baseline files, keeping
-    their tolerances and comments. Bad input (a file, a task, a metric) raises
-    ``ForcectlError`` before anything runs, or, for a metric the summary lacks, after.
+    everything holds, 1 on a regression, 4 with ``strict`` when no metric regressed but
+    a run broke a declared limit (its summary's ``checks``, one row each). Writes
+    ``results/check-<UTC time>/`` (the runs, ``check.json``, ``report.md``), JUnit XML
+    to ``junit`` and the Markdown summary to ``markdown``. ``update`` stores this run's
+    values in the baseline files, keeping their tolerances and comments. Bad input (a
+    file, a task, a metric) raises ``ForcectlError`` before anything runs, or, for a
+    metric the summary lacks, after.
     The runs are local worker processes (``workers``, default the number of cores): a
     script that calls this needs ``if __name__ == "__main__":``."""
     from forcectl.check.document import check_outputs, write_check
@@ -390,6 +393,6 @@ def check(
     junit_path, markdown_path = (None if p is None else Path(p) for p in (junit, markdown))
     check_outputs(junit_path, markdown_path)
     chosen, skipped = select_baselines([Path(p) for p in baselines])
-    result = run_check(chosen, skipped, Path(results), workers, update, progress)
+    result = run_check(chosen, skipped, Path(results), workers, update, progress, strict)
     write_check(result, markdown_path, junit_path)
     return result

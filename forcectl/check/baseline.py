@@ -39,7 +39,7 @@ NonNegativeNumber = Annotated[
     float, BeforeValidator(_yaml12_number), Field(ge=0, allow_inf_nan=False, strict=True)
 ]
 
-TIMINGS = ("compute_time_us",)
+TIMINGS = ("compute_time_us", "checks.cycle_budget")
 """Summary groups that are wall-clock timings: never baselined as absolute numbers."""
 IDENTIFICATION = "identification"
 """The metrics group a baseline with ``identify_friction`` adds (not in summary.json)."""
@@ -254,7 +254,7 @@ def _check_metrics(baseline: Baseline, compiled: CompiledTask) -> None:
     phases = [p.name for p in compiled.phases]
     for metric in baseline.metrics:
         parts = metric.split(".")
-        if parts[0] in TIMINGS:
+        if any(f"{metric}.".startswith(f"{group}.") for group in TIMINGS):
             raise baseline.error(
                 metric, "timings are never baselined as absolute numbers (the machines are noisy)"
             )

@@ -9,7 +9,7 @@ from typing import Any
 from forcectl.check.junit import JUnitCase, write_junit
 from forcectl.check.workflow import HEADER, CheckResult
 from forcectl.errors import ForcectlError
-from forcectl.report.document import Document
+from forcectl.report.document import Bullet, Document
 
 
 def check_document(result: CheckResult) -> Document:
@@ -17,12 +17,14 @@ def check_document(result: CheckResult) -> Document:
     doc = Document("forcectl check")
     n_base = len({r.baseline for r in result.rows})
     failures = result.failures
-    verdict = (
-        f"**{len(failures)} regression{'s' if len(failures) != 1 else ''}**"
-        if failures
-        else "**everything holds**"
+    regressions = sum(not r.declared_limit for r in failures)
+    broken = len(failures) - regressions
+    verdict = ", ".join(
+        [f"**{regressions} regression{'s' if regressions != 1 else ''}**"] * (regressions > 0)
+        + [f"**{broken} declared limit{'s' if broken != 1 else ''} not held**"] * (broken > 0)
     )
-    bullets = [
+    verdict = verdict or "**everything holds**"
+    bullets: list[Bullet] = [
         f"{verdict}: {len(result.rows)} checks of {n_base} baselines in {result.wall_time:.0f} s",
         f"runs: `{result.out_dir / 'runs'}`",
     ]
@@ -33,6 +35,8 @@ def check_document(result: CheckResult) -> Document:
         )
     if result.updated:
         bullets.append("stored values updated in: " + ", ".join(f"`{p}`" for p in result.updated))
+    if not broken and result.limits_not_held:  # without --strict: said, not failed
+        bullets.append(("declared limits not held (`--strict` fails):", result.limits_not_held))
     doc.bullets(bullets)
     if failures:
         doc.section("Regressions")

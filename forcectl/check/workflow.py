@@ -22,7 +22,10 @@ from forcectl.check.baseline import IDENTIFICATION, Baseline, MetricSpec, load_b
 from forcectl.check.baseline_update import format_value, rewrite_values
 from forcectl.check.friction import identification_metrics
 from forcectl.errors import ForcectlError
-from forcectl.report.document import fmt
+from forcectl.report.checks import FAIL as CHECK_FAILED
+from forcectl.report.checks import NOT_APPLICABLE, failed_checks
+from forcectl.report.document import check_line, fmt
+from forcectl.run.outcome import EXIT_LIMIT_NOT_HELD
 from forcectl.run.session import new_run_dir
 from forcectl.series.executors import execute
 from forcectl.series.runs import RunReport, RunRequest
@@ -84,6 +87,9 @@ class Row:
     verdict: str
     message: str = ""
     """Why it failed, with the numbers (empty when it passed)."""
+    declared_limit: bool = False
+    """A declared limit of the run (``--strict``: summary.json ``checks``), not a metric
+    of the baseline."""
 
     @property
     def failed(self) -> bool:
@@ -127,8 +133,20 @@ class CheckResult:
 
     @property
     def exit_code(self) -> int:
-        """0: everything holds; 1: a regression."""
-        return 1 if self.failures else 0
+        """0: everything holds; 1: a regression; 4: (``--strict``) no regression, but a
+        run broke a declared limit."""
+        if any(not r.declared_limit for r in self.failures):
+            return 1
+        return EXIT_LIMIT_NOT_HELD if self.failures else 0
+
+    @property
+    def limits_not_held(self) -> list[str]:
+        """A line per declared limit a run broke (``--strict`` or not)."""
+        return [
+            f"{r.label}: {check_line(name, c)}"
+            for r in self.reports
+            for name, c in failed_checks(r.metrics).items()
+        ]
 
     @property
     def table(self) -> list[list[str]]:
@@ -238,6 +256,29 @@ def check_baseline(
     return rows, values
 
 
+def limit_rows(baseline: Baseline, metrics: dict[str, Any] | None) -> list[Row]:
+    """``--strict``: a row per declared limit that applies to the run (``checks.<name>``:
+    the limit, the worst value, held within its tolerance or not)."""
+    rows = []
+    for name, c in ((metrics or {}).get("checks") or {}).items():
+        if c.get("status") == NOT_APPLICABLE:
+            continue
+        failed = c.get("status") == CHECK_FAILED
+        rows.append(
+            Row(
+                baseline.name,
+                f"checks.{name}",
+                c.get("limit"),
+                c.get("worst"),
+                f"held, ± {fmt(c.get('tolerance'))}",
+                FAIL if failed else PASS,
+                check_line(name, c) if failed else "",
+                declared_limit=True,
+            )
+        )
+    return rows
+
+
 def run_check(
     baselines: Sequence[Baseline],
     skipped: Sequence[Baseline],
@@ -245,8 +286,10 @@ def run_check(
     workers: int | None = None,
     update: bool = False,
     progress: CheckProgress | None = None,
+    strict: bool = False,
 ) -> CheckResult:
-    """Run every baseline's task, test its metrics, and (``update``) store the new values."""
+    """Run every baseline's task, test its metrics, and (``update``) store the new values;
+    ``strict``: also test every declared limit of its run (``limit_rows``)."""
     if not update:
         for b in baselines:
             for metric, spec in b.metrics.items():
@@ -281,7 +324,7 @@ def run_check(
         report = by_label[b.name]
         metrics, trouble = _with_identification(b, report, out_dir)
         b_rows, values = check_baseline(b, report, metrics, update, trouble)
-        rows += b_rows
+        rows += b_rows + (limit_rows(b, report.metrics) if strict else [])
         if values:
             updates.append((b, values))
     updated = []

@@ -104,6 +104,14 @@ AddressOpt = Annotated[
         show_default=False,
     ),
 ]
+StrictOpt = Annotated[
+    bool,
+    typer.Option(
+        "--strict",
+        help="Exit 4 when a run broke a declared limit (summary.json checks: joint "
+        "limits, ṡ, force bounds, contact force, the cycle budget), for CI.",
+    ),
+]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
 ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.")]
 BackendsOpt = Annotated[
@@ -172,7 +180,10 @@ def table(title: str, header: list[str], rows: list[list[str]]) -> Any:
 
 def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
 
-    from forcectl.report.document import phase_table
+    from rich.text import Text
+
+    from forcectl.report.checks import failed_checks
+    from forcectl.report.document import check_line, checks_verdict, phase_table
 
     out = console()
     out.print(table(f"{out_dir.name}: {status}", *phase_table(metrics)))
@@ -181,6 +192,12 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
         "compute per cycle [µs]: "
         + ", ".join(f"{k} median {v['median']:.0f} / p99 {v['p99']:.0f}" for k, v in ct.items())
     )
+    checks = metrics.get("checks", {})
+    failed = failed_checks(metrics)
+    if checks and not failed:
+        out.print(f"limits: {checks_verdict(checks)}", markup=False, highlight=False)
+    for name, check in failed.items():
+        out.print(Text(check_line(name, check), style="red"))
     for w in metrics["warnings"]:
         out.print(f"[yellow]warning:[/] {w}")
     if status != "completed":

@@ -14,6 +14,7 @@ from forcectl.cli.common import (
     QuietOpt,
     ResultsOpt,
     SetOpt,
+    StrictOpt,
     WorkersOpt,
     app,
     fail,
@@ -68,12 +69,15 @@ def sweep(
     ] = False,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,
+    strict: StrictOpt = False,
 ) -> None:
     """Run a task over a grid of parameters, locally or on Ray; writes
     results/sweep-<name>-<UTC time>/ with runs/<label>/, sweep.json, sweep.csv, report.md.
-    Exit 0: every run completed; 3: a run did not; 130/143: interrupted/terminated."""
+    Exit 0: every run completed; 3: a run did not; 4 (--strict): a run broke a declared
+    limit (the table's limits column names them); 130/143: interrupted/terminated."""
     from forcectl import api
     from forcectl.errors import ForcectlError
+    from forcectl.run.outcome import strict_exit_code
     from forcectl.series.progress import rich_progress
 
     try:
@@ -98,7 +102,8 @@ def sweep(
         fail("interrupted; nothing written", 130)
     title = f"{result.out_dir.name}: {result.status} ({result.wall_time:.0f} s)"
     print_tables([(title, result.header, result.rows)], result.notes, result.out_dir)
-    raise typer.Exit(result.exit_code)
+    summaries = [r.metrics for r in result.reports]
+    raise typer.Exit(strict_exit_code(result.exit_code, summaries, strict))
 
 
 @app.command()
@@ -137,9 +142,11 @@ def check(
     ] = None,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,
+    strict: StrictOpt = False,
 ) -> None:
     """Rerun the baselines' tasks and test their metrics: exit 0 when everything holds, 1 on
-    a regression, 2 on bad input; writes results/check-<UTC time>/ (runs, check.json,
+    a regression, 2 on bad input, 4 (--strict: a row per declared limit of each run) when
+    a run broke a declared limit; writes results/check-<UTC time>/ (runs, check.json,
     report.md)."""
     from forcectl import api
     from forcectl.check.workflow import HEADER
@@ -153,12 +160,16 @@ def check(
                     "check", f"{done}/{total} runs done; running: {', '.join(running) or '–'}", None
                 )
 
-            result = api.check(baselines or [], update, junit, markdown, workers, results, progress)
+            result = api.check(
+                baselines or [], update, junit, markdown, workers, results, progress, strict
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:
         fail("interrupted", 130)
     notes = [f"FAIL {r.baseline} {r.metric}: {r.message}" for r in result.failures]
+    if not strict:  # under --strict they are failures above
+        notes += [f"limit not held, {line}" for line in result.limits_not_held]
     notes += [f"not run (default: false): {b.path}" for b in result.skipped]
     notes += [f"updated: {path}" for path in result.updated]
     verdict = f"{len(result.failures)} failed" if result.failures else "everything holds"

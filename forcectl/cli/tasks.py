@@ -12,6 +12,7 @@ from forcectl.cli.common import (
     QuietOpt,
     ResultsOpt,
     SetOpt,
+    StrictOpt,
     TaskArg,
     app,
     fail,
@@ -53,15 +54,18 @@ def run(
             "shorter run (where virtual cores share a busy host, a longer p99 cycle).",
         ),
     ] = True,
+    strict: StrictOpt = False,
 ) -> None:
-    """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md."""
+    """Run a task; writes results/<task>-<UTC time>/ with log.mcap, summary.json, report.md.
+    Exit 0 done; 2 bad input; 3 a fault at run time; 4 (--strict) a declared limit not
+    held; 130 Ctrl-C; 143 SIGTERM."""
     if log_process:  # its imports overlap the run's own
         from forcectl.run.log_process import start_early
 
         start_early()
     from forcectl import api
     from forcectl.errors import ForcectlError
-    from forcectl.run.outcome import RunProgress
+    from forcectl.run.outcome import RunProgress, strict_exit_code
 
     if task is None:
         typer.echo(f"no task given: running the default, {DEFAULT_TASK}", err=True)
@@ -101,7 +105,7 @@ def run(
         except ForcectlError as exc:  # the results folder cannot be written
             fail(str(exc))
     print_summary(result.metrics, result.out_dir, result.outcome.message, result.outcome.status)
-    raise typer.Exit(result.outcome.exit_code)
+    raise typer.Exit(strict_exit_code(result.outcome.exit_code, [result.metrics], strict))
 
 
 @app.command()

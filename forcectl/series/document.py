@@ -17,15 +17,19 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.recording.reader import LogError, read_log
-from forcectl.report.document import Document, fmt
+from forcectl.report.checks import failed_checks
+from forcectl.report.document import Document, check_line, fmt
 from forcectl.series.figures import OVERLAYS, Curve, Series, metric_figure
 from forcectl.series.plan import Point, SweepPlan, safe_name, short_keys, yaml_text
 from forcectl.series.runs import RunReport
 
 SKIPPED = ("task", "events", "warnings", "outcome", "provenance")
 """summary.json entries that are not metrics (the outcome has its own columns)."""
-TIMINGS = ("wall_time", "compute_time_us.*")
+TIMINGS = ("wall_time", "compute_time_us.*", "checks.cycle_budget.*")
 """Fields that are timings (patterns): the machine's, not the run's."""
+CHECK_TEXT = ("checks.*.declared", "checks.*.unit", "checks.*.note", "checks.*.tolerance")
+"""The checks' fixed wording, left out of the flattened metrics (each run's report.md and
+summary.json have it)."""
 RUN_COLUMNS = ["status", "exit_code", "message", "wall_time"]
 
 
@@ -43,7 +47,7 @@ def flatten(summary: dict[str, Any] | None) -> dict[str, Any]:
     for key, value in (summary or {}).items():
         if key not in SKIPPED:
             walk(key, value)
-    return out
+    return {k: v for k, v in out.items() if not any(fnmatch.fnmatchcase(k, p) for p in CHECK_TEXT)}
 
 
 def is_timing(column: str) -> bool:
@@ -99,13 +103,14 @@ def write_sweep(
     }
     metrics, unmatched = chosen_metrics(plan.metrics, columns)
     short = short_keys(keys)
-    table_header = ["run", *short, "status", *metrics, "wall [s]"]
+    table_header = ["run", *short, "status", *metrics, "limits", "wall [s]"]
     rows = [
         [
             p.label,
             *(param_text(plan, k, p.params[k]) for k in keys),
             reports[p.label].status,
             *(fmt(f.get(m)) if _is_number(f.get(m)) else str(f.get(m, "–")) for m in metrics),
+            limits_cell(reports[p.label].metrics),
             fmt(reports[p.label].wall_time),
         ]
         for p, f in zip(ran, flat, strict=True)
@@ -118,6 +123,7 @@ def write_sweep(
         r = reports[p.label]
         if r.status != "completed":
             notes.append(f"{p.label}: {r.status} (exit {r.exit_code}): {r.message}")
+        notes += [f"{p.label}: {check_line(n, c)}" for n, c in failed_checks(r.metrics).items()]
     doc = Document(f"forcectl sweep: {plan.name}")
     if not final:
         doc.paragraph("The sweep is running.")
@@ -144,6 +150,14 @@ def write_sweep(
             doc.figure(name, caption)
     doc.write(out_dir, "sweep.json", data)
     return SweepTables(table_header, rows, notes)
+
+
+def limits_cell(summary: dict[str, Any] | None) -> str:
+    """The table's ``limits`` cell of a run: ``held``, the checks it failed, or "–" for a
+    run without checks (no summary)."""
+    if not (summary or {}).get("checks"):
+        return "–"
+    return ", ".join(failed_checks(summary)) or "held"
 
 
 def param_text(plan: SweepPlan, key: str, value: Any) -> str:

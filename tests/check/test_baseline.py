@@ -36,6 +36,7 @@ def write(tmp_path: Path, body: str, name: str = "b.yaml") -> Path:
         ("metrics: {}\n", 2, ("at least 1",)),
         ("overrides: [phases.wipe.nope.x=1]\nmetrics:\n  contact_peak: {max: 5}\n", 2, ()),
         ("metrics:\n  compute_time_us.cycle.median: {max: 4000}\n", 3, ("never baselined",)),
+        ("metrics:\n  checks.cycle_budget.worst: {max: 4000}\n", 3, ("never baselined",)),
         ("metrics:\n  phases.wiping.force.peak: {max: 5}\n", 3, ("home, approach, wipe",)),
         ("metrics:\n  identification.max_rel_error: {max: 0.05}\n", 3, ("identify_friction",)),
         ("identify_friction: {truth: nope.yaml}\nmetrics:\n  contact_peak: {max: 5}\n", 2, ()),

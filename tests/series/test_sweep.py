@@ -80,7 +80,7 @@ def test_the_output_folder(local_sweep: Path) -> None:
         }
     record = json.loads((local_sweep / "sweep.json").read_text())
     assert record["status"] == "completed"
-    assert record["timing_fields"] == ["wall_time", "compute_time_us.*"]
+    assert record["timing_fields"] == ["wall_time", "compute_time_us.*", "checks.cycle_budget.*"]
     points = record["points"]
     assert [(p["label"], p["params"], p["status"], p["exit_code"]) for p in points] == [
         ("delta1=0.03", {DELTA1: 0.03}, "completed", 0),
