@@ -195,7 +195,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     checks = metrics.get("checks", {})
     failed = failed_checks(metrics)
     if checks and not failed:
-        out.print(f"limits: {checks_verdict(checks)}", markup=False, highlight=False)
+        out.print(f"limits: {checks_verdict(checks, False)}", markup=False, highlight=False)
     for name, check in failed.items():
         out.print(Text(check_line(name, check), style="red"))
     for w in metrics["warnings"]:

@@ -246,9 +246,10 @@ def check_line(name: str, check: dict[str, Any]) -> str:
     return line if len(line) <= LINE_WIDTH else line[: LINE_WIDTH - 2] + "…)"
 
 
-def checks_verdict(checks: dict[str, dict[str, Any]]) -> str:
+def checks_verdict(checks: dict[str, dict[str, Any]], name_skipped: bool = True) -> str:
     """``all 8 declared limits held`` or ``2 of 8 declared limits not held``, with the
-    checks that did not apply."""
+    checks that did not apply (by name, or ``name_skipped`` False: how many, for a line
+    of the terminal)."""
     applicable = [n for n, c in checks.items() if c.get("status") != NOT_APPLICABLE]
     failed = [n for n in applicable if checks[n].get("status") == FAIL]
     skipped = [n for n in checks if n not in applicable]
@@ -257,7 +258,13 @@ def checks_verdict(checks: dict[str, dict[str, Any]]) -> str:
         if failed
         else f"all {len(applicable)} declared limits held"
     )
-    return verdict + (f" (not applicable: {', '.join(skipped)})" if skipped else "")
+    if not skipped:
+        return verdict
+    return verdict + (
+        f" (not applicable: {', '.join(skipped)})"
+        if name_skipped
+        else f" ({len(skipped)} not applicable)"
+    )
 
 
 def check_rows(checks: dict[str, dict[str, Any]], only_failed: bool = False) -> list[list[str]]:

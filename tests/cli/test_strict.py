@@ -62,7 +62,7 @@ def test_run_strict_exits_4_when_a_limit_is_not_held(tmp_path: Path) -> None:
 def test_run_strict_exits_0_when_every_limit_held(tmp_path: Path) -> None:
     result = run(nudge(tmp_path, PANDA), tmp_path / "r", "--strict")
     assert result.exit_code == 0, result.output
-    assert "limits: all 5 declared limits held (not applicable: path_speed, " in result.stdout
+    assert "limits: all 5 declared limits held (4 not applicable)\n" in result.stdout
     assert "✗" not in result.stdout
 
 

@@ -202,6 +202,11 @@ def test_force_bounds_below_the_reference_and_a_push_without_force_control_fail(
     assert (contact["status"], contact["limit"], contact["phase"]) == (FAIL, 5.0, "approach")
     assert contact["worst"] == np.max(f[free]) and contact["worst"] > 9  # 1 cm at 1000 N/m
     assert contact["margin"] == pytest.approx(5.0 - np.max(f[free]), rel=1e-12)
+    report = (result.out_dir / "report.md").read_text().split("\n\n")
+    failed = [n for n, c in result.metrics["checks"].items() if c["status"] == FAIL]
+    assert report[1] == f"**{len(failed)} of 9 declared limits not held:**"
+    table = report[2].splitlines()  # the failed checks first, before anything else
+    assert [row.split(" | ")[0].lstrip("| ") for row in table[2:]] == failed
 
 
 def test_a_cycle_time_below_the_compute_time_fails_the_budget(runs: dict[str, RunResult]) -> None:

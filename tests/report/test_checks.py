@@ -312,4 +312,6 @@ def test_failed_checks_are_one_line_each_within_80_columns() -> None:
 def test_the_verdict_counts_only_the_checks_that_apply() -> None:
     checks = checks_json(run_checks(joint_log(*(np.zeros((5, 2)),) * 3, None)))
     assert checks_verdict(checks).startswith("all 3 declared limits held (not applicable: ")
+    count = checks_verdict(checks, name_skipped=False)
+    assert count == "all 3 declared limits held (6 not applicable)"
     assert not failed_checks({"checks": checks})
