@@ -15,6 +15,8 @@ from forcectl.report.checks import (
     RELATIVE_TOLERANCE,
     SETTLING_TIME_CONSTANTS,
     Check,
+    Rule,
+    Where,
     force_band,
     judged,
     not_applicable,
@@ -23,15 +25,15 @@ from forcectl.report.checks import (
     stack_items,
 )
 
-POSITION = ("joint_position", "lower ≤ q ≤ upper (the URDF's position limits)", "rad")
-VELOCITY = ("joint_velocity", "|q̇| ≤ q̇_max (the robot's velocity limits)", "rad/s")
-ACCELERATION = ("joint_acceleration", "|q̈| ≤ q̈_max (the robot file's limits)", "rad/s²")
-TORQUE = ("joint_torque", "|τ| ≤ τ_max (joints with an effort limit; τ of 6.1)", "N·m")
-PATH_SPEED = ("path_speed", "ṡ ≤ ṡ_max of path_limits (4.67–4.70)", "")
-PATH_FORWARD = ("path_forward", "ṡ ≥ 0 where path_limits holds ṡ: no running back", "")
-FORCE_BOUNDS = ("force_bounds", "lower ≤ f ≤ upper of force_bounds (4.16–4.19)", "N")
-CONTACT_FORCE = ("contact_force", "f ≤ the largest declared force, without force control", "N")
-CYCLE_BUDGET = ("cycle_budget", "p99 of the cycle's compute time ≤ the cycle time Ts", "µs")
+POSITION = Rule("joint_position", "lower ≤ q ≤ upper (the URDF's position limits)", "rad")
+VELOCITY = Rule("joint_velocity", "|q̇| ≤ q̇_max (the robot's velocity limits)", "rad/s")
+ACCELERATION = Rule("joint_acceleration", "|q̈| ≤ q̈_max (the robot file's limits)", "rad/s²")
+TORQUE = Rule("joint_torque", "|τ| ≤ τ_max (joints with an effort limit; τ of 6.1)", "N·m")
+PATH_SPEED = Rule("path_speed", "ṡ ≤ ṡ_max of path_limits (4.67–4.70)", "")
+PATH_FORWARD = Rule("path_forward", "ṡ ≥ 0 where path_limits holds ṡ: no running back", "")
+FORCE_BOUNDS = Rule("force_bounds", "lower ≤ f ≤ upper of force_bounds (4.16–4.19)", "N")
+CONTACT_FORCE = Rule("contact_force", "f ≤ the largest declared force, without force control", "N")
+CYCLE_BUDGET = Rule("cycle_budget", "p99 of the cycle's compute time ≤ the cycle time Ts", "µs")
 
 
 def run_checks(log: RunLog) -> list[Check]:
@@ -52,8 +54,8 @@ class _Cycles:
         self.t = log.column(topic, "t")
         self.phase = np.array(log.strings(topic, "phase"), dtype=object)
 
-    def at(self, row: int, joint: str | None = None) -> tuple[str | None, float | None, str | None]:
-        return str(self.phase[row]), float(self.t[row]), joint
+    def at(self, row: int, joint: str | None = None) -> Where:
+        return Where(str(self.phase[row]), float(self.t[row]), joint)
 
 
 def joint_checks(log: RunLog) -> list[Check]:
@@ -66,7 +68,7 @@ def joint_checks(log: RunLog) -> list[Check]:
     if not names or not position.size or position.shape[1] != len(names):
         why = "the log has no joint states or no robot limits"
         rules = (POSITION, VELOCITY, ACCELERATION, TORQUE)
-        return [not_applicable(*rule, why) for rule in rules]
+        return [not_applicable(rule, why) for rule in rules]
     checks = [joint_position(position, robot, names, cycles)]
     for rule, field, key in (
         (VELOCITY, "velocity", "velocity"),
@@ -89,19 +91,19 @@ def joint_position(
     slack = np.minimum(to_lower, to_upper) + tolerance
     i = smallest(slack)
     if i is None:
-        return not_applicable(*POSITION, "no joint has finite position limits")
+        return not_applicable(POSITION, "no joint has finite position limits")
     row, col = divmod(i, q.shape[1])
     below = to_lower[row, col] <= to_upper[row, col]
     limit = lower[col] if below else upper[col]
     margin = to_lower[row, col] if below else to_upper[row, col]
     where = cycles.at(row, names[col])
     return judged(
-        *POSITION, float(q[row, col]), float(limit), float(margin), float(tolerance[col]), where
+        POSITION, float(q[row, col]), float(limit), float(margin), float(tolerance[col]), where
     )
 
 
 def symmetric_limit(
-    rule: tuple[str, str, str],
+    rule: Rule,
     values: np.ndarray,
     limits: np.ndarray,
     names: Sequence[str],
@@ -110,19 +112,19 @@ def symmetric_limit(
     """|x| ≤ x_max per joint (joints whose limit is positive and finite); the worst is
     the largest |x|/x_max, its margin x_max − |x| in the joint's unit."""
     if values.shape[1:] != limits.shape or not np.isfinite(values).any():
-        return not_applicable(*rule, "the log does not have these values")
+        return not_applicable(rule, "the log does not have these values")
     known = (limits > 0.0) & np.isfinite(limits)
     if not known.any():
-        return not_applicable(*rule, "no joint declares this limit")
+        return not_applicable(rule, "no joint declares this limit")
     with np.errstate(invalid="ignore", divide="ignore"):
         slack = np.where(known, 1.0 + RELATIVE_TOLERANCE - np.abs(values) / limits, np.nan)
     i = smallest(slack)
     if i is None:
-        return not_applicable(*rule, "the log does not have these values")
+        return not_applicable(rule, "the log does not have these values")
     row, col = divmod(i, values.shape[1])
     worst, limit = abs(float(values[row, col])), float(limits[col])
     where = cycles.at(row, names[col])
-    return judged(*rule, worst, limit, limit - worst, RELATIVE_TOLERANCE * limit, where)
+    return judged(rule, worst, limit, limit - worst, RELATIVE_TOLERANCE * limit, where)
 
 
 def declared_speeds(log: RunLog) -> dict[str, tuple[float, str]]:
@@ -148,7 +150,7 @@ def path_speed(log: RunLog) -> list[Check]:
     sd_max = np.array([declared.get(p, (np.nan, ""))[0] for p in cycles.phase], dtype=float)
     if not declared or not np.isfinite(sd_max).any():
         why = "no phase declares path_limits" if not declared else "no path cycle was logged"
-        return [not_applicable(*PATH_SPEED, why), not_applicable(*PATH_FORWARD, why)]
+        return [not_applicable(PATH_SPEED, why), not_applicable(PATH_FORWARD, why)]
     tolerance = RELATIVE_TOLERANCE * sd_max
     out = []
     for rule, margin, limit in (
@@ -158,13 +160,10 @@ def path_speed(log: RunLog) -> list[Check]:
         with np.errstate(invalid="ignore"):
             i = smallest((margin + tolerance) / sd_max)
         assert i is not None  # some cycle has a finite ṡ_max
-        phase = str(cycles.phase[i])
-        name, text, _ = rule
+        unit = declared[str(cycles.phase[i])][1]
         out.append(
             judged(
-                name,
-                text,
-                declared[phase][1],
+                rule._replace(unit=unit),
                 float(sd[i]),
                 float(limit[i]),
                 float(margin[i]),
@@ -198,7 +197,7 @@ def force_bounds(log: RunLog) -> Check:
     lower, upper = log.column("/force", "lower"), log.column("/force", "upper")
     bounded = np.isfinite(lower) & np.isfinite(upper)
     if not bounded.any():
-        return not_applicable(*FORCE_BOUNDS, "no phase declares force_bounds")
+        return not_applicable(FORCE_BOUNDS, "no phase declares force_bounds")
     threshold = float((log.task.get("sensing") or {}).get("contact_threshold", 0.0))
     judged_from: dict[str, float] = {}
     judge = np.zeros_like(bounded)
@@ -210,7 +209,7 @@ def force_bounds(log: RunLog) -> Check:
         judge[rows] = cycles.t[rows] >= judged_from[phase]
     if not judge.any():
         return not_applicable(
-            *FORCE_BOUNDS, "no cycle after the settling window (the phases are shorter)"
+            FORCE_BOUNDS, "no cycle after the settling window (the phases are shorter)"
         )
     to_lower, to_upper = f - lower, upper - f
     slack_lower, slack_upper = to_lower + force_band(lower), to_upper + force_band(upper)
@@ -225,7 +224,7 @@ def force_bounds(log: RunLog) -> Check:
         "tolerance the 2 % settling band"
     )
     return judged(
-        *FORCE_BOUNDS,
+        FORCE_BOUNDS,
         float(f[i]),
         float(bound),
         float(to_lower[i] if below else to_upper[i]),
@@ -267,9 +266,9 @@ def contact_force(log: RunLog) -> Check:
     free = ~controlled & np.isfinite(f)
     limit = declared_force_limit(log)
     if limit is None:
-        return not_applicable(*CONTACT_FORCE, "the task declares no force")
+        return not_applicable(CONTACT_FORCE, "the task declares no force")
     if not free.any():
-        return not_applicable(*CONTACT_FORCE, "every phase controls the force")
+        return not_applicable(CONTACT_FORCE, "every phase controls the force")
     value, origin = limit
     i = smallest(np.where(free, -f, np.nan))
     assert i is not None
@@ -277,7 +276,7 @@ def contact_force(log: RunLog) -> Check:
     note = f"measured force in {phases}, against {origin}; tolerance the 2 % settling band"
     worst = float(f[i])
     return judged(
-        *CONTACT_FORCE, worst, value, value - worst, float(force_band(value)), cycles.at(i), note
+        CONTACT_FORCE, worst, value, value - worst, float(force_band(value)), cycles.at(i), note
     )
 
 
@@ -289,7 +288,7 @@ def cycle_budget(log: RunLog) -> Check:
     Ts = log.task.get("cycle_time")
     finite = np.isfinite(compute)
     if Ts is None or not finite.any():
-        return not_applicable(*CYCLE_BUDGET, "no cycle time or compute time in the log")
+        return not_applicable(CYCLE_BUDGET, "no cycle time or compute time in the log")
     p99 = 1e6 * float(np.percentile(compute[finite], 99))
     budget = 1e6 * float(Ts)
     slowest = int(np.argmax(np.where(finite, compute, -np.inf)))
@@ -299,11 +298,11 @@ def cycle_budget(log: RunLog) -> Check:
         "machine's and its load's"
     )
     return judged(
-        *CYCLE_BUDGET,
+        CYCLE_BUDGET,
         p99,
         budget,
         budget - p99,
         RELATIVE_TOLERANCE * budget,
-        (None, None, None),
+        Where(),
         note,
     )

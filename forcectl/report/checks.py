@@ -19,7 +19,7 @@ from __future__ import annotations
 import json
 from collections.abc import Iterator
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -68,27 +68,40 @@ class Check:
         return out
 
 
+class Rule(NamedTuple):
+    """What a check holds the run to: its name, the rule as the report states it, and
+    the unit of its values."""
+
+    name: str
+    declared: str
+    unit: str
+
+
+class Where(NamedTuple):
+    """Where a worst value was: the phase, the time [s], the joint (what applies)."""
+
+    phase: str | None = None
+    t: float | None = None
+    joint: str | None = None
+
+
 def judged(
-    name: str,
-    declared: str,
-    unit: str,
+    rule: Rule,
     worst: float,
     limit: float,
     margin: float,
     tolerance: float,
-    where: tuple[str | None, float | None, str | None],
+    where: Where,
     note: str = "",
 ) -> Check:
     """A check with a value: it passes while ``margin ≥ −tolerance``."""
     status = PASS if margin >= -tolerance else FAIL
-    phase, t, joint = where
-    return Check(
-        name, declared, unit, status, worst, limit, margin, tolerance, phase, t, joint, note
-    )
+    return Check(*rule, status, worst, limit, margin, tolerance, *where, note)
 
 
-def not_applicable(name: str, declared: str, unit: str, why: str) -> Check:
-    return Check(name, declared, unit, NOT_APPLICABLE, note=why)
+def not_applicable(rule: Rule, why: str) -> Check:
+    """A check whose limit the task does not declare or whose values the log lacks."""
+    return Check(*rule, NOT_APPLICABLE, note=why)
 
 
 def force_band(bound: np.ndarray | float) -> np.ndarray:
