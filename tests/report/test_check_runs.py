@@ -3,7 +3,7 @@ them all: the run's checks (``summary.json`` ``checks``) fail exactly there, wit
 value and margin the log's raw columns give (numpy on ``RunLog`` columns, not the checks'
 own code path).
 
-The tasks are short (a second or two simulated, a joint move and one path phase) and
+The tasks are short (a few seconds simulated, most a joint move and one path phase) and
 break one family of limits each:
 
 - joints: a path in the world frame without ``joint_limits`` in its stack, fast
