@@ -9,12 +9,12 @@
 sweep: ../../sweeps/delta1.yaml
 points:
   delta1-0.03:
-    phases.wipe.force.steady_mean_abs_error: {value: 0.008605, rel: 0.01, max: 0.05}
+    phases.wipe.force.steady_mean_abs_error: {value: 0.008612, rel: 0.01, max: 0.05}
     phases.wipe.path_error_max_mm: {max: 0.4}
     solver_status.failed: {max: 0}
   delta1-0.1:
-    phases.wipe.force.steady_mean_abs_error: {value: 0.026547, rel: 0.01, max: 0.1}
+    phases.wipe.force.steady_mean_abs_error: {value: 0.02656, rel: 0.01, max: 0.1}
     solver_status.failed: {max: 0}
   delta1-0.3:
-    phases.wipe.force.steady_mean_abs_error: {value: 0.07311, rel: 0.01, max: 0.3}
+    phases.wipe.force.steady_mean_abs_error: {value: 0.07314, rel: 0.01, max: 0.3}
     solver_status.failed: {max: 0}

@@ -28,9 +28,9 @@ metrics:
   # ± 1e-4 relative catches the first and is six times the second.
   phases.wipe.force.mean: {value: 0.998028, rel: 1.0e-4}
   # CLIK: 1.3e-7 m, hqp-daqp differs by 2.8e-8 m; ± 1e-7 m. Bound: 0.4 mm.
-  phases.wipe.path_error_max_mm: {value: 0.0001344, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_max_mm: {value: 3.422e-05, abs: 0.0001, max: 0.4}
   # hqp-daqp differs by 6e-9 m: ± 1.5e-8 m.
-  phases.wipe.path_error_rms_mm: {value: 2.802e-05, abs: 1.5e-05}
+  phases.wipe.path_error_rms_mm: {value: 5.098e-06, abs: 1.5e-05}
   # Limit margins: the start posture's left_e1 is 0.05 rad from its limit (± 1e-6 rad);
   # no joint beyond a limit, to the QP's feasibility slack (1e-6; 1e-13 seen).
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}

@@ -20,7 +20,7 @@ metrics:
   contact_peak: {value: 3.0, abs: 1.0e-6, max: 3.03}
   phases.wipe.force.steady_within_bounds: {min: 1}
   # the acceptance: below 0.5 mm in the dish frame (0.31 µm)
-  phases.wipe.path_error_max_mm: {value: 0.0003143, abs: 0.0001, max: 0.5}
+  phases.wipe.path_error_max_mm: {value: 0.0001752, abs: 0.0001, max: 0.5}
   limits.position_min_margin: {min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}

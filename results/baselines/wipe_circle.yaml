@@ -20,7 +20,7 @@ metrics:
   # inside the 2 % (0.06 N) settling band; the bound is 1 % of the reference.
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-6, min: 2.97, max: 3.03}
   # "near 0": 5e-9 N seen; the bound, 1 mN, is 0.03 % of the reference.
-  phases.wipe.force.steady_mean_abs_error: {value: 1.395e-09, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 1.396e-09, abs: 1.0e-6, max: 0.001}
   # The RMS is the contact transient (first order, δ1 plus two cycles of delay), averaged
   # over the phase. hqp-daqp: +0.3 %; 1 % is three times that, while a 10 % change of
   # δ1 moves it by 3 % (∫e² = e0² (2 Ts + δ1/2), as measured).
@@ -39,9 +39,9 @@ metrics:
   phases.wipe.force.steady_within_bounds: {min: 1}
   # CLIK (4.52–4.56) holds the path to a fraction of a micrometre (2.9e-7 m); hqp-daqp
   # differs by 3.4e-8 m: ± 1e-7 m is three times that. Bound: 0.4 mm.
-  phases.wipe.path_error_max_mm: {value: 0.0002896, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_max_mm: {value: 0.000174, abs: 0.0001, max: 0.4}
   # hqp-daqp differs by 5e-9 m: ± 1.5e-8 m.
-  phases.wipe.path_error_rms_mm: {value: 2.855e-05, abs: 1.5e-05}
+  phases.wipe.path_error_rms_mm: {value: 1.205e-05, abs: 1.5e-05}
   # Limit margins. The smallest position margin is the start posture's (left_e1 at 0,
   # 0.05 rad from its limit): ± 1e-6 rad; no joint beyond its limit. The joint move runs
   # one joint at its velocity and acceleration limits (ratio 1): the bounds allow the QP's

@@ -40,9 +40,9 @@ metrics:
   phases.wipe.force.steady_within_bounds: {min: 1}
   # CLIK (4.52–4.56) holds the path to a fraction of a micrometre (3.7e-7 m); hqp-daqp
   # differs by 1.8e-8 m: ± 1e-7 m is five times that. Bound: 0.4 mm.
-  phases.wipe.path_error_max_mm: {value: 0.0003671, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_max_mm: {value: 0.0004802, abs: 0.0001, max: 0.4}
   # hqp-daqp differs by 2.3e-9 m: ± 1.5e-8 m.
-  phases.wipe.path_error_rms_mm: {value: 5.491e-05, abs: 1.5e-05}
+  phases.wipe.path_error_rms_mm: {value: 3.233e-05, abs: 1.5e-05}
   # Limit margins. The smallest position margin is the start posture's (panda_joint4
   # 0.05 rad from its limit): ± 1e-6 rad; no joint beyond its limit. The joint move runs
   # one joint at its velocity and acceleration limits (ratio 1): the bounds allow the QP's

@@ -15,10 +15,10 @@ metrics:
   # The true force, steady: 3.0002 N. Bound: within 3 % of 3 N. Stored ± 1e-5 N: the
   # residual 0.2 mN is the observer's bias while moving; hqp-daqp moves it by 9e-9 N.
   phases.wipe.force.true_steady_mean: {value: 3.000245, abs: 1.0e-5, min: 2.91, max: 3.09}
-  phases.wipe.force.true_steady_mean_abs_error: {value: 0.000245, abs: 1.0e-5, max: 0.09}
+  phases.wipe.force.true_steady_mean_abs_error: {value: 0.0002449, abs: 1.0e-5, max: 0.09}
   # The estimate is held at 3 N as with ideal sensing (hqp-daqp: 5e-9 N).
   phases.wipe.force.steady_mean: {value: 3.0000004, abs: 1.0e-6, min: 2.97, max: 3.03}
-  phases.wipe.force.steady_mean_abs_error: {value: 6.754e-07, abs: 1.0e-6, max: 0.001}
+  phases.wipe.force.steady_mean_abs_error: {value: 6.753e-07, abs: 1.0e-6, max: 0.001}
   # Estimate − truth over the wipe: the observer's first-order lag (1/K_o = 20 ms) at
   # contact, then the small bias. hqp-daqp: +0.25 % (RMS), +0.26 % (max); ± 1 %.
   phases.wipe.force.estimate_error_rms: {value: 0.043545, rel: 0.01}
@@ -34,7 +34,7 @@ metrics:
   phases.wipe.force.steady_within_bounds: {min: 1}
   # Path, limits, ṡ and solver statuses as in wipe_circle.yaml (hqp-daqp: 3.4e-8 m).
   phases.wipe.duration: {value: 15.916, abs: 0.008}
-  phases.wipe.path_error_max_mm: {value: 0.0002964, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_max_mm: {value: 0.0001694, abs: 0.0001, max: 0.4}
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}

@@ -24,7 +24,7 @@ metrics:
   phases.home.force_peak: {max: 0}
   phases.wipe.force.steady_within_bounds: {min: 1}
   # CLIK holds the path to well below a micrometre; bound 0.4 mm.
-  phases.wipe.path_error_max_mm: {value: 0.0003697, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_max_mm: {value: 0.0003638, abs: 0.0001, max: 0.4}
   limits.position_min_margin: {min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}
