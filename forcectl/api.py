@@ -1,4 +1,4 @@
-"""The Python API the CLI is a thin layer over: load, override, run, read back.
+"""The Python API the CLI is a thin layer over: load, override, run, read back (open_run).
 
 from forcectl.api import load, run
 task = load("tasks/wipe_circle.yaml", overrides=["phases.wipe.force.reference=2"])
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from forcectl.errors import ForcectlError
 from forcectl.report.document import write_report
-from forcectl.run.session import RunResult, new_run_dir
+from forcectl.run.session import RunResult, new_run_dir, open_run
 from forcectl.run.session import run_task as run
 from forcectl.solvers import Backend, get_solver
 from forcectl.spec.load import load_task
@@ -49,6 +49,7 @@ __all__ = [
     "identify_friction",
     "load",
     "new_run_dir",
+    "open_run",
     "reach",
     "rebuild_report",
     "reproduce",

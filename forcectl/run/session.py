@@ -24,7 +24,7 @@ from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_run_report
 from forcectl.run import log_process as log_process_program
 from forcectl.run.loop import Runner
-from forcectl.run.outcome import Outcome, Progress, RunProgress
+from forcectl.run.outcome import EXIT_CRASH, Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
 from forcectl.solvers import Backend, get_solver
 from forcectl.stack import CompiledTask
@@ -32,6 +32,9 @@ from forcectl.stack import CompiledTask
 
 @dataclass
 class RunResult:
+    """A run's folder: its outcome, its summary (``metrics``, summary.json), and on first
+    use its log and the task as it ran."""
+
     out_dir: Path
     outcome: Outcome
     metrics: dict[str, Any]
@@ -40,6 +43,49 @@ class RunResult:
     def log(self) -> RunLog:
         """The run's log, read on first use (the report was made without reading it)."""
         return read_log(self.out_dir / "log.mcap")
+
+    @property
+    def task(self) -> dict[str, Any]:
+        """The task as it ran: validated, every default filled in, ``--set`` applied, and
+        the solver used (the log's ``config``)."""
+        return self.log.task
+
+    @property
+    def task_text(self) -> str:
+        """The task file's text when it ran (before ``overrides``)."""
+        return self.log.metadata.get("task", {}).get("yaml", "")
+
+    @property
+    def overrides(self) -> list[str]:
+        """The ``--set`` assignments the run was made with."""
+        return list(json.loads(self.log.metadata.get("task", {}).get("overrides", "[]") or "[]"))
+
+
+def open_run(run_dir: str | Path) -> RunResult:
+    """A finished run's folder read back, nothing run again: its summary.json, its
+    outcome, and (on first use) its log and the task as it ran. A folder without a
+    readable summary is a ``ForcectlError`` naming it (``forcectl report RUN_DIR`` makes
+    one from the log)."""
+    out_dir = Path(run_dir)
+    path = out_dir / "summary.json"
+    try:
+        summary = json.loads(path.read_text())
+    except FileNotFoundError:
+        hint = (
+            " (forcectl report makes it from log.mcap)" if (out_dir / "log.mcap").is_file() else ""
+        )
+        raise ForcectlError(f"{out_dir}: not a run folder: no summary.json{hint}") from None
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ForcectlError(f"{path}: not a readable summary ({exc})") from None
+    ended = summary.get("outcome", {})
+    code = ended.get("exit_code")
+    outcome = Outcome(
+        str(ended.get("status", "")),
+        int(code) if isinstance(code, int) else EXIT_CRASH,
+        str(ended.get("message", "")),
+        list(summary.get("warnings", [])),
+    )
+    return RunResult(out_dir, outcome, summary)
 
 
 def new_run_dir(results: Path, name: str) -> Path:
