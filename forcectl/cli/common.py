@@ -166,16 +166,64 @@ def console() -> Any:
 
 
 def table(title: str, header: list[str], rows: list[list[str]]) -> Any:
-    """A rich table of plain text: ``[s]`` and ``[mm]`` in headers are units, not markup."""
+    """A rich table of plain text: ``[s]`` and ``[mm]`` in headers are units, not markup.
+    A cell too wide for its column folds onto the next line, never cut with rich's "…"
+    (``fit_columns`` keeps its words whole where they fit)."""
     from rich.table import Table
     from rich.text import Text
 
     table = Table(title=Text(title))
     for h in header:
-        table.add_column(Text(h))
+        table.add_column(Text(h), overflow="fold")
     for row in rows:
         table.add_row(*(Text(cell) for cell in row))
     return table
+
+
+def fit_columns(table: Any, out: Any) -> bool:
+    """Column widths for ``table`` on ``out`` (a rich Console) that keep every word whole
+    (a number, a phase name, a unit), the widest columns narrowed alike but none below
+    its longest word; rich's own squeezing also narrows the widest alike, but below their
+    words, and cuts those. False, and the table left as it is, when even the words
+    cannot stand side by side."""
+    from rich.measure import Measurement
+
+    sizes = [
+        [Measurement.get(out, out.options, cell) for cell in (column.header, *column.cells)]
+        for column in table.columns
+    ]
+    words = [max(m.minimum for m in column) for column in sizes]
+    lines = [max(m.maximum for m in column) for column in sizes]
+    unbounded = out.options.update_width(10 * sum(lines) + 100)  # no clamp to the terminal
+    borders_and_padding = Measurement.get(out, unbounded, table).minimum - sum(words)
+    room = out.width - borders_and_padding
+    if sum(words) > room:
+        return False
+    if sum(lines) <= room:
+        return True
+
+    def widths(level: int) -> list[int]:
+        return [max(w, min(n, level)) for w, n in zip(words, lines, strict=True)]
+
+    level = max(lines)
+    while sum(widths(level)) > room:
+        level -= 1
+    for column, width in zip(table.columns, widths(level), strict=True):
+        column.width = width
+    return True
+
+
+def print_table(out: Any, title: str, header: list[str], rows: list[list[str]]) -> None:
+    """``table`` printed on ``out`` with its words whole (``fit_columns``); where they do
+    not fit side by side, transposed (a row per column: a run's phases become columns) if
+    that fits, else the one with fewer columns, its cells folded."""
+    shown = table(title, header, rows)
+    if not fit_columns(shown, out):
+        columns = [[h, *(row[i] for row in rows)] for i, h in enumerate(header)]
+        transposed = table(title, columns[0], columns[1:])
+        if fit_columns(transposed, out) or len(transposed.columns) < len(shown.columns):
+            shown = transposed
+    out.print(shown)
 
 
 def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: str) -> None:
@@ -186,7 +234,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     from forcectl.report.document import check_line, checks_verdict, phase_table
 
     out = console()
-    out.print(table(f"{out_dir.name}: {status}", *phase_table(metrics)))
+    print_table(out, f"{out_dir.name}: {status}", *phase_table(metrics))
     ct = metrics["compute_time_us"]
     out.print(
         "compute per cycle [µs]: "
@@ -213,7 +261,7 @@ def print_tables(
 
     out = console()
     for title, header, rows in tables:
-        out.print(table(title, header, rows))
+        print_table(out, title, header, rows)
     for note in notes:
         out.print(note)
     if out_dir is not None:
