@@ -95,15 +95,15 @@ def choose_loops(
     constraint of ``task``, or the one loop ``G``, ``R`` (with ``Ts`` [s], ``K_amb`` [N/m])."""
     if task is not None:
         if G is not None or R is not None:
-            raise ForcectlError("give a task file or --G and --R, not both")
+            raise ForcectlError("give a task file or --g and --r, not both")
         overrides = task.task.overrides
         return task_loops(task), f"`{task.task.path}`" + "".join(
             f", `--set {o}`" for o in overrides
         )
     if G is None or R is None:
-        raise ForcectlError("give a task file, or both --G (δ1/Ts) and --R (K/K_amb)")
+        raise ForcectlError("give a task file, or both --g (δ1/Ts) and --r (K/K_amb)")
     if not (G > 0 and R > 0 and Ts > 0 and K_amb > 0):
-        raise ForcectlError("--G, --R, --ts and --kamb must be positive")
+        raise ForcectlError("--g, --r, --ts and --kamb must be positive")
     source = f"G = {G:g}, R = {R:g}, Ts = {Ts:g} s, K_amb = {K_amb:g} N/m"
     return [given_loop(G, R, Ts, K_amb)], source
 
@@ -144,7 +144,7 @@ def task_loops(task: CompiledTask) -> list[Loop]:
     if not loops:
         raise ForcectlError(
             f"{task.task.path}: the task has no force constraint (force, force_bounds): "
-            "nothing to analyse; give --G and --R instead"
+            "nothing to analyse; give --g and --r instead"
         )
     return loops
 

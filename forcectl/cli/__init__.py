@@ -8,7 +8,8 @@ import importlib
 import os
 import sys
 
-from forcectl.cli.common import app, tidy_help
+from forcectl.cli.common import app
+from forcectl.cli.helptext import tidy_help
 
 for _group in (
     "tasks",

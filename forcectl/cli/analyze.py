@@ -9,9 +9,12 @@ from typing import Annotated
 import typer
 
 from forcectl.cli.common import ResultsOpt, SetOpt, app, fail, print_tables
+from forcectl.cli.helptext import HELP_OPTIONS
 
 analyze_app = typer.Typer(
-    no_args_is_help=True, help="Analyse a task's force loops before running it."
+    no_args_is_help=True,
+    context_settings=HELP_OPTIONS,
+    help="Analyse a task's force loops before running it.",
 )
 app.add_typer(analyze_app, name="analyze")
 
@@ -30,17 +33,29 @@ def _range(text: str | None) -> tuple[float, float] | None:
 def stability(
     task: Annotated[
         Path | None,
-        typer.Argument(help="A task file: each force constraint's loop.", show_default=False),
+        typer.Argument(
+            help="A task file: each force constraint's loop.", show_default=False, metavar="TASK"
+        ),
     ] = None,
-    G: Annotated[
-        float | None, typer.Option("--G", help="δ1/Ts, instead of a task.", show_default=False)
+    g: Annotated[
+        float | None,
+        typer.Option("--g", help="G = δ1/Ts, instead of a task.", show_default=False, metavar="G"),
     ] = None,
-    R: Annotated[
-        float | None, typer.Option("--R", help="K/K_amb, instead of a task.", show_default=False)
+    r: Annotated[
+        float | None,
+        typer.Option(
+            "--r", help="R = K/K_amb, instead of a task.", show_default=False, metavar="R"
+        ),
     ] = None,
-    ts: Annotated[float, typer.Option("--ts", help="Cycle time Ts [s] with --G/--R.")] = 0.004,
+    # --G and --R, their names before, hidden: scripts that use them keep working
+    g_before: Annotated[float | None, typer.Option("--G", hidden=True)] = None,
+    r_before: Annotated[float | None, typer.Option("--R", hidden=True)] = None,
+    ts: Annotated[
+        float, typer.Option("--ts", help="Cycle time Ts [s] with --g/--r.", metavar="SECONDS")
+    ] = 0.004,
     kamb: Annotated[
-        float, typer.Option("--kamb", help="Contact stiffness K_amb [N/m] with --G/--R.")
+        float,
+        typer.Option("--kamb", help="Contact stiffness K_amb [N/m] with --g/--r.", metavar="K_AMB"),
     ] = 1000.0,
     kamb_range: Annotated[
         str | None,
@@ -49,6 +64,7 @@ def stability(
             help="LO:HI [N/m]: the contact stiffness the advice must hold for "
             "(default ×0.5 to ×2 of K_amb).",
             show_default=False,
+            metavar="LO:HI",
         ),
     ] = None,
     set_: SetOpt = None,
@@ -66,7 +82,14 @@ def stability(
 
     try:
         result = api.analyze_stability(
-            task, G, R, ts, kamb, _range(kamb_range), set_ or [], results
+            task,
+            g if g is not None else g_before,
+            r if r is not None else r_before,
+            ts,
+            kamb,
+            _range(kamb_range),
+            set_ or [],
+            results,
         )
     except ForcectlError as exc:
         fail(str(exc))

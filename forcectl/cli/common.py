@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import functools
-import inspect
-import re
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -13,9 +10,12 @@ from typing import Annotated, Any, NoReturn
 
 import typer
 
+from forcectl.cli.helptext import HELP_OPTIONS
+
 app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
+    context_settings=HELP_OPTIONS,
     help="Run declared force-controlled robot tasks (hierarchical QP every cycle).",
 )
 
@@ -40,48 +40,9 @@ def _main(
     """Run declared force-controlled robot tasks (hierarchical QP every cycle)."""
 
 
-def _no_flag_type(display: Callable[[Any, Any], str | None]) -> Callable[[Any, Any], str | None]:
-    """typer's rich help prints a type after every option (``--quiet <bool>``, typer 0.29);
-    a flag takes no value, so it gets none.
-
-    A patch of typer's ``TyperOption.display_type_rich``, which typer does not document:
-    neither typer nor click has an option for it (a ``metavar`` would have to be given to
-    every flag, and typer's own ``--help`` takes none). ``tests/cli/test_common.py`` fails
-    when typer changes under it."""
-
-    @functools.wraps(display)
-    def shown(option: Any, ctx: Any) -> str | None:
-        return None if getattr(option, "is_flag", False) else display(option, ctx)
-
-    return shown
-
-
-if hasattr(typer.core, "TyperOption") and hasattr(typer.core.TyperOption, "display_type_rich"):
-    typer.core.TyperOption.display_type_rich = _no_flag_type(  # type: ignore[method-assign,assignment]
-        typer.core.TyperOption.display_type_rich
-    )
-
-
-def unwrap(text: str | None) -> str | None:
-    """A docstring as one line per paragraph: the terminal wraps help text itself, so the
-    source's line breaks must not show."""
-    if text is None:
-        return None
-    paragraphs = re.split(r"\n\s*\n", inspect.cleandoc(text))
-    return "\n\n".join(" ".join(line.strip() for line in p.splitlines()) for p in paragraphs)
-
-
-def tidy_help(typer_app: typer.Typer) -> None:
-    """Every command's help from its docstring, unwrapped (``unwrap``); groups too."""
-    for info in typer_app.registered_commands:
-        if info.help is None and info.callback is not None:
-            info.help = unwrap(info.callback.__doc__)
-    for group in typer_app.registered_groups:
-        if group.typer_instance is not None:
-            tidy_help(group.typer_instance)
-
-
-TaskArg = Annotated[Path, typer.Argument(help="Task file (YAML).", show_default=False)]
+TaskArg = Annotated[
+    Path, typer.Argument(help="Task file (YAML).", show_default=False, metavar="TASK")
+]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option(
@@ -94,14 +55,19 @@ SetOpt = Annotated[
 
 WorkersOpt = Annotated[
     int | None,
-    typer.Option(help="Runs at once (default: the number of cores).", show_default=False),
+    typer.Option(
+        help="Runs at once (default: the number of cores).", show_default=False, metavar="N"
+    ),
 ]
-ExecutorOpt = Annotated[str, typer.Option(help="local (processes) or ray.")]
+ExecutorOpt = Annotated[
+    str, typer.Option(help="Where the runs execute: one of {executors}.", metavar="NAME")
+]
 AddressOpt = Annotated[
     str | None,
     typer.Option(
         help="Ray: auto, host:port or ray://host:port (default: a local instance).",
         show_default=False,
+        metavar="ADDRESS",
     ),
 ]
 StrictOpt = Annotated[
@@ -113,11 +79,13 @@ StrictOpt = Annotated[
     ),
 ]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
-ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.")]
+ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.", metavar="DIR")]
 BackendsOpt = Annotated[
     str | None,
     typer.Option(
-        help="Comma-separated backends (default: every installed one).", show_default=False
+        help="Comma-separated backends, of {solvers} (default: every installed one).",
+        show_default=False,
+        metavar="NAMES",
     ),
 ]
 

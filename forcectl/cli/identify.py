@@ -8,10 +8,12 @@ from typing import Annotated
 import typer
 
 from forcectl.cli.common import (
+    QuietOpt,
     ResultsOpt,
     app,
     fail,
     print_tables,
+    progress_bar,
 )
 
 
@@ -19,12 +21,17 @@ from forcectl.cli.common import (
 def identify_friction(
     log: Annotated[
         Path,
-        typer.Argument(help="A forcectl log (log.mcap, or its run folder), or a ROS 2 bag (MCAP)."),
+        typer.Argument(
+            help="A forcectl log (log.mcap, or its run folder), or a ROS 2 bag (MCAP).",
+            metavar="LOG",
+        ),
     ],
     robot: Annotated[
         Path | None,
         typer.Option(
-            help="Robot file (default: the one the log's task names).", show_default=False
+            help="Robot file (default: the one the log's task names).",
+            show_default=False,
+            metavar="ROBOT",
         ),
     ] = None,
     out: Annotated[
@@ -32,15 +39,19 @@ def identify_friction(
         typer.Option(
             help="Also write the friction file here (e.g. robots/x_friction.yaml).",
             show_default=False,
+            metavar="FILE",
         ),
     ] = None,
     topic: Annotated[
         str | None,
         typer.Option(
-            help="The sensor_msgs/msg/JointState topic of a ROS 2 bag.", show_default=False
+            help="The sensor_msgs/msg/JointState topic of a ROS 2 bag.",
+            show_default=False,
+            metavar="TOPIC",
         ),
     ] = None,
     results: ResultsOpt = Path("results"),
+    quiet: QuietOpt = False,
 ) -> None:
     """Fit the friction model (6.11–6.12) per joint to logged unloaded motions; writes a
     friction file with the 2σ of (6.13), and results/identify-<UTC time>/ with a report."""
@@ -48,7 +59,8 @@ def identify_friction(
     from forcectl.errors import ForcectlError
 
     try:
-        result = api.identify_friction(log, robot, out, topic, results)
+        with progress_bar(quiet, "identify-friction", None):  # reading the log, then fitting
+            result = api.identify_friction(log, robot, out, topic, results)
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

@@ -26,7 +26,9 @@ def reproduce(
     ] = False,
     only: Annotated[
         str | None,
-        typer.Option(help="Comma-separated findings (default: all).", show_default=False),
+        typer.Option(
+            help="Comma-separated findings (default: all).", show_default=False, metavar="NAMES"
+        ),
     ] = None,
     workers: WorkersOpt = None,
     executor: ExecutorOpt = "local",

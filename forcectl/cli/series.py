@@ -30,6 +30,7 @@ def sweep(
         typer.Argument(
             help="A task file (with --grid), or a sweep file (forcectl schema --sweep).",
             show_default=False,
+            metavar="TASK|SWEEP",
         ),
     ] = None,
     grid: Annotated[
@@ -38,6 +39,7 @@ def sweep(
             help="An axis: KEY=v1,v2,… (KEY as --set takes it; values read as YAML; "
             "repeatable: the product of the axes).",
             show_default=False,
+            metavar="KEY=V1,V2,…",
         ),
     ] = None,
     zip_: Annotated[
@@ -49,7 +51,9 @@ def sweep(
     address: AddressOpt = None,
     name: Annotated[
         str | None,
-        typer.Option(help="Named in the folder (default: the file's).", show_default=False),
+        typer.Option(
+            help="Named in the folder (default: the file's).", show_default=False, metavar="NAME"
+        ),
     ] = None,
     resume: Annotated[
         Path | None,
@@ -57,6 +61,7 @@ def sweep(
             help="Continue the stopped sweep in this folder (runs with a complete summary "
             "are kept).",
             show_default=False,
+            metavar="SWEEP_DIR",
         ),
     ] = None,
     run_unreachable: Annotated[
@@ -114,6 +119,7 @@ def check(
             help="Baseline files, or folders of them (default: results/baselines/, the "
             "files not marked 'default: false').",
             show_default=False,
+            metavar="BASELINE",
         ),
     ] = None,
     update: Annotated[
@@ -127,18 +133,24 @@ def check(
     junit: Annotated[
         Path | None,
         typer.Option(
-            help="Also write JUnit XML here (one test case per metric).", show_default=False
+            help="Also write JUnit XML here (one test case per metric).",
+            show_default=False,
+            metavar="FILE",
         ),
     ] = None,
     markdown: Annotated[
         Path | None,
         typer.Option(
-            help="Also write the Markdown summary here (for a CI page).", show_default=False
+            help="Also write the Markdown summary here (for a CI page).",
+            show_default=False,
+            metavar="FILE",
         ),
     ] = None,
     workers: Annotated[
         int | None,
-        typer.Option(help="Runs in parallel (default: the number of cores).", show_default=False),
+        typer.Option(
+            help="Runs in parallel (default: the number of cores).", show_default=False, metavar="N"
+        ),
     ] = None,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,

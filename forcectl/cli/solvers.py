@@ -19,6 +19,7 @@ from forcectl.cli.common import (
     print_tables,
     progress_bar,
 )
+from forcectl.cli.helptext import HELP_OPTIONS
 
 
 def time_left(elapsed: float, fraction: float) -> str:
@@ -30,7 +31,9 @@ def time_left(elapsed: float, fraction: float) -> str:
     return f", about {left:.0f} s left" if left < 90 else f", about {left / 60:.0f} min left"
 
 
-compare_app = typer.Typer(no_args_is_help=True, help="Compare solver backends on a task.")
+compare_app = typer.Typer(
+    no_args_is_help=True, context_settings=HELP_OPTIONS, help="Compare solver backends on a task."
+)
 app.add_typer(compare_app, name="compare")
 
 
@@ -42,6 +45,7 @@ def compare_solvers(
             help="A run folder recorded with --record-problems (open loop: the same problems "
             "through every backend), or a task file (closed loop: one run per backend).",
             show_default=False,
+            metavar="RUN_DIR|TASK",
         ),
     ],
     backends: BackendsOpt = None,
@@ -50,7 +54,9 @@ def compare_solvers(
     stride: Annotated[
         int | None,
         typer.Option(
-            help="Replay every n-th recorded problem (open loop; default 1).", show_default=False
+            help="Replay every n-th recorded problem (open loop; default 1).",
+            show_default=False,
+            metavar="N",
         ),
     ] = None,
     quiet: QuietOpt = False,
@@ -92,16 +98,19 @@ def bench(
     tasks: Annotated[
         list[Path] | None,
         typer.Argument(
-            help="Task files to record (default: the shipped tasks).", show_default=False
+            help="Task files to record (default: the shipped tasks).",
+            show_default=False,
+            metavar="TASK",
         ),
     ] = None,
     backends: BackendsOpt = None,
     results: ResultsOpt = Path("results"),
     max_problems: Annotated[
-        int, typer.Option(help="Recorded problems replayed per task (evenly spaced).")
+        int,
+        typer.Option(help="Recorded problems replayed per task (evenly spaced).", metavar="N"),
     ] = 300,
     repeats: Annotated[
-        int, typer.Option(help="Generated stacks per point of a scaling study.")
+        int, typer.Option(help="Generated stacks per point of a scaling study.", metavar="N")
     ] = 20,
     scaling_only: Annotated[bool, typer.Option(help="Skip the recorded tasks.")] = False,
     quiet: QuietOpt = False,

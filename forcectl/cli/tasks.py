@@ -21,7 +21,9 @@ from forcectl.cli.common import (
     progress_bar,
 )
 
-DEFAULT_TASK = Path("tasks/wipe_circle.yaml")
+DEFAULT_TASK = "wipe_circle"
+"""What ``run`` runs when given no task: ``tasks/wipe_circle.yaml`` here, else in the
+checkout forcectl was installed from (``api.shipped_task``)."""
 
 
 @app.command()
@@ -29,14 +31,21 @@ def run(
     task: Annotated[
         Path | None,
         typer.Argument(
-            help=f"Task file (YAML); default: {DEFAULT_TASK} (said when used).",
+            help=f"Task file (YAML); default: tasks/{DEFAULT_TASK}.yaml here, else in the "
+            "checkout forcectl was installed from (said when used).",
             show_default=False,
+            metavar="TASK",
         ),
     ] = None,
     set_: SetOpt = None,
     results: ResultsOpt = Path("results"),
     solver: Annotated[
-        str | None, typer.Option(help="Solver backend (default: the task's).")
+        str | None,
+        typer.Option(
+            help="Solver backend: one of {solvers} (default: the task's).",
+            show_default=False,
+            metavar="NAME",
+        ),
     ] = None,
     quiet: QuietOpt = False,
     record_problems: Annotated[
@@ -68,8 +77,14 @@ def run(
     from forcectl.run.outcome import RunProgress, strict_exit_code
 
     if task is None:
-        typer.echo(f"no task given: running the default, {DEFAULT_TASK}", err=True)
-        task = DEFAULT_TASK
+        task = api.shipped_task(DEFAULT_TASK)
+        if not task.is_file():
+            fail(
+                f"no task given, and no tasks/{DEFAULT_TASK}.yaml here or in a checkout of "
+                "forcectl: name a task file, 'forcectl run TASK.yaml' (the shipped tasks "
+                "are in the tasks/ folder of forcectl's repository)"
+            )
+        typer.echo(f"no task given: running the default, {task}", err=True)
     try:
         compiled = api.load(task, set_ or [])
         backend = api.backend(solver or compiled.task.spec.solver)
@@ -144,7 +159,9 @@ def schema(
 
 
 @app.command()
-def report(run_dir: Annotated[Path, typer.Argument(help="A run folder with log.mcap.")]) -> None:
+def report(
+    run_dir: Annotated[Path, typer.Argument(help="A run folder with log.mcap.", metavar="RUN_DIR")],
+) -> None:
     """Rebuild summary.json, report.md and figures of a run from its log alone."""
     from forcectl import api
     from forcectl.errors import ForcectlError
@@ -159,7 +176,9 @@ def report(run_dir: Annotated[Path, typer.Argument(help="A run folder with log.m
 
 @app.command()
 def robot(
-    robot_file: Annotated[Path, typer.Argument(help="A robot file (YAML).", show_default=False)],
+    robot_file: Annotated[
+        Path, typer.Argument(help="A robot file (YAML).", show_default=False, metavar="ROBOT")
+    ],
 ) -> None:
     """Check a robot file: its joints and their limits (position, velocity, acceleration,
     effort), tool frames, and what its URDF lacks. Exit 0 (with warnings), 2 if it does

@@ -8,7 +8,7 @@ from typing import Any
 
 from forcectl.report.document import Document, fmt
 from forcectl.reproduce.evidence import Finding
-from forcectl.series.executors import RunReport
+from forcectl.series.runs import RunReport
 
 SUMMARY_HEADER = ["finding", "thesis", "verdict", "checks passed"]
 

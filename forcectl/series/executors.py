@@ -15,17 +15,12 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from contextlib import AbstractContextManager, contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from forcectl.errors import ForcectlError
-from forcectl.series.runs import (
-    Executor,
-    OnDone,
-    OnStart,
-    RunReport,
-    RunRequest,
-    default_workers,
-)
+
+if TYPE_CHECKING:  # the runs import the whole run: not for the CLI's help (EXECUTORS)
+    from forcectl.series.runs import Executor, OnDone, OnStart, RunReport, RunRequest
 
 EXECUTORS = ("local", "ray")
 
@@ -63,6 +58,7 @@ def open_executor(
         if address is not None:
             raise ForcectlError("--address applies to --executor ray")
         from forcectl.series.local import LocalExecutor
+        from forcectl.series.runs import default_workers
 
         yield LocalExecutor(workers or default_workers())
         return

@@ -44,7 +44,7 @@ def test_given_g_1_r_1_is_reported_unstable_with_poles_minus_one_and_one_half(tm
     """(4.28) at G = 1: poles −1 and 1/2. An unstable loop is a finding, not an error."""
     results = tmp_path / "results"
     proc = forcectl(
-        "analyze", "stability", "--G", "1", "--R", "1", "--json", "--results", str(results)
+        "analyze", "stability", "--g", "1", "--r", "1", "--json", "--results", str(results)
     )
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
@@ -120,15 +120,30 @@ def refused(tmp_path: Path, *args: str) -> str:
 
 
 def test_kamb_range_upside_down_is_refused(tmp_path):
-    assert "2000:500" in refused(tmp_path, "--G", "25", "--R", "1", "--kamb-range", "2000:500")
+    assert "2000:500" in refused(tmp_path, "--g", "25", "--r", "1", "--kamb-range", "2000:500")
 
 
 def test_kamb_range_not_numbers_is_refused(tmp_path):
-    assert "abc" in refused(tmp_path, "--G", "25", "--R", "1", "--kamb-range", "abc")
+    assert "abc" in refused(tmp_path, "--g", "25", "--r", "1", "--kamb-range", "abc")
 
 
 def test_task_and_g_together_are_refused(tmp_path):
-    refused(tmp_path, str(TASKS / "wipe_circle.yaml"), "--G", "3")
+    assert "--g and --r, not both" in refused(tmp_path, str(TASKS / "wipe_circle.yaml"), "--g", "3")
+
+
+def test_the_upper_case_names_of_before_still_work_unlisted(tmp_path):
+    """``--G``/``--R`` were the options' names: scripts that use them get the same loop,
+    and ``--help`` lists only ``--g``/``--r``."""
+    given = [
+        forcectl("analyze", "stability", g, "25", r, "1", "--json", "--results", str(tmp_path))
+        for g, r in (("--g", "--r"), ("--G", "--R"))
+    ]
+    assert [p.returncode for p in given] == [0, 0], [p.stderr for p in given]
+    lower, upper = (json.loads(p.stdout)["loops"] for p in given)
+    assert upper == lower
+    shown = forcectl("analyze", "stability", "--help").stdout
+    assert "--g " in shown and "--r " in shown
+    assert "--G" not in shown and "--R" not in shown
 
 
 def test_validate_prints_a_force_loop_line_per_constraint_before_ok():

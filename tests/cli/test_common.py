@@ -9,13 +9,11 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-import typer.core
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from rich.console import Console
-from typer.testing import CliRunner
 
-from forcectl.cli import app, common
+from forcectl.cli import common
 from forcectl.report.document import phase_table
 
 BORDERS = "│┃"
@@ -147,18 +145,6 @@ def test_no_table_cuts_a_cell_at_any_width(table: tuple[list[str], list[list[str
     out = Console(width=width, file=screen, color_system=None, legacy_windows=False)
     common.print_table(out, "title", header, rows)
     assert_whole(screen.getvalue(), header + [cell for row in rows for cell in row], width)
-
-
-def test_flags_show_no_type_in_help():
-    """``common`` patches typer's ``TyperOption.display_type_rich`` (not documented by
-    typer) so that a flag shows no ``<bool>``: this fails when typer renames or stops using
-    it, and then the patch must follow typer or go."""
-    assert hasattr(typer.core.TyperOption.display_type_rich, "__wrapped__"), "not patched"
-    result = CliRunner().invoke(app, ["run", "--help"], env={"COLUMNS": "120"})
-    assert result.exit_code == 0, result.output
-    assert "--quiet" in result.stdout and "--help" in result.stdout
-    assert "<bool>" not in result.stdout
-    assert "<path>" in result.stdout  # an option that takes a value keeps its type
 
 
 def test_the_time_left_is_the_rest_at_the_pace_so_far() -> None:

@@ -48,7 +48,7 @@ def test_quick_commands(args: list[str]) -> None:
 
 def test_analyze(tmp_path) -> None:
     assert_clean(
-        forcectl("analyze", "stability", "--G", "25", "--R", "1", "--results", str(tmp_path))
+        forcectl("analyze", "stability", "--g", "25", "--r", "1", "--results", str(tmp_path))
     )
 
 
