@@ -14,8 +14,10 @@ and a length (8 bytes, little-endian); a Message record (opcode 0x05) is the cha
 from __future__ import annotations
 
 import struct
+from dataclasses import dataclass
 from typing import BinaryIO
 
+import zstandard
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
@@ -29,26 +31,65 @@ _RECORD = struct.Struct("<BQ")
 _CHANNEL_ID = struct.Struct("<H")
 _MESSAGE_HEADER = 2 + 4 + 8 + 8
 
+UNREADABLE = (
+    McapError, ValueError, OSError, EOFError, struct.error, zstandard.ZstdError, IndexError,
+    KeyError, TypeError, OverflowError, MemoryError, RuntimeError,
+)  # fmt: skip
+"""What a damaged file makes the readers raise (a cut or flipped length, a failed CRC or
+decompression; lz4's errors are RuntimeErrors): each is a damaged record, to say in one
+line, never a traceback."""
 
-def payloads(f: BinaryIO, summary: Summary, channel_ids: set[int]) -> dict[int, list[bytes]]:
+
+@dataclass(frozen=True)
+class Damage:
+    """A chunk that could not be read (its CRC, its decompression or its records), whose
+    messages are left out."""
+
+    offset: int
+    """Where the chunk starts in the file [bytes]."""
+    start: float
+    end: float
+    """The log times of its first and last messages [s], from the chunk index."""
+    why: str
+
+
+def payloads(
+    f: BinaryIO, summary: Summary, channel_ids: set[int]
+) -> tuple[dict[int, list[bytes]], list[Damage]]:
     """Every message payload of the channels ``channel_ids``, in file order per channel
-    (the order each channel's messages were written in)."""
+    (the order each channel's messages were written in), and the chunks that could not be
+    read: a damaged chunk is left out whole, the others are read around it."""
     out: dict[int, list[bytes]] = {cid: [] for cid in channel_ids}
+    damaged: list[Damage] = []
     if not summary.chunk_indexes:  # messages outside chunks (not a forcectl writer's)
         f.seek(0)
         for _, channel, message in make_reader(f).iter_messages(log_time_order=False):
             if channel.id in out:
                 out[channel.id].append(message.data)
-        return out
+        return out, damaged
     for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
-        f.seek(index.chunk_start_offset)
-        opcode, _ = _RECORD.unpack(f.read(_RECORD.size))
-        if opcode != _CHUNK:
-            raise McapError(f"no chunk at offset {index.chunk_start_offset} (opcode {opcode})")
-        chunk = Chunk.read(ReadDataStream(f))
-        stream, size = get_chunk_data_stream(chunk, validate_crc=True)
-        _split(stream.read(size), out)
-    return out
+        mine: dict[int, list[bytes]] = {cid: [] for cid in channel_ids}
+        try:
+            f.seek(index.chunk_start_offset)
+            opcode, _ = _RECORD.unpack(f.read(_RECORD.size))
+            if opcode != _CHUNK:
+                raise McapError(f"no chunk at offset {index.chunk_start_offset} (opcode {opcode})")
+            chunk = Chunk.read(ReadDataStream(f))
+            stream, size = get_chunk_data_stream(chunk, validate_crc=True)
+            _split(stream.read(size), mine)
+        except UNREADABLE as exc:
+            start, end = index.message_start_time * 1e-9, index.message_end_time * 1e-9
+            damaged.append(Damage(index.chunk_start_offset, start, end, describe(exc)))
+            continue
+        for cid, data in mine.items():
+            out[cid].extend(data)
+    return out, damaged
+
+
+def describe(exc: BaseException) -> str:
+    """A reading error in one line: its kind and message, never a traceback."""
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 def _split(data: bytes, out: dict[int, list[bytes]]) -> None:

@@ -16,10 +16,14 @@ from mcap.records import Channel, Message, Metadata
 from mcap.stream_reader import StreamReader
 
 from forcectl.errors import ForcectlError
-from forcectl.recording.chunks import payloads
+from forcectl.recording.chunks import UNREADABLE, Damage, describe, payloads
 from forcectl.recording.problems import decode_problem
 from forcectl.recording.schemas import TOPICS
 from forcectl.solvers import HierarchicalProblem
+
+UNFINISHED = str(2**64 - 1)
+"""The record length of a chunk still being written (a streaming MCAP writer fills it in
+when the chunk is done)."""
 
 
 class LogError(ForcectlError):
@@ -36,6 +40,9 @@ class RunLog:
     """Why and where the log ends early (a run killed or cut by a power loss), else None;
     such a log's ``outcome`` metadata, which a run writes as it ends, is then status
     ``truncated`` with this message."""
+    damaged: str | None = None
+    """The chunks of a finished log that could not be read and were left out (where, and
+    why), else None; also a warning among the log's events, so the summary says it."""
 
     def column(self, topic: str, key: str) -> np.ndarray:
         """One field over time; None becomes NaN."""
@@ -85,19 +92,21 @@ class RunLog:
 
 def read_log(path: Path) -> RunLog:
     """Every JSON message and the metadata of a forcectl log. A log whose writer never
-    finished (SIGKILL, power loss) is read up to its last complete chunk, and says so in
-    ``RunLog.truncated``."""
+    finished (SIGKILL, power loss, a full disk) is read record by record up to where it
+    is cut, and says so in ``RunLog.truncated``; a damaged chunk of a finished log (its CRC
+    fails) is read around, and said in ``RunLog.damaged``. What cannot be read at all is
+    a ``LogError`` in one line."""
     if not path.is_file():
         raise LogError(f"{path}: no such log")
     try:
         return _read_indexed(path)
-    except (McapError, ValueError, OSError, json.JSONDecodeError) as exc:
-        indexed_error = exc
+    except (*UNREADABLE, json.JSONDecodeError) as exc:
+        indexed_error = describe(exc)
     try:
         log = _read_stream(path)
-    except (McapError, ValueError, OSError, json.JSONDecodeError):
-        log = None
-    if log is None or not any(log.messages.values()):
+    except OSError as exc:
+        raise LogError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if not any(log.messages.values()):
         raise LogError(f"{path}: not a readable MCAP log ({indexed_error})") from None
     return log
 
@@ -117,7 +126,8 @@ def _empty() -> dict[str, list[dict[str, Any]]]:
 
 
 def _read_indexed(path: Path) -> RunLog:
-    """A finished log, through its summary and index."""
+    """A finished log, through its summary and index; a chunk that cannot be read is left
+    out and said."""
     messages = _empty()
     metadata: dict[str, dict[str, str]] = {}
     with path.open("rb") as f:
@@ -130,7 +140,9 @@ def _read_indexed(path: Path) -> RunLog:
             for cid, channel in summary.channels.items()
             if channel.message_encoding == "json"
         }
-        by_channel = payloads(f, summary, set(json_channels))
+        by_channel, damage = payloads(f, summary, set(json_channels))
+        if damage and len(damage) == len(summary.chunk_indexes):
+            raise McapError(f"no chunk can be read ({damage[0].why})")
         by_topic: dict[str, list[bytes]] = {}
         for cid, data in by_channel.items():
             by_topic.setdefault(json_channels[cid], []).extend(data)
@@ -139,7 +151,41 @@ def _read_indexed(path: Path) -> RunLog:
         reader = make_reader(f)
         for record in reader.iter_metadata():
             metadata[record.name] = dict(record.metadata)
-    return RunLog(messages, metadata)
+    notes = [n for n in (_damage_note(damage, len(summary.chunk_indexes)),) if n]
+    notes += _drop_unreadable_metadata(metadata)
+    damaged = "; ".join(notes) or None
+    if damaged is not None:  # said among the run's warnings, where a summary reads them
+        t = damage[0].start if damage else 0.0
+        messages["/events"].append({"t": t, "phase": "", "kind": "warning", "message": damaged})
+    return RunLog(messages, metadata, damaged=damaged)
+
+
+def _drop_unreadable_metadata(metadata: dict[str, dict[str, str]]) -> list[str]:
+    """Metadata records (which carry no CRC) whose JSON values no longer parse: left out,
+    each said, so that a reader finds them missing rather than fails on them."""
+    notes = []
+    for name in list(metadata):
+        for key, value in metadata[name].items():
+            if value[:1] in ("{", "["):
+                try:
+                    json.loads(value)
+                except ValueError:
+                    del metadata[name]
+                    notes.append(f"the log's metadata {name!r} is damaged ({key}) and left out")
+                    break
+    return notes
+
+
+def _damage_note(damage: list[Damage], chunks: int) -> str | None:
+    if not damage:
+        return None
+    spans = ", ".join(f"t = {d.start:.3f}–{d.end:.3f} s" for d in damage[:3])
+    more = f" and {len(damage) - 3} more" if len(damage) > 3 else ""
+    return (
+        f"the log is damaged: {len(damage)} of its {chunks} chunks could not be read "
+        f"({damage[0].why}, at byte {damage[0].offset}); their messages ({spans}{more}) "
+        "are left out"
+    )
 
 
 def _read_stream(path: Path) -> RunLog:
@@ -149,7 +195,9 @@ def _read_stream(path: Path) -> RunLog:
     metadata: dict[str, dict[str, str]] = {}
     topics: dict[int, tuple[str, str]] = {}
     last_t: float | None = None
+    cause = "the run was cut before it finished (killed, the machine stopped, or its disk full)"
     with path.open("rb") as f:
+        size = path.stat().st_size
         try:
             for record in StreamReader(f, skip_magic=False, validate_crcs=True).records:
                 if isinstance(record, Channel):
@@ -163,11 +211,15 @@ def _read_stream(path: Path) -> RunLog:
                     metadata[record.name] = dict(record.metadata)
         except EndOfFile:
             pass
+        except UNREADABLE as exc:  # a record cut short or damaged: what came before stands
+            at = f.tell()
+            if UNFINISHED in str(exc):  # the length a streaming writer leaves until it ends
+                cause += "; its last chunk was being written"
+            elif at < size:  # not at the end: damage, not a cut
+                cause = f"a record at byte {at} of {size} cannot be read ({describe(exc)})"
     where = "before its first message" if last_t is None else f"at t = {last_t:.3f} s"
-    why = (
-        f"the log ends {where} (its last complete chunk): the run was cut before it "
-        "finished (killed, or the machine stopped), so it has no outcome"
-    )
+    why = f"the log ends {where} (its last complete chunk): {cause}, so it has no outcome"
     # the outcome is written when the run ends: a cut log says instead where it ends
     metadata.setdefault("outcome", {"status": "truncated", "exit_code": "", "message": why})
-    return RunLog(messages, metadata, truncated=why)
+    damaged = "; ".join(_drop_unreadable_metadata(metadata)) or None
+    return RunLog(messages, metadata, truncated=why, damaged=damaged)

@@ -48,8 +48,9 @@ def test_payloads_are_those_of_the_mcap_reader(tmp_path: Path, cycles: int) -> N
         assert summary is not None
         if cycles > 1:
             assert len(summary.chunk_indexes) > 2, f"chunks of {CHUNK_SIZE} B: test needs several"
-        got = payloads(f, summary, set(summary.channels))
+        got, damaged = payloads(f, summary, set(summary.channels))
     assert {cid: data for cid, data in got.items() if data} == expected
+    assert damaged == []
 
 
 def test_read_log_gives_the_messages_as_written(tmp_path: Path) -> None:
@@ -66,11 +67,13 @@ def test_read_log_gives_the_messages_as_written(tmp_path: Path) -> None:
     assert len(log.messages["/path"]) == 2000
 
 
-def test_a_corrupted_chunk_is_refused_not_read(tmp_path: Path) -> None:
-    """A flipped byte inside a compressed chunk fails its CRC (or its decompression): the
-    log is refused with a clear error, not read with a chunk of garbage."""
+def test_a_corrupted_chunk_is_read_around_and_named(tmp_path: Path) -> None:
+    """A flipped byte inside a compressed chunk fails its CRC (or its decompression): that
+    chunk is left out whole, never read as garbage; every other chunk is read, and the log
+    says which chunk (its byte, its time span) and why, among its warnings too."""
     path = tmp_path / "log.mcap"
     _write(path, 3000)
+    intact = read_log(path)
     with path.open("rb") as f:
         summary = make_reader(f).get_summary()
         assert summary is not None
@@ -78,8 +81,18 @@ def test_a_corrupted_chunk_is_refused_not_read(tmp_path: Path) -> None:
     data = bytearray(path.read_bytes())
     data[second.chunk_start_offset + 200] ^= 0xFF
     path.write_bytes(bytes(data))
-    with pytest.raises(LogError, match="not a readable MCAP log"):
-        read_log(path)
+    log = read_log(path)
+    assert log.damaged is not None and f"at byte {second.chunk_start_offset}" in log.damaged
+    t0, t1 = second.message_start_time * 1e-9, second.message_end_time * 1e-9
+    before, after = (
+        [m["t"] for m in intact.messages["/path"]],
+        [m["t"] for m in log.messages["/path"]],
+    )
+    lost = sorted(set(before) - set(after))
+    assert lost and t0 <= lost[0] and lost[-1] <= t1  # only the chunk's span is lost
+    assert [t for t in before if t not in set(lost)] == after  # the rest in order, whole
+    assert len(lost) >= len(before) // len(summary.chunk_indexes) // 2
+    assert log.events[-1]["message"] == log.damaged
 
 
 def test_an_unchunked_log_is_read_too(tmp_path: Path) -> None:
