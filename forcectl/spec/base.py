@@ -15,6 +15,10 @@ Vec3 = tuple[float, float, float]
 
 
 class Strict(BaseModel):
-    """Unknown keys are errors; validated specs are immutable."""
+    """Unknown keys are errors; validated specs are immutable; every number is finite
+    (``.nan``, ``.inf`` refused) unless its field says it takes them
+    (``Field(allow_inf_nan=True)``)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, use_attribute_docstrings=True, allow_inf_nan=False
+    )

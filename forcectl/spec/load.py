@@ -162,7 +162,9 @@ def validate(model: type[M], doc: LocatedDocument, data: Any = None) -> M:
         return model.model_validate(data)
     except ValidationError as exc:
         errors = exc.errors()
-        first = errors[0]
+        # a non-finite number first: of a union's branches, the one that got into the
+        # value (to: [.nan, 0, 0] is a point with a NaN in it, not a bad keyword)
+        first = next((e for e in errors if e["type"] == "finite_number"), errors[0])
         raw_loc = tuple(first["loc"])
         items = raw_loc
         # stack items are normalised to {"type": name, ...}: map back to the YAML key
