@@ -136,6 +136,11 @@ class CascadeOSQP:
         """Solve ``problem`` level by level; ``warm_start`` seeds the first QP's primal."""
         start = time.perf_counter()
         n = problem.n_variables
+        if n == 0:  # nothing to choose: OSQP takes no empty problem
+            x = np.zeros(0)
+            elapsed = time.perf_counter() - start
+            stats = QPTally().stats("inaccurate_qps")
+            return Solution(x, SolveStatus.OPTIMAL, problem.residuals(x), elapsed, stats)
         above = _Rows(n)
         x = np.zeros(n) if warm_start is None else np.asarray(warm_start, dtype=float)
         tally = QPTally()  # inexact: the QPs that stopped inaccurate
@@ -206,20 +211,26 @@ class CascadeOSQP:
     ) -> Vector:
         """One OSQP solve; an inaccurate but usable answer is counted in ``tally``."""
         solver = osqp.OSQP()
-        solver.setup(
-            sp.triu(P, format="csc"),
-            q,
-            C,
-            np.where(lo > -_OSQP_INF, lo, -np.inf),  # OSQP rejects finite bounds past 1e30
-            np.where(hi < _OSQP_INF, hi, np.inf),
-            verbose=False,
-            eps_abs=self.eps_abs,
-            eps_rel=0.0,
-            max_iter=self.max_iter,
-            polishing=self.polishing,
-            eps_prim_inf=1e-15,
-            eps_dual_inf=1e-15,
-        )
+        try:
+            with _quiet_stdout():  # OSQP's C code prints its data check's refusal
+                solver.setup(
+                    sp.triu(P, format="csc"),
+                    q,
+                    C,
+                    np.where(lo > -_OSQP_INF, lo, -np.inf),  # OSQP takes ±inf, not > 1e30
+                    np.where(hi < _OSQP_INF, hi, np.inf),
+                    verbose=False,
+                    eps_abs=self.eps_abs,
+                    eps_rel=0.0,
+                    max_iter=self.max_iter,
+                    polishing=self.polishing,
+                    eps_prim_inf=1e-15,
+                    eps_dual_inf=1e-15,
+                )
+        except (osqp.OSQPException, ValueError) as exc:
+            # a bound past OSQP's 1e30 that is not ±inf (an equality at 1e300): beyond
+            # what the QP can represent, so the level fails instead of raising
+            raise QPFailure(f"OSQP refused the QP's data ({exc})") from None
         solver.warm_start(x=x0)
         with _quiet_stdout():
             result = solver.solve(raise_error=False)

@@ -92,6 +92,10 @@ class WeightedQP:
     def solve(self, problem: HierarchicalProblem, warm_start: Vector | None = None) -> Solution:
         """Solve ``problem``; ``warm_start`` is part of the common signature and not used."""
         start = time.perf_counter()
+        if problem.n_variables == 0:  # nothing to choose (ProxSuite takes no empty QP)
+            x = np.zeros(0)
+            elapsed = time.perf_counter() - start
+            return Solution(x, SolveStatus.OPTIMAL, problem.residuals(x), elapsed, SolveStats())
         non_empty = sum(1 for level in problem.levels if _bounded(level))
         hard = self.hard_first and non_empty > 1
         outcome, x = self._qp(problem, hard)

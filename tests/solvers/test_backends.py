@@ -15,6 +15,7 @@ import functools
 import itertools
 import math
 import time
+import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
@@ -931,3 +932,35 @@ def test_a_failed_solve_returns_zeros(name):
     assert sol.status is SolveStatus.FAILED
     assert not sol.ok
     assert_contract(problem, sol, wall)
+
+
+EXTREME = {
+    "equality-at-1e300": lambda: HierarchicalProblem([L(np.eye(2), [1e300, 0], [1e300, 0])]),
+    "band-past-1e30": lambda: HierarchicalProblem(
+        [L(np.eye(2), [-1e31, -1], [1e31, 1]), L([[1.0, 1.0]], [5], [5])]
+    ),
+    "no-variables": lambda: HierarchicalProblem([Level(np.zeros((1, 0)), [0.0], [1.0])]),
+    "no-variables-unmet": lambda: HierarchicalProblem([Level(np.zeros((1, 0)), [1.0], [2.0])]),
+    "nothing-at-all": lambda: HierarchicalProblem([Level(np.zeros((0, 0)), [], [])]),
+}
+"""Magnitudes past what a QP solver represents (OSQP's 1e30), and problems with no
+variables: a backend answers with a ``Solution`` (failed, if it must) or refuses the
+problem with a ``ValueError``, never another exception or a C++ source location."""
+
+
+@pytest.mark.parametrize("case", list(EXTREME))
+@pytest.mark.parametrize("name", BACKENDS)
+def test_extreme_problems_get_a_solution_or_a_value_error(name: str, case: str) -> None:
+    problem = EXTREME[case]()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # 1e300 squared in a residual
+        try:
+            sol = get_solver(name).solve(problem)
+        except ValueError as exc:
+            assert "From file" not in str(exc) and ".hpp" not in str(exc), str(exc)
+            return
+    assert isinstance(sol, Solution) and sol.x.shape == (problem.n_variables,)
+    assert np.isfinite(sol.x).all()
+    if problem.n_variables == 0:  # nothing to choose: the rows are met or not, at x = []
+        assert sol.status is not SolveStatus.FAILED
+        np.testing.assert_array_equal(sol.residuals, problem.residuals(np.zeros(0)))
