@@ -77,7 +77,7 @@ def sweep(
     strict: StrictOpt = False,
 ) -> None:
     """Run a task over a grid of parameters, locally or on Ray; writes
-    results/sweep-<name>-<UTC time>/ with runs/<label>/, sweep.json, sweep.csv, report.md.
+    results/sweep-<name>-<UTC time>/ with runs/<point>/, sweep.json, sweep.csv, report.md.
     Exit 0: every run completed; 3: a run did not; 4 (--strict): a run broke a declared
     limit (the table's limits column names them); 130/143: interrupted/terminated."""
     from forcectl import api

@@ -120,7 +120,7 @@ def reproduce(
                 f"{name}/{p.label}",
                 plans[name].task,
                 p.overrides,
-                out_dir / name / "runs" / p.label,
+                out_dir / name / "runs" / p.folder,
             )
             for name in plans
             for p in points[name]

@@ -205,7 +205,7 @@ def _point_json(point: Point, report: RunReport | None, out_dir: Path) -> dict[s
         "label": point.label,
         "params": point.params,
         "overrides": list(point.overrides),
-        "run_dir": f"runs/{point.label}",
+        "run_dir": f"runs/{point.folder}",
     }
     if report is not None and not report.out_dir.exists():
         entry["run_dir"] = None  # skipped before it ran (unreachable)

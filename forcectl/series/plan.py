@@ -13,6 +13,7 @@ import hashlib
 import itertools
 import math
 import re
+import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,6 +49,13 @@ class Point:
     """The fixed overrides, then one per axis."""
     where: tuple[str, ...] = ()
     """Where each of its values was declared."""
+
+    @property
+    def folder(self) -> str:
+        """Its run folder under ``runs/``: the label as a file name (``safe_name``), its
+        parts apart by ``_`` (``flat,δ1 0.03 s`` -> ``flat_delta1_0.03_s``); tables and
+        reports name the point by its label."""
+        return safe_name(self.label, "_")
 
 
 @dataclass(frozen=True)
@@ -94,13 +102,22 @@ class SweepPlan:
                 where.append(axis.value_where[j] if axis.value_where else axis.where)
             points.append(Point(",".join(parts), params, tuple(overrides), tuple(where)))
         seen: dict[str, int] = {}
+        folders: dict[str, int] = {}
         for k, point in enumerate(points):
             if point.label in seen:
                 raise ForcectlError(
                     f"duplicate label {point.label!r} (points {seen[point.label] + 1} and "
                     f"{k + 1}): give each point distinct values or labels"
                 )
+            if point.folder in folders:
+                first = points[folders[point.folder]].label
+                raise ForcectlError(
+                    f"labels {first!r} and {point.label!r} (points {folders[point.folder] + 1} "
+                    f"and {k + 1}) make the same run folder, {point.folder!r}: give labels "
+                    "that differ in their letters or digits"
+                )
             seen[point.label] = k
+            folders[point.folder] = k
         return points
 
 
@@ -158,11 +175,30 @@ def _quoted(text: str) -> str:
     return '"' + "".join(out) + '"'
 
 
-def safe_name(text: str) -> str:
-    """``text`` as a file name: runs of other characters than ``A-Za-z0-9._=+-`` become
-    one ``-`` (none at the ends: ``{k: 2}`` -> ``k-2``; ``-1`` stays)."""
-    name = "-".join(part for part in re.split(r"[^A-Za-z0-9._=+-]+", text) if part)
+def safe_name(text: str, separator: str = "-") -> str:
+    """``text`` as a file name a shell takes unquoted: its letters in ASCII
+    (``ascii_letters``), then runs of other characters than ``A-Za-z0-9._=+-`` one
+    ``separator`` (none at the ends: ``{k: 2}`` -> ``k-2``; ``-1`` stays)."""
+    parts = re.split(r"[^A-Za-z0-9._=+-]+", ascii_letters(text))
+    name = separator.join(part for part in parts if part)
     return name if name not in ("", ".", "..") else "value"
+
+
+def ascii_letters(text: str) -> str:
+    """``text`` with its letters in ASCII where they have a spelling: accents dropped
+    (``ṡ`` -> ``s``), Greek letters spelled out (``δ1`` -> ``delta1``, ``µs`` -> ``mus``);
+    every other character as it is."""
+    out = []
+    for char in unicodedata.normalize("NFKD", text):
+        if unicodedata.combining(char):
+            continue
+        name = unicodedata.name(char, "")
+        if not char.isascii() and name.startswith("GREEK ") and " LETTER " in name:
+            word = name.rsplit(" ", 1)[-1].lower()
+            out.append(word if " SMALL " in name else word.capitalize())
+        else:
+            out.append(char)
+    return "".join(out)
 
 
 def short_keys(keys: Sequence[str]) -> list[str]:

@@ -47,7 +47,8 @@ class AxisSpec(Strict):
     """A ``--set`` key (``phases.wipe.force.delta1``)."""
     values: list[Any] = Field(min_length=1)
     labels: list[str] | None = None
-    """One per value: the run folders' names (default: ``key=value``)."""
+    """One per value: the points' names in the tables, and of their run folders (default:
+    ``key=value``; the axes' parts apart by ``,``, in a folder's name by ``_``)."""
 
     @model_validator(mode="after")
     def _labels(self) -> AxisSpec:

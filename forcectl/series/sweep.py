@@ -171,10 +171,14 @@ def run_sweep(
         }
         try:
             reports = _kept(points, out_dir, resume[1] if resume is not None else {})
-            for label, message in hopeless.items():
-                reports[label] = RunReport.not_run(
-                    label, out_dir / "runs" / label, message, "unreachable"
-                )
+            for point in points:
+                if point.label in hopeless:
+                    reports[point.label] = RunReport.not_run(
+                        point.label,
+                        out_dir / "runs" / point.folder,
+                        hopeless[point.label],
+                        "unreachable",
+                    )
             write_sweep(out_dir, plan, points, reports, "running", header, final=False)
         except OSError as exc:
             if resume is None:
@@ -182,7 +186,7 @@ def run_sweep(
             raise ForcectlError(f"cannot write the sweep in {out_dir}: {exc}") from None
         todo = [p for p in points if p.label not in reports]
         requests = [
-            RunRequest(p.label, plan.task, p.overrides, out_dir / "runs" / p.label) for p in todo
+            RunRequest(p.label, plan.task, p.overrides, out_dir / "runs" / p.folder) for p in todo
         ]
         got, status = run_series(ready, requests, progress, len(points), len(reports))
     reports.update({r.label: r for r in got})
@@ -242,7 +246,7 @@ def _same_inputs(stored: dict[str, str], now: dict[str, str]) -> None:
             )
 
 
-def _kept(points: Sequence[Any], out_dir: Path, stored: dict[str, Any]) -> dict[str, RunReport]:
+def _kept(points: Sequence[Point], out_dir: Path, stored: dict[str, Any]) -> dict[str, RunReport]:
     """The runs a resumed sweep keeps (their summary says they ended by themselves); the
     folders of the others are removed, to be run again."""
     walls = {
@@ -250,7 +254,7 @@ def _kept(points: Sequence[Any], out_dir: Path, stored: dict[str, Any]) -> dict[
     }
     kept: dict[str, RunReport] = {}
     for point in points:
-        run_dir = out_dir / "runs" / point.label
+        run_dir = out_dir / "runs" / point.folder
         if not run_dir.exists():
             continue
         summary = read_summary(run_dir)

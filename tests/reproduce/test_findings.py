@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -19,6 +20,9 @@ from forcectl.reproduce.findings import FINDINGS
 from forcectl.reproduce.workflow import select, study_plan, study_points
 from forcectl.series.plan import check_points
 from tests.clirun import forcectl
+
+FOLDER = re.compile(r"[A-Za-z0-9._=+-]+")
+"""A file name a shell takes unquoted."""
 
 
 def test_a_period_two_oscillation_reverses_every_cycle():
@@ -45,13 +49,14 @@ def test_unknown_names_list_the_valid_ones():
 @pytest.mark.parametrize("quick", [True, False], ids=["quick", "full"])
 def test_every_study_point_loads_and_compiles(quick):
     """Every run the reproduction would make is a valid task (the same check it makes
-    before running anything), and labels make legal folder names."""
+    before running anything), and its folder's name is ASCII without spaces, whatever
+    its label (``flat,δ1 0.03 s``)."""
     for finding in FINDINGS:
         for study in finding.studies:
             plan = study_plan(study, quick)
             points = study_points(plan)
             check_points(plan, points)
-            assert all("/" not in p.label for p in points)
+            assert all(FOLDER.fullmatch(p.folder) for p in points), [p.folder for p in points]
 
 
 def test_the_cli_refuses_an_unknown_finding_and_writes_nothing(tmp_path):

@@ -144,3 +144,20 @@ def test_a_resumed_sweep_keeps_only_runs_that_ended_by_themselves(tmp_path: Path
     assert sorted(kept) == ["done", "fault"]
     assert isinstance(kept["done"], RunReport) and kept["done"].wall_time == 3.5
     assert sorted(p.name for p in (tmp_path / "runs").iterdir()) == ["done", "fault"]
+
+
+def test_a_resumed_sweep_finds_its_runs_in_the_folders_of_their_labels(tmp_path: Path) -> None:
+    """A label such as ``flat,δ1 0.03 s`` runs in ``runs/flat_delta1_0.03_s``: resuming
+    looks there, and keeps the run under its label."""
+    from forcectl.series.plan import Point
+
+    done, cut = Point("flat,δ1 0.03 s", {}, ()), Point("flat,δ1 0.3 s", {}, ())
+    for point, status in ((done, "completed"), (cut, "interrupted")):
+        (tmp_path / "runs" / point.folder).mkdir(parents=True)
+        summary = {"outcome": {"status": status, "exit_code": 0, "message": ""}}
+        (tmp_path / "runs" / point.folder / "summary.json").write_text(json.dumps(summary))
+    kept = _kept([done, cut], tmp_path, {"points": [{"label": done.label, "wall_time": 2.0}]})
+    assert list(kept) == ["flat,δ1 0.03 s"]
+    assert kept[done.label].out_dir == tmp_path / "runs" / "flat_delta1_0.03_s"
+    assert kept[done.label].wall_time == 2.0
+    assert [p.name for p in (tmp_path / "runs").iterdir()] == ["flat_delta1_0.03_s"]

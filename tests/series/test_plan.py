@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from forcectl.errors import ForcectlError
 from forcectl.series.plan import (
     Axis,
+    Point,
     SweepPlan,
     parse_grid,
     plan_from_json,
@@ -126,6 +127,41 @@ def test_values_become_safe_folder_names() -> None:
     (point,) = plan(Axis("scene.waviness", ({"amplitude": 0.005, "k": 2},))).points()
     assert point.label == "waviness=amplitude-0.005-k-2"
     assert "/" not in plan(Axis("a.p", ("x/y",))).points()[0].label
+
+
+@pytest.mark.parametrize(
+    ("label", "folder"),
+    [
+        ("flat,δ1 0.03 s", "flat_delta1_0.03_s"),  # the reproduction's: two labelled axes
+        ("p=1,q=u", "p=1_q=u"),  # two --grid axes
+        ("delta1=0.03", "delta1=0.03"),  # one --grid axis: as before
+        ("ṡ_max 0.1 rad/s, K_amb 500 N/m", "s_max_0.1_rad_s_K_amb_500_N_m"),
+        ("µs Δt", "mus_Deltat"),
+    ],
+)
+def test_a_points_folder_is_its_label_in_ascii_without_spaces(label: str, folder: str) -> None:
+    assert Point(label, {}, ()).folder == folder
+
+
+def test_labelled_axes_keep_their_labels_and_run_in_ascii_folders() -> None:
+    points = plan(
+        Axis("a.p", (0, 1), ("flat", "wavy")), Axis("b.q", (0.03, 0.3), ("δ1 0.03 s", "δ1 0.3 s"))
+    ).points()
+    assert [p.label for p in points][:2] == ["flat,δ1 0.03 s", "flat,δ1 0.3 s"]
+    assert [p.folder for p in points] == [
+        "flat_delta1_0.03_s",
+        "flat_delta1_0.3_s",
+        "wavy_delta1_0.03_s",
+        "wavy_delta1_0.3_s",
+    ]
+
+
+def test_labels_that_make_one_folder_are_refused() -> None:
+    with pytest.raises(
+        ForcectlError,
+        match=r"labels 'a b' and 'a,b' \(points 1 and 2\) make the same run folder, 'a_b'",
+    ):
+        plan(Axis("a.p", (1, 2), ("a b", "a,b"))).points()
 
 
 def test_empty_axes() -> None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import time
@@ -219,3 +220,33 @@ def test_an_unreachable_point_is_listed_not_run(tmp_path: Path) -> None:
     assert "phase 'wipe'" in skipped["message"] and "reach" in skipped["message"]
     assert not (out_dir / "runs" / "radius=0.12").exists()
     assert "radius=0.12: unreachable" in done.stdout
+
+
+def test_a_resumed_two_axis_sweep_finds_its_runs_in_their_folders(tmp_path: Path) -> None:
+    """Two axes make labels with a comma (``delta1=0.03,turns=0.02``), which stay the
+    labels of the tables; the runs go to ``runs/delta1=0.03_turns=0.02``. A run whose
+    folder is gone (its worker killed before it wrote anything) is rerun on --resume, and
+    the other is found there and kept as it is."""
+    turns = "phases.wipe.path.circle.turns"
+    grids = ["--grid", f"{DELTA1}=0.03", "--grid", f"{turns}=0.02,0.03"]
+    first = forcectl(
+        "sweep", str(TASKS / "wipe_circle.yaml"), *grids, "--results", str(tmp_path), timeout=180
+    )
+    assert first.returncode == 0, first.stderr
+    out_dir = only_folder(tmp_path)
+    folders = ["delta1=0.03_turns=0.02", "delta1=0.03_turns=0.03"]
+    assert sorted(p.name for p in (out_dir / "runs").iterdir()) == folders
+    points = json.loads((out_dir / "sweep.json").read_text())["points"]
+    assert [(p["label"], p["run_dir"]) for p in points] == [
+        ("delta1=0.03,turns=0.02", f"runs/{folders[0]}"),
+        ("delta1=0.03,turns=0.03", f"runs/{folders[1]}"),
+    ]
+    kept_log = out_dir / "runs" / folders[0] / "log.mcap"
+    before = kept_log.stat().st_mtime_ns
+    shutil.rmtree(out_dir / "runs" / folders[1])
+
+    done = forcectl("sweep", "--resume", str(out_dir), "-q", timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert kept_log.stat().st_mtime_ns == before
+    assert (out_dir / "runs" / folders[1] / "summary.json").is_file()
+    assert [r["status"] for r in table(out_dir)] == ["completed", "completed"]
