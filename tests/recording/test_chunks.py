@@ -11,7 +11,7 @@ import pytest
 from mcap.reader import make_reader
 
 from forcectl.recording.chunks import payloads
-from forcectl.recording.reader import LogError, read_log
+from forcectl.recording.reader import read_log
 from forcectl.recording.writer import CHUNK_SIZE, LogWriter
 
 

@@ -92,7 +92,7 @@ def test_a_flipped_bit_is_read_around_or_refused(original, tmp_path: Path) -> No
         for topic, messages in log.messages.items():
             if topic != "/events":  # the reader's own warning is added there
                 assert _is_subsequence(messages, whole.messages[topic]), (at, topic)
-        log.task  # the metadata that is kept parses
+        assert isinstance(log.task, dict)  # the metadata that is kept parses
         read_around += log.damaged is not None
     assert read_around > 0  # the corpus reaches chunks: some were read around
 

@@ -36,7 +36,7 @@ def test_a_finished_run_reads_back_as_it_was_written(finished) -> None:
 
 
 def test_a_folder_that_is_not_a_run_is_one_line(tmp_path: Path) -> None:
-    with pytest.raises(ForcectlError, match="not a run folder: no summary.json$"):
+    with pytest.raises(ForcectlError, match=r"not a run folder: no summary\.json$"):
         open_run(tmp_path)
     (tmp_path / "log.mcap").write_bytes(b"")
     with pytest.raises(ForcectlError, match="forcectl report makes it"):
