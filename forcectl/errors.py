@@ -16,5 +16,12 @@ class SpecError(ForcectlError):
         self.loc = loc
 
 
+class RunFault(ForcectlError):
+    """A fault of the run's machine, not of its input (a disk that filled): exit 3, as a
+    run that could not go on."""
+
+    exit_code = 3
+
+
 class SolverUnavailable(ForcectlError):
     """A solver backend was asked for that is unknown or whose package is not installed."""

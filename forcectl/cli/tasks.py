@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from forcectl.cli.common import (
+    EXIT_USAGE,
     QuietOpt,
     ResultsOpt,
     SetOpt,
@@ -117,8 +118,8 @@ def run(
                 record_problems=record_problems,
                 log_process=log_process,
             )
-        except ForcectlError as exc:  # the results folder cannot be written
-            fail(str(exc))
+        except ForcectlError as exc:  # the results folder cannot be written (2), its disk
+            fail(str(exc), getattr(exc, "exit_code", EXIT_USAGE))  # filled (3: a fault)
     print_summary(result.metrics, result.out_dir, result.outcome.message, result.outcome.status)
     raise typer.Exit(strict_exit_code(result.outcome.exit_code, [result.metrics], strict))
 

@@ -24,6 +24,7 @@ from forcectl.estimation.sensing import ForceReading
 from forcectl.model.contact import contact_jacobian
 from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import tool_state
+from forcectl.recording.room import DiskRoom
 from forcectl.recording.writer import MessageLog
 from forcectl.run.contact import joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.cycle import Cycle, CycleTimes, Decision, Sensed, Tracked
@@ -95,6 +96,7 @@ class Runner:
         record_problems: bool = False,
         time_limit: float | None = None,
         world: World | None = None,
+        room: DiskRoom | None = None,
     ) -> None:
         self.task = task
         self.record_problems = record_problems
@@ -105,6 +107,8 @@ class Runner:
         self.solver = solver
         self.progress = progress
         self.should_stop = should_stop
+        self.room = room
+        """Where the log goes, watched for space (None: not watched)."""
         self.world: World = kinematic_world(task) if world is None else world
         if self.world.Ts != task.Ts or tuple(self.world.joint_names) != tuple(task.model.names):
             raise ForcectlError(
@@ -162,6 +166,8 @@ class Runner:
             while True:
                 if self.should_stop is not None and self.should_stop():
                     raise KeyboardInterrupt
+                if self.room is not None and (full := self.room.short(cycle)) is not None:
+                    raise _Abort("disk_full", str(full))
                 done, run, index = self._cycle(run, index, cycle)
                 if done:
                     break

@@ -20,6 +20,7 @@ from forcectl.provenance import provenance
 from forcectl.recording.kept import KeptMessages
 from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
+from forcectl.recording.room import DiskFull, DiskRoom, disk_filled, is_no_space, no_space
 from forcectl.recording.writer import LogWriter
 from forcectl.report.document import write_run_report
 from forcectl.run import log_process as log_process_program
@@ -146,6 +147,29 @@ def run_task(
             out_dir.mkdir(parents=True)
         except OSError as exc:
             raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
+    try:
+        return _run_into(
+            task, out_dir, backend, progress, should_stop, record_problems, time_limit, log_process
+        )
+    except (RuntimeError, OSError, ForcectlError) as exc:  # the SDK's, the log process'
+        if isinstance(exc, DiskFull) or not (is_no_space(exc) or disk_filled(out_dir)):
+            raise
+        raise no_space(out_dir) from None
+
+
+def _run_into(
+    task: CompiledTask,
+    out_dir: Path,
+    backend: Backend,
+    progress: Progress | None,
+    should_stop: Callable[[], bool] | None,
+    record_problems: bool,
+    time_limit: float | None,
+    log_process: bool,
+) -> RunResult:
+    """``run_task`` once its folder is made and its backend chosen."""
+    spec = task.task.spec
+    name = task.task.path.stem
     log: LogWriter | LogProcess
     if log_process:
         log = LogProcess(out_dir / "log.mcap", log_process_program.PROGRAM)
@@ -194,7 +218,10 @@ def run_task(
                 ),
             },
         )
-        runner = Runner(task, log, backend, progress, should_stop, record_problems, time_limit)
+        runner = Runner(
+            task, log, backend, progress, should_stop, record_problems, time_limit,
+            room=DiskRoom(out_dir),
+        )  # fmt: skip
         with sigterm_as_interrupt():
             outcome = runner.run()
         ended = True
