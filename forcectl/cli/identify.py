@@ -66,6 +66,8 @@ def identify_friction(
     except KeyboardInterrupt:
         fail("interrupted; nothing written", 130)
     notes = [f"weighted deadzone (6.16): {100 * result.identification.fit.deadzone:.4f} %"]
+    if result.identification.log_note:  # a cut or damaged log: fitted to what it holds
+        notes.append(f"fitted to part of the log only: {result.identification.log_note}")
     if result.friction_file is not None:
         notes.append(f"friction file: {result.friction_file}")
     table = ("friction (6.11), Table 7.1 layout", result.header, result.rows)

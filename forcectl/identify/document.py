@@ -129,6 +129,7 @@ def write_identification(
             f"robot: `{ident.robot}`",
             f"weighted deadzone (6.16): **{100 * fit.deadzone:.4f} %**",
             "friction file: `friction.yaml`" + (f", also written to `{extra}`" if extra else ""),
+            *([f"fitted to part of the log only: {ident.log_note}"] if ident.log_note else []),
         ]
     )
     doc.section("Friction model (6.11), in the shape of Table 7.1")

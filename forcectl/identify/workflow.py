@@ -47,6 +47,9 @@ class Identification:
     """``logged`` or ``differentiated``."""
     truth: FrictionModel | None = None
     """The simulator's friction, in the fit's joint order, when the log records it."""
+    log_note: str | None = None
+    """Where and why the log ends early, or what of it was damaged (``RunLog``); None for
+    a whole log."""
 
 
 def _robot_file(log_meta: dict[str, dict[str, str]], log_path: Path) -> Path:
@@ -129,7 +132,8 @@ def identify_log(
     )
     fit = identify_friction(RobotDynamics(model), q[keep], qd[keep], qdd[keep], tau[keep])
     truth = _true_friction(log.metadata, list(fit.model.joints))
-    return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how, truth)
+    note = log.truncated or log.damaged
+    return Identification(log_path, robot_path, fit, t[keep], qd[keep], tau[keep], how, truth, note)
 
 
 def _true_friction(meta: dict[str, dict[str, str]], joints: list[str]) -> FrictionModel | None:

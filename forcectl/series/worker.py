@@ -32,4 +32,8 @@ def main(conn: Connection, flag: Any) -> None:
             return
         if request is None:
             return
-        conn.send(run_request(request, should_stop))
+        report = run_request(request, should_stop)
+        try:
+            conn.send(report)
+        except (BrokenPipeError, EOFError, OSError):  # the driver died (SIGKILL) meanwhile:
+            return  # the run's folder is written; a resumed sweep finds it

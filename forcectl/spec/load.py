@@ -116,6 +116,8 @@ def _describe(error: Any) -> str:
     msg = str(error["msg"])
     if kind == "extra_forbidden":
         return "unknown key"
+    if kind == "union_tag_not_found":  # an item with no constraint named: {} or {x: 1}
+        return "a stack item names its constraint type; expected one of " + ", ".join(CONSTRAINTS)
     if kind == "union_tag_invalid":
         return f"unknown constraint type {error['input'].get('type')!r}; expected one of " + (
             ", ".join(CONSTRAINTS)

@@ -113,3 +113,5 @@ def test_the_commands_end_in_one_line(original, tmp_path: Path, kind: str) -> No
             proc = forcectl(*args, timeout=120)
             assert "Traceback" not in proc.stderr + proc.stdout, (args, proc.stderr[-2000:])
             assert proc.returncode in (0, 2, 3), (args, proc.returncode, proc.stderr[-500:])
+            if kind == "cut" and args[0] == "identify-friction" and proc.returncode == 0:
+                assert "fitted to part of the log only: the log ends at" in proc.stdout

@@ -436,3 +436,11 @@ def test_an_unknown_key_names_the_nearest_field_there(
         assert message.endswith(f"(did you mean {suggested!r}?)")
     else:
         assert "did you mean" not in message
+
+
+def test_an_empty_stack_item_names_the_constraint_types() -> None:
+    with pytest.raises(SpecError) as info:
+        load_task(WIPE, ["phases.wipe.stack.0=[{}]"])
+    message = str(info.value)
+    assert "stack[0][0]: a stack item names its constraint type; expected one of" in message
+    assert "force_bounds" in message and "discriminator" not in message
