@@ -78,16 +78,29 @@ class PathWatch:
 
 
 def stall_message(model: RobotModel, active: Vector, q: Vector, phase: Phase, s: float) -> str:
-    """The fault of a path stalled for its ``stall_timeout``: which joint is nearest to a
-    position limit (robot-file joint vector ``q`` [rad], phase joints ``active``)."""
+    """The fault of a path stalled for its ``stall_timeout``: the levels above the one that
+    moves the tool along the path (they leave it no motion: s̈ is a variable of that level,
+    4.55), and which joint is nearest to a position limit (robot-file joint vector ``q``
+    [rad], phase joints ``active``). What is seen, not a guess at the cause."""
     to_upper, to_lower = model.upper[active] - q[active], q[active] - model.lower[active]
     k = int(np.argmin(np.minimum(to_upper, to_lower)))
     joint = int(active[k])
     upper = to_upper[k] <= to_lower[k]
     side, limit = ("upper", model.upper[joint]) if upper else ("lower", model.lower[joint])
     margin = min(to_upper[k], to_lower[k])
+    levels = phase.stack.levels
+    moving = next(
+        (k for k, level in enumerate(levels) if any(c.held_path_rows() for c in level.constraints)),
+        None,
+    )
+    above = (
+        f"the levels above {levels[moving].name} ({', '.join(lv.name for lv in levels[:moving])}) "
+        "leave the path no motion here; "
+        if moving
+        else ""
+    )
     return (
         f"phase '{phase.name}' stalled for {phase.spec.stall_timeout:g} s at s = "
-        f"{s:.3g} (stall_timeout): {model.names[joint]} is {margin:.3g} rad "
-        f"from its {side} limit {limit:.3g} rad; the path is out of reach from here"
+        f"{s:.3g} (stall_timeout): {above}{model.names[joint]} is {margin:.3g} rad "
+        f"from its {side} limit {limit:.3g} rad"
     )

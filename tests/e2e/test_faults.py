@@ -134,6 +134,8 @@ def test_an_out_of_reach_circle_is_a_fault_within_the_stall_timeout(tmp_path):
     (stall,) = [e for e in result.log.events if e["kind"] == "stall"]
     assert "stalled for 2 s" in stall["message"] and "rad from its" in stall["message"]
     assert any(name in stall["message"] for name in task.model.names)
+    # what holds the path, seen: the levels above the one with the CLIK (joint_limits)
+    assert "the levels above" in stall["message"] and "(joint_limits)" in stall["message"]
     wipe = next(
         e["t"] for e in result.log.events if e["kind"] == "phase_start" and "wipe" in e["message"]
     )
