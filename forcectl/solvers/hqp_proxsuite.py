@@ -61,6 +61,11 @@ _SLACK_TOL = 1e-6
 _FEAS_TOL = 1e-8
 
 
+_WELL_SCALED = (1e-6, 1e6)
+"""A level whose largest row's 1-norm is in this range is solved as it is; beyond it, in
+units of that row (where the QP tolerances would otherwise mean nothing)."""
+
+
 class _Kept(RowStack):
     """Inequality rows carried down from higher levels (full-space rows)."""
 
@@ -126,9 +131,18 @@ class ProxsuiteHQP:
     def _level(
         self, level: Level, x: Vector, Z: Matrix, kept: _Kept, tally: QPTally
     ) -> tuple[Vector, Matrix]:
-        A, lower, upper = level.A, level.lower, level.upper
         if level.n_rows == 0:
             return x, Z
+        # a badly scaled level in units of its largest row (one factor for all its rows:
+        # the same argmin of its slack in row units, 3.12), so that the tolerances mean on
+        # rows of norm 1e12 what they mean on rows of norm 1; other levels as they are
+        largest = float(np.abs(level.A).sum(axis=1).max())
+        scale = (
+            1.0 / largest
+            if largest > 0.0 and not _WELL_SCALED[0] <= largest <= _WELL_SCALED[1]
+            else 1.0
+        )
+        A, lower, upper = level.A * scale, level.lower * scale, level.upper * scale
         eq = level.is_equality
         AZ = A @ Z
         if eq.all():
@@ -137,7 +151,7 @@ class ProxsuiteHQP:
             if kept.holds(x_try):
                 return x_try, Z @ null_AZ
         else:
-            found = self._satisfying_point(level, x, Z, AZ, kept)
+            found = self._satisfying_point(A, lower, upper, eq, x, Z, AZ, kept)
             if found is not None:
                 # every row holds: zero slack is optimal; equalities freeze, inequalities stay
                 x_ok, null_eq = found
@@ -154,9 +168,18 @@ class ProxsuiteHQP:
         return x_new, Z_new
 
     def _satisfying_point(
-        self, level: Level, x: Vector, Z: Matrix, AZ: Matrix, kept: _Kept
+        self,
+        A: Matrix,
+        lower: Vector,
+        upper: Vector,
+        eq: np.ndarray,
+        x: Vector,
+        Z: Matrix,
+        AZ: Matrix,
+        kept: _Kept,
     ) -> tuple[Vector, Matrix | None] | None:
-        """A point in ``x + range Z`` where every row of the level and every kept row holds.
+        """A point in ``x + range Z`` where every row of the level (``A``, its bounds, its
+        equality rows ``eq``) and every kept row holds.
 
         Guess the active set: the equality rows plus the inequality rows violated so far,
         pinned to their nearest bound; solve that least-norm system (three guesses at most).
@@ -164,8 +187,6 @@ class ProxsuiteHQP:
         null space of ``AZ[eq]`` that came with it (else ``None``: to be computed).
         ``None`` when no guess works: the QP decides.
         """
-        A, lower, upper = level.A, level.lower, level.upper
-        eq = level.is_equality
         pinned = eq.copy()
         target = np.where(eq, lower, 0.0)
         x_try = x

@@ -256,3 +256,20 @@ def test_unknown_solver_is_unavailable_and_lists_known_ones():
 def test_hqp_proxsuite_is_available():
     assert "hqp-proxsuite" in available_solvers()
     assert get_solver("hqp-proxsuite").name == "hqp-proxsuite"
+
+
+def test_a_badly_scaled_level_keeps_the_strict_answer() -> None:
+    """Rows of norm 1e12 (a box 1e12 x within ±1e12, x0 pinned at 1e12): the lower level
+    x0 + x1 = 5 is best met at x = (1, 1), residual 3 (by hand: x1 ≤ 1 under the box).
+    Solved in units of the level's largest row; it answered (1, 0.0008), residual 4.0,
+    and called it optimal."""
+    problem = HierarchicalProblem(
+        [
+            Level(1e12 * np.eye(2), [1e12, -1e12], [1e12, 1e12]),
+            Level(np.ones((1, 2)), [5.0], [5.0]),
+        ]
+    )
+    sol = get_solver("hqp-proxsuite").solve(problem)
+    np.testing.assert_allclose(sol.x, [1.0, 1.0], atol=1e-8)
+    assert sol.residuals[1] == pytest.approx(3.0, abs=1e-8)
+    assert sol.residuals[0] <= 1e-8 * 1e12  # the feasibility tolerance, in row units
