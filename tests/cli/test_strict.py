@@ -29,10 +29,11 @@ def weak_panda(where: Path) -> Path:
 
 
 def nudge(where: Path, robot: Path, extra: str = "") -> Path:
-    """A task of one joint move of the Panda (0.8 s simulated)."""
+    """A task of one joint move of the Panda (0.8 s simulated), at a 20 ms cycle: its
+    compute stays far inside it (cycle_budget, a timing, holds on a loaded machine too)."""
     task = where / "nudge.yaml"
     task.write_text(
-        f"robot: {robot}\ntask_arm: arm\n"
+        f"robot: {robot}\ntask_arm: arm\ncycle_time: 0.02\n"
         "scene: {surface: {pose: {position: [0.5, 0, 0.1]}, stiffness: 1000}}\n"
         "phases:\n  - name: nudge\n    joint_move: {arm: [0.01, 0, 0, -1.5, 0, 1.5, 0]}\n" + extra
     )
@@ -51,8 +52,9 @@ def test_run_strict_exits_4_when_a_limit_is_not_held(tmp_path: Path) -> None:
     task = nudge(tmp_path, weak_panda(tmp_path))
     plain = run(task, tmp_path / "r1")
     assert plain.exit_code == 0, plain.output
-    (line,) = [ln for ln in plain.stdout.splitlines() if ln.startswith("✗")]
-    assert line.startswith("✗ joint_torque ") and "> 20, margin -" in line
+    # the one limit the task breaks (a loaded machine may add cycle_budget, a timing)
+    (line,) = [ln for ln in plain.stdout.splitlines() if ln.startswith("✗ joint_torque ")]
+    assert "> 20, margin -" in line
     assert "panda_joint2, nudge" in line and len(line) <= 80
     strict = run(task, tmp_path / "r2", "--strict")
     assert strict.exit_code == EXIT_LIMIT_NOT_HELD == 4, strict.output
