@@ -162,8 +162,7 @@ def open_loop_document(
             f"recorded problems: `{summary['source']}` ({summary['problems']} replayed, "
             f"stride {summary['stride']})",
             f"reference: `{REFERENCE}`; residuals equal when within "
-            f"{summary['agree_tol']:g}·(1 + r_ref) row units"
-            + _reference_failures(summary),
+            f"{summary['agree_tol']:g}·(1 + r_ref) row units" + _reference_failures(summary),
             "every backend solved the same problems in interleaved rounds, in one process",
             *notes,
         ]
