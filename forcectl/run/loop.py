@@ -45,11 +45,18 @@ from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
+from forcectl.spec.task import MujocoPlant, plant_kind
 from forcectl.stack import CompiledTask, Phase
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.kinematic.world import KinematicWorld
-from forcectl.world.seam import Command, JointState, Observation, World
+from forcectl.world.seam import Command, JointState, Observation, World, WorldFault
+
+REST = 1e-9
+"""A stop's braking ends once every joint is this slow [rad/s] for ``REST_CYCLES``: a
+physics engine's velocity is the command's to rounding, never exactly 0 (the kinematic
+plant's reaches 0 within a cycle or two of it, and stops there as before)."""
+REST_CYCLES = 5
 
 
 class _Abort(Exception):
@@ -68,6 +75,29 @@ def kinematic_world(task: CompiledTask) -> KinematicWorld:
     arm = task.task.spec.task_arm
     scene = Scene.of(task.task.spec)
     return KinematicWorld(task.model, task.surface, scene, task.q0, task.Ts, arm, sensor)
+
+
+def mujoco_world(task: CompiledTask) -> World:
+    """The MuJoCo plant of a compiled task (``plant: mujoco``): the engine's model of its
+    robot and surface, from its start posture at rest."""
+    from forcectl.world.mujoco.world import MujocoWorld, plant_model  # imports MuJoCo
+
+    spec = task.task.spec
+    assert isinstance(spec.plant, MujocoPlant)
+    plant = plant_model(task.model, spec.scene.surface, spec.task_arm, spec.plant.mujoco)
+    return MujocoWorld(plant, task.q0, task.Ts, tuple(task.model.names))
+
+
+WORLDS: dict[str, Callable[[CompiledTask], World]] = {
+    "kinematic": kinematic_world,
+    "mujoco": mujoco_world,
+}
+"""The world of each ``plant:`` kind."""
+
+
+def world_of(task: CompiledTask) -> World:
+    """The world a task's ``plant:`` names."""
+    return WORLDS[plant_kind(task.task.spec.plant)](task)
 
 
 def _as_failed(solution: Solution, n_u: int) -> Solution:
@@ -109,7 +139,7 @@ class Runner:
         self.should_stop = should_stop
         self.room = room
         """Where the log goes, watched for space (None: not watched)."""
-        self.world: World = kinematic_world(task) if world is None else world
+        self.world: World = world_of(task) if world is None else world
         if self.world.Ts != task.Ts or tuple(self.world.joint_names) != tuple(task.model.names):
             raise ForcectlError(
                 f"the world steps at {self.world.Ts:g} s with joints "
@@ -178,6 +208,9 @@ class Runner:
             self._event(abort.kind, str(abort), phases[index].name)
             self._brake(phases[index].name)
             return Outcome("failed", EXIT_FAULT, str(abort), self.warnings)
+        except WorldFault as fault:  # nothing left to brake
+            self._event("world_fault", str(fault), phases[index].name)
+            return Outcome("failed", EXIT_FAULT, str(fault), self.warnings)
         except KeyboardInterrupt as stop:
             if isinstance(stop, Terminated):
                 kind, message, code = "terminated", "stopped by SIGTERM", EXIT_TERMINATED
@@ -387,16 +420,24 @@ class Runner:
         self.log.write(run, cycle)
 
     def _brake(self, phase_name: str) -> None:
-        """Bring every joint to rest as fast as its acceleration limit allows (the path
-        abscissa is the controller's: it ends with the run)."""
+        """Bring every joint to rest (0, or within ``REST``) as fast as its acceleration limit
+        allows (the path abscissa is the controller's: it ends with the run). A world that
+        fails meanwhile ends the braking, said in the log."""
         model, world = self.model, self.world
         all_joints = np.arange(model.n)
         joints = world.joint_state()
+        quiet = 0  # cycles within REST so far
         for _ in range(100000):
-            if float(np.max(np.abs(joints.qd))) <= 0.0:
+            speed = float(np.max(np.abs(joints.qd)))
+            quiet = quiet + 1 if speed <= REST else 0
+            if speed <= 0.0 or quiet > REST_CYCLES:
                 break
             qdd = np.clip(-joints.qd / self.Ts, -model.acc_max, model.acc_max)
-            world.apply(Command(all_joints, qdd))
+            try:
+                world.apply(Command(all_joints, qdd))
+            except WorldFault as fault:
+                self._event("world_fault", str(fault), phase_name)
+                return
             self.t += self.Ts
             joints = world.joint_state()
             self.log.braking(self.t, phase_name, joints.q, joints.qd, qdd)

@@ -8,6 +8,7 @@ each written as a bare name (``joint_limits``) or a one-key mapping
 
 from __future__ import annotations
 
+import math
 import re
 from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
@@ -452,6 +453,65 @@ class SensingSpec(Strict):
         return self
 
 
+class MujocoOptions(Strict):
+    """The MuJoCo plant (``forcectl.world.mujoco``): the robot built from the robot file,
+    the contact calibrated to the scene's K_amb (5.6)."""
+
+    timestep: Annotated[float, Field(ge=1e-5, allow_inf_nan=False, strict=True)] = 0.001
+    """The engine's step [s], from 1e-5 s; it divides the cycle time into 2 steps or more."""
+    drive: Literal["ideal"] = "ideal"
+    """How the engine's robot follows the command: ``ideal``, inverse dynamics of the
+    commanded acceleration (the thesis' ideal robot; only the contact is physical)."""
+    impedance: Annotated[float, Field(ge=1e-4, le=0.9999, allow_inf_nan=False, strict=True)] = 0.01
+    """The contact's impedance d of MuJoCo's ``solimp`` (flat), 1e-4 to 0.9999: the
+    contact behaves as if a mass d / ((1 − d) w) sat on the surface; keep it small
+    (0.01–0.05)."""
+    contact_damping: NonNegative = 0.0
+    """A damper along the normal beside the spring [N·s/m] (5.6 has none)."""
+    armature: NonNegative = 0.1
+    """Rotor inertia added to each joint [kg·m²] (0: Pinocchio's mass matrix exactly)."""
+    tool_radius: Annotated[float, Field(gt=0, le=0.05, allow_inf_nan=False, strict=True)] = 0.005
+    """The tool-tip sphere's radius [m], its tip at the tool point."""
+
+
+class MujocoPlant(Strict):
+    """``plant: {mujoco: {…}}`` (or ``plant: mujoco``, every option its default)."""
+
+    mujoco: MujocoOptions = MujocoOptions()
+    """The engine's options (``{}``: every one its default)."""
+
+
+def _plant_form(plant: Any) -> str | None:
+    """``kinematic`` (the name), or a mapping: the MuJoCo plant's (``mujoco`` itself is
+    made one before); any other name is no plant."""
+    if isinstance(plant, str):
+        return "kinematic" if plant == "kinematic" else None
+    return "mujoco"
+
+
+if TYPE_CHECKING:
+    Plant = Literal["kinematic"] | MujocoPlant
+else:
+    Plant = Annotated[
+        Union[  # noqa: UP007
+            Annotated[Literal["kinematic"], Tag("kinematic")],
+            Annotated[MujocoPlant, Tag("mujoco")],
+        ],
+        Discriminator(
+            _plant_form,
+            custom_error_type="plant",
+            custom_error_message="a plant is 'kinematic' or 'mujoco' (or {mujoco: {…}}, "
+            "its options)",
+        ),
+    ]
+"""``kinematic``: the thesis' simulator (2.2–2.3, the spring of 5.6); or the MuJoCo plant."""
+
+
+def plant_kind(plant: Plant) -> str:
+    """The plant's name: ``kinematic`` or ``mujoco``."""
+    return plant if isinstance(plant, str) else "mujoco"
+
+
 class TaskSpec(Strict):
     robot: str
     """Robot file, relative to this task file."""
@@ -468,8 +528,34 @@ class TaskSpec(Strict):
     path_error_warning: Positive = 0.01
     """Warn once per phase when the tool's position error on the path exceeds this [m]
     (or when the path stalls: see ``forcectl.run.monitor``)."""
+    plant: Plant = "kinematic"
+    """What the controller acts on: ``kinematic``, the thesis' simulator, or ``mujoco`` (a
+    physics engine; ``{mujoco: {timestep: 0.001, …}}`` with its options)."""
 
     @field_validator("sensing", mode="before")
     @classmethod
     def _sensing_shorthand(cls, value: Any) -> Any:
         return {"mode": value} if isinstance(value, str) else value
+
+    @field_validator("plant", mode="before")
+    @classmethod
+    def _plant_shorthand(cls, value: Any) -> Any:
+        return {"mujoco": {}} if value == "mujoco" else value
+
+    @model_validator(mode="after")
+    def _timestep_divides_the_cycle(self) -> TaskSpec:
+        """The engine takes a whole number of steps a cycle, two at least (one step cannot
+        land on both q and q̇ of the exact integration: ``world.mujoco.drive``)."""
+        if isinstance(self.plant, MujocoPlant):
+            dt, Ts = self.plant.mujoco.timestep, self.cycle_time
+            n = round(Ts / dt)
+            if n < 2 or abs(n * dt - Ts) > 1e-9 * Ts:
+                k = max(2, math.ceil(Ts / dt))
+                raise _located(
+                    ("plant", "mujoco", "timestep"),
+                    f"the engine's timestep {dt:g} s must divide the cycle time {Ts:g} s "
+                    f"into 2 steps or more (the nearest below: {Ts:g} s / {k} = "
+                    f"{Ts / k:g} s)",
+                    dt,
+                )
+        return self

@@ -7,7 +7,8 @@ stability, 4.27–4.28, in ``constraints.force``) run as it is built. Every fail
 ``SpecError`` naming the file, line and field.
 
 ``compile_task`` runs the steps in order: the robot (``_robot``), the task's arms and
-solver (``_check_task``), the sensing (``_sensing``), then each phase (``_PhaseCompiler``:
+solver (``_check_task``), the sensing (``_sensing``), the plant (``plant.check_plant``),
+then each phase (``_PhaseCompiler``:
 its joints, then level by level its constraints, then what the loop asks of it).
 """
 
@@ -37,6 +38,7 @@ from forcectl.spec import task as ts
 from forcectl.spec.load import LoadedTask
 from forcectl.stack.layout import CompiledLevel, Stack
 from forcectl.stack.phase import CompiledTask, Phase
+from forcectl.stack.plant import check_plant
 
 DEFAULT_JOINT_MOVE_STACK: list[list[Any]] = [
     [CONSTRAINTS["joint_limits"].Spec()],
@@ -53,6 +55,7 @@ def compile_task(task: LoadedTask) -> CompiledTask:
     model = _robot(task)
     _check_task(task, model)
     sensing = _sensing(task, model)
+    check_plant(task, model)
     compiler = _PhaseCompiler(task, model)
     phases = [compiler.phase(i, ph) for i, ph in enumerate(task.spec.phases)]
     return CompiledTask(

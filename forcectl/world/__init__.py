@@ -10,6 +10,7 @@ from forcectl.world.seam import (
     Observation,
     Truth,
     World,
+    WorldFault,
 )
 
 __all__ = [
@@ -19,4 +20,5 @@ __all__ = [
     "Observation",
     "Truth",
     "World",
+    "WorldFault",
 ]

@@ -33,6 +33,11 @@ the latest sample (``stamp`` its sequence number), ``apply`` sends the command a
 position/velocity reference the robot's interface takes at the cycle's end; ``truth`` is
 ``None`` (the log then has no true force).
 
+A world that can no longer go on (a physics engine that diverged: a non-finite state, the
+tool through the plate) raises ``WorldFault`` from ``apply`` or ``observe``: the run stops
+as a fault (exit 3), its log finalised, without braking a robot whose state is no longer
+one.
+
 The controller tells the world nothing but the command: what the world is (the surface's
 waviness, say) is the world's own, the same whatever the controller is doing.
 """
@@ -44,7 +49,12 @@ from typing import Protocol
 
 import numpy as np
 
+from forcectl.errors import ForcectlError
 from forcectl.types import Vector
+
+
+class WorldFault(ForcectlError):
+    """The world cannot be stepped any further; the message says what happened and when."""
 
 
 @dataclass(slots=True)

@@ -92,7 +92,7 @@ def test_the_surface_box_and_the_tool_tip_stand_where_forcectl_places_them(name:
     from forcectl.model.surface import Surface
 
     model, plant = built(name, 0.1)
-    arm, spec = ROBOT_CASES[name]
+    _, spec = ROBOT_CASES[name]
     surface = Surface(spec)
     g = plant.surface_geom
     radius = ModelOptions().tool_radius
@@ -118,7 +118,7 @@ def test_the_surface_box_and_the_tool_tip_stand_where_forcectl_places_them(name:
 def test_the_only_contact_is_the_task_tools_with_the_surface():
     """No geom collides by type (contype = conaffinity = 0); one explicit pair, the task
     arm's tip against the surface, frictionless, its two bodies' inverse weights summed."""
-    model, plant = built("baxter", 0.1)
+    _, plant = built("baxter", 0.1)
     m = plant.model
     assert not m.geom_contype.any() and not m.geom_conaffinity.any()
     assert m.npair == 1

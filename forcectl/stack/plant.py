@@ -1,0 +1,44 @@
+"""The checks of a task's ``plant:`` that need more than its own fields: the engine is
+installed, the task asks nothing of it that it cannot do yet, and the robot builds in it.
+Each failure is a ``SpecError`` naming the file, line and field, before anything runs."""
+
+from __future__ import annotations
+
+from forcectl.errors import SpecError
+from forcectl.model.robot import RobotModel
+from forcectl.spec.load import LoadedTask
+from forcectl.spec.task import MujocoPlant
+from forcectl.world import mujoco as mujoco_plant
+from forcectl.world.disturbances import DISTURBANCES
+
+
+def check_plant(task: LoadedTask, model: RobotModel) -> None:
+    """A MuJoCo plant's task: MuJoCo installed, ideal sensing, no scene disturbance (the
+    engine's surface is the nominal one), and a robot the engine can build."""
+    plant = task.spec.plant
+    if not isinstance(plant, MujocoPlant):
+        return
+    if not mujoco_plant.available():
+        raise task.error(
+            ("plant",), f"the MuJoCo plant needs MuJoCo, not installed: {mujoco_plant.INSTALL}"
+        )
+    if task.spec.sensing.mode != "ideal":
+        raise task.error(
+            ("sensing",),
+            f"sensing: {task.spec.sensing.mode} is not built on the MuJoCo plant yet (its "
+            "joint torques are not read from the engine): use sensing: ideal, or plant: "
+            "kinematic",
+        )
+    for key in DISTURBANCES:
+        if getattr(task.spec.scene, key, None) is not None:
+            raise task.error(
+                ("scene", key),
+                f"scene.{key} is not built on the MuJoCo plant yet (its surface is the "
+                "nominal one): remove it, or use plant: kinematic",
+            )
+    from forcectl.world.mujoco.world import plant_model  # imports MuJoCo: only here
+
+    try:
+        plant_model(model, task.spec.scene.surface, task.spec.task_arm, plant.mujoco)
+    except SpecError as exc:
+        raise task.robot_error(("urdf",), str(exc)) from None

@@ -1,0 +1,48 @@
+"""What the engine's state says about the contact: the surface frame, the tool's
+penetration and the contact's force, read from MuJoCo's data after ``mj_forward``."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from forcectl.world.mujoco.model import PlantModel
+from forcectl.world.seam import Contact
+
+
+class ContactReadout:
+    """The task arm's contact with the surface in one engine's data."""
+
+    def __init__(self, plant: PlantModel, data: mujoco.MjData) -> None:
+        self.plant = plant
+        self.data = data
+        self._site = plant.tool_sites[plant.task_arm]
+        self._wrench = np.zeros(6)
+
+    def normal(self) -> np.ndarray:
+        """The surface normal (world, into the surface): the box's x axis."""
+        return np.array(self.data.geom_xmat[self.plant.surface_geom].reshape(3, 3)[:, 0])
+
+    def tool_in_surface(self) -> np.ndarray:
+        """The tool point in the surface frame [m]: x its depth behind the face (x_rel of
+        5.6; negative before it), y and z where it is on the plate."""
+        d, g = self.data, self.plant.surface_geom
+        R = d.geom_xmat[g].reshape(3, 3)
+        face = d.geom_xpos[g] - self.plant.thickness * R[:, 0]  # the box is 2 T deep
+        return np.asarray(R.T @ (d.site_xpos[self._site] - face))
+
+    def contact(self) -> Contact:
+        """The contact's own force along the surface normal [N], pressing when positive
+        (``mj_contactForce``, in the contact frame whose normal points from its first geom
+        to its second: which of the two is the tool is read, not assumed)."""
+        m, d, p = self.plant.model, self.data, self.plant
+        normal = self.normal()
+        force = 0.0
+        for i in range(d.ncon):
+            g1, g2 = d.contact.geom[i]
+            if {int(g1), int(g2)} != {p.tool_geom, p.surface_geom}:
+                continue
+            mujoco.mj_contactForce(m, d, i, self._wrench)
+            into = d.contact.frame[i][:3] * (1.0 if g1 == p.tool_geom else -1.0)
+            force += float(self._wrench[0] * (into @ normal))
+        return Contact(force, normal)

@@ -1,0 +1,104 @@
+"""MuJoCo behind the seam (``forcectl.world.seam``): ``plant: mujoco``.
+
+Each cycle ``apply`` integrates the command exactly into a reference (2.2–2.3, the
+kinematic plant's ``Plant``) and the drive takes the engine's steps onto it (``drive``:
+``ideal``, inverse dynamics); ``observe`` reads the engine: its joint state, and the tool's
+contact force along the surface normal, the contact's own (``readout``), which is the
+measured force (an ideal force sensor) and the truth alike. The engine's joint torques are
+not reported yet (``torques`` is None: ``sensing: observer`` needs the kinematic plant).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from forcectl.model.robot import RobotModel
+from forcectl.spec.task import MujocoOptions, SurfaceSpec
+from forcectl.types import Vector
+from forcectl.world.kinematic.plant import Plant
+from forcectl.world.mujoco.contact import ContactSpring
+from forcectl.world.mujoco.drive import IdealDrive
+from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
+from forcectl.world.mujoco.readout import ContactReadout
+from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
+
+
+def steps_per_cycle(Ts: float, timestep: float) -> int:
+    """How many engine steps of ``timestep`` make the cycle ``Ts`` [s]: a whole number, 2
+    at least (the task file's validation says so to the user)."""
+    n = round(Ts / timestep)
+    if n < 2 or abs(n * timestep - Ts) > 1e-9 * Ts:
+        raise ValueError(
+            f"steps_per_cycle: the timestep {timestep:g} s does not divide the cycle "
+            f"{Ts:g} s into 2 steps or more"
+        )
+    return n
+
+
+def plant_model(
+    robot: RobotModel, surface: SurfaceSpec, task_arm: str, options: MujocoOptions
+) -> PlantModel:
+    """The engine's model of a task's robot and surface, from its ``plant.mujoco`` options
+    and the scene's contact stiffness K_amb (5.6)."""
+    spring = ContactSpring(surface.stiffness, options.impedance, options.contact_damping)
+    model_options = ModelOptions(options.armature, options.timestep, options.tool_radius)
+    return build_model(robot, surface, task_arm, spring, model_options)
+
+
+class MujocoWorld:
+    """One run's engine, from the start posture ``q0`` [rad] (robot-file order) at rest."""
+
+    def __init__(
+        self, plant: PlantModel, q0: Vector, Ts: float, joint_names: tuple[str, ...]
+    ) -> None:
+        self.Ts = Ts
+        self.joint_names = joint_names
+        self.plant = plant
+        model = plant.model
+        self.data = mujoco.MjData(model)
+        self.data.qpos[plant.qpos] = q0
+        mujoco.mj_forward(model, self.data)
+        self.reference = Plant(q0, Ts)
+        """The command integrated exactly (2.2–2.3): what the drive follows."""
+        n = steps_per_cycle(Ts, float(model.opt.timestep))
+        self.drive = IdealDrive(model, self.data, plant.qpos, plant.dof, n)
+        self.readout = ContactReadout(plant, self.data)
+        self.steps = 0
+
+    @property
+    def t(self) -> float:
+        """The simulated time [s]: the cycles taken times Ts."""
+        return self.steps * self.Ts
+
+    def observe(self) -> Observation:
+        state = self.joint_state()
+        contact = self.readout.contact()
+        truth = Truth(contact, contact.on_tool)
+        return Observation(self.steps, state.q, state.qd, contact, None, truth)
+
+    def joint_state(self) -> JointState:
+        d = self.data
+        return JointState(d.qpos[self.plant.qpos], d.qvel[self.plant.dof])
+
+    def apply(self, command: Command) -> None:
+        reference = self.reference
+        reference.step(command.joints, command.qdd)
+        self.drive.cycle(reference.q, reference.qd, reference.qdd)
+        self.steps += 1
+        self._check()
+
+    def _check(self) -> None:
+        """A state the engine cannot go on from is a ``WorldFault`` naming it."""
+        d = self.data
+        at = f"at t = {self.t:.3f} s"
+        reset = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        if reset or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            raise WorldFault(f"the MuJoCo simulation diverged {at}: a non-finite joint state")
+        x = self.readout.tool_in_surface()
+        thickness, extent = self.plant.thickness, self.plant.extent
+        if x[0] > thickness and abs(x[1]) <= extent and abs(x[2]) <= extent:
+            raise WorldFault(
+                f"the MuJoCo simulation went through the surface {at}: the tool is "
+                f"{1000 * x[0]:.1f} mm deep, beyond the plate's {1000 * thickness:g} mm"
+            )

@@ -1,0 +1,73 @@
+"""A static press: the tool held at a commanded penetration feels K_amb × penetration (5.6).
+
+The surface is placed from the posture's own tool pose (its normal along the tool's z
+axis, its face ``depth`` before the tool point), the robot held there at rest by the drive;
+after 0.1 s the engine's contact force is compared with the thesis' spring. Both
+anchorings: fixed in the world (Panda: only the tool's body moves in the contact) and
+carried by the other arm (Baxter: the contact's inverse weight sums both arms' bodies).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from forcectl.api import load
+from forcectl.spec.task import MujocoOptions, SurfaceSpec
+from forcectl.world.mujoco.world import MujocoWorld, plant_model
+from forcectl.world.seam import Command
+from tests.locations import TASKS
+
+TOOL_Z_TO_NORMAL = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+"""R_tool @ this: a frame whose x axis is the tool's z (and y the tool's y)."""
+
+CASES = {"panda": "wipe_circle_panda", "baxter": "wipe_circle"}
+
+
+def pressing(task_name: str, stiffness: float, depth: float) -> SurfaceSpec:
+    """The task's surface moved so that its home posture's tool is ``depth`` [m] into it,
+    perpendicular to it."""
+    task = load(TASKS / f"{task_name}.yaml")
+    model, spec = task.model, task.task.spec
+    q = task.phases[0].joint_target
+    model.update(q, np.zeros(model.n))
+    p, R = model.tool_pose(spec.task_arm)
+    R_s = R @ TOOL_Z_TO_NORMAL
+    origin = p - depth * R_s[:, 0]
+    held = spec.scene.surface.held_by
+    if held is None:
+        rpy = np.degrees(pin.rpy.matrixToRpy(R_s))
+        return SurfaceSpec(pose={"position": origin, "rpy_deg": rpy}, stiffness=stiffness)
+    p_h, R_h = model.tool_pose(held)
+    offset = R_h.T @ (origin - p_h)
+    rpy = np.degrees(pin.rpy.matrixToRpy(R_h.T @ R_s))
+    return SurfaceSpec(held_by=held, offset=offset, rpy_deg=rpy, stiffness=stiffness)
+
+
+@pytest.mark.parametrize("robot", sorted(CASES))
+@pytest.mark.parametrize("stiffness", [500.0, 1000.0, 5000.0])
+def test_a_held_penetration_gives_the_spring_force(robot: str, stiffness: float):
+    depth = 0.003
+    task = load(TASKS / f"{CASES[robot]}.yaml")
+    surface = pressing(CASES[robot], stiffness, depth)
+    arm = task.task.spec.task_arm
+    q = task.phases[0].joint_target
+    world = MujocoWorld(
+        plant_model(task.model, surface, arm, MujocoOptions()),
+        q,
+        task.Ts,
+        tuple(task.model.names),
+    )
+    assert world.readout.tool_in_surface()[0] == pytest.approx(depth, abs=1e-12)
+    still = Command(np.arange(task.model.n), np.zeros(task.model.n))
+    for _ in range(25):
+        world.apply(still)
+    seen = world.observe()
+    assert seen.contact is not None and seen.truth is not None
+    expected = stiffness * depth  # (5.6)
+    assert seen.contact.force == pytest.approx(expected, rel=0.01)
+    assert seen.truth.contact.force == seen.contact.force
+    np.testing.assert_allclose(seen.contact.normal, world.readout.normal())
+    # held: the drive keeps the robot where it was put, the contact's reaction included
+    np.testing.assert_allclose(seen.q, q, atol=1e-12)
