@@ -16,12 +16,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from forcectl.errors import ForcectlError
+from forcectl.errors import ForcectlError, SpecError
 from forcectl.report.document import write_report
 from forcectl.run.session import RunResult, new_run_dir, open_run
 from forcectl.run.session import run_task as run
 from forcectl.solvers import Backend, get_solver
 from forcectl.spec.load import load_task
+from forcectl.spec.task import PLANTS, plant_kind
 from forcectl.stack import CompiledTask, compile_task
 from forcectl.types import StageProgress
 
@@ -59,9 +60,17 @@ __all__ = [
 ]
 
 
-def load(path: str | Path, overrides: Sequence[str] = ()) -> CompiledTask:
-    """Load, override, validate and compile a task file (raises ``SpecError``)."""
-    return compile_task(load_task(path, overrides))
+def load(path: str | Path, overrides: Sequence[str] = (), plant: str | None = None) -> CompiledTask:
+    """Load, override, validate and compile a task file (raises ``SpecError``). ``plant``
+    (``kinematic``, ``mujoco``: ``--plant``) sets the task's plant after the overrides, as
+    ``plant=NAME`` among them, unless the task's plant is of that kind already (whose
+    options are then kept)."""
+    loaded = load_task(path, overrides)
+    if plant is not None and plant_kind(loaded.spec.plant) != plant:
+        if plant not in PLANTS:
+            raise SpecError(f"--plant {plant}: a plant is one of {', '.join(PLANTS)}")
+        loaded = load_task(path, [*overrides, f"plant={plant}"])
+    return compile_task(loaded)
 
 
 def reach(task: CompiledTask) -> str | None:

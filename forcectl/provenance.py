@@ -13,6 +13,10 @@ from pathlib import Path
 PACKAGES = ("pin", "proxsuite", "daqp", "osqp", "ruckig", "numpy", "mcap")
 """The distributions whose versions a run records (Pinocchio is ``pin``)."""
 
+PLANT_PACKAGES = {"kinematic": (), "mujoco": ("mujoco",)}
+"""The distributions a run on each plant records besides (the kinematic plant is
+forcectl's own)."""
+
 
 @functools.cache
 def provenance() -> dict[str, str]:
@@ -24,6 +28,11 @@ def provenance() -> dict[str, str]:
     for name in PACKAGES:
         out[name] = _version(name)
     return out
+
+
+def plant_provenance(plant: str) -> dict[str, str]:
+    """The versions of what computes a run on ``plant`` (``kinematic``, ``mujoco``)."""
+    return {name: _version(name) for name in PLANT_PACKAGES[plant]}
 
 
 def _version(name: str) -> str:

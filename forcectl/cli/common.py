@@ -79,6 +79,15 @@ StrictOpt = Annotated[
     ),
 ]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
+PlantOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="The plant to run on: kinematic or mujoco (default: the task's plant:; a "
+        "task's own MuJoCo options are kept).",
+        show_default=False,
+        metavar="NAME",
+    ),
+]
 ResultsOpt = Annotated[Path, typer.Option(help="Where output folders go.", metavar="DIR")]
 BackendsOpt = Annotated[
     str | None,

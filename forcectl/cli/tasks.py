@@ -10,6 +10,7 @@ import typer
 
 from forcectl.cli.common import (
     EXIT_USAGE,
+    PlantOpt,
     QuietOpt,
     ResultsOpt,
     SetOpt,
@@ -48,6 +49,7 @@ def run(
             metavar="NAME",
         ),
     ] = None,
+    plant: PlantOpt = None,
     quiet: QuietOpt = False,
     record_problems: Annotated[
         bool,
@@ -87,7 +89,7 @@ def run(
             )
         typer.echo(f"no task given: running the default, {task}", err=True)
     try:
-        compiled = api.load(task, set_ or [])
+        compiled = api.load(task, set_ or [], plant)
         backend = api.backend(solver or compiled.task.spec.solver)
     except ForcectlError as exc:
         fail(str(exc))

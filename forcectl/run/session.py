@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.errors import ForcectlError
-from forcectl.provenance import provenance
+from forcectl.provenance import plant_provenance, provenance
 from forcectl.recording.kept import KeptMessages
 from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
@@ -28,6 +28,7 @@ from forcectl.run.loop import Runner
 from forcectl.run.outcome import EXIT_CRASH, Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt
 from forcectl.solvers import Backend, get_solver
+from forcectl.spec.task import plant_kind
 from forcectl.stack import CompiledTask
 
 
@@ -191,7 +192,9 @@ def _run_into(
             },
         )
         log.metadata("config", {"resolved": json.dumps(resolved)})
-        log.metadata("provenance", provenance())
+        plant = plant_kind(spec.plant)
+        log.metadata("provenance", {**provenance(), **plant_provenance(plant)})
+        log.metadata("plant", {"kind": plant, "config": json.dumps(resolved["plant"])})
         truth = task.sensing.true_friction
         if truth is not None:  # the simulator's friction: identify-friction compares with it
             log.metadata(

@@ -507,8 +507,12 @@ else:
 """``kinematic``: the thesis' simulator (2.2–2.3, the spring of 5.6); or the MuJoCo plant."""
 
 
+PLANTS = ("kinematic", "mujoco")
+"""The plants' names (``plant_kind``)."""
+
+
 def plant_kind(plant: Plant) -> str:
-    """The plant's name: ``kinematic`` or ``mujoco``."""
+    """The plant's name, of ``PLANTS``."""
     return plant if isinstance(plant, str) else "mujoco"
 
 

@@ -25,7 +25,7 @@ def check_plant(task: LoadedTask, model: RobotModel) -> None:
     if task.spec.sensing.mode != "ideal":
         raise task.error(
             ("sensing",),
-            f"sensing: {task.spec.sensing.mode} is not built on the MuJoCo plant yet (its "
+            f"{task.spec.sensing.mode} sensing is not built on the MuJoCo plant yet (its "
             "joint torques are not read from the engine): use sensing: ideal, or plant: "
             "kinematic",
         )
@@ -33,8 +33,8 @@ def check_plant(task: LoadedTask, model: RobotModel) -> None:
         if getattr(task.spec.scene, key, None) is not None:
             raise task.error(
                 ("scene", key),
-                f"scene.{key} is not built on the MuJoCo plant yet (its surface is the "
-                "nominal one): remove it, or use plant: kinematic",
+                f"{key} is not built on the MuJoCo plant yet (its surface is the nominal "
+                "one): remove it, or use plant: kinematic",
             )
     from forcectl.world.mujoco.world import plant_model  # imports MuJoCo: only here
 

@@ -23,6 +23,23 @@ from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from forcectl.world.mujoco.readout import ContactReadout
 from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
 
+UNSTABLE = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
+"""The warnings with which MuJoCo resets a state it cannot integrate."""
+
+
+def quiet_engine_log() -> None:
+    """MuJoCo's own warnings neither printed nor appended to ``MUJOCO_LOG.TXT`` in the
+    current folder (a process-wide setting): a diverged simulation is the world's
+    ``WorldFault``, one line."""
+    config = mujoco.MjLogConfig.get()
+    config.logto_console = False
+    config.logto_file = False
+    config.set()
+
 
 def steps_per_cycle(Ts: float, timestep: float) -> int:
     """How many engine steps of ``timestep`` make the cycle ``Ts`` [s]: a whole number, 2
@@ -56,6 +73,7 @@ class MujocoWorld:
         self.joint_names = joint_names
         self.plant = plant
         model = plant.model
+        quiet_engine_log()
         self.data = mujoco.MjData(model)
         self.data.qpos[plant.qpos] = q0
         mujoco.mj_forward(model, self.data)
@@ -89,10 +107,11 @@ class MujocoWorld:
         self._check()
 
     def _check(self) -> None:
-        """A state the engine cannot go on from is a ``WorldFault`` naming it."""
+        """A state the engine cannot go on from is a ``WorldFault`` naming it: non-finite,
+        or one MuJoCo found bad and reset to the model's reference posture."""
         d = self.data
         at = f"at t = {self.t:.3f} s"
-        reset = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        reset = any(d.warning[w].number for w in UNSTABLE)
         if reset or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             raise WorldFault(f"the MuJoCo simulation diverged {at}: a non-finite joint state")
         x = self.readout.tool_in_surface()

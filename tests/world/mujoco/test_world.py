@@ -95,11 +95,16 @@ def test_what_the_world_reports():
     np.testing.assert_array_equal(seen.q, kept)
 
 
-def test_a_non_finite_state_is_a_world_fault():
+def test_a_non_finite_state_is_a_world_fault_and_said_once(tmp_path, monkeypatch, capfd):
+    """MuJoCo resets a state it finds bad; the world says so as its fault, one line, and
+    the engine's own warning is neither printed nor left in MUJOCO_LOG.TXT here."""
+    monkeypatch.chdir(tmp_path)
     world, task = world_of("wipe_circle_panda", MujocoOptions())
     world.data.qvel[0] = np.nan
-    with pytest.raises(WorldFault, match=r"diverged at t = 0.004 s: a non-finite joint state"):
+    with pytest.raises(WorldFault, match=r"diverged at t = 0\.004 s: a non-finite joint state"):
         world.apply(Command(np.arange(task.model.n), np.zeros(task.model.n)))
+    assert not list(tmp_path.iterdir())
+    assert capfd.readouterr().out == ""
 
 
 def test_a_tool_through_the_plate_is_a_world_fault():

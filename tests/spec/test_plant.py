@@ -1,0 +1,111 @@
+"""``plant:`` in the task file: its forms, its validation as located errors, the checks
+the compiler makes of a MuJoCo plant's task, and ``--plant`` (``api.load(plant=…)``)."""
+
+from __future__ import annotations
+
+import pytest
+
+from forcectl import api
+from forcectl.errors import SpecError
+from forcectl.spec.load import load_task
+from forcectl.spec.task import MujocoOptions, MujocoPlant, plant_kind
+from forcectl.world import mujoco as mujoco_plant
+from tests.locations import TASKS, line_of
+
+WIPE = TASKS / "wipe_circle.yaml"
+PLANT_LINE = "wipe_circle.yaml:5: plant"  # --set keys the file lacks: the top mapping's line
+
+
+def plant_of(*overrides: str):
+    return load_task(WIPE, list(overrides)).spec.plant
+
+
+def test_the_forms_of_a_plant():
+    assert plant_of() == "kinematic" and plant_kind(plant_of()) == "kinematic"
+    assert plant_of("plant=mujoco") == MujocoPlant(mujoco=MujocoOptions())
+    mujoco = plant_of("plant={mujoco: {timestep: 0.0005, impedance: 0.05}}")
+    assert isinstance(mujoco, MujocoPlant) and plant_kind(mujoco) == "mujoco"
+    assert (mujoco.mujoco.timestep, mujoco.mujoco.impedance) == (0.0005, 0.05)
+    assert mujoco.mujoco.drive == "ideal" and mujoco.mujoco.armature == 0.1
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (
+            "{mujoco: {timestep: 0.0015}}",
+            "plant.mujoco.timestep: the engine's timestep 0.0015 s must divide the cycle "
+            "time 0.004 s into 2 steps or more (the nearest below: 0.004 s / 3 = 0.00133333 s)",
+        ),
+        ("{mujoco: {timestep: 0.004}}", "into 2 steps or more"),
+        ("{mujoco: {timestep: 0.000001}}", "greater than or equal to 0.00001"),
+        ("{mujoco: {timestep: -0.001}}", "greater than or equal to 0.00001"),
+        ("{mujoco: {impedance: 1.5}}", "plant.mujoco.impedance: Input should be less than"),
+        ("{mujoco: {impedance: 0}}", "plant.mujoco.impedance: Input should be greater than"),
+        ("{mujoco: {contact_damping: -1}}", "plant.mujoco.contact_damping: Input should be"),
+        ("{mujoco: {armature: .nan}}", "plant.mujoco.armature"),
+        ("{mujoco: {drive: servo}}", "plant.mujoco.drive: Input should be 'ideal'"),
+        ("{mujoco: {stiffness: 3}}", "plant.mujoco.stiffness: unknown key"),
+        ("physics", "plant: a plant is 'kinematic' or 'mujoco'"),
+    ],
+)
+def test_a_bad_plant_is_a_located_error(value: str, message: str):
+    with pytest.raises(SpecError) as error:
+        load_task(WIPE, [f"plant={value}"])
+    assert PLANT_LINE in str(error.value) and message in str(error.value)
+
+
+def test_a_timestep_that_divides_another_cycle_time():
+    """The check is against the task's own cycle time."""
+    plant = plant_of("cycle_time=0.003", "plant={mujoco: {timestep: 0.0015}}")
+    assert plant.mujoco.timestep == 0.0015
+    with pytest.raises(SpecError, match=r"cycle time 0\.003 s"):
+        load_task(WIPE, ["cycle_time=0.003", "plant={mujoco: {timestep: 0.002}}"])
+
+
+def test_without_mujoco_the_plant_names_its_install_command(monkeypatch):
+    monkeypatch.setattr(mujoco_plant, "available", lambda: False)
+    with pytest.raises(SpecError) as error:
+        api.load(WIPE, ["plant=mujoco"])
+    text = str(error.value)
+    assert "\n" not in text and PLANT_LINE in text
+    assert "pip install 'forcectl[mujoco]'" in text
+    api.load(WIPE, ["phases.wipe.path.circle.turns=0.05"])  # the kinematic plant needs none
+
+
+needs_mujoco = pytest.mark.skipif(
+    not mujoco_plant.available(), reason="the MuJoCo plant needs pip install 'forcectl[mujoco]'"
+)
+
+
+@needs_mujoco
+@pytest.mark.parametrize(
+    ("task", "overrides", "key", "message"),
+    [
+        ("wipe_circle_sensorless", [], "sensing", "observer sensing is not built on the MuJoCo"),
+        (
+            "wipe_circle",
+            ["scene.waviness={amplitude: 0.005, k: 2}"],
+            "scene.waviness",
+            "waviness is not built on the MuJoCo",
+        ),
+    ],
+)
+def test_what_the_mujoco_plant_cannot_do_yet_is_refused(task, overrides, key, message):
+    path = TASKS / f"{task}.yaml"
+    line = line_of(path, f"{key.split('.')[-1]}:")
+    with pytest.raises(SpecError, match=rf"{task}.yaml:{line}: {key}: {message}"):
+        api.load(path, [*overrides, "plant=mujoco"])
+
+
+@needs_mujoco
+def test_plant_sets_the_kind_and_keeps_a_tasks_own_options():
+    options = "plant={mujoco: {timestep: 0.0005}}"
+    kept = api.load(WIPE, [options], plant="mujoco").task
+    assert kept.spec.plant.mujoco.timestep == 0.0005 and kept.overrides == (options,)
+    switched = api.load(WIPE, [options], plant="kinematic").task
+    assert switched.spec.plant == "kinematic"
+    assert switched.overrides == (options, "plant=kinematic")
+    assert api.load(WIPE, plant="mujoco").task.overrides == ("plant=mujoco",)
+    with pytest.raises(SpecError, match="--plant physics: a plant is one of kinematic, mujoco"):
+        api.load(WIPE, plant="physics")
