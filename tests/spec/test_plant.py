@@ -3,6 +3,8 @@ the compiler makes of a MuJoCo plant's task, and ``--plant`` (``api.load(plant=â
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from forcectl import api
@@ -10,7 +12,7 @@ from forcectl.errors import SpecError
 from forcectl.spec.load import load_task
 from forcectl.spec.task import MujocoOptions, MujocoPlant, plant_kind
 from forcectl.world import mujoco as mujoco_plant
-from tests.locations import TASKS, line_of
+from tests.locations import ROBOTS, TASKS, line_of
 
 WIPE = TASKS / "wipe_circle.yaml"
 PLANT_LINE = "wipe_circle.yaml:5: plant"  # --set keys the file lacks: the top mapping's line
@@ -109,3 +111,29 @@ def test_plant_sets_the_kind_and_keeps_a_tasks_own_options():
     assert api.load(WIPE, plant="mujoco").task.overrides == ("plant=mujoco",)
     with pytest.raises(SpecError, match="--plant physics: a plant is one of kinematic, mujoco"):
         api.load(WIPE, plant="physics")
+
+
+@needs_mujoco
+def test_a_robot_without_inertias_is_refused_at_its_robot_files_urdf(tmp_path):
+    """Pinocchio takes a URDF whose links have no ``<inertial>``; MuJoCo does not: the
+    task is refused before it runs, at the robot file's ``urdf`` line."""
+    from forcectl.model.robot import resolve_urdf
+    from forcectl.spec.load import load_robot
+
+    spec, _ = load_robot(ROBOTS / "panda.yaml")
+    urdf = resolve_urdf(spec, ROBOTS / "panda.yaml").read_text()
+    bare = tmp_path / "panda_bare.urdf"
+    bare.write_text(re.sub(r"<inertial>.*?</inertial>", "", urdf, flags=re.S))
+    robot = tmp_path / "panda_bare.yaml"
+    text = (ROBOTS / "panda.yaml").read_text()
+    text = re.sub(r"urdf:\n(  .*\n)+", f"urdf: {{path: {bare}}}\n", text)
+    robot.write_text(text)
+    task = tmp_path / "task.yaml"
+    source = (TASKS / "wipe_circle_panda.yaml").read_text()
+    task.write_text(source.replace("../robots/panda.yaml", str(robot)))
+    api.load(task)  # the kinematic plant takes it
+    with pytest.raises(SpecError) as error:
+        api.load(task, ["plant=mujoco"])
+    line = line_of(robot, "urdf:")
+    assert f"panda_bare.yaml:{line}: urdf: MuJoCo needs a mass and an inertia" in str(error.value)
+    assert "'panda_joint1'" in str(error.value)
