@@ -42,6 +42,8 @@ class IdealDrive:
     def __init__(
         self, model: mujoco.MjModel, data: mujoco.MjData, qpos: Vector, dof: Vector, n: int
     ) -> None:
+        if sorted(dof) != list(range(model.nv)):
+            raise ValueError("IdealDrive: the robot's joints must be every dof of the engine")
         self.model = model
         self.data = data
         self.qpos = qpos
@@ -52,27 +54,46 @@ class IdealDrive:
         """Engine steps per cycle."""
         self.dt = float(model.opt.timestep)
         self.profile = cycle_profile(n)
-        self._weights = (float(n), n * (n + 1) / 2.0)
+        # a step's acceleration, linear in (q_end − q0, q̇_end, q̇0, q̈): the profile's
+        # r expanded, so that a cycle's accelerations are one product ``gains @ x``
+        P, w = self.profile, n * (n + 1) / 2.0
+        dt = self.dt
+        self._gains = np.column_stack(
+            [
+                P[:, 1] / dt**2,
+                P[:, 0] / dt,
+                -P[:, 0] / dt - n * P[:, 1] / dt,
+                1 - n * P[:, 0] - w * P[:, 1],
+            ]
+        )
+        self._x = np.empty((4, len(dof)))
+        # the engine's arrays, views of its memory (read once: each read is a call)
+        self._q, self._v, self._qacc = data.qpos, data.qvel, data.qacc
+        self._applied, self._inverse = data.qfrc_applied, data.qfrc_inverse
+        self._engine_order = np.empty((n, model.nv))
+        """The cycle's accelerations, a row a step, in the engine's dof order."""
 
     def cycle(self, q_end: Vector, qd_end: Vector, qdd: Vector) -> None:
         """The cycle's ``n`` engine steps toward the reference's end state (``q_end``,
         ``qd_end``) under its commanded acceleration ``qdd`` (robot-file order). The
         engine's data must hold its current state's forward dynamics (``mj_forward``):
         they are its first step's ``mj_step1``. On return they hold the new state's."""
-        m, d, dof, dt = self.model, self.data, self.dof, self.dt
-        q0, v0 = d.qpos[self.qpos], d.qvel[dof]
-        r = np.vstack(
-            [
-                (qd_end - v0) / dt - self._weights[0] * qdd,
-                (q_end - q0 - self.n * dt * v0) / dt**2 - self._weights[1] * qdd,
-            ]
-        )
-        accelerations = qdd + self.profile @ r  # n × joints
+        m, d, x = self.model, self.data, self._x
+        np.subtract(q_end, self._q[self.qpos], out=x[0])
+        x[1] = qd_end
+        x[2] = self._v[self.dof]
+        x[3] = qdd
+        self._engine_order[:, self.dof] = self._gains @ x
+        step1, inverse, step2 = mujoco.mj_step1, mujoco.mj_inverseSkip, mujoco.mj_step2
         for k in range(self.n):
             if k:
-                mujoco.mj_step1(m, d)
-            d.qacc[dof] = accelerations[k]
-            mujoco.mj_inverseSkip(m, d, mujoco.mjtStage.mjSTAGE_VEL, 1)
-            d.qfrc_applied[:] = d.qfrc_inverse
-            mujoco.mj_step2(m, d)
+                step1(m, d)
+            np.copyto(self._qacc, self._engine_order[k])
+            inverse(m, d, VELOCITY_STAGE, 1)
+            np.copyto(self._applied, self._inverse)
+            step2(m, d)
         mujoco.mj_forward(m, d)
+
+
+VELOCITY_STAGE = int(mujoco.mjtStage.mjSTAGE_VEL)
+"""``mj_inverseSkip`` skips the position and velocity stages ``mj_step1`` computed."""

@@ -16,20 +16,24 @@ class ContactReadout:
     def __init__(self, plant: PlantModel, data: mujoco.MjData) -> None:
         self.plant = plant
         self.data = data
-        self._site = plant.tool_sites[plant.task_arm]
         self._wrench = np.zeros(6)
+        # views of the engine's memory, read once (each read of ``data.x`` is a call)
+        g, site = plant.surface_geom, plant.tool_sites[plant.task_arm]
+        self._box_rotation = data.geom_xmat[g].reshape(3, 3)
+        self._box_centre = data.geom_xpos[g]
+        self._tool = data.site_xpos[site]
 
     def normal(self) -> np.ndarray:
         """The surface normal (world, into the surface): the box's x axis."""
-        return np.array(self.data.geom_xmat[self.plant.surface_geom].reshape(3, 3)[:, 0])
+        return self._box_rotation[:, 0].copy()
 
     def tool_in_surface(self) -> np.ndarray:
         """The tool point in the surface frame [m]: x its depth behind the face (x_rel of
         5.6; negative before it), y and z where it is on the plate."""
-        d, g = self.data, self.plant.surface_geom
-        R = d.geom_xmat[g].reshape(3, 3)
-        face = d.geom_xpos[g] - self.plant.thickness * R[:, 0]  # the box is 2 T deep
-        return np.asarray(R.T @ (d.site_xpos[self._site] - face))
+        R = self._box_rotation
+        local = (self._tool - self._box_centre) @ R
+        local[0] += self.plant.thickness  # the face is T before the centre: the box is 2 T deep
+        return np.asarray(local)
 
     def contact(self) -> Contact:
         """The contact's own force along the surface normal [N], pressing when positive

@@ -10,8 +10,9 @@ not reported yet (``torques`` is None: ``sensing: observer`` needs the kinematic
 
 from __future__ import annotations
 
+import math
+
 import mujoco
-import numpy as np
 
 from forcectl.model.robot import RobotModel
 from forcectl.spec.task import MujocoOptions, SurfaceSpec
@@ -22,13 +23,6 @@ from forcectl.world.mujoco.drive import IdealDrive
 from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from forcectl.world.mujoco.readout import ContactReadout
 from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
-
-UNSTABLE = (
-    mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQACC,
-)
-"""The warnings with which MuJoCo resets a state it cannot integrate."""
 
 
 def quiet_engine_log() -> None:
@@ -83,6 +77,7 @@ class MujocoWorld:
         self.drive = IdealDrive(model, self.data, plant.qpos, plant.dof, n)
         self.readout = ContactReadout(plant, self.data)
         self.steps = 0
+        self._q, self._v = self.data.qpos, self.data.qvel  # views of the engine's memory
 
     @property
     def t(self) -> float:
@@ -96,8 +91,7 @@ class MujocoWorld:
         return Observation(self.steps, state.q, state.qd, contact, None, truth)
 
     def joint_state(self) -> JointState:
-        d = self.data
-        return JointState(d.qpos[self.plant.qpos], d.qvel[self.plant.dof])
+        return JointState(self._q[self.plant.qpos], self._v[self.plant.dof])
 
     def apply(self, command: Command) -> None:
         reference = self.reference
@@ -108,12 +102,16 @@ class MujocoWorld:
 
     def _check(self) -> None:
         """A state the engine cannot go on from is a ``WorldFault`` naming it: non-finite,
-        or one MuJoCo found bad and reset to the model's reference posture."""
-        d = self.data
+        or one MuJoCo found bad (its warning) and reset, time and all, to the model's
+        reference posture; or the tool past the plate's thickness (a tool between the face and
+        the back of the box, 2 T deep, touches it: the depth is read only then; to pass
+        unseen, a tool would cross the whole box within one cycle)."""
         at = f"at t = {self.t:.3f} s"
-        reset = any(d.warning[w].number for w in UNSTABLE)
-        if reset or not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+        reset = self.data.time < self.t - 0.5 * self.drive.dt
+        if reset or not math.isfinite(float(self._q.sum() + self._v.sum())):  # NaN, inf: in the sum
             raise WorldFault(f"the MuJoCo simulation diverged {at}: a non-finite joint state")
+        if not self.data.ncon:  # behind the face, the tool's sphere is inside the box: a contact
+            return
         x = self.readout.tool_in_surface()
         thickness, extent = self.plant.thickness, self.plant.extent
         if x[0] > thickness and abs(x[1]) <= extent and abs(x[2]) <= extent:
