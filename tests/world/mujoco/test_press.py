@@ -71,3 +71,24 @@ def test_a_held_penetration_gives_the_spring_force(robot: str, stiffness: float)
     np.testing.assert_allclose(seen.contact.normal, world.readout.normal())
     # held: the drive keeps the robot where it was put, the contact's reaction included
     np.testing.assert_allclose(seen.q, q, atol=1e-12)
+
+
+@pytest.mark.parametrize("impedance", [0.01, 0.05])
+def test_the_contact_damper_adds_its_force_to_the_spring(impedance: float):
+    """``contact_damping`` B: pressing in at ṗ = 1 cm/s, the contact's force is
+    K_amb p + B ṗ (inverse dynamics at q̈ = 0, so no apparent mass acts)."""
+    import mujoco
+
+    task = load(TASKS / "wipe_circle_panda.yaml")
+    q, model = task.phases[0].joint_target, task.model
+    surface = pressing("wipe_circle_panda", 1000.0, 0.003)
+    options = MujocoOptions(contact_damping=50.0, impedance=impedance)
+    world = MujocoWorld(plant_model(model, surface, "arm", options), q, task.Ts, tuple(model.names))
+    model.update(q, np.zeros(model.n))
+    qd = np.linalg.pinv(model.tool_jacobian("arm")[:3]) @ (0.01 * world.readout.normal())
+    m, d = world.plant.model, world.data
+    d.qvel[world.plant.dof] = qd
+    mujoco.mj_forward(m, d)
+    d.qacc[:] = 0.0
+    mujoco.mj_inverse(m, d)
+    assert world.readout.contact().force == pytest.approx(1000.0 * 0.003 + 50.0 * 0.01, rel=1e-6)
