@@ -1,7 +1,7 @@
 """The world the controller acts on, behind one seam (``forcectl.world.seam``): the thesis'
-kinematic simulator (``forcectl.world.kinematic``) today, a physics engine or a robot's
-driver beside it; and the scene's disturbances (``forcectl.world.disturbances``), which
-only the world knows."""
+kinematic simulator (``forcectl.world.kinematic``) or MuJoCo (``forcectl.world.mujoco``),
+a robot's driver beside them one day; and the scene's disturbances
+(``forcectl.world.disturbances``), which only the world knows."""
 
 from forcectl.world.seam import (
     Command,

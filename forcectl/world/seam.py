@@ -4,8 +4,9 @@ Each 4 ms cycle the run loop (``forcectl.run.loop``) asks its ``World`` what a r
 report (``observe``), decides, and hands it the cycle's command (``apply``): joint
 accelerations held over one cycle, the thesis' command (2.2–2.3). Nothing else of the
 world is seen by the controller: not the simulator's plant, its scene, its contact model
-or its sensors. What stands behind the seam today is the thesis' kinematic simulator
-(``forcectl.world.kinematic``); a second implementation is one package beside it.
+or its sensors. What stands behind the seam is the thesis' kinematic simulator
+(``forcectl.world.kinematic``) or a physics engine (``forcectl.world.mujoco``), one
+package each, which the task file's ``plant:`` picks.
 
 What a ``World`` must provide
 -----------------------------
