@@ -15,6 +15,7 @@ for _group in (
     "tasks",
     "analyze",
     "solvers",
+    "plants",
     "series",
     "reproduce",
     "identify",
