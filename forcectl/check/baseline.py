@@ -13,16 +13,19 @@ from __future__ import annotations
 
 import difflib
 import re
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import BeforeValidator, Field, model_validator
+from pydantic import BeforeValidator, Field, field_validator, model_validator
 
 from forcectl.errors import ForcectlError, SpecError
 from forcectl.estimation.friction import load_friction
+from forcectl.series.plant import check_plant_name, load_on_plant, plant_of
 from forcectl.spec.base import Strict
 from forcectl.spec.load import LoadedTask, load_task, located_error, validate
+from forcectl.spec.task import PLANTS
 from forcectl.spec.yamlload import LocatedDocument, load_yaml
 from forcectl.stack import CompiledTask, compile_task
 
@@ -120,6 +123,9 @@ class BaselineSpec(Strict):
     """Or a sweep file (``forcectl schema --sweep``), relative to the baseline file."""
     overrides: tuple[str, ...] = ()
     """``dotted.key=value`` assignments, as ``--set`` takes them (after a sweep's own)."""
+    plant: str | None = None
+    """The plant its run is on, ``kinematic`` or ``mujoco``, as ``forcectl run --plant``
+    sets it (``series.plant``); without it, its task's own."""
     default: bool = True
     """In the default set (``forcectl check`` without arguments); ``false`` for a baseline
     too slow for every CI run, which runs when named."""
@@ -128,6 +134,15 @@ class BaselineSpec(Strict):
     """A task's: dotted path into the run's summary.json -> its test."""
     points: dict[str, dict[str, MetricSpec]] | None = Field(default=None, min_length=1)
     """A sweep's: point label -> its metrics, as ``metrics``."""
+
+    @field_validator("plant")
+    @classmethod
+    def _a_plant(cls, plant: str | None) -> str | None:
+        try:
+            check_plant_name(plant)
+        except SpecError:
+            raise ValueError(f"a plant is one of {', '.join(PLANTS)}, not {plant!r}") from None
+        return plant
 
     @model_validator(mode="after")
     def _task_or_sweep(self) -> BaselineSpec:
@@ -165,6 +180,11 @@ class Baseline:
     section: tuple[str, ...] = ("metrics",)
     """Where ``metrics`` sit in the file (``("points", label)`` for a sweep point)."""
 
+    @property
+    def plant(self) -> str:
+        """The plant its run is on: ``kinematic`` or ``mujoco``."""
+        return plant_of(self.task)
+
     def error(self, metric: str, message: str) -> SpecError:
         """A ``SpecError`` at the line of ``metric`` in the baseline file."""
         return located_error(self.doc, (*self.section, metric), message)
@@ -185,6 +205,7 @@ def load_baselines(path: Path) -> list[Baseline]:
         raise located_error(doc, ("sweep",), f"sweep file {sweep_path} not found")
     try:
         plan = plan_from_file(load_yaml(sweep_path), tuple(spec.overrides))
+        plan = replace(plan, plant=spec.plant)
         points = {p.label: p for p in plan.points()}
         check_points(plan, list(points.values()))
     except ForcectlError as exc:
@@ -197,7 +218,7 @@ def load_baselines(path: Path) -> list[Baseline]:
             hint = f"; did you mean {near[0]!r}?" if near else f"; its points: {', '.join(points)}"
             raise located_error(doc, ("points", label), f"the sweep has no point {label!r}{hint}")
         point = points[label]
-        task = load_task(plan.task, point.overrides)
+        task = load_on_plant(plan.task, point.overrides, spec.plant)
         baseline = Baseline(
             f"{path.stem}/{label}",
             path,
@@ -225,9 +246,11 @@ def load_baseline(path: Path) -> Baseline:
     if not task_path.is_file():
         raise located_error(doc, ("task",), f"task file {task_path} not found")
     try:
-        task = load_task(task_path, spec.overrides)
+        task = load_on_plant(task_path, spec.overrides, spec.plant)
         compiled: CompiledTask = compile_task(task)
     except SpecError as exc:
+        if spec.plant is not None and _compiles(task_path, spec.overrides):
+            raise located_error(doc, ("plant",), f"on the {spec.plant} plant: {exc}") from None
         if spec.overrides and _loads(task_path):
             raise located_error(doc, ("overrides",), f"with these overrides: {exc}") from None
         raise located_error(doc, ("task",), f"the task does not load: {exc}") from None
@@ -270,6 +293,16 @@ def _loads(task: Path) -> bool:
     """Whether the task file loads on its own (to tell its errors from its overrides')."""
     try:
         load_task(task)
+    except SpecError:
+        return False
+    return True
+
+
+def _compiles(task: Path, overrides: Sequence[str]) -> bool:
+    """Whether the task compiles with ``overrides`` on its own plant (to tell a plant's
+    refusal from the task's errors)."""
+    try:
+        compile_task(load_task(task, overrides))
     except SpecError:
         return False
     return True

@@ -28,6 +28,10 @@ def check_document(result: CheckResult) -> Document:
         f"{verdict}: {len(result.rows)} checks of {n_base} baselines in {result.wall_time:.0f} s",
         f"runs: `{result.out_dir / 'runs'}`",
     ]
+    on = sorted(set(result.plants.values()))
+    if on:
+        asked = f" (`--plant {result.plant}`)" if result.plant is not None else ""
+        bullets.append(f"plant{'s' if len(on) > 1 else ''}: {', '.join(on)}{asked}")
     if result.skipped:
         bullets.append(
             "not in the default set (`default: false`), not run: "
@@ -57,6 +61,7 @@ def check_data(result: CheckResult) -> dict[str, Any]:
     return {
         "exit_code": result.exit_code,
         "wall_time": result.wall_time,
+        "plant": result.plant,
         "rows": [
             {
                 "baseline": r.baseline,
@@ -77,6 +82,7 @@ def check_data(result: CheckResult) -> dict[str, Any]:
                 "message": r.message,
                 "out_dir": str(r.out_dir),
                 "wall_time": r.wall_time,
+                "plant": result.plants.get(r.label),
             }
             for r in result.reports
         ],

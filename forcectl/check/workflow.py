@@ -28,6 +28,7 @@ from forcectl.report.document import check_line, fmt
 from forcectl.run.outcome import EXIT_LIMIT_NOT_HELD
 from forcectl.run.session import new_run_dir
 from forcectl.series.executors import execute
+from forcectl.series.plant import check_plant_name
 from forcectl.series.runs import RunReport, RunRequest
 
 PASS, FAIL, UPDATED = "pass", "FAIL", "updated"
@@ -47,10 +48,14 @@ def baselines_dir() -> Path:
     return here if here.is_dir() or not checkout.is_dir() else checkout
 
 
-def select_baselines(paths: Sequence[Path]) -> tuple[list[Baseline], list[Baseline]]:
+def select_baselines(
+    paths: Sequence[Path], plant: str | None = None
+) -> tuple[list[Baseline], list[Baseline]]:
     """The baselines to run and those skipped: the named files (a folder: its ``*.yaml``
-    in the default set), or, with none named, the default set of ``baselines_dir()``.
-    Each is loaded and its task compiled here."""
+    in the default set), or, with none named, the default set of ``baselines_dir()``;
+    ``plant`` (``--plant``): only those on that plant, and a file named that is on another
+    is an error. Each is loaded and its task compiled here."""
+    check_plant_name(plant)
     files: list[tuple[Path, bool]] = []  # (file, named explicitly)
     for path in paths or [baselines_dir()]:
         if path.is_dir():
@@ -64,12 +69,21 @@ def select_baselines(paths: Sequence[Path]) -> tuple[list[Baseline], list[Baseli
     skipped: list[Baseline] = []
     for path, named in files:
         for baseline in load_baselines(path):
+            if plant is not None and baseline.plant != plant:
+                if named:
+                    raise ForcectlError(
+                        f"{path}: a baseline on the {baseline.plant} plant; --plant {plant} "
+                        f"runs the baselines on the {plant} plant"
+                    )
+                continue
             (chosen if named or baseline.spec.default else skipped).append(baseline)
     seen: dict[str, Path] = {}
     for b in chosen:
         if b.name in seen:
             raise ForcectlError(f"two baselines named {b.name!r}: {seen[b.name]} and {b.path}")
         seen[b.name] = b.path
+    if not chosen and plant is not None and not skipped:
+        raise ForcectlError(f"no baseline on the {plant} plant to run")
     if not chosen:
         raise ForcectlError("no baseline to run: every one found is 'default: false'")
     return chosen, skipped
@@ -126,6 +140,10 @@ class CheckResult:
     """Baseline files rewritten by ``--update``."""
     wall_time: float = 0.0
     """[s], the whole check."""
+    plant: str | None = None
+    """``--plant``: only the baselines on this plant ran; None: every plant's."""
+    plants: dict[str, str] = field(default_factory=dict)
+    """The plant of each baseline's run, by its name."""
 
     @property
     def failures(self) -> list[Row]:
@@ -287,9 +305,11 @@ def run_check(
     update: bool = False,
     progress: CheckProgress | None = None,
     strict: bool = False,
+    plant: str | None = None,
 ) -> CheckResult:
-    """Run every baseline's task, test its metrics, and (``update``) store the new values;
-    ``strict``: also test every declared limit of its run (``limit_rows``)."""
+    """Run every baseline's task on its plant, test its metrics, and (``update``) store the
+    new values; ``strict``: also test every declared limit of its run (``limit_rows``).
+    ``plant``: the ``--plant`` that chose them (``select_baselines``), for the record."""
     if not update:
         for b in baselines:
             for metric, spec in b.metrics.items():
@@ -298,7 +318,8 @@ def run_check(
     start = time.perf_counter()
     out_dir = new_run_dir(results, "check")
     requests = [
-        RunRequest(b.name, b.task.path, b.overrides, out_dir / "runs" / b.name) for b in baselines
+        RunRequest(b.name, b.task.path, b.overrides, out_dir / "runs" / b.name, b.spec.plant)
+        for b in baselines
     ]
     running: list[str] = []
     done = 0
@@ -332,7 +353,9 @@ def run_check(
         rewrite_values(b.path, values, b.section)
         if b.path not in updated:
             updated.append(b.path)
-    return CheckResult(out_dir, rows, reports, list(skipped), updated, time.perf_counter() - start)
+    wall = time.perf_counter() - start
+    plants = {b.name: b.plant for b in baselines}
+    return CheckResult(out_dir, rows, reports, list(skipped), updated, wall, plant, plants)
 
 
 def _with_identification(

@@ -10,6 +10,7 @@ import typer
 from forcectl.cli.common import (
     AddressOpt,
     ExecutorOpt,
+    PlantOpt,
     QuietOpt,
     ResultsOpt,
     WorkersOpt,
@@ -35,23 +36,31 @@ def reproduce(
     address: AddressOpt = None,
     check: Annotated[
         bool,
-        typer.Option("--check", help="Exit 1 when a finding does not hold (for CI)."),
+        typer.Option("--check", help="Exit 1 when a judged finding does not hold (for CI)."),
     ] = False,
+    plant: PlantOpt = None,
     results: ResultsOpt = Path("results"),
     quiet: QuietOpt = False,
 ) -> None:
     """Regenerate the thesis' figure set with sweeps and say whether each finding holds;
     writes results/reproduction-<UTC time>/ with report.md, reproduction.json and a sweep
-    folder per study. Exit 0: every finding judged (with --check: and holds, else 1); 3: one
-    could not be judged; 130/143: interrupted/terminated."""
-    from forcectl import api
+    folder per study. With --plant mujoco, a finding whose studies need what the MuJoCo
+    plant does not do yet (sensing: observer, scene disturbances) is not run and is 'not
+    judged', saying why. Exit 0: every finding judged or beyond the plant (with --check:
+    and every judged one holds, else 1); 3: one could not be judged for another reason (a
+    run did not complete); 130/143: interrupted/terminated."""
     from forcectl.errors import ForcectlError
+    from forcectl.reproduce.workflow import reproduce as run_findings
+    from forcectl.reproduce.workflow import select
+    from forcectl.series.executors import ExecutorChoice
     from forcectl.series.progress import rich_progress
 
     names = [n.strip() for n in only.split(",") if n.strip()] if only else []
-    try:
+    try:  # api.reproduce's steps, with the plant (api.reproduce takes no plant yet)
+        findings = select(names)
+        where = ExecutorChoice(executor, workers, address)
         with rich_progress(quiet) as progress:
-            result = api.reproduce(quick, names, workers, executor, address, results, progress)
+            result = run_findings(findings, quick, where, results, progress, plant)
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

@@ -10,6 +10,7 @@ import typer
 
 from forcectl.cli.common import (
     BackendsOpt,
+    PlantOpt,
     QuietOpt,
     ResultsOpt,
     SetOpt,
@@ -59,11 +60,13 @@ def compare_solvers(
             metavar="N",
         ),
     ] = None,
+    plant: PlantOpt = None,
     quiet: QuietOpt = False,
 ) -> None:
     """Compare backends: solve time, failures, agreement with the reference, or closed-loop
     force and path error; writes results/compare-<UTC time>/."""
     from forcectl import api
+    from forcectl.compare import solvers as compare
     from forcectl.errors import ForcectlError
 
     started = time.monotonic()
@@ -76,9 +79,21 @@ def compare_solvers(
                 else:
                     show(what, f"t = {value:6.2f} s", None)
 
-            result = api.compare_solvers(
-                target, names(backends), results, stride, overrides=set_ or [], progress=progress
-            )
+            if plant is None:
+                result = api.compare_solvers(
+                    target, names(backends), results, stride, set_ or [], progress
+                )
+            elif compare.is_recorded_run(target):
+                raise ForcectlError("--plant applies to a task file, not to a recorded run")
+            else:  # api.compare_solvers' closed loop, with the plant (it takes none yet)
+                if stride is not None:
+                    raise ForcectlError("--stride applies to a recorded run, not to a task file")
+                if not target.exists():
+                    raise ForcectlError(f"{target}: no such run folder or task file")
+                chosen = compare.resolve_backends(names(backends))
+                notes = compare.unavailable_notes(names(backends))
+                task = api.load(target, set_ or [], plant)
+                result = compare.compare_on_task(target, task, chosen, notes, results, progress)
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

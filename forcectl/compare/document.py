@@ -238,9 +238,11 @@ def closed_loop_document(
     task_path: Path, runs: Sequence[BackendRun], out_dir: Path, notes: list[str]
 ) -> Comparison:
     """Figures, ``compare.json`` and ``report.md`` of one run per backend on a task."""
+    plants = sorted({str(run.log.metadata.get("plant", {}).get("kind")) for run in runs})
     summary: dict[str, Any] = {
         "kind": "closed_loop",
         "task": str(task_path),
+        "plant": plants[0] if len(plants) == 1 else plants,
         "backends": {run.backend: summarise_run(run) for run in runs},
         "unavailable": unavailable_solvers(),
     }
@@ -253,7 +255,8 @@ def closed_loop_document(
     figures.timing_histogram(cycle, out_dir / "cycle_time.png", "control cycle time")
     rows = _closed_rows(summary)
     doc = Document("forcectl compare solvers (closed loop)")
-    doc.bullets([f"task: `{task_path}`, run once per backend (runs under `runs/`)", *notes])
+    on = f" on the {summary['plant']} plant" if isinstance(summary["plant"], str) else ""
+    doc.bullets([f"task: `{task_path}`, run once per backend{on} (runs under `runs/`)", *notes])
     doc.table(CLOSED_HEADER, rows)
     doc.paragraph(
         "*force err*: the largest steady mean |f − f_ref| over the phases with a force "

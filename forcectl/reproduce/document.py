@@ -11,12 +11,14 @@ from forcectl.reproduce.evidence import Finding
 from forcectl.series.runs import RunReport
 
 SUMMARY_HEADER = ["finding", "thesis", "verdict", "checks passed"]
+BEYOND_PLANT = "not judged: needs what the plant does not do yet"
+"""The verdict of a finding whose studies the plant refuses (its problem says which)."""
 
 
 def verdict_text(result: Any) -> str:
     outcome = result.outcome
     if outcome is None:
-        return "not judged"
+        return BEYOND_PLANT if result.beyond_plant else "not judged"
     if outcome.holds is None:
         return "reported"
     return "holds" if outcome.holds else "does NOT hold"
@@ -56,8 +58,11 @@ def write_reproduction(
 ) -> None:
     doc = Document("The thesis, reproduced")
     size = "quick (CI-sized: a quarter of each circle)" if quick else "full"
+    plants = ", ".join(header["plants"]) or "none run"
+    asked = f"`--plant {header['plant']}`" if header["plant"] else "the tasks' own"
     doc.bullets(
         [
+            f"plant: **{plants}** ({asked})",
             f"size: {size}; status: **{status}**; {len(reports)} runs in {fmt(wall)} s "
             f"({header['executor']['kind']}, {header['executor']['workers']} at once)",
             "Each finding is judged on orderings and ratios measured here; the thesis' robot "
@@ -86,8 +91,11 @@ def write_reproduction(
         if r.outcome is None:
             doc.paragraph(f"Not judged: {r.problem}")
             entry["problem"] = r.problem
+            entry["beyond_plant"] = r.beyond_plant
         else:
             o = r.outcome
+            if not f.studies:
+                doc.paragraph("Analytical: no run, whatever the plant.")
             doc.paragraph("**Measured here:**")
             doc.bullets(o.measured)
             if o.checks:

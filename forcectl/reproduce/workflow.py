@@ -11,16 +11,17 @@ the stability finding is analytical and writes ``stability/``.
 from __future__ import annotations
 
 import datetime as dt
+import re
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from forcectl.analyze.document import write_stability
 from forcectl.analyze.workflow import given_loop, judge
 from forcectl.check.friction import identification_metrics
-from forcectl.errors import ForcectlError
+from forcectl.errors import ForcectlError, SpecError
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.reproduce.evidence import Evidence, Finding, Outcome, Study
 from forcectl.reproduce.findings import FINDINGS
@@ -29,10 +30,12 @@ from forcectl.run.session import new_run_dir
 from forcectl.series.document import flatten, write_sweep
 from forcectl.series.executors import ExecutorChoice
 from forcectl.series.plan import Axis, Point, SweepPlan, check_points
+from forcectl.series.plant import check_plant_name, load_on_plant, plant_of
 from forcectl.series.progress import SweepProgress
 from forcectl.series.runs import RunReport, RunRequest
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS
 from forcectl.series.sweep import EXIT_CODES, run_series
+from forcectl.stack import compile_task
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 """The shipped tasks, in the checkout forcectl was installed from."""
@@ -45,8 +48,12 @@ IDENTIFY_EXCITED = 0.015
 class FindingResult:
     finding: Finding
     outcome: Outcome | None
-    """None when its runs did not all complete."""
+    """None when it was not judged: its runs did not all complete, or the plant cannot
+    run them (``beyond_plant``)."""
     problem: str = ""
+    beyond_plant: bool = False
+    """Not judged because its studies need what the plant does not do yet (``problem``
+    says what): not a fault of the reproduction."""
 
 
 @dataclass
@@ -58,6 +65,8 @@ class Reproduction:
     reports: list[RunReport]
     wall_time: float
     quick: bool
+    plant: str | None = None
+    """``--plant``: the studies' tasks on this plant; None: the tasks' own."""
 
 
 def select(only: Sequence[str]) -> list[Finding]:
@@ -70,7 +79,7 @@ def select(only: Sequence[str]) -> list[Finding]:
     return [f for f in FINDINGS if not only or f.name in only]
 
 
-def study_plan(study: Study, quick: bool) -> SweepPlan:
+def study_plan(study: Study, quick: bool, plant: str | None = None) -> SweepPlan:
     task = TASKS / study.task
     if not task.is_file():
         raise ForcectlError(f"the shipped task {task} is missing (is this a checkout?)")
@@ -88,6 +97,7 @@ def study_plan(study: Study, quick: bool) -> SweepPlan:
         DEFAULT_FIGURES,
         None,
         tuple(f"{study.name}: fixed[{i}]" for i in range(len(fixed))),
+        plant=plant,
     )
 
 
@@ -97,22 +107,48 @@ def study_points(plan: SweepPlan) -> list[Point]:
     return plan.points()
 
 
+def beyond(plan: SweepPlan, points: Sequence[Point]) -> str:
+    """Why ``plan``'s plant cannot run its points (the first it refuses: what it does not
+    do yet, from the compiler's own refusal), or ``""`` when it runs them all."""
+    for point in points:
+        try:
+            compile_task(load_on_plant(plan.task, point.overrides, plan.plant))
+        except SpecError as exc:
+            what = re.sub(r"^\S+:\d+: ", "", str(exc))  # the task file's line: not the point
+            return f"{plan.name}/{point.label} on the {plan.plant} plant: {what}"
+    return ""
+
+
 def reproduce(
     findings: Sequence[Finding],
     quick: bool,
     executor: ExecutorChoice,
     results: Path,
     progress: SweepProgress | None = None,
+    plant: str | None = None,
 ) -> Reproduction:
     """Run ``findings`` (``select``; ``quick``: their CI-sized studies) on ``executor`` into
-    ``results/reproduction-<UTC time>/`` and judge each."""
+    ``results/reproduction-<UTC time>/`` and judge each. ``plant`` (``--plant``): every
+    study on that plant; a finding whose studies need what it does not do yet is not run,
+    and not judged, saying why (``beyond``)."""
     start = time.perf_counter()
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    studies = [s for f in findings for s in f.studies]
-    plans = {s.name: study_plan(s, quick) for s in studies}
-    points = {name: study_points(plan) for name, plan in plans.items()}
-    for name, plan in plans.items():
-        check_points(plan, points[name])
+    check_plant_name(plant)
+    lacking: dict[str, str] = {}
+    plans: dict[str, SweepPlan] = {}
+    points: dict[str, list[Point]] = {}
+    for finding in findings:
+        mine = {s.name: study_plan(s, quick, plant) for s in finding.studies}
+        for name, plan in mine.items():
+            points[name] = study_points(plan)
+            check_points(replace(plan, plant=None), points[name])  # bad input: one line
+        refused = (beyond(p, points[n]) for n, p in mine.items() if plant is not None)
+        why = next((w for w in refused if w), "")
+        if why:
+            lacking[finding.name] = why
+        else:
+            plans.update(mine)
+    tasks = sorted({plan.task for plan in plans.values()})
     with executor.open() as ready:
         out_dir = new_run_dir(results, "reproduction")
         requests = [
@@ -121,6 +157,7 @@ def reproduce(
                 plans[name].task,
                 p.overrides,
                 out_dir / name / "runs" / p.folder,
+                plant,
             )
             for name in plans
             for p in points[name]
@@ -134,6 +171,8 @@ def reproduce(
         "forcectl": "reproduce",
         "executor": executor.record(ready),
         "started": started,
+        "plant": plant,
+        "plants": sorted({plant_of(load_on_plant(t, (), plant)) for t in tasks}),
     }
     metrics: dict[str, dict[str, dict[str, Any]]] = {}
     for name, plan in plans.items():
@@ -172,6 +211,9 @@ def reproduce(
     evidence = Evidence(metrics, logs)
     out: list[FindingResult] = []
     for finding in findings:
+        if finding.name in lacking:
+            out.append(FindingResult(finding, None, lacking[finding.name], beyond_plant=True))
+            continue
         if finding.name == "stability":
             (out_dir / "stability").mkdir()
             write_stability(
@@ -194,9 +236,9 @@ def reproduce(
             out.append(FindingResult(finding, None, f"could not be judged: {exc}"))
     wall = time.perf_counter() - start
     code = EXIT_CODES[status]
-    if status == "completed" and any(r.outcome is None for r in out):
+    if status == "completed" and any(r.outcome is None and not r.beyond_plant for r in out):
         code = EXIT_FAULT
     from forcectl.reproduce.document import write_reproduction
 
     write_reproduction(out_dir, out, got, status, wall, quick, header)
-    return Reproduction(out_dir, status, code, out, got, wall, quick)
+    return Reproduction(out_dir, status, code, out, got, wall, quick, plant)

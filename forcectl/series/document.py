@@ -190,6 +190,8 @@ def _facts(
         facts.append(f"sweep file: `{plan.sweep_file}`")
     if plan.fixed:
         facts.append(("fixed overrides:", [f"`{o}`" for o in plan.fixed]))
+    if plan.plant is not None:
+        facts.append(f"plant: {plan.plant} (`--plant`, every point)")
     facts += [
         (f"axes ({plan.mode}, {len(points)} points):", axes),
         f"status: **{status}**; runs: "

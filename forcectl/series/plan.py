@@ -22,6 +22,7 @@ from typing import Any
 import yaml
 
 from forcectl.errors import ForcectlError, SpecError
+from forcectl.series.plant import load_on_plant
 from forcectl.spec.keys import check_key, nearest
 from forcectl.spec.load import LoadedTask, load_task
 from forcectl.stack import CompiledTask, compile_task
@@ -72,6 +73,8 @@ class SweepPlan:
     sweep_file: Path | None = None
     fixed_where: tuple[str, ...] = field(default=())
     metrics_where: str = "metrics"
+    plant: str | None = None
+    """``--plant``: every point on this plant (``series.plant``); None: the task's own."""
 
     def points(self) -> list[Point]:
         """Every point: the product of the axes (the first varies slowest), or with
@@ -278,7 +281,7 @@ def check_points(plan: SweepPlan, points: Sequence[Point]) -> list[CompiledTask]
     compiled = []
     for point in points:
         try:
-            compiled.append(compile_task(load_task(plan.task, point.overrides)))
+            compiled.append(compile_task(load_on_plant(plan.task, point.overrides, plan.plant)))
         except ForcectlError as exc:
             raise ForcectlError(f"{_culprit(plan, point)}: point {point.label!r}: {exc}") from None
     return compiled
@@ -291,7 +294,7 @@ def _culprit(plan: SweepPlan, point: Point) -> str:
     fixed = len(plan.fixed)
     for override, where in zip(point.overrides[fixed:], point.where, strict=True):
         try:
-            compile_task(load_task(plan.task, (*plan.fixed, override)))
+            compile_task(load_on_plant(plan.task, (*plan.fixed, override), plan.plant))
         except ForcectlError:
             return where
     return " and ".join(point.where) + " together"
@@ -313,6 +316,7 @@ def plan_to_json(plan: SweepPlan) -> dict[str, Any]:
         ],
         "metrics": list(plan.metrics),
         "figures": list(plan.figures),
+        "plant": plan.plant,
     }
 
 
@@ -338,6 +342,7 @@ def plan_from_json(data: Any, where: str) -> SweepPlan:
             tuple(data["figures"]),
             Path(data["sweep_file"]) if data["sweep_file"] else None,
             tuple(f"{where}: plan.fixed[{i}]" for i in range(len(data["fixed"]))),
+            plant=data.get("plant"),  # absent from a sweep.json written before --plant
         )
     except (KeyError, TypeError, ValueError):
         raise ForcectlError(

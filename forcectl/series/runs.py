@@ -23,7 +23,7 @@ from forcectl.errors import ForcectlError
 from forcectl.run.outcome import EXIT_CRASH, EXIT_INTERRUPTED, EXIT_TERMINATED
 from forcectl.run.session import run_task
 from forcectl.run.signals import Terminated, sigterm_as_interrupt
-from forcectl.spec.load import load_task
+from forcectl.series.plant import load_on_plant
 from forcectl.stack import compile_task
 
 EXIT_ERROR = 2
@@ -42,6 +42,8 @@ class RunRequest:
     """``--set`` style ``dotted.key=value``."""
     out_dir: Path
     """The run folder to make (it must not exist)."""
+    plant: str | None = None
+    """``--plant``: the plant to run on (``series.plant``); None: the task's own."""
 
 
 @dataclass(frozen=True)
@@ -190,7 +192,8 @@ def read_summary(out_dir: Path) -> dict[str, Any] | None:
 
 
 def run_request(request: RunRequest, should_stop: Callable[[], bool]) -> RunReport:
-    """Load, override, compile and run one request in this process (the worker's job)."""
+    """Load, override, compile and run one request in this process, on its plant (the
+    worker's job)."""
     start = time.perf_counter()
 
     def report(status: str, code: int, message: str) -> RunReport:
@@ -199,7 +202,7 @@ def run_request(request: RunRequest, should_stop: Callable[[], bool]) -> RunRepo
         return RunReport(request.label, status, code, message, summary, request.out_dir, wall)
 
     try:
-        task = compile_task(load_task(request.task, request.overrides))
+        task = compile_task(load_on_plant(request.task, request.overrides, request.plant))
         if should_stop():
             return report("interrupted", EXIT_INTERRUPTED, "the series stopped before this run")
         result = run_task(task, out_dir=request.out_dir, should_stop=should_stop)

@@ -15,7 +15,7 @@ import json
 import shutil
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +38,7 @@ from forcectl.series.plan import (
     safe_name,
     yaml_text,
 )
+from forcectl.series.plant import check_plant_name
 from forcectl.series.progress import SweepProgress
 from forcectl.series.runs import Executor, RunReport, RunRequest, SeriesInterrupted, read_summary
 from forcectl.series.spec import DEFAULT_FIGURES, DEFAULT_METRICS, is_sweep_file, plan_from_file
@@ -71,15 +72,18 @@ def plan_sweep(
     zip_axes: bool = False,
     overrides: Sequence[str] = (),
     name: str | None = None,
+    plant: str | None = None,
 ) -> SweepPlan:
-    """The plan of a sweep file, or of a task file and ``--grid`` axes."""
+    """The plan of a sweep file, or of a task file and ``--grid`` axes; ``plant``
+    (``--plant``) puts every point on that plant (``series.plant``)."""
+    check_plant_name(plant)
     doc = load_yaml(target)
     if is_sweep_file(doc):
         if grids or zip_axes:
             raise ForcectlError(
                 f"{target} is a sweep file: it declares the axes (drop --grid/--zip)"
             )
-        return plan_from_file(doc, tuple(overrides), name)
+        return replace(plan_from_file(doc, tuple(overrides), name), plant=plant)
     axes = []
     for text in grids:
         key, values = parse_grid(text)
@@ -97,6 +101,7 @@ def plan_sweep(
         DEFAULT_FIGURES,
         None,
         tuple(f"--set {o}" for o in overrides),
+        plant=plant,
     )
 
 
@@ -107,20 +112,22 @@ def choose_plan(
     overrides: Sequence[str],
     name: str | None,
     resume: Path | None,
+    plant: str | None = None,
 ) -> tuple[SweepPlan, tuple[Path, dict[str, Any]] | None]:
     """The plan of a new sweep (``plan_sweep``), or, ``resume``, the one stored in that
     folder with its state (a ``ForcectlError`` if a new sweep's inputs are given too)."""
     if resume is not None:
-        if target is not None or grids or zip_axes or overrides or name is not None:
+        given = (target, name, plant)
+        if any(x is not None for x in given) or grids or zip_axes or overrides:
             raise ForcectlError(
-                "--resume takes the task, axes, overrides and name from the sweep it "
-                "continues: drop TASK, --grid, --zip, --set and --name"
+                "--resume takes the task, axes, overrides, name and plant from the sweep it "
+                "continues: drop TASK, --grid, --zip, --set, --name and --plant"
             )
         plan, stored = resume_plan(resume)
         return plan, (resume, stored)
     if target is None:
         raise ForcectlError("give a task file with --grid, a sweep file, or --resume DIR")
-    return plan_sweep(target, grids, zip_axes, overrides, name), None
+    return plan_sweep(target, grids, zip_axes, overrides, name, plant), None
 
 
 def resume_plan(out_dir: Path) -> tuple[SweepPlan, dict[str, Any]]:
@@ -152,6 +159,7 @@ def run_sweep(
     A point whose path the reach check (``run.reach``) finds out of reach is not run
     but listed as ``unreachable`` with the reason, unless ``run_unreachable``."""
     start = time.perf_counter()
+    check_plant_name(plan.plant)  # a resumed plan's, as its sweep.json has it
     base = load_base(plan)
     points = plan.points()
     compiled = check_points(plan, points)
@@ -165,6 +173,7 @@ def run_sweep(
             "forcectl": "sweep",
             "name": plan.name,
             "plan": plan_to_json(plan),
+            "plant": plan.plant,
             "inputs": inputs,
             "executor": executor.record(ready),
             "started": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
@@ -186,7 +195,8 @@ def run_sweep(
             raise ForcectlError(f"cannot write the sweep in {out_dir}: {exc}") from None
         todo = [p for p in points if p.label not in reports]
         requests = [
-            RunRequest(p.label, plan.task, p.overrides, out_dir / "runs" / p.folder) for p in todo
+            RunRequest(p.label, plan.task, p.overrides, out_dir / "runs" / p.folder, plan.plant)
+            for p in todo
         ]
         got, status = run_series(ready, requests, progress, len(points), len(reports))
     reports.update({r.label: r for r in got})
