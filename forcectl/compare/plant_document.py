@@ -45,7 +45,7 @@ class PlantComparison:
     tables: list[Table]
     """The plants side by side, then their declared limits' margins."""
     notes: list[str] = field(default_factory=list)
-    """Lines for the terminal under the tables (runs that faulted)."""
+    """Lines for the terminal under the tables (a run's fault is in its row)."""
 
 
 def _worst(values: Sequence[float | None]) -> float | None:
@@ -207,11 +207,6 @@ def write_comparison(
     along_s = plant_figures.force_against_s(runs, out_dir / "force_s.png")
     rows = plant_rows(plants)
     margins = margin_rows(plants)
-    faults = [
-        f"`{label}`: {outcome_cell(p)}"
-        for label, p in plants.items()
-        if p["outcome"] != "completed"
-    ]
     doc = Document("forcectl compare plants")
     doc.bullets(
         [
@@ -225,9 +220,6 @@ def write_comparison(
     )
     doc.table(HEADER, rows)
     doc.paragraph(GLOSSARY)
-    if faults:
-        doc.section("Runs that did not complete")
-        doc.bullets(faults)
     doc.section("Declared limits: the margin on each plant")
     doc.table(*margins)
     doc.paragraph(
@@ -250,4 +242,4 @@ def write_comparison(
         (f"{task_path.name} on each plant", HEADER, rows),
         ("declared limits: margin on each plant", *margins),
     ]
-    return PlantComparison(out_dir, summary, tables, faults)
+    return PlantComparison(out_dir, summary, tables)

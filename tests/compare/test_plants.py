@@ -1,0 +1,134 @@
+"""``forcectl.compare.plants`` and its document, without running a task: which plants, how
+each is put on the task, what MuJoCo alone refuses, the output folder written whole or
+not at all, and the table cells of a run's checks and outcome."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from forcectl.compare import plants
+from forcectl.compare.plant_document import limits_cell, margin_rows, outcome_cell
+from forcectl.errors import ForcectlError
+from forcectl.spec.load import load_task
+from forcectl.spec.task import DRIVES, MujocoPlant
+from forcectl.world import mujoco as mujoco_plant
+from tests.locations import TASKS
+
+needs_mujoco = pytest.mark.skipif(
+    not mujoco_plant.available(), reason="the MuJoCo plant needs pip install 'forcectl[mujoco]'"
+)
+
+
+def test_every_drive_by_default_after_the_kinematic_plant():
+    labels = [c.label for c in plants.choose_plants(None)]
+    assert labels == ["kinematic", *(f"mujoco/{d}" for d in DRIVES)]
+    chosen = plants.choose_plants(["servo", "ideal", "servo"])
+    assert [c.label for c in chosen] == ["kinematic", "mujoco/servo", "mujoco/ideal"]
+
+
+def test_an_unknown_drive_names_the_known_ones():
+    with pytest.raises(ForcectlError) as error:
+        plants.choose_plants(["ideal", "turbo"])
+    assert str(error.value) == f"--drives turbo: a drive is one of {', '.join(DRIVES)}"
+
+
+def test_a_drive_keeps_the_options_the_task_sets_on_mujoco():
+    """The override, loaded as --set loads it, gives MuJoCo with that drive and the task's
+    own timestep; the kinematic plant needs none."""
+    choice = plants.PlantChoice("mujoco", "servo")
+    (assignment,) = choice.overrides({"timestep": 0.0005})
+    plant = load_task(TASKS / "wipe_circle.yaml", [assignment]).spec.plant
+    assert isinstance(plant, MujocoPlant)
+    assert plant.mujoco.drive == "servo" and plant.mujoco.timestep == 0.0005
+    assert plants.KINEMATIC.overrides({"timestep": 0.0005}) == []
+    assert choice.folder == "mujoco-servo"
+
+
+@needs_mujoco
+def test_every_plant_compiles_with_its_own_plant():
+    choices = plants.choose_plants(None)
+    tasks = plants.compile_plants(
+        TASKS / "wipe_circle.yaml", ["phases.wipe.force.reference=2"], choices
+    )
+    assert list(tasks) == choices
+    for choice, task in tasks.items():
+        plant = task.task.spec.plant
+        if choice.drive is None:
+            assert plant == "kinematic"
+        else:
+            assert isinstance(plant, MujocoPlant) and plant.mujoco.drive == choice.drive
+        assert "phases.wipe.force.reference=2" in task.task.overrides
+
+
+@needs_mujoco
+def test_a_task_only_mujoco_refuses_says_so_and_why():
+    path = TASKS / "wipe_circle_sensorless.yaml"
+    with pytest.raises(ForcectlError) as error:
+        plants.compile_plants(path, [], plants.choose_plants(None))
+    message = str(error.value)
+    assert message.startswith("the MuJoCo plant refuses the task (the kinematic plant runs it): ")
+    assert f"{path}:" in message and "sensing: observer" in message
+    assert "\n" not in message
+
+
+def test_without_mujoco_the_comparison_names_the_install_command(monkeypatch):
+    monkeypatch.setattr(mujoco_plant, "available", lambda: False)
+    with pytest.raises(ForcectlError, match=r"needs MuJoCo, not installed: pip install"):
+        plants.compile_plants(TASKS / "wipe_circle.yaml", [], plants.choose_plants(["ideal"]))
+
+
+def test_an_output_left_unpublished_leaves_nothing(tmp_path):
+    results = tmp_path / "results"
+    with pytest.raises(RuntimeError), plants.staged_output(results, None) as (staging, _):
+        (staging / "compare.json").write_text("{}")
+        raise RuntimeError("a run crashed")
+    assert not results.exists()
+
+
+def test_a_published_output_is_whole_and_nothing_beside_it(tmp_path):
+    with plants.staged_output(tmp_path, None) as (staging, publish):
+        (staging / "compare.json").write_text("{}")
+        assert not list(tmp_path.glob("compare-plants-*"))  # not there while it is filled
+        final = publish()
+    assert final.name.startswith("compare-plants-") and final.parent == tmp_path
+    assert [p.name for p in tmp_path.iterdir()] == [final.name]
+    assert json.loads((final / "compare.json").read_text()) == {}
+
+
+def test_out_names_a_new_folder_in_one_that_exists(tmp_path):
+    with pytest.raises(ForcectlError, match="already exists"):
+        plants.check_out(tmp_path)
+    with pytest.raises(ForcectlError, match="does not exist"):
+        plants.check_out(tmp_path / "no" / "out")
+    plants.check_out(tmp_path / "out")  # fine
+
+
+CHECKS = {
+    "joint_position": {"status": "pass", "margin": 0.05, "unit": "rad"},
+    "joint_torque": {"status": "fail", "margin": -10.0, "unit": "N·m"},
+    "force_bounds": {"status": "not applicable", "unit": "N"},
+}
+
+
+def test_limits_held_count_the_applicable_checks_and_name_the_broken():
+    assert limits_cell(CHECKS) == "1 of 2 (✗ joint_torque)"
+    assert limits_cell({"joint_position": CHECKS["joint_position"]}) == "1 of 1"
+
+
+def test_margins_side_by_side_per_check():
+    plants_ = {"kinematic": {"checks": CHECKS}, "mujoco/servo": {"checks": {}}}
+    header, rows = margin_rows(plants_)
+    assert header == ["check", "unit", "kinematic", "mujoco/servo"]
+    assert rows == [
+        ["joint_position", "rad", "0.05", "n/a"],
+        ["joint_torque", "N·m", "✗ -10", "n/a"],
+        ["force_bounds", "N", "n/a", "n/a"],
+    ]
+
+
+def test_a_fault_is_its_message_in_the_row():
+    fault = {"outcome": "failed", "exit_code": 3, "message": "the MuJoCo simulation diverged"}
+    assert outcome_cell(fault) == "fault: the MuJoCo simulation diverged"
+    assert outcome_cell({"outcome": "completed", "exit_code": 0, "message": ""}) == "completed"
