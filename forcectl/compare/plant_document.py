@@ -231,10 +231,14 @@ def write_comparison(
     doc.bullets(_options_line(label, p) for label, p in plants.items())
     doc.section("Figures")
     doc.figure(
-        "force_t.png", "True normal force of every plant against time, the first contact below."
+        "force_t.png", "True normal force of every plant against time; below, the first contact."
     )
     if along_s:
-        doc.figure("force_s.png", "True normal force of every plant against the path parameter s.")
+        doc.figure(
+            "force_s.png",
+            "True normal force of every plant against the path parameter s; under each "
+            "phase, its force error once the transient is over.",
+        )
     else:
         doc.paragraph("No phase controls the force along a path: no figure against s.")
     doc.write(out_dir, "compare.json", summary)

@@ -46,6 +46,19 @@ def _targets(ax: Any, t: np.ndarray, log: RunLog) -> None:
     ax.plot(t, log.column("/force", "upper"), color="k", lw=0.5, ls=":")
 
 
+def _force_range(runs: Sequence[PlantRun], window: tuple[float, float]) -> tuple[float, float]:
+    """The plants' true forces in ``window`` [s], with a tenth of their span around: the
+    bounds, further out, leave the contact's rise the whole panel."""
+    seen = [0.0]
+    for run in runs:
+        t, f = run.result.log.column("/force", "t"), run.result.log.column("/force", "true")
+        inside = f[(t >= window[0]) & (t <= window[1]) & np.isfinite(f)]
+        seen += inside.tolist()
+    low, high = min(seen), max(seen)
+    pad = 0.1 * (high - low or 1.0)
+    return low - pad, high + pad
+
+
 def force_against_time(runs: Sequence[PlantRun], path: Path) -> None:
     """True normal force [N] of every plant against t: the whole run, and the first
     contact of the kinematic run enlarged, where the drives differ most."""
@@ -66,7 +79,9 @@ def force_against_time(runs: Sequence[PlantRun], path: Path) -> None:
         ax.set_xlabel("t [s]")
         ax.set_ylabel("true normal force [N]")
         ax.grid(alpha=0.3)
-    contact.set_xlim(t_contact + ZOOM[0], t_contact + ZOOM[1])
+    window = (t_contact + ZOOM[0], t_contact + ZOOM[1])
+    contact.set_xlim(*window)
+    contact.set_ylim(*_force_range(runs, window))
     contact.set_title(
         f"the first contact (t = {t_contact:.3f} s on the kinematic plant)", fontsize=9
     )
