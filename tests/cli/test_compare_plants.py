@@ -7,6 +7,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import signal
+import subprocess
+import time
 from importlib.metadata import version
 from pathlib import Path
 
@@ -18,6 +22,7 @@ from forcectl.cli import app
 from forcectl.recording.reader import read_log
 from forcectl.spec.task import DRIVES
 from forcectl.world import mujoco as mujoco_plant
+from tests.clirun import FORCECTL
 from tests.locations import TASKS
 
 pytestmark = pytest.mark.skipif(
@@ -143,3 +148,22 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, args, messag
     (line,) = result.stderr.splitlines()
     assert line.startswith("error: ") and message in line
     assert not (tmp_path / "results").exists()
+
+
+def test_ctrl_c_during_a_run_leaves_nothing(tmp_path):
+    """SIGINT to the process group, as a terminal's Ctrl-C, once the second plant's run
+    has begun (its log in the hidden folder): exit 130, one line, no folder left."""
+    proc = subprocess.Popen(
+        [str(FORCECTL), "compare", "plants", str(WIPE), "--results", str(tmp_path), "-q"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        env={**os.environ, "NO_COLOR": "1"},
+    )  # fmt: skip
+    deadline = time.monotonic() + 120
+    while not list(tmp_path.glob(".*/runs/mujoco-ideal/log.mcap")):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.splitlines()[-1] == "error: interrupted; nothing written"
+    assert list(tmp_path.iterdir()) == []
