@@ -63,6 +63,19 @@ def test_every_plant_compiles_with_its_own_plant():
 
 
 @needs_mujoco
+def test_the_task_s_own_mujoco_options_are_kept_on_every_drive():
+    own = "plant={mujoco: {timestep: 0.0005, armature: 0.2}}"
+    tasks = plants.compile_plants(TASKS / "wipe_circle.yaml", [own], plants.choose_plants(None))
+    assert tasks[plants.KINEMATIC].task.spec.plant == "kinematic"
+    for choice, task in tasks.items():
+        plant = task.task.spec.plant
+        if isinstance(plant, MujocoPlant):
+            assert (plant.mujoco.drive, plant.mujoco.timestep, plant.mujoco.armature) == (
+                choice.drive, 0.0005, 0.2,
+            )  # fmt: skip
+
+
+@needs_mujoco
 def test_a_task_only_mujoco_refuses_says_so_and_why():
     path = TASKS / "wipe_circle_sensorless.yaml"
     with pytest.raises(ForcectlError) as error:
