@@ -31,7 +31,7 @@ def run_line(run: PlantRun) -> str:
     what = outcome.status if mark == "✓" else f"{outcome.status}: {outcome.message}"
     simulated = run.result.metrics["phases"]
     end = max((p.get("start", 0.0) + p.get("duration", 0.0) for p in simulated.values()), default=0)
-    return f"{mark} {run.choice.label}: {what}, {end:.2f} s simulated in {run.wall_time:.1f} s"
+    return f"{mark} {run.label}: {what}, {end:.2f} s simulated in {run.wall_time:.1f} s"
 
 
 @compare_app.command("plants")

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from forcectl.compare import plant_figures
-from forcectl.compare.plants import PlantRun
+from forcectl.compare.plant_figures import PlantRun
 from forcectl.provenance import plant_provenance, provenance
 from forcectl.report.checks import FAIL, NOT_APPLICABLE
 from forcectl.report.document import Document, fmt
@@ -80,8 +80,8 @@ def summarise(run: PlantRun, root: Path) -> dict[str, Any]:
     phases = {name: _phase(p) for name, p in m["phases"].items()}
     t = run.result.log.column("/force", "t")
     return {
-        "plant": run.choice.kind,
-        "drive": run.choice.drive,
+        "plant": run.kind,
+        "drive": run.drive,
         "options": plant.get("mujoco", {}) if isinstance(plant, dict) else {},
         "run_dir": str(run.result.out_dir.relative_to(root)),
         "outcome": outcome.status,
@@ -194,7 +194,7 @@ def write_comparison(
     overrides: Sequence[str], command: str,
 ) -> PlantComparison:  # fmt: skip
     """Figures, ``compare.json`` and ``report.md`` of one run per plant of a task."""
-    plants = {run.choice.label: summarise(run, out_dir) for run in runs}
+    plants = {run.label: summarise(run, out_dir) for run in runs}
     made = {**provenance(), **plant_provenance("mujoco")}
     summary = {
         "kind": "plants",

@@ -5,17 +5,46 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from forcectl.compare.closed_loop import BackendRun
 from forcectl.compare.figures import contact_time
-from forcectl.compare.plants import PlantRun
 from forcectl.recording.reader import RunLog
 from forcectl.report.metrics import TRANSIENT
 from forcectl.report.plotting import pyplot, save_figure
+from forcectl.run.session import RunResult
 from forcectl.spec.task import DRIVES
+
+
+class PlantRun(Protocol):
+    """What the figures and the document read of one plant's run of the task
+    (``compare.plants.PlantRun``, which runs it)."""
+
+    @property
+    def label(self) -> str:
+        """``kinematic``, ``mujoco/servo``: its name in tables, figures and JSON."""
+        ...
+
+    @property
+    def kind(self) -> str:
+        """The plant, of ``spec.task.PLANTS``."""
+        ...
+
+    @property
+    def drive(self) -> str | None:
+        """MuJoCo's drive, of ``spec.task.DRIVES``; None on the kinematic plant."""
+        ...
+
+    @property
+    def result(self) -> RunResult: ...
+
+    @property
+    def wall_time(self) -> float:
+        """[s], the run and its report."""
+        ...
+
 
 ZOOM = (-0.05, 0.6)
 """The contact's panel: from before to after the kinematic run's first contact [s]."""
@@ -24,7 +53,7 @@ ZOOM = (-0.05, 0.6)
 def _style(run: PlantRun) -> dict[str, Any]:
     """The kinematic plant a wide grey line under the others (the drive ``ideal`` lands
     on it to rounding), each drive its colour by its place in ``DRIVES``."""
-    drive = run.choice.drive
+    drive = run.drive
     if drive is None:
         return {"color": "0.55", "lw": 3.0, "zorder": 1}
     return {"color": f"C{DRIVES.index(drive) % 10}", "lw": 1.1, "zorder": 2}
@@ -65,14 +94,14 @@ def force_against_time(runs: Sequence[PlantRun], path: Path) -> None:
     plt = pyplot()
     fig, (whole, contact) = plt.subplots(2, 1, figsize=(9, 6.4))
     first = runs[0].result.log
-    t_contact = contact_time(BackendRun(runs[0].choice.label, runs[0].result))
+    t_contact = contact_time(BackendRun(runs[0].label, runs[0].result))
     for ax in (whole, contact):
         for run in runs:
             log = run.result.log
             ax.plot(
                 log.column("/force", "t"),
                 log.column("/force", "true"),
-                label=run.choice.label,
+                label=run.label,
                 **_style(run),
             )
         _targets(ax, first.column("/force", "t"), first)
@@ -121,8 +150,8 @@ def force_against_s(runs: Sequence[PlantRun], path: Path) -> bool:
             if phase not in set(log.strings("/path", "phase")):
                 continue  # the run ended before it
             s, f, ref, steady = _along_s(log, phase)
-            force.plot(s, f, label=run.choice.label, **_style(run))
-            error.plot(s[steady], (f - ref)[steady], label=run.choice.label, **_style(run))
+            force.plot(s, f, label=run.label, **_style(run))
+            error.plot(s[steady], (f - ref)[steady], label=run.label, **_style(run))
         s, _, ref, _ = _along_s(first, phase)
         force.plot(s, ref, color="k", lw=0.7, ls="--", label="reference")
         force.set_title(f"phase '{phase}'", fontsize=9)

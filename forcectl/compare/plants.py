@@ -19,12 +19,12 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from forcectl.errors import ForcectlError, SpecError
 from forcectl.run.outcome import EXIT_INTERRUPTED, EXIT_TERMINATED, RunProgress
 from forcectl.run.session import RunResult, new_run_dir, run_task
-from forcectl.spec.task import DRIVES, MujocoPlant
+from forcectl.spec.task import DRIVES, MujocoPlant, Plant, plant_kind
 from forcectl.stack import CompiledTask
 from forcectl.types import StageProgress
 
@@ -53,12 +53,17 @@ class PlantChoice:
         """The run's folder under ``runs/``: the label as a file name."""
         return self.label.replace("/", "-")
 
-    def overrides(self, own: dict[str, Any]) -> list[str]:
-        """The ``--set`` assignments that put the task on this plant: on MuJoCo the task's
-        ``own`` options (those it sets) with this drive; none on the kinematic plant
-        (``api.load``'s ``plant`` sets it)."""
+    def overrides(self, plant: Plant) -> list[str]:
+        """The ``--set`` assignments that put a task whose plant is ``plant`` on this one:
+        on MuJoCo, the options the task sets itself with this drive; the kinematic plant
+        where the task is on another (``run --plant``'s rule)."""
         if self.drive is None:
-            return []
+            return [] if plant_kind(plant) == self.kind else [f"plant={self.kind}"]
+        own = (
+            plant.mujoco.model_dump(mode="json", exclude_unset=True)
+            if isinstance(plant, MujocoPlant)
+            else {}
+        )
         return [f"plant={json.dumps({'mujoco': {**own, 'drive': self.drive}})}"]
 
 
@@ -75,37 +80,31 @@ def choose_plants(drives: Sequence[str] | None) -> list[PlantChoice]:
     return [KINEMATIC, *(PlantChoice("mujoco", d) for d in asked)]
 
 
-def _own_mujoco_options(path: Path, overrides: Sequence[str]) -> dict[str, Any]:
-    """The MuJoCo options the task (with ``overrides``) sets itself; {} when its plant is
-    the kinematic one (every option its default on MuJoCo)."""
-    from forcectl.spec.load import load_task
-
-    plant = load_task(path, overrides).spec.plant
-    if not isinstance(plant, MujocoPlant):
-        return {}
-    return plant.mujoco.model_dump(mode="json", exclude_unset=True)
-
-
 def compile_plants(
     path: Path, overrides: Sequence[str], choices: Sequence[PlantChoice]
 ) -> dict[PlantChoice, CompiledTask]:
     """Every choice's task compiled, so that nothing runs before all are known good: bad
     input is the loader's one located line; a task only MuJoCo refuses (``sensing:
     observer``, waviness) says so, with the drives that refuse it if not all do."""
-    from forcectl import api
+    from forcectl.spec.load import load_task
+    from forcectl.stack import compile_task
     from forcectl.world import mujoco
 
     if not path.is_file():
         raise ForcectlError(f"{path}: no such task file")
-    compiled = {KINEMATIC: api.load(path, overrides, plant="kinematic")}
+    plant = load_task(path, overrides).spec.plant  # bad input says so here
+
+    def compiled(choice: PlantChoice) -> CompiledTask:
+        return compile_task(load_task(path, [*overrides, *choice.overrides(plant)]))
+
+    tasks = {KINEMATIC: compiled(KINEMATIC)}
     on_mujoco = [c for c in choices if c.kind == "mujoco"]
     if on_mujoco and not mujoco.available():
         raise ForcectlError(f"compare plants needs MuJoCo, not installed: {mujoco.INSTALL}")
-    own = _own_mujoco_options(path, overrides) if on_mujoco else {}
     refused: dict[str, SpecError] = {}
     for choice in on_mujoco:
         try:
-            compiled[choice] = api.load(path, [*overrides, *choice.overrides(own)], "mujoco")
+            tasks[choice] = compiled(choice)
         except SpecError as exc:
             refused[str(choice.drive)] = exc
     if refused:
@@ -116,7 +115,7 @@ def compile_plants(
         )
         first = next(iter(refused.values()))
         raise ForcectlError(f"{which} refuses the task (the kinematic plant runs it): {first}")
-    return {c: compiled[c] for c in choices}
+    return {c: tasks[c] for c in choices}
 
 
 @dataclass
@@ -127,6 +126,18 @@ class PlantRun:
     result: RunResult
     wall_time: float
     """[s], the run and its report."""
+
+    @property
+    def label(self) -> str:
+        return self.choice.label
+
+    @property
+    def kind(self) -> str:
+        return self.choice.kind
+
+    @property
+    def drive(self) -> str | None:
+        return self.choice.drive
 
 
 class ComparisonStopped(KeyboardInterrupt):

@@ -36,13 +36,16 @@ def test_an_unknown_drive_names_the_known_ones():
 
 def test_a_drive_keeps_the_options_the_task_sets_on_mujoco():
     """The override, loaded as --set loads it, gives MuJoCo with that drive and the task's
-    own timestep; the kinematic plant needs none."""
+    own timestep; the kinematic plant needs one only where the task is on MuJoCo."""
+    own = MujocoPlant.model_validate({"mujoco": {"timestep": 0.0005, "drive": "ideal"}})
     choice = plants.PlantChoice("mujoco", "servo")
-    (assignment,) = choice.overrides({"timestep": 0.0005})
+    (assignment,) = choice.overrides(own)
     plant = load_task(TASKS / "wipe_circle.yaml", [assignment]).spec.plant
     assert isinstance(plant, MujocoPlant)
     assert plant.mujoco.drive == "servo" and plant.mujoco.timestep == 0.0005
-    assert plants.KINEMATIC.overrides({"timestep": 0.0005}) == []
+    assert plant.mujoco.model_fields_set == {"timestep", "drive"}  # the rest its defaults
+    assert plants.KINEMATIC.overrides(own) == ["plant=kinematic"]
+    assert plants.KINEMATIC.overrides("kinematic") == []
     assert choice.folder == "mujoco-servo"
 
 
