@@ -60,6 +60,7 @@ def compare_plants(
     """Run the task on the kinematic plant and on MuJoCo with each drive: force error,
     contact peak, path and joint tracking error, declared limits, wall time, overlays of
     the force; writes results/compare-plants-<UTC time>/ whole or not at all."""
+    from forcectl.compare.plants import WRITING
     from forcectl.compare.plants import compare_plants as compare
     from forcectl.errors import ForcectlError
 
@@ -67,7 +68,7 @@ def compare_plants(
         with progress_bar(quiet, "compare plants", None) as show:
 
             def progress(what: str, t: float) -> None:
-                show(what, f"t = {t:6.2f} s", None)
+                show(what, "" if what == WRITING else f"t = {t:6.2f} s", None)
 
             def finished(run: PlantRun) -> None:
                 if not quiet:

@@ -33,6 +33,8 @@ if TYPE_CHECKING:
 
 FOLDER = "compare-plants"
 """The output folder's name before its UTC time."""
+WRITING = "the figures and the report"
+"""What a comparison does after its runs, for a progress line (then 1.0: every run done)."""
 
 
 @dataclass(frozen=True)
@@ -166,7 +168,8 @@ def run_plants(
 
         def step(where: RunProgress, what: str = what) -> None:
             if progress is not None:
-                progress(what, where.t)
+                late = "" if where.stage == "simulating" else f", {where.stage}"
+                progress(what + late, where.t)
 
         started = time.perf_counter()
         result = run_task(task, out_dir=runs_dir / choice.folder, progress=step)
@@ -256,7 +259,8 @@ def compare_plants(
     ``drives`` (default every one), and write them side by side into ``out`` or
     ``results/compare-plants-<UTC time>/``, whole or not at all. Every plant's task is
     compiled first: bad input raises ``ForcectlError`` before anything is written.
-    ``progress``: (which run, its simulated time [s]); ``finished``: each run as it ends.
+    ``progress``: (which run, its simulated time [s]), then (``WRITING``, 1.0);
+    ``finished``: each run as it ends.
     Ctrl-C or SIGTERM raises ``ComparisonStopped`` and leaves nothing."""
     from forcectl.compare.plant_document import write_comparison
 
@@ -268,6 +272,8 @@ def compare_plants(
     command = command_line(path, overrides, drives, out_path)
     with staged_output(Path(results), out_path) as (staging, publish):
         runs = run_plants(tasks, staging / "runs", progress, finished)
+        if progress is not None:
+            progress(WRITING, 1.0)
         comparison = write_comparison(runs, staging, path, task_hash, overrides, command)
         comparison.out_dir = publish()
     return comparison
