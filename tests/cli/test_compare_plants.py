@@ -23,7 +23,7 @@ from forcectl.recording.reader import read_log
 from forcectl.spec.task import DRIVES
 from forcectl.world import mujoco as mujoco_plant
 from tests.clirun import FORCECTL
-from tests.locations import TASKS
+from tests.locations import TASKS, line_of
 
 pytestmark = pytest.mark.skipif(
     not mujoco_plant.available(), reason="the MuJoCo plant needs pip install 'forcectl[mujoco]'"
@@ -138,6 +138,11 @@ def test_a_fault_on_mujoco_is_a_row(tmp_path):
         (
             [str(TASKS / "wipe_circle_sensorless.yaml")],
             "the MuJoCo plant refuses the task (the kinematic plant runs it): ",
+        ),
+        (
+            [str(WIPE), "--set", "scene.waviness={amplitude: 0.005, k: 2}"],
+            "the MuJoCo plant refuses the task (the kinematic plant runs it): "
+            f"{WIPE}:{line_of(WIPE, 'waviness:')}: scene.waviness: waviness is not built on the MuJoCo plant",
         ),
         ([str(WIPE), "--set", "phases.wipe.force.delta1=-1"], "wipe_circle.yaml:"),
     ],
