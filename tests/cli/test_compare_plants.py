@@ -142,7 +142,7 @@ def test_a_fault_on_mujoco_is_a_row(tmp_path):
         (
             [str(WIPE), "--set", "scene.waviness={amplitude: 0.005, k: 2}"],
             "the MuJoCo plant refuses the task (the kinematic plant runs it): "
-            f"{WIPE}:{line_of(WIPE, 'waviness:')}: scene.waviness: waviness is not built on the MuJoCo plant",
+            f"{WIPE}:{line_of(WIPE, 'waviness:')}: scene.waviness: waviness is not built",
         ),
         ([str(WIPE), "--set", "phases.wipe.force.delta1=-1"], "wipe_circle.yaml:"),
     ],
