@@ -79,4 +79,4 @@ def compare_plants(
         fail(str(exc))
     except KeyboardInterrupt as stop:
         fail("interrupted; nothing written", getattr(stop, "exit_code", 130))
-    print_tables(result.tables, result.notes, result.out_dir)
+    print_tables(result.tables, [], result.out_dir)  # a run's fault is in its row

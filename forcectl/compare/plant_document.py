@@ -5,8 +5,9 @@ versions, the task file's hash, each plant's options, the command)."""
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -44,12 +45,12 @@ class PlantComparison:
     """``compare.json``."""
     tables: list[Table]
     """The plants side by side, then their declared limits' margins."""
-    notes: list[str] = field(default_factory=list)
-    """Lines for the terminal under the tables (a run's fault is in its row)."""
 
 
 def _worst(values: Sequence[float | None]) -> float | None:
-    present = [v for v in values if v is not None]
+    """The largest of the values there are (not None, not NaN: a phase too short for a
+    steady part), or None."""
+    present = [v for v in values if v is not None and not math.isnan(v)]
     return max(present) if present else None
 
 
