@@ -11,14 +11,12 @@ from forcectl.reproduce.evidence import Finding
 from forcectl.series.runs import RunReport
 
 SUMMARY_HEADER = ["finding", "thesis", "verdict", "checks passed"]
-BEYOND_PLANT = "not judged: needs what the plant does not do yet"
-"""The verdict of a finding whose studies the plant refuses (its problem says which)."""
 
 
 def verdict_text(result: Any) -> str:
     outcome = result.outcome
     if outcome is None:
-        return BEYOND_PLANT if result.beyond_plant else "not judged"
+        return f"not judged: {result.beyond_plant}" if result.beyond_plant else "not judged"
     if outcome.holds is None:
         return "reported"
     return "holds" if outcome.holds else "does NOT hold"
@@ -91,7 +89,7 @@ def write_reproduction(
         if r.outcome is None:
             doc.paragraph(f"Not judged: {r.problem}")
             entry["problem"] = r.problem
-            entry["beyond_plant"] = r.beyond_plant
+            entry["beyond_plant"] = bool(r.beyond_plant)
         else:
             o = r.outcome
             if not f.studies:

@@ -51,9 +51,10 @@ class FindingResult:
     """None when it was not judged: its runs did not all complete, or the plant cannot
     run them (``beyond_plant``)."""
     problem: str = ""
-    beyond_plant: bool = False
-    """Not judged because its studies need what the plant does not do yet (``problem``
-    says what): not a fault of the reproduction."""
+    beyond_plant: str = ""
+    """Why it is not judged when its studies need what the plant does not do yet (the
+    compiler's refusal, short; ``problem`` has it whole, with the point): not a fault of
+    the reproduction."""
 
 
 @dataclass
@@ -107,16 +108,36 @@ def study_points(plan: SweepPlan) -> list[Point]:
     return plan.points()
 
 
-def beyond(plan: SweepPlan, points: Sequence[Point]) -> str:
-    """Why ``plan``'s plant cannot run its points (the first it refuses: what it does not
-    do yet, from the compiler's own refusal), or ``""`` when it runs them all."""
+@dataclass(frozen=True)
+class Refusal:
+    """A point of a study that its plant does not run: the compiler's ``SpecError``."""
+
+    point: str
+    """``study/label``"""
+    plant: str
+    message: str
+    """The refusal without the task file's line (``field: why: what to do``)."""
+
+    @property
+    def why(self) -> str:
+        """The refusal's reason alone: ``waviness is not built on the MuJoCo plant yet``."""
+        _, _, reason = self.message.partition(": ")
+        return re.split(r" \(|: ", reason or self.message, maxsplit=1)[0]
+
+    def __str__(self) -> str:
+        return f"{self.point} on the {self.plant} plant: {self.message}"
+
+
+def beyond(plan: SweepPlan, points: Sequence[Point]) -> Refusal | None:
+    """The first of ``points`` that ``plan``'s plant refuses (what it does not do yet,
+    from the compiler's own refusal), None when it runs them all."""
     for point in points:
         try:
             compile_task(load_on_plant(plan.task, point.overrides, plan.plant))
         except SpecError as exc:
-            what = re.sub(r"^\S+:\d+: ", "", str(exc))  # the task file's line: not the point
-            return f"{plan.name}/{point.label} on the {plan.plant} plant: {what}"
-    return ""
+            message = re.sub(r"^\S+:\d+: ", "", str(exc))  # the task file's line, not the point's
+            return Refusal(f"{plan.name}/{point.label}", str(plan.plant), message)
+    return None
 
 
 def reproduce(
@@ -134,7 +155,7 @@ def reproduce(
     start = time.perf_counter()
     started = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     check_plant_name(plant)
-    lacking: dict[str, str] = {}
+    lacking: dict[str, Refusal] = {}
     plans: dict[str, SweepPlan] = {}
     points: dict[str, list[Point]] = {}
     for finding in findings:
@@ -143,8 +164,8 @@ def reproduce(
             points[name] = study_points(plan)
             check_points(replace(plan, plant=None), points[name])  # bad input: one line
         refused = (beyond(p, points[n]) for n, p in mine.items() if plant is not None)
-        why = next((w for w in refused if w), "")
-        if why:
+        why = next((w for w in refused if w is not None), None)
+        if why is not None:
             lacking[finding.name] = why
         else:
             plans.update(mine)
@@ -212,7 +233,8 @@ def reproduce(
     out: list[FindingResult] = []
     for finding in findings:
         if finding.name in lacking:
-            out.append(FindingResult(finding, None, lacking[finding.name], beyond_plant=True))
+            why = lacking[finding.name]
+            out.append(FindingResult(finding, None, str(why), beyond_plant=why.why))
             continue
         if finding.name == "stability":
             (out_dir / "stability").mkdir()

@@ -10,41 +10,43 @@ from pathlib import Path
 
 import pytest
 
-from forcectl.reproduce.document import BEYOND_PLANT
 from forcectl.reproduce.findings import FINDINGS
-from forcectl.reproduce.workflow import beyond, select, study_plan, study_points
+from forcectl.reproduce.workflow import Refusal, beyond, select, study_plan, study_points
 from forcectl.run.session import open_run
 from tests.clirun import forcectl
 
 BY_NAME = {f.name: f for f in FINDINGS}
 
 
-def refusal(finding: str, plant: str) -> str:
-    """Why ``plant`` cannot run the finding's studies (``""``: it runs them all)."""
+def refusal(finding: str, plant: str) -> Refusal | None:
+    """Why ``plant`` cannot run the finding's studies (None: it runs them all)."""
     plans = [study_plan(s, True, plant) for s in BY_NAME[finding].studies]
-    return next((w for w in (beyond(p, study_points(p)) for p in plans) if w), "")
+    return next((w for w in (beyond(p, study_points(p)) for p in plans) if w), None)
 
 
 @pytest.mark.parametrize(
-    ("finding", "needs"),
+    ("finding", "field", "needs"),
     [
-        ("soth1", "scene.waviness"),
-        ("soth2", "scene.waviness"),
-        ("stiffness", "scene.waviness"),
-        ("speed", "scene.waviness"),
-        ("tilt", "scene.orientation_error"),
-        ("sensorless", "observer sensing"),
+        ("soth1", "scene.waviness", "waviness"),
+        ("soth2", "scene.waviness", "waviness"),
+        ("stiffness", "scene.waviness", "waviness"),
+        ("speed", "scene.waviness", "waviness"),
+        ("tilt", "scene.orientation_error", "orientation_error"),
+        ("sensorless", "sensing", "observer sensing"),
     ],
 )
-def test_what_the_mujoco_plant_does_not_do_yet(finding: str, needs: str) -> None:
+def test_what_the_mujoco_plant_does_not_do_yet(finding: str, field: str, needs: str) -> None:
     why = refusal(finding, "mujoco")
-    assert needs in why and "not built on the MuJoCo plant yet" in why
-    assert why.startswith(f"{BY_NAME[finding].studies[0].name}/")  # the point it refuses
-    assert refusal(finding, "kinematic") == ""
+    assert why is not None
+    assert why.why == f"{needs} is not built on the MuJoCo plant yet"
+    assert why.message.startswith(f"{field}: ")
+    assert why.point.startswith(f"{BY_NAME[finding].studies[0].name}/")  # the point refused
+    assert str(why).startswith(f"{why.point} on the mujoco plant: {field}: ")
+    assert refusal(finding, "kinematic") is None
 
 
 def test_the_estimate_runs_on_mujoco() -> None:
-    assert refusal("estimate", "mujoco") == ""
+    assert refusal("estimate", "mujoco") is None
 
 
 def reproduce(tmp_path: Path, *args: str) -> tuple[int, str, dict, str]:
@@ -70,7 +72,9 @@ def test_not_judged_on_the_plant_is_not_exit_3(tmp_path: Path) -> None:
     verdicts = {f["name"]: f for f in data["findings"]}
     assert verdicts["stability"]["verdict"] == "holds"
     for name, needs in (("soth1", "waviness"), ("sensorless", "observer sensing")):
-        assert verdicts[name]["verdict"] == BEYOND_PLANT
+        assert (
+            verdicts[name]["verdict"] == f"not judged: {needs} is not built on the MuJoCo plant yet"
+        )
         assert verdicts[name]["beyond_plant"] is True
         assert needs in verdicts[name]["problem"]
         assert f"{name}: " in out and needs in out  # the terminal's note under the table
