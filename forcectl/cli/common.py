@@ -208,7 +208,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     from rich.text import Text
 
     from forcectl.report.checks import failed_checks
-    from forcectl.report.document import check_line, checks_verdict, phase_table
+    from forcectl.report.document import check_line, checks_verdict, phase_table, plant_line
 
     out = console()
     print_table(out, f"{out_dir.name}: {status}", *phase_table(metrics))
@@ -217,6 +217,8 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
         "compute per cycle [µs]: "
         + ", ".join(f"{k} median {v['median']:.0f} / p99 {v['p99']:.0f}" for k, v in ct.items())
     )
+    if metrics.get("tracking_error_peak") is not None:  # a plant that does not follow exactly
+        out.print(plant_line(metrics), markup=False, highlight=False)
     checks = metrics.get("checks", {})
     failed = failed_checks(metrics)
     if checks and not failed:

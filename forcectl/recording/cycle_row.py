@@ -28,7 +28,7 @@ SCALARS = (
     "t", "flags", "status",
     "s", "sd", "sdd", "s_ref", "sd_ref", "sd_max", "s_end",
     "path_error",
-    "measured", "true", "reference", "lower", "upper", "depth",
+    "measured", "true", "reference", "lower", "upper", "depth", "penetration",
     "model_time", "constraints_time", "solve_time", "cycle_time", "qp_solves",
 )  # fmt: skip
 """The row's first doubles, in this order; the spans below are where the run writes them."""
@@ -42,12 +42,13 @@ HEAD = _span("t", "status")
 PATH_VALUES = _span("s", "s_end")
 AT_PATH_ERROR = SCALARS.index("path_error")
 FORCE_VALUES = _span("measured", "depth")
+AT_PENETRATION = SCALARS.index("penetration")
 SOLVER_VALUES = _span("model_time", "qp_solves")
 STATUS_INDEX = {status: k for k, status in enumerate(SolveStatus)}
 
 # flag bits: the parts of a cycle's messages that are there
-PATH, EFFORT, TANGENTIAL, POSITION_REF, PATH_ERROR, REFERENCE, LOWER, UPPER = (
-    1 << k for k in range(8)
+PATH, EFFORT, TANGENTIAL, POSITION_REF, PATH_ERROR, REFERENCE, LOWER, UPPER, TRUTH, TRACKING = (
+    1 << k for k in range(10)
 )
 
 
@@ -81,7 +82,7 @@ class CycleRow:
         sizes = {
             "position": n, "velocity": n, "acceleration": n, "effort": n, "torque": n,
             "tool_position": 3, "orientation_xzx": 3, "position_ref": 3,
-            "tangential": 2, "residuals": levels, "contact_force": 3,
+            "tangential": 2, "residuals": levels, "contact_force": 3, "tracking_error": n,
         }  # fmt: skip
         size = len(SCALARS) + sum(sizes.values())
         if data is None:
@@ -101,6 +102,8 @@ class CycleRow:
         self.tool_position, self.orientation_xzx = views["tool_position"], views["orientation_xzx"]
         self.position_ref, self.tangential = views["position_ref"], views["tangential"]
         self.residuals = views["residuals"]
+        self.tracking_error = views["tracking_error"]
+        """q − q_ref [rad], the world's truth (``TRACKING``)."""
         self.contact_force = views["contact_force"]
         """The surface's force on the tool [N, world frame], whence the log's τ (6.1): in
         no message of its own."""
@@ -111,10 +114,11 @@ class CycleRow:
     def write_messages(self, log: MessageSink) -> None:
         """The cycle's messages into ``log``, in the order of the channels' schemas:
         ``/joint_state`` and ``/joint_states``, ``/path`` (path phases only), ``/tool``,
-        ``/force``, ``/solver``; every one carries ``t`` and the phase."""
+        ``/force``, ``/tracking`` (worlds that track a reference), ``/solver``; every one
+        carries ``t`` and the phase."""
         (
             t, flags_f, status, s, sd, sdd, s_ref, sd_ref, sd_max, s_end, error,
-            measured, true, reference, lower, upper, depth,
+            measured, true, reference, lower, upper, depth, penetration,
             t_model, t_constraints, t_solve, t_total, qp_solves,
         ) = self.data[: len(SCALARS)].tolist()  # fmt: skip
         flags, phase = int(flags_f), self.layout.phase
@@ -156,9 +160,22 @@ class CycleRow:
                 "lower": lower if flags & LOWER else None,
                 "upper": upper if flags & UPPER else None,
                 "depth": depth,
+                "penetration": penetration if flags & TRUTH else None,
                 "tangential": self.tangential if flags & TANGENTIAL else None,
             },
         )
+        if flags & TRACKING:
+            tracking = self.tracking_error
+            log.write(
+                "/tracking",
+                t,
+                {
+                    "t": t,
+                    "phase": phase,
+                    "error": tracking,
+                    "peak": float(np.max(np.abs(tracking))) if tracking.size else 0.0,
+                },
+            )
         residuals = self.residuals
         log.write(
             "/solver",

@@ -80,12 +80,28 @@ TOPICS: dict[str, dict[str, Any]] = {
             "lower": _NUM_OR_NULL,
             "upper": _NUM_OR_NULL,
             "depth": {**_NUM, "description": "tool position along the normal, > 0 inside [m]"},
+            "penetration": {
+                **_NUM_OR_NULL,
+                "description": "the tool's true depth in the true surface where it touches "
+                "it [m] (the simulator's truth); null from a robot",
+            },
             "tangential": {
                 "type": ["array", "null"],
                 "items": _NUM,
                 "description": "estimated force along the surface's y and z [N] "
                 "(sensing: observer); null otherwise",
             },
+        },
+    ),
+    "/tracking": _obj(
+        "forcectl.JointTracking",
+        {
+            "error": {
+                **_ARR,
+                "description": "q − q_ref [rad], the robot's joints against the command "
+                "integrated exactly (2.2–2.3), robot-file order",
+            },
+            "peak": {**_NUM, "description": "max |q − q_ref| over the joints [rad]"},
         },
     ),
     "/solver": _obj(

@@ -212,6 +212,33 @@ def _contact_line(metrics: dict[str, Any]) -> str:
     return f"contact peak{what}: {fmt(metrics['contact_peak'])} N"
 
 
+def plant_line(metrics: dict[str, Any]) -> str:
+    """The plant the run was on and what it did that the controller did not command: the
+    joints' tracking error, the tool's yield along the normal and the force that is (its
+    K_amb times it, 5.6), which a phase that controls the force makes up for."""
+    plant = metrics.get("plant") or {"kind": "kinematic", "config": None}
+    config = plant.get("config")
+    options = config.get("mujoco", {}) if isinstance(config, dict) else {}
+    line = f"plant: {plant['kind']}"
+    if options:
+        drive = options.get("drive", "ideal")
+        loop = (
+            f", {options['bandwidth']:g} Hz, ζ {options['damping_ratio']:g}"
+            if drive != "ideal"
+            else ""
+        )
+        line += f" (drive {drive}{loop}, timestep {1000 * options['timestep']:g} ms)"
+    tracking = metrics.get("tracking_error_peak")
+    if tracking is not None:
+        line += f"; joint tracking error peak {fmt(1000 * tracking)} mrad"
+    yielded, force = metrics.get("normal_yield_peak"), metrics.get("normal_yield_force_peak")
+    if yielded is not None and tracking is not None:
+        line += f"; the tool's yield along the normal up to {fmt(1000 * yielded)} mm"
+        if force is not None:
+            line += f" (× K_amb: {fmt(force)} N, which a force loop makes up for)"
+    return line
+
+
 CHECK_HEADER = ["check", "declared", "status", "worst", "limit", "margin", "tolerance", "where"]
 LINE_WIDTH = 80
 """The terminal's lines of failed checks fit in this many columns."""
@@ -348,6 +375,7 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
             + (f": {outcome['message']}" if outcome.get("message") else ""),
             f"solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
             _contact_line(metrics),
+            plant_line(metrics),
             "overrides: " + (", ".join(f"`--set {o}`" for o in overrides) or "none"),
             _made_by(made_by),
         ]

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from forcectl.recording.reader import RunLog
+from forcectl.report.metrics import normal_yield
 from forcectl.report.parallel import Draw, draw_all
 from forcectl.report.plotting import envelope, pyplot, quiet_place, save_with_margins
 
@@ -311,6 +312,29 @@ def tangential_force_figure(log: RunLog, path: Path) -> bool:
     return True
 
 
+def tracking_figure(log: RunLog, path: Path) -> bool:
+    """What a plant that does not follow the command exactly did (the MuJoCo plant): the
+    joints' largest error to the reference [mrad] and the tool's yield along the normal
+    in contact [mm], with the force that is at K_amb (5.6); False on the kinematic plant."""
+    peak = log.column("/tracking", "peak")
+    if not peak.size:
+        return False
+    plt = pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 5.2), sharex=True)
+    error = [(1000 * peak, {"color": "tab:purple", "lw": 1.0, "label": "max |q − q_ref|"})]
+    _time_axes(top, log, "/tracking", error, "joint tracking error [mrad]")
+    top.set_xlabel("")
+    yielded = [(1000 * normal_yield(log), {"color": "tab:brown", "lw": 1.0})]
+    _time_axes(bottom, log, "/force", yielded, "yield along the normal [mm]\n(< 0: shallower)")
+    stiffness = log.task.get("scene", {}).get("surface", {}).get("stiffness")
+    if stiffness:
+        k = float(stiffness) / 1000.0  # N per mm
+        right = bottom.secondary_yaxis("right", functions=(lambda x: k * x, lambda f: f / k))
+        right.set_ylabel(f"K_amb × yield [N] (K_amb = {float(stiffness):g} N/m)")
+    save_with_margins(fig, path, right=0.9 if stiffness else 0.2)
+    return True
+
+
 def _has_force(log: RunLog) -> bool:
     f = np.concatenate([log.column("/force", "measured"), log.column("/force", "true")])
     return bool(np.any(np.abs(f[np.isfinite(f)]) > 0))
@@ -375,6 +399,15 @@ def all_figures(
             "force_tangential.png",
             "Estimated tangential force in the surface frame (cf. Fig. 7.4, 7.7).",
             tangential_force_figure,
+        ),
+        (
+            "plant_tracking.png",
+            "What the plant did that was not commanded: the joints' largest error to the "
+            "reference they were sent (the command integrated exactly, 2.2–2.3), and the "
+            "tool's true penetration less its commanded depth, in contact, with the force "
+            "that is at K_amb (5.6): a force-controlled phase makes up for it by pressing "
+            "the reference deeper; what it leaves shows in the force error.",
+            tracking_figure,
         ),
         (
             "compute_time.png",

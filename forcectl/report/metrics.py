@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 import numpy as np
@@ -186,6 +187,55 @@ def _position_margins(log: RunLog) -> tuple[np.ndarray, list[str]] | None:
     return np.minimum(q - lower, upper - q), list(robot["names"])
 
 
+def _optional_column(log: RunLog, topic: str, key: str) -> np.ndarray:
+    """A field over time that older logs do not have (NaN where a message lacks it)."""
+    values = [m.get(key) for m in log.messages.get(topic, [])]
+    return np.array([math.nan if v is None else v for v in values], dtype=float)
+
+
+def _peak(x: np.ndarray) -> float | None:
+    """The largest finite value (None when there is none: a robot, an older log)."""
+    x = _finite(x)
+    return float(np.max(x)) if x.size else None
+
+
+def normal_yield(log: RunLog) -> np.ndarray:
+    """Per cycle, how much deeper the tool truly is than the controller commanded it, in
+    contact [m]: the true penetration less the commanded depth along the normal (NaN out
+    of contact, or without a truth). A robot that yields under the contact's force (the
+    MuJoCo plant's ``computed_torque`` and ``servo`` drives) has it negative; K_amb times
+    it is the force that is (5.6), which a force-controlled phase makes up for by pressing
+    its reference deeper. On the kinematic plant it is the surface's height."""
+    penetration = _optional_column(log, "/force", "penetration")
+    depth = _optional_column(log, "/force", "depth")
+    return np.where(penetration > 0, penetration - depth, np.nan)
+
+
+def world_truth(log: RunLog) -> dict[str, Any]:
+    """The plant's truth over the run: the joints' largest error to the reference they
+    were commanded [rad] (``/tracking``; None on a world that follows it exactly, the
+    kinematic plant), the tool's deepest penetration of the true surface [m] and its
+    largest yield along the normal (``normal_yield``, [m], its size) with the force that
+    is at the scene's K_amb [N], and the plant
+    (``kind`` and the options the log's ``plant`` record has)."""
+    tracking = log.column("/tracking", "peak")
+    plant = log.metadata.get("plant", {})
+    yielded = _peak(np.abs(normal_yield(log)))
+    stiffness = log.task.get("scene", {}).get("surface", {}).get("stiffness")
+    return {
+        "plant": {
+            "kind": plant.get("kind", "kinematic"),
+            "config": json.loads(plant.get("config", "null") or "null"),
+        },
+        "tracking_error_peak": _peak(tracking),
+        "penetration_peak": _peak(_optional_column(log, "/force", "penetration")),
+        "normal_yield_peak": yielded,
+        "normal_yield_force_peak": (
+            float(stiffness) * yielded if yielded is not None and stiffness else None
+        ),
+    }
+
+
 def run_metrics(log: RunLog) -> dict[str, Any]:
     """Everything ``summary.json`` holds, per phase and for the whole run."""
     t = log.column("/force", "t")
@@ -201,6 +251,8 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
     statuses = log.strings("/solver", "status")
     status_phases = log.strings("/solver", "phase")
     observer = log.task.get("sensing", {}).get("mode") == "observer"
+    tracking = log.column("/tracking", "peak")
+    tracking_masks = _phase_masks(log.strings("/tracking", "phase"))
     margins = _position_margins(log)
     joint_masks = _phase_masks(log.strings("/joint_state", "phase"))
     out_phases: dict[str, Any] = {}
@@ -229,6 +281,8 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             in_phase = margin[joint_masks[name]].min(axis=0)
             entry["position_min_margin"] = float(in_phase.min())
             entry["position_min_margin_joint"] = names[int(np.argmin(in_phase))]
+        if name in tracking_masks:
+            entry["tracking_error_peak"] = float(np.max(tracking[tracking_masks[name]]))
         entry["solver_status"] = status_counts(
             [s for s, p in zip(statuses, status_phases, strict=True) if p == name]
         )
@@ -248,6 +302,7 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
         },
         "phases": _with_empty_phases(log, out_phases),
         "contact_peak": contact_peak,
+        **world_truth(log),
         "sensing": "observer" if observer else "ideal",
         "limits": limit_margins(log),
         "solver_status": status_counts(statuses),

@@ -103,6 +103,11 @@ class CycleLog:
         if truth is not None:
             np.copyto(row.contact_force, truth.on_tool)
             f_true = truth.contact.force
+            flags |= rows.TRUTH
+            d[rows.AT_PENETRATION] = truth.penetration
+            if truth.tracking_error is not None:
+                flags |= rows.TRACKING
+                np.copyto(row.tracking_error, truth.tracking_error)
         else:
             f_true = math.nan
             if seen.contact is not None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args
 
 from pydantic import (
     Discriminator,
@@ -459,13 +459,27 @@ class MujocoOptions(Strict):
 
     timestep: Annotated[float, Field(ge=1e-5, allow_inf_nan=False, strict=True)] = 0.001
     """The engine's step [s], from 1e-5 s; it divides the cycle time into 2 steps or more."""
-    drive: Literal["ideal"] = "ideal"
-    """How the engine's robot follows the command: ``ideal``, inverse dynamics of the
-    commanded acceleration (the thesis' ideal robot; only the contact is physical)."""
-    impedance: Annotated[float, Field(ge=1e-4, le=0.9999, allow_inf_nan=False, strict=True)] = 0.01
+    drive: Literal["ideal", "computed_torque", "servo"] = "ideal"
+    """How the engine's robot follows the command (``forcectl.world.mujoco.drive``):
+    ``ideal``, inverse dynamics of the commanded acceleration, contact included (the
+    thesis' ideal robot; only the contact is physical); ``computed_torque``, a
+    torque-controlled arm: its model's inverse dynamics of the reference's acceleration
+    plus PD feedback of ``bandwidth``, blind to the contact; ``servo``, joint position
+    servos of ``bandwidth`` with gravity compensation (an industrial position-controlled
+    arm). The last two yield under the contact's force."""
+    bandwidth: Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)] = 25.0
+    """The inner loop's natural frequency f [Hz] (``computed_torque``, ``servo``): gains
+    ω² and 2ζω, ω = 2π f, each joint's scaled by its inertia for ``servo``. The engine
+    applies them explicitly, a step at a time: ω · timestep ≤ 0.5 and 2ζω · timestep ≤ 1
+    (80 Hz at 1 ms, critically damped), well inside the step's stability."""
+    damping_ratio: Annotated[float, Field(ge=0.1, le=4.0, allow_inf_nan=False, strict=True)] = 1.0
+    """ζ of the inner loop, 0.1 to 4 (1: critically damped)."""
+    impedance: Annotated[float, Field(ge=1e-4, le=0.9999, allow_inf_nan=False, strict=True)] = 0.001
     """The contact's impedance d of MuJoCo's ``solimp`` (flat), 1e-4 to 0.9999: the
-    contact behaves as if a mass d / ((1 − d) w) sat on the surface; keep it small
-    (0.01–0.05)."""
+    contact behaves as if a mass d / ((1 − d) w) sat on the surface, which the force
+    reading sees as the tool's acceleration; keep it small. At 0.01 the Panda's wipe on
+    the ``computed_torque`` drive chattered ±0.32 N, a cycle up and one down, the force
+    loop closing on that term; at 0.001 it holds 3 N as on the other drives."""
     contact_damping: NonNegative = 0.0
     """A damper along the normal beside the spring [N·s/m] (5.6 has none)."""
     armature: NonNegative = 0.1
@@ -506,6 +520,9 @@ else:
     ]
 """``kinematic``: the thesis' simulator (2.2–2.3, the spring of 5.6); or the MuJoCo plant."""
 
+
+DRIVES: tuple[str, ...] = get_args(MujocoOptions.model_fields["drive"].annotation)
+"""The MuJoCo plant's drives: ``ideal``, ``computed_torque``, ``servo``."""
 
 PLANTS = ("kinematic", "mujoco")
 """The plants' names (``plant_kind``)."""
@@ -561,5 +578,19 @@ class TaskSpec(Strict):
                     f"into 2 steps or more (the nearest below: {Ts:g} s / {k} = "
                     f"{Ts / k:g} s)",
                     dt,
+                )
+            options = self.plant.mujoco
+            omega = 2.0 * math.pi * options.bandwidth
+            if options.drive != "ideal" and (
+                omega * dt > 0.5 or 2.0 * options.damping_ratio * omega * dt > 1.0
+            ):
+                top = min(0.5, 0.5 / options.damping_ratio) / (2.0 * math.pi * dt)
+                raise _located(
+                    ("plant", "mujoco", "bandwidth"),
+                    f"the {options.drive} drive's bandwidth {options.bandwidth:g} Hz is too "
+                    f"high for the engine's timestep {dt:g} s at damping ratio "
+                    f"{options.damping_ratio:g}: at most {top:.3g} Hz (ω·dt ≤ 0.5, "
+                    "2ζω·dt ≤ 1), or a smaller timestep",
+                    options.bandwidth,
                 )
         return self

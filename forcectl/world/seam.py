@@ -27,12 +27,18 @@ What a ``World`` must provide
 
 A physics engine (MuJoCo, for one) steps at its own rate inside the cycle: ``apply``
 integrates the command into a reference (q, q̇ at the cycle's end) that its inner drive
-tracks over several engine steps; ``observe`` reads the engine's joint state, its contact
-force on the tool (its sensor, or the contact solver's force as the truth) and its joint
-torques. A real robot's driver streams joint states at its own clock: ``observe`` returns
-the latest sample (``stamp`` its sequence number), ``apply`` sends the command as the
-position/velocity reference the robot's interface takes at the cycle's end; ``truth`` is
-``None`` (the log then has no true force).
+tracks over several engine steps; ``observe`` reports that reference as the joint state,
+the engine's contact force on the tool (its sensor, or the contact solver's force as the
+truth) and its joint torques, and the engine's own joints against the reference as the
+truth's ``tracking_error``. The joint state the controller acts from is thus the one it
+commanded, as the thesis' controller integrates its own solution (2.2–2.3) and sends it
+to the robot's position interface: a controller that closed its loop through an inner
+servo's lagging joints would fight the servo (a limit cycle at rest). The robot's true
+position reaches the controller through the contact: its force. A real robot's driver
+streams joint states at its own clock: ``observe`` returns the latest sample (``stamp``
+its sequence number), ``apply`` sends the command as the position/velocity reference the
+robot's interface takes at the cycle's end; ``truth`` is ``None`` (the log then has no
+true force).
 
 A world that can no longer go on (a physics engine that diverged: a non-finite state, the
 tool through the plate) raises ``WorldFault`` from ``apply`` or ``observe``: the run stops
@@ -83,11 +89,17 @@ class Contact:
 
 @dataclass(slots=True)
 class Truth:
-    """What only a simulated world knows, for the log: the true contact."""
+    """What only a simulated world knows, for the log: the true contact, how deep the tool
+    is in the true surface, and how far the robot is from the reference it was commanded."""
 
     contact: Contact
     on_tool: Vector
     """``contact.on_tool``, computed once [N, world]."""
+    penetration: float = 0.0
+    """The tool's depth in the true surface where it touches it [m] (0 out of contact)."""
+    tracking_error: Vector | None = None
+    """q − q_ref [rad], robot-file order: the joints against the command integrated
+    exactly (2.2–2.3); None for a world that follows it exactly (the kinematic plant)."""
 
 
 @dataclass(slots=True)

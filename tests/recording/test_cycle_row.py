@@ -65,7 +65,7 @@ def test_a_full_rows_messages_carry_every_value_at_its_place(tmp_path: Path) -> 
     layout = RowLayout(0, "wipe", JOINTS, LEVELS)
     every = (
         rows.PATH | rows.EFFORT | rows.TANGENTIAL | rows.POSITION_REF | rows.PATH_ERROR
-        | rows.REFERENCE | rows.LOWER | rows.UPPER
+        | rows.REFERENCE | rows.LOWER | rows.UPPER | rows.TRUTH | rows.TRACKING
     )  # fmt: skip
     row = _filled(layout, every)
     n_scalars = len(rows.SCALARS)
@@ -81,12 +81,13 @@ def test_a_full_rows_messages_carry_every_value_at_its_place(tmp_path: Path) -> 
     q, qd, qdd, effort, torque = (take(3) for _ in range(5))
     position, xzx, ref, tangential, residuals = take(3), take(3), take(3), take(2), take(3)
     take(3)  # the contact force, whence τ: in no message of its own
+    tracking = take(3)
     assert start == row.data.size
 
     sink = _Messages()
     row.write_messages(sink)
     topics = [topic for topic, _, _ in sink.json]
-    assert topics == ["/joint_state", "/path", "/tool", "/force", "/solver"]
+    assert topics == ["/joint_state", "/path", "/tool", "/force", "/tracking", "/solver"]
     messages = {topic: message for topic, _, message in sink.json}
     assert messages["/joint_state"] == {
         "t": 0.0, "phase": "wipe", "name": list(JOINTS), "position": q, "velocity": qd,
@@ -103,7 +104,10 @@ def test_a_full_rows_messages_carry_every_value_at_its_place(tmp_path: Path) -> 
     assert messages["/force"] == {
         "t": 0.0, "phase": "wipe",
         **{k: scalar[k] for k in ("measured", "true", "reference", "lower", "upper", "depth")},
-        "tangential": tangential,
+        "penetration": scalar["penetration"], "tangential": tangential,
+    }  # fmt: skip
+    assert messages["/tracking"] == {
+        "t": 0.0, "phase": "wipe", "error": tracking, "peak": max(tracking),
     }  # fmt: skip
     assert messages["/solver"] == {
         "t": 0.0, "phase": "wipe", "status": "hierarchy_not_honoured", "levels": list(LEVELS),
@@ -134,6 +138,7 @@ def test_what_a_cycle_lacks_is_null_and_a_joint_move_has_no_path_message(
     assert messages["/tool"]["position_ref"] is None and messages["/tool"]["path_error"] is None
     force = messages["/force"]
     assert (force["reference"], force["lower"], force["upper"], force["tangential"]) == (None,) * 4
+    assert force["penetration"] is None and "/tracking" not in messages  # a robot: no truth
     assert messages["/solver"]["residuals"] == [-1.0, -1.0]  # a level not solved
     assert len(_joint_states(tmp_path, row).effort) == 0
 

@@ -46,7 +46,18 @@ def test_the_forms_of_a_plant():
         ("{mujoco: {impedance: 0}}", "plant.mujoco.impedance: Input should be greater than"),
         ("{mujoco: {contact_damping: -1}}", "plant.mujoco.contact_damping: Input should be"),
         ("{mujoco: {armature: .nan}}", "plant.mujoco.armature"),
-        ("{mujoco: {drive: servo}}", "plant.mujoco.drive: Input should be 'ideal'"),
+        ("{mujoco: {drive: position}}", "plant.mujoco.drive: Input should be 'ideal'"),
+        ("{mujoco: {drive: servo, bandwidth: 0}}", "plant.mujoco.bandwidth: Input should be"),
+        ("{mujoco: {drive: servo, damping_ratio: 5}}", "plant.mujoco.damping_ratio: Input"),
+        (  # ω dt = 2π 100 Hz × 1 ms = 0.63 > 0.5: the explicit gains' stability margin
+            "{mujoco: {drive: servo, bandwidth: 100}}",
+            "plant.mujoco.bandwidth: the servo drive's bandwidth 100 Hz is too high for the "
+            "engine's timestep 0.001 s at damping ratio 1: at most 79.6 Hz",
+        ),
+        (  # 2ζω dt = 2 × 2 × 2π 50 Hz × 1 ms = 1.26 > 1
+            "{mujoco: {drive: computed_torque, bandwidth: 50, damping_ratio: 2}}",
+            "at most 39.8 Hz",
+        ),
         ("{mujoco: {stiffness: 3}}", "plant.mujoco.stiffness: unknown key"),
         ("physics", "plant: a plant is 'kinematic' or 'mujoco'"),
     ],
@@ -55,6 +66,14 @@ def test_a_bad_plant_is_a_located_error(value: str, message: str):
     with pytest.raises(SpecError) as error:
         load_task(WIPE, [f"plant={value}"])
     assert PLANT_LINE in str(error.value) and message in str(error.value)
+
+
+def test_a_bandwidth_too_high_for_one_timestep_is_right_for_a_smaller_one():
+    """The drive's limit is ω dt ≤ 0.5: 100 Hz takes a timestep of 0.5 ms (ω dt = 0.31),
+    and the ideal drive, which has no gains, takes any bandwidth."""
+    plant = plant_of("plant={mujoco: {drive: servo, bandwidth: 100, timestep: 0.0005}}")
+    assert (plant.mujoco.drive, plant.mujoco.bandwidth) == ("servo", 100.0)
+    assert plant_of("plant={mujoco: {bandwidth: 500}}").mujoco.drive == "ideal"
 
 
 def test_a_timestep_that_divides_another_cycle_time():

@@ -68,9 +68,9 @@ class KinematicWorld:
             load = ContactLoad(J_c, on_tool)
             self._torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, load)
             self._torques_at = self.steps
-        return Observation(
-            self.steps, plant.q, plant.qd, contact, self._torques, Truth(contact, on_tool)
-        )
+        # the spring's depth (5.6): f = K_amb (x_rel + Δ), Δ the surface's height there
+        truth = Truth(contact, on_tool, contact.force / self.scene.contact.stiffness)
+        return Observation(self.steps, plant.q, plant.qd, contact, self._torques, truth)
 
     def joint_state(self) -> JointState:
         return JointState(self.plant.q, self.plant.qd)

@@ -11,8 +11,9 @@ contact's inverse weight at the model's reference posture (the sum of its two bo
 ``body_invweight0``, fixed when the model compiles). So ``k = K_amb (1 − d) w`` gives the
 spring f = K_amb p at rest whatever the posture, ``b = B (1 − d) w`` a damper of B
 [N·s/m], and the contact behaves as if a mass d / ((1 − d) w) sat on the surface: keep
-``d`` small (mujoco.md: 0.01–0.05; MuJoCo's default 0.9–0.95 moved the force by 13 N under
-a ±1 mm, 2 Hz oscillation).
+``d`` small (MuJoCo's default 0.9–0.95 moved the force by 13 N under a ±1 mm, 2 Hz
+oscillation; at 0.01 a torque-controlled Panda's wipe chattered ±0.32 N, the force loop
+closing on the tool's acceleration in the reading: the task file's default is 0.001).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ class ContactSpring:
 
     stiffness: float
     """K_amb [N/m], the task's ``scene.surface.stiffness``."""
-    impedance: float = 0.01
+    impedance: float = 0.001
     """d of ``solimp`` (0 < d < 1): the contact's apparent mass grows with it."""
     damping: float = 0.0
     """B [N·s/m] along the normal (the thesis' spring has none)."""

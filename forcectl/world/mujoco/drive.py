@@ -1,20 +1,40 @@
-"""The drive ``ideal``: the engine's robot follows the command as the thesis' ideal robot
-does, and only the contact is physical.
+"""How the engine's robot follows the command: three drives, each a model of a robot.
 
-Each cycle the command is integrated exactly into a reference (2.2–2.3: q, q̇ at the
-cycle's end). The engine then takes the cycle's ``n`` steps, each with the joint
-torques of inverse dynamics (``mj_inverse``: M q̈ + c − Jᵀf(q̈), the contact's force
-included, computed between ``mj_step1`` and ``mj_step2`` so that M, the bias forces and
-the contact are the current state's) for a desired acceleration, which MuJoCo then
-realises. The desired accelerations are the command's, changed by the least amount that
-lands the engine's semi-implicit Euler steps on the reference's q and q̇ at the cycle's
-end: held constant, they would leave q ahead by ½ q̈ dt per step (Euler's q advances with
-the step's final velocity). Planned from the engine's state at the cycle's start, this
-also removes whatever the last cycle left (a deadbeat correction, no gains): at every
-cycle boundary the engine's joint state is the kinematic plant's, to rounding.
+Each cycle the command is integrated exactly into a reference (2.2–2.3: the joints'
+constant acceleration q̈ over the cycle from the reference's state q_r0, q̇_r0); a drive
+takes the cycle's ``n`` engine steps toward it, its joint torques computed between
+``mj_step1`` and ``mj_step2`` so that the mass matrix, the bias forces and the contact
+are the current state's.
+
+- ``ideal`` (``IdealDrive``): the thesis' ideal robot, only the contact physical. Each
+  step's torques are inverse dynamics (``mj_inverse``: M q̈ + c − Jᵀf(q̈), the contact's
+  force included) of a desired acceleration, the command's changed by the least amount
+  that lands the engine's semi-implicit Euler steps on the reference's q and q̇ at the
+  cycle's end: held constant, they would leave q ahead by ½ q̈ dt per step (Euler's q
+  advances with the step's final velocity). Planned from the engine's state at the
+  cycle's start, this also removes whatever the last cycle left (a deadbeat correction,
+  no gains): at every cycle boundary the engine's joint state is the kinematic plant's,
+  to rounding.
+- ``computed_torque`` (``ComputedTorqueDrive``): a torque-controlled arm. Its model's
+  inverse dynamics of the reference's acceleration plus PD feedback of the error to the
+  reference's state at the step, τ = M(q) (q̈ + K_p e + K_d ė) + c(q, q̇), K_p = ω²,
+  K_d = 2ζω. The model is the engine's own but blind to the contact: under a force f
+  the arm yields by e = −M⁻¹ Jᵀf / K_p at rest.
+- ``servo`` (``ServoDrive``): joint position servos with gravity compensation, an
+  industrial position-controlled arm: τ_i = K_i (e_i + 2ζ/ω ė_i), K_i = M_ii(q_0) ω² (each
+  joint's gain scaled by its inertia at the start posture), gravity compensated by the
+  engine (every robot body's ``gravcomp``), no feed-forward: the arm lags a moving
+  reference and yields by e_i = −(Jᵀf)_i / K_i at rest.
+
+The reference at a step's start, τ = k dt into the cycle, is the exact integration's:
+q_r = q_r0 + q̇_r0 τ + ½ q̈ τ², q̇_r = q̇_r0 + q̈ τ (2.2–2.3 over part of a cycle).
 """
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -36,14 +56,15 @@ def cycle_profile(n: int) -> Matrix:
     return np.asarray(C.T @ np.linalg.inv(C @ C.T))
 
 
-class IdealDrive:
-    """Inverse dynamics of the desired acceleration at each engine step (see the module)."""
+class EngineSteps:
+    """What every drive shares: the engine, where the robot-file joints are in it, and
+    views of its arrays (read once: each read of ``data.x`` is a call)."""
 
     def __init__(
         self, model: mujoco.MjModel, data: mujoco.MjData, qpos: Vector, dof: Vector, n: int
     ) -> None:
         if sorted(dof) != list(range(model.nv)):
-            raise ValueError("IdealDrive: the robot's joints must be every dof of the engine")
+            raise ValueError(f"{type(self).__name__}: the robot's joints must be every dof")
         self.model = model
         self.data = data
         self.qpos = qpos
@@ -53,6 +74,24 @@ class IdealDrive:
         self.n = n
         """Engine steps per cycle."""
         self.dt = float(model.opt.timestep)
+        self._q, self._v, self._qacc = data.qpos, data.qvel, data.qacc
+        self._applied = data.qfrc_applied
+        self._engine_order = np.empty((n, model.nv))
+        """The cycle's per-step values, a row a step, in the engine's dof order."""
+
+    def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
+        """The cycle's ``n`` engine steps toward the reference: from ``start`` (its state
+        at the cycle's start, robot-file order) under ``qdd`` to ``end``."""
+        raise NotImplementedError
+
+
+class IdealDrive(EngineSteps):
+    """Inverse dynamics of the desired acceleration at each engine step (the module)."""
+
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, qpos: Vector, dof: Vector, n: int
+    ) -> None:
+        super().__init__(model, data, qpos, dof, n)
         self.profile = cycle_profile(n)
         # a step's acceleration, linear in (q_end − q0, q̇_end, q̇0, q̈): the profile's
         # r expanded, so that a cycle's accelerations are one product ``gains @ x``
@@ -67,20 +106,17 @@ class IdealDrive:
             ]
         )
         self._x = np.empty((4, len(dof)))
-        # the engine's arrays, views of its memory (read once: each read is a call)
-        self._q, self._v, self._qacc = data.qpos, data.qvel, data.qacc
-        self._applied, self._inverse = data.qfrc_applied, data.qfrc_inverse
-        self._engine_order = np.empty((n, model.nv))
-        """The cycle's accelerations, a row a step, in the engine's dof order."""
+        self._inverse = data.qfrc_inverse
 
-    def cycle(self, q_end: Vector, qd_end: Vector, qdd: Vector) -> None:
-        """The cycle's ``n`` engine steps toward the reference's end state (``q_end``,
-        ``qd_end``) under its commanded acceleration ``qdd`` (robot-file order). The
-        engine's data must hold its current state's forward dynamics (``mj_forward``):
-        they are its first step's ``mj_step1``. On return they hold the new state's."""
+    def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
+        """The cycle's ``n`` engine steps toward the reference's end state under its
+        commanded acceleration ``qdd`` (robot-file order; ``start`` is not needed: the
+        steps are planned from the engine's own state). The engine's data must hold its
+        current state's forward dynamics (``mj_forward``): they are its first step's
+        ``mj_step1``. On return they hold the new state's."""
         m, d, x = self.model, self.data, self._x
-        np.subtract(q_end, self._q[self.qpos], out=x[0])
-        x[1] = qd_end
+        np.subtract(end.q, self._q[self.qpos], out=x[0])
+        x[1] = end.qd
         x[2] = self._v[self.dof]
         x[3] = qdd
         self._engine_order[:, self.dof] = self._gains @ x
@@ -93,6 +129,149 @@ class IdealDrive:
             np.copyto(self._applied, self._inverse)
             step2(m, d)
         mujoco.mj_forward(m, d)
+
+
+class Reference(Protocol):
+    """A joint state of the reference (robot-file order)."""
+
+    q: Vector
+    qd: Vector
+
+
+@dataclass(frozen=True)
+class InnerLoop:
+    """The feedback drives' loop: natural frequency ``omega`` [rad/s] and damping ratio
+    ``zeta``; K_p = ω², K_d = 2ζω."""
+
+    omega: float
+    zeta: float
+
+    @classmethod
+    def of(cls, bandwidth: float, damping_ratio: float) -> InnerLoop:
+        """From the task file's ``bandwidth`` [Hz] and ``damping_ratio``."""
+        return cls(2.0 * math.pi * bandwidth, damping_ratio)
+
+    @property
+    def kp(self) -> float:
+        return self.omega**2
+
+    @property
+    def kd(self) -> float:
+        return 2.0 * self.zeta * self.omega
+
+
+class FeedbackDrive(EngineSteps):
+    """A drive whose torques feed back the error to the reference's state at each step's
+    start (``computed_torque``, ``servo``: the module); ``torques`` makes them."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        qpos: Vector,
+        dof: Vector,
+        n: int,
+        loop: InnerLoop,
+    ) -> None:
+        super().__init__(model, data, qpos, dof, n)
+        self.loop = loop
+        tau = self.dt * np.arange(n)
+        self._at = np.column_stack([np.ones(n), tau, 0.5 * tau**2])
+        """A step's reference, ``_at @ (q_r0, q̇_r0, q̈)``; its velocity ``_rate @ ...``."""
+        self._rate = np.column_stack([np.zeros(n), np.ones(n), tau])
+        self._x = np.empty((3, len(dof)))
+        self._q_ref = np.empty((n, model.nv))
+        self._qd_ref = np.empty((n, model.nv))
+        self._e = np.empty(model.nv)
+        self._ed = np.empty(model.nv)
+        self._engine_qpos = np.empty(model.nv, dtype=int)
+        self._engine_qpos[dof] = qpos  # the engine's qpos of each dof (hinges and slides)
+
+    def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
+        """The cycle's ``n`` engine steps, each with the drive's torques for the error to
+        the reference at its start (from ``start``, the reference's state at the cycle's
+        start, under ``qdd``); ``end`` is where the reference is at the cycle's end. The
+        engine's data must hold its current state's forward dynamics (``mj_forward``):
+        they are its first step's ``mj_step1``. On return they hold the new state's."""
+        m, d, x = self.model, self.data, self._x
+        x[0], x[1], x[2] = start.q, start.qd, qdd
+        self._q_ref[:, self.dof] = self._at @ x
+        self._qd_ref[:, self.dof] = self._rate @ x
+        self._engine_order[:, self.dof] = qdd
+        step1, step2 = mujoco.mj_step1, mujoco.mj_step2
+        e, ed = self._e, self._ed
+        for k in range(self.n):
+            if k:
+                step1(m, d)
+            np.subtract(self._q_ref[k], self._q[self._engine_qpos], out=e)
+            np.subtract(self._qd_ref[k], self._v, out=ed)
+            self.torques(k, e, ed)
+            step2(m, d)
+        mujoco.mj_forward(m, d)
+
+    def torques(self, k: int, e: Vector, ed: Vector) -> None:
+        """Step ``k``'s joint torques into the engine's ``qfrc_applied`` from the error
+        ``e`` [rad] and its rate ``ed`` [rad/s] (the engine's dof order)."""
+        raise NotImplementedError
+
+
+class ComputedTorqueDrive(FeedbackDrive):
+    """τ = M(q) (q̈ + K_p e + K_d ė) + c(q, q̇), blind to the contact (the module)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        qpos: Vector,
+        dof: Vector,
+        n: int,
+        loop: InnerLoop,
+    ) -> None:
+        super().__init__(model, data, qpos, dof, n, loop)
+        self._a = np.empty(model.nv)
+        self._bias = data.qfrc_bias
+
+    def torques(self, k: int, e: Vector, ed: Vector) -> None:
+        a, loop = self._a, self.loop
+        np.multiply(e, loop.kp, out=a)
+        a += loop.kd * ed
+        a += self._engine_order[k]
+        mujoco.mj_mulM(self.model, self.data, self._applied, a)
+        self._applied += self._bias
+
+
+class ServoDrive(FeedbackDrive):
+    """τ_i = K_i (e_i + 2ζ/ω ė_i), K_i = M_ii(q_0) ω²; gravity compensated by the engine's
+    ``gravcomp`` (the module). The data must hold the start posture's forward dynamics.
+
+    Each joint's gains are its own, but the arm's inertia couples them: a mode of the arm
+    can be ten times lighter than the diagonal says (Panda), too light for an explicit
+    damper of 2ζω M_ii at a millisecond. The damping on the joint's own velocity is
+    therefore the engine's joint damping, which its integrator (``implicitfast``) takes
+    implicitly, stable at any gain; the applied torque is K_i e_i + D_i q̇_r,i, so that the
+    sum is D_i (q̇_r − q̇)_i as the law says."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        qpos: Vector,
+        dof: Vector,
+        n: int,
+        loop: InnerLoop,
+    ) -> None:
+        super().__init__(model, data, qpos, dof, n, loop)
+        M = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, M)
+        self.stiffness = np.diag(M) * loop.kp
+        """Each dof's K_i [N·m/rad], engine order."""
+        self.damping = np.diag(M) * loop.kd
+        """Each dof's D_i = K_i 2ζ/ω [N·m·s/rad], engine order."""
+        model.dof_damping[:] = self.damping  # −D q̇, implicit (the class)
+
+    def torques(self, k: int, e: Vector, ed: Vector) -> None:
+        np.multiply(self.stiffness, e, out=self._applied)
+        self._applied += self.damping * self._qd_ref[k]
 
 
 VELOCITY_STAGE = int(mujoco.mjtStage.mjSTAGE_VEL)

@@ -38,6 +38,9 @@ class ModelOptions:
     """The engine's step [s]."""
     tool_radius: float = 0.005
     """The tool-tip sphere's radius [m]."""
+    gravity_compensation: bool = False
+    """Every robot body's weight compensated by the engine (``gravcomp``), as a position
+    servo's controller does (the ``servo`` drive)."""
 
 
 @dataclass(frozen=True)
@@ -112,6 +115,7 @@ def robot_spec(robot: RobotModel, options: ModelOptions) -> tuple[mujoco.MjSpec,
     spec = mujoco.MjSpec()
     spec.modelname = robot.name
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+    spec.compiler.degree = False  # the joint ranges are radians, as the robot file's
     spec.option.timestep = options.timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.gravity = np.asarray(pm.gravity.linear, dtype=float)
@@ -126,6 +130,7 @@ def robot_spec(robot: RobotModel, options: ModelOptions) -> tuple[mujoco.MjSpec,
         inertia = pm.inertias[j]
         inertia_c = np.asarray(inertia.inertia)  # about the centre of mass, joint frame
         body.explicitinertial = True
+        body.gravcomp = 1.0 if options.gravity_compensation else 0.0
         body.mass = float(inertia.mass)
         body.ipos = np.asarray(inertia.lever)
         body.fullinertia = [

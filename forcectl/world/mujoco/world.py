@@ -1,11 +1,15 @@
 """MuJoCo behind the seam (``forcectl.world.seam``): ``plant: mujoco``.
 
 Each cycle ``apply`` integrates the command exactly into a reference (2.2–2.3, the
-kinematic plant's ``Plant``) and the drive takes the engine's steps onto it (``drive``:
-``ideal``, inverse dynamics); ``observe`` reads the engine: its joint state, and the tool's
-contact force along the surface normal, the contact's own (``readout``), which is the
-measured force (an ideal force sensor) and the truth alike. The engine's joint torques are
-not reported yet (``torques`` is None: ``sensing: observer`` needs the kinematic plant).
+kinematic plant's ``Plant``) and the drive takes the engine's steps toward it (``drive``:
+``ideal``, inverse dynamics; ``computed_torque``; ``servo``); ``observe`` reads the
+engine: the tool's contact force along the surface normal, the contact's own
+(``readout``), which is the measured force (an ideal force sensor) and the truth alike,
+with the tool's penetration and the engine's joints' error to the reference; the joint
+state it reports is the reference's (the seam: the controller acts from what it
+commanded; with ``ideal`` the engine's state is the reference's to rounding). The
+engine's joint torques are not reported yet (``torques`` is None: ``sensing: observer``
+needs the kinematic plant).
 """
 
 from __future__ import annotations
@@ -13,13 +17,20 @@ from __future__ import annotations
 import math
 
 import mujoco
+import numpy as np
 
 from forcectl.model.robot import RobotModel
 from forcectl.spec.task import MujocoOptions, SurfaceSpec
 from forcectl.types import Vector
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.mujoco.contact import ContactSpring
-from forcectl.world.mujoco.drive import IdealDrive
+from forcectl.world.mujoco.drive import (
+    ComputedTorqueDrive,
+    EngineSteps,
+    IdealDrive,
+    InnerLoop,
+    ServoDrive,
+)
 from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from forcectl.world.mujoco.readout import ContactReadout
 from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
@@ -53,15 +64,37 @@ def plant_model(
     """The engine's model of a task's robot and surface, from its ``plant.mujoco`` options
     and the scene's contact stiffness K_amb (5.6)."""
     spring = ContactSpring(surface.stiffness, options.impedance, options.contact_damping)
-    model_options = ModelOptions(options.armature, options.timestep, options.tool_radius)
+    model_options = ModelOptions(
+        options.armature,
+        options.timestep,
+        options.tool_radius,
+        gravity_compensation=options.drive == "servo",
+    )
     return build_model(robot, surface, task_arm, spring, model_options)
+
+
+def make_drive(
+    options: MujocoOptions, plant: PlantModel, data: mujoco.MjData, n: int
+) -> IdealDrive | ComputedTorqueDrive | ServoDrive:
+    """The task's drive (``plant.mujoco.drive``) on one engine's data, which holds the
+    start posture's forward dynamics."""
+    if options.drive == "ideal":
+        return IdealDrive(plant.model, data, plant.qpos, plant.dof, n)
+    loop = InnerLoop.of(options.bandwidth, options.damping_ratio)
+    kind = ComputedTorqueDrive if options.drive == "computed_torque" else ServoDrive
+    return kind(plant.model, data, plant.qpos, plant.dof, n, loop)
 
 
 class MujocoWorld:
     """One run's engine, from the start posture ``q0`` [rad] (robot-file order) at rest."""
 
     def __init__(
-        self, plant: PlantModel, q0: Vector, Ts: float, joint_names: tuple[str, ...]
+        self,
+        plant: PlantModel,
+        q0: Vector,
+        Ts: float,
+        joint_names: tuple[str, ...],
+        options: MujocoOptions | None = None,
     ) -> None:
         self.Ts = Ts
         self.joint_names = joint_names
@@ -73,8 +106,10 @@ class MujocoWorld:
         mujoco.mj_forward(model, self.data)
         self.reference = Plant(q0, Ts)
         """The command integrated exactly (2.2–2.3): what the drive follows."""
+        self._start = JointState(self.reference.q.copy(), self.reference.qd.copy())
+        """The reference's state at the cycle's start (the feedback drives' reference)."""
         n = steps_per_cycle(Ts, float(model.opt.timestep))
-        self.drive = IdealDrive(model, self.data, plant.qpos, plant.dof, n)
+        self.drive: EngineSteps = make_drive(options or MujocoOptions(), plant, self.data, n)
         self.readout = ContactReadout(plant, self.data)
         self.steps = 0
         self._q, self._v = self.data.qpos, self.data.qvel  # views of the engine's memory
@@ -87,16 +122,30 @@ class MujocoWorld:
     def observe(self) -> Observation:
         state = self.joint_state()
         contact = self.readout.contact()
-        truth = Truth(contact, contact.on_tool)
+        depth = self._penetration() if self.data.ncon else 0.0
+        error = self._q[self.plant.qpos] - state.q
+        truth = Truth(contact, contact.on_tool, depth, error)
         return Observation(self.steps, state.q, state.qd, contact, None, truth)
 
+    def _penetration(self) -> float:
+        """The tool point's depth behind the plate's face, on the plate [m] (0 elsewhere)."""
+        x = self.readout.tool_in_surface()
+        extent = self.plant.extent
+        return max(0.0, float(x[0])) if abs(x[1]) <= extent and abs(x[2]) <= extent else 0.0
+
     def joint_state(self) -> JointState:
+        return JointState(self.reference.q.copy(), self.reference.qd.copy())
+
+    def engine_state(self) -> JointState:
+        """The engine's own joint state (robot-file order): the robot's true joints."""
         return JointState(self._q[self.plant.qpos], self._v[self.plant.dof])
 
     def apply(self, command: Command) -> None:
-        reference = self.reference
+        reference, start = self.reference, self._start
+        np.copyto(start.q, reference.q)
+        np.copyto(start.qd, reference.qd)
         reference.step(command.joints, command.qdd)
-        self.drive.cycle(reference.q, reference.qd, reference.qdd)
+        self.drive.cycle(start, reference, reference.qdd)
         self.steps += 1
         self._check()
 

@@ -70,7 +70,7 @@ def test_a_held_penetration_gives_the_spring_force(robot: str, stiffness: float)
     assert seen.truth.contact.force == seen.contact.force
     np.testing.assert_allclose(seen.contact.normal, world.readout.normal())
     # held: the drive keeps the robot where it was put, the contact's reaction included
-    np.testing.assert_allclose(seen.q, q, atol=1e-12)
+    np.testing.assert_allclose(world.engine_state().q, q, atol=1e-12)
 
 
 @pytest.mark.parametrize("impedance", [0.01, 0.05])

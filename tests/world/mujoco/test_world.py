@@ -60,14 +60,14 @@ def test_one_engine_step_a_cycle_is_refused():
 def test_the_engine_is_the_exact_integration_at_every_cycle(timestep, pressing_surface):
     surface = pressing("wipe_circle_panda", 1000.0, 0.003) if pressing_surface else None
     world, task = world_of("wipe_circle_panda", MujocoOptions(timestep=timestep), surface)
-    plant = Plant(world.joint_state().q, task.Ts)
+    plant = Plant(world.engine_state().q, task.Ts)
     joints = np.arange(task.model.n)
     worst_q = worst_qd = 0.0
     for k in range(200):  # 0.8 s of smooth accelerations, ±0.5 rad/s²
         qdd = 0.5 * np.sin(2 * np.pi * k * task.Ts + np.arange(task.model.n))
         world.apply(Command(joints, qdd))
         plant.step(joints, qdd)
-        state = world.joint_state()
+        state = world.engine_state()  # the engine's own joints, not the reference reported
         worst_q = max(worst_q, np.abs(state.q - plant.q).max())
         worst_qd = max(worst_qd, np.abs(state.qd - plant.qd).max())
     assert worst_q <= 1e-12 and worst_qd <= 1e-11
