@@ -84,6 +84,20 @@ def test_tool_pose_mass_matrix_and_bias_forces_are_pinocchios(name: str, armatur
 
 
 @pytest.mark.parametrize("name", sorted(ROBOT_CASES))
+def test_the_joint_limits_are_the_robot_files_in_radians(name: str):
+    """Each joint's range in the engine is its position limits in the robot file (as
+    Pinocchio reads them), not those numbers taken as degrees (MjSpec's default unit)."""
+    model, plant = built(name, 0.1)
+    pm = model.model
+    ranges = plant.model.jnt_range[[plant.model.dof_jntid[d] for d in plant.dof]]
+    expected = np.column_stack(
+        [model.from_pin(pm.lowerPositionLimit), model.from_pin(pm.upperPositionLimit)]
+    )
+    np.testing.assert_allclose(ranges, expected, rtol=1e-12)
+    assert plant.model.jnt_limited[plant.model.dof_jntid[plant.dof]].all()
+
+
+@pytest.mark.parametrize("name", sorted(ROBOT_CASES))
 def test_the_surface_box_and_the_tool_tip_stand_where_forcectl_places_them(name: str):
     """The box's frame is the surface frame of ``forcectl.model.surface.Surface`` (x the
     normal, into the surface; its face at x = 0, the box 2 × thickness deep) at every
