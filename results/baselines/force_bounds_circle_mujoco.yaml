@@ -13,22 +13,22 @@ overrides:
 metrics:
   # The path at its speed limit; ± 2 cycles (hqp-daqp and 0.5 ms: 0).
   phases.wipe.duration: {value: 15.904, abs: 0.008}
-  # On the lower bound to 3e-9 N (hqp-daqp 1e-9 N apart, 0.5 ms 1e-9 N).
+  # On the lower bound to 2e-9 N (hqp-daqp 2e-9 N apart, 0.5 ms 0).
   phases.wipe.force.steady_mean: {value: 1.0, abs: 1.0e-6, min: 0.999999, max: 1.000001}
-  # Bounds held through the steady part: ≥ 1 N less 1 µN of slack (0.99999966 seen;
-  # 0.5 ms 1.9e-7 N apart), ≤ 5 N.
-  phases.wipe.force.steady_min: {value: 0.99999966, abs: 1.0e-6, min: 0.999999}
+  # Bounds held through the steady part: ≥ 1 N less 1 µN of slack (0.99999991 seen;
+  # 0.5 ms 1.3e-8 N apart), ≤ 5 N.
+  phases.wipe.force.steady_min: {value: 0.99999991, abs: 1.0e-6, min: 0.999999}
   phases.wipe.force.steady_max: {max: 5.0}
   phases.wipe.force.steady_within_bounds: {min: 1}
-  # Reached from below, no overshoot (1e-8 N above; 0.5 ms 6e-8 N).
-  phases.wipe.force.peak: {value: 1.00000001, abs: 1.0e-6, max: 1.01}
-  contact_peak: {value: 1.00000001, abs: 1.0e-6, max: 1.01}
-  # 1 N less the contact transient's deficit: hqp-daqp -1.6e-5, 0.5 ms -6.6e-6 relative;
+  # Reached from below, no overshoot (1 N to 1e-9 N on every variant).
+  phases.wipe.force.peak: {value: 1.0, abs: 1.0e-6, max: 1.01}
+  contact_peak: {value: 1.0, abs: 1.0e-6, max: 1.01}
+  # 1 N less the contact transient's deficit: hqp-daqp -1.7e-5, 0.5 ms 0 relative;
   # ± 1e-4 relative is six times the larger, and a 10 % slower transient moves it 2e-4.
-  phases.wipe.force.mean: {value: 0.998042, rel: 1.0e-4}
-  # CLIK: 35 nm (hqp-daqp 0.2 nm apart, 0.5 ms 0.2 nm); ± 1e-7 m. Bound: 0.4 mm.
-  phases.wipe.path_error_max_mm: {value: 3.509e-05, abs: 0.0001, max: 0.4}
-  phases.wipe.path_error_rms_mm: {value: 5.174e-06, abs: 1.5e-05}
+  phases.wipe.force.mean: {value: 0.998028, rel: 1.0e-4}
+  # CLIK: 34 nm (hqp-daqp 0.2 nm apart, 0.5 ms 0.01 nm); ± 1e-7 m. Bound: 0.4 mm.
+  phases.wipe.path_error_max_mm: {value: 3.425e-05, abs: 0.0001, max: 0.4}
+  phases.wipe.path_error_rms_mm: {value: 5.1e-06, abs: 1.5e-05}
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}

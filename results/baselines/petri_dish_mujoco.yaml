@@ -14,17 +14,17 @@ overrides:
 metrics:
   # (π/2) / ṡ_max + ṡ_max / s̈_max; ± 2 cycles (hqp-daqp and 0.5 ms: 0).
   phases.wipe.duration: {value: 4.736, abs: 0.008}
-  # |f − 3 N| after the transient: 1.1e-8 N (0.5 ms 5e-9 N apart); the bound 1 % of 3 N.
+  # |f − 3 N| after the transient: 3.5e-9 N (0.5 ms 6e-10 N apart); the bound 1 % of 3 N.
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-6, min: 2.97, max: 3.03}
-  phases.wipe.force.steady_mean_abs_error: {value: 1.105e-08, abs: 1.0e-6, max: 0.03}
-  # The transient over a 4.7 s phase: hqp-daqp +0.04 %, 0.5 ms +0.17 %: ± 1 %.
-  phases.wipe.force.error_rms: {value: 0.2054, rel: 0.01}
-  phases.wipe.force.settling_time: {value: 0.124, abs: 0.008}
-  phases.wipe.force.peak: {value: 3.00000004, abs: 1.0e-6, max: 3.03}
-  contact_peak: {value: 3.00000004, abs: 1.0e-6, max: 3.03}
+  phases.wipe.force.steady_mean_abs_error: {value: 3.467e-09, abs: 1.0e-6, max: 0.03}
+  # The transient over a 4.7 s phase: hqp-daqp +0.04 %, 0.5 ms +0.02 %: ± 1 %.
+  phases.wipe.force.error_rms: {value: 0.20753, rel: 0.01}
+  phases.wipe.force.settling_time: {value: 0.128, abs: 0.008}
+  phases.wipe.force.peak: {value: 3.0, abs: 1.0e-6, max: 3.03}
+  contact_peak: {value: 3.0, abs: 1.0e-6, max: 3.03}
   phases.wipe.force.steady_within_bounds: {min: 1}
-  # 0.18 µm in the dish frame (hqp-daqp 0.1 nm apart, 0.5 ms 1.1 nm); bound 0.5 mm.
-  phases.wipe.path_error_max_mm: {value: 0.0001836, abs: 0.0001, max: 0.5}
+  # 0.18 µm in the dish frame (hqp-daqp 0.07 nm apart, 0.5 ms 0.2 nm); bound 0.5 mm.
+  phases.wipe.path_error_max_mm: {value: 0.0001757, abs: 0.0001, max: 0.5}
   limits.position_min_margin: {min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
   limits.acceleration_max_ratio: {max: 1.000001}

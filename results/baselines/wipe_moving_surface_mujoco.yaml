@@ -14,19 +14,19 @@ overrides:
 metrics:
   phases.wipe.duration: {value: 15.916, abs: 0.008}
   phases.wipe.force.steady_mean: {value: 3.0, abs: 1.0e-5, min: 2.97, max: 3.03}
-  # 1.6e-6 N, the relative terms' error (the kinematic plant: 4.3e-7 N); hqp-daqp 6e-11 N
-  # apart, 0.5 ms 3.5e-7 N: ± 1e-5 N; bound 0.005 N (the still frame: 0.046 N).
-  phases.wipe.force.steady_mean_abs_error: {value: 1.594e-06, abs: 1.0e-5, max: 0.005}
-  # hqp-daqp +0.31 %, 0.5 ms +0.17 %: ± 1 %.
-  phases.wipe.force.error_rms: {value: 0.11178, rel: 0.01}
-  phases.wipe.force.settling_time: {value: 0.124, abs: 0.008}
-  phases.wipe.force.peak: {value: 3.0000026, abs: 1.0e-5, max: 3.03}
+  # 2.4e-7 N, the relative terms' error (the kinematic plant: 4.3e-7 N); hqp-daqp 1e-11 N
+  # apart, 0.5 ms 3e-8 N: ± 1e-5 N; bound 0.005 N (the still frame: 0.046 N).
+  phases.wipe.force.steady_mean_abs_error: {value: 2.362e-07, abs: 1.0e-5, max: 0.005}
+  # hqp-daqp +0.31 %, 0.5 ms +0.02 %: ± 1 %.
+  phases.wipe.force.error_rms: {value: 0.11294, rel: 0.01}
+  phases.wipe.force.settling_time: {value: 0.128, abs: 0.008}
+  phases.wipe.force.peak: {value: 3.0000004, abs: 1.0e-5, max: 3.03}
   # The retract pressed while the surface still tilts towards the tool (as on the
-  # kinematic plant, 10.0016 N there): 10.052 N; hqp-daqp 0.065 N apart, 0.5 ms 0.6 mN:
+  # kinematic plant, 10.0016 N there): 10.055 N; hqp-daqp 0.065 N apart, 0.5 ms 0.05 mN:
   # ± 0.2 N is three times the larger.
-  contact_peak: {value: 10.05, abs: 0.2}
+  contact_peak: {value: 10.055, abs: 0.2}
   phases.wipe.force.steady_within_bounds: {min: 1}
-  # 0.28 µm in the moving frame (hqp-daqp and 0.5 ms: 7 nm apart); bound 0.05 mm.
+  # 0.28 µm in the moving frame (hqp-daqp and 0.5 ms: 0.01 nm apart); bound 0.05 mm.
   phases.wipe.path_error_max_mm: {value: 0.0002794, abs: 0.0001, max: 0.05}
   limits.position_min_margin: {min: 0}
   limits.velocity_max_ratio: {max: 1.000001}
