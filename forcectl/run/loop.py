@@ -85,7 +85,11 @@ def mujoco_world(task: CompiledTask) -> World:
     spec = task.task.spec
     assert isinstance(spec.plant, MujocoPlant)
     plant = plant_model(task.model, spec.scene.surface, spec.task_arm, spec.plant.mujoco)
-    return MujocoWorld(plant, task.q0, task.Ts, tuple(task.model.names), spec.plant.mujoco)
+    sensor = None
+    if task.sensing.needs_torques:
+        sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
+    names = tuple(task.model.names)
+    return MujocoWorld(plant, task.q0, task.Ts, names, spec.plant.mujoco, sensor)
 
 
 WORLDS: dict[str, Callable[[CompiledTask], World]] = {

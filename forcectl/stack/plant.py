@@ -13,21 +13,14 @@ from forcectl.world.disturbances import DISTURBANCES
 
 
 def check_plant(task: LoadedTask, model: RobotModel) -> None:
-    """A MuJoCo plant's task: MuJoCo installed, ideal sensing, no scene disturbance (the
-    engine's surface is the nominal one), and a robot the engine can build."""
+    """A MuJoCo plant's task: MuJoCo installed, no scene disturbance (the engine's surface
+    is the nominal one), and a robot the engine can build."""
     plant = task.spec.plant
     if not isinstance(plant, MujocoPlant):
         return
     if not mujoco_plant.available():
         raise task.error(
             ("plant",), f"the MuJoCo plant needs MuJoCo, not installed: {mujoco_plant.INSTALL}"
-        )
-    if task.spec.sensing.mode != "ideal":
-        raise task.error(
-            ("sensing",),
-            f"{task.spec.sensing.mode} sensing is not built on the MuJoCo plant yet (its "
-            "joint torques are not read from the engine): use sensing: ideal, or plant: "
-            "kinematic",
         )
     for key in DISTURBANCES:
         if getattr(task.spec.scene, key, None) is not None:

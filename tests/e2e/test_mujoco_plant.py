@@ -92,3 +92,44 @@ def test_without_mujoco_the_plant_is_one_line_with_the_install_command(tmp_path,
     (line,) = result.stderr.splitlines()
     assert line.endswith("needs MuJoCo, not installed: pip install 'forcectl[mujoco]'")
     assert not (tmp_path / "r").exists()
+
+
+@needs_mujoco
+def test_on_a_servo_the_run_completes_and_reports_the_tracking_error(tmp_path: Path):
+    """An industrial position-controlled arm (drive servo, 25 Hz): the joints lag the
+    reference and the tool yields under the contact; the run still holds the force (the
+    force loop presses the reference deeper), and the summary, the report and a figure
+    say how far the joints were from the reference and what that cost along the normal."""
+    result = run(tmp_path, *SHORT, "--set", "plant={mujoco: {drive: servo}}")
+    assert result.exit_code == 0, result.output
+    done = summary(tmp_path)
+    assert done["plant"]["config"]["mujoco"]["drive"] == "servo"
+    assert 1e-5 < done["tracking_error_peak"] < 0.01  # rad: it lags, by little
+    assert done["phases"]["wipe"]["tracking_error_peak"] > 1e-5
+    # shallower than commanded in contact; K_amb (1000 N/m) times it, said with it
+    assert 1e-6 < done["normal_yield_peak"] < 0.003
+    assert done["normal_yield_force_peak"] == pytest.approx(1000 * done["normal_yield_peak"])
+    assert abs(done["phases"]["wipe"]["force"]["steady_mean"] - 3.0) < 0.03
+    (run_dir,) = tmp_path.glob("wipe_circle-*")
+    report = (run_dir / "report.md").read_text()
+    assert "plant: mujoco (drive servo, 25 Hz" in report and "joint tracking error peak" in report
+    assert (run_dir / "plant_tracking.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "joint tracking error peak" in result.output
+
+
+@needs_mujoco
+def test_sensorless_on_mujoco_the_observer_reads_the_engines_motors(tmp_path: Path):
+    """sensing: observer on MuJoCo: the momentum observer (6.6–6.10) estimates the force
+    from the engine's motor torques, the true friction acting on the joints; the estimate
+    follows the engine's contact force."""
+    task = TASKS / "wipe_circle_sensorless.yaml"
+    result = runner.invoke(
+        app,
+        ["run", str(task), "--results", str(tmp_path), "--no-log-process", "-q", *SHORT,
+         "--plant", "mujoco"],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    (path,) = tmp_path.glob("wipe_circle_sensorless-*/summary.json")
+    wipe = json.loads(path.read_text())["phases"]["wipe"]["force"]
+    assert wipe["estimate_error_rms"] < 0.3  # N; 0.057 N on the whole wipe (README)
+    assert abs(wipe["true_steady_mean"] - 3.0) < 0.1

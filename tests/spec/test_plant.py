@@ -103,7 +103,6 @@ needs_mujoco = pytest.mark.skipif(
 @pytest.mark.parametrize(
     ("task", "overrides", "key", "message"),
     [
-        ("wipe_circle_sensorless", [], "sensing", "observer sensing is not built on the MuJoCo"),
         (
             "wipe_circle",
             ["scene.waviness={amplitude: 0.005, k: 2}"],
@@ -117,6 +116,13 @@ def test_what_the_mujoco_plant_cannot_do_yet_is_refused(task, overrides, key, me
     line = line_of(path, f"{key.split('.')[-1]}:")
     with pytest.raises(SpecError, match=rf"{task}.yaml:{line}: {key}: {message}"):
         api.load(path, [*overrides, "plant=mujoco"])
+
+
+@needs_mujoco
+def test_observer_sensing_is_built_on_the_mujoco_plant():
+    """The engine's motors' torques feed the observer: the sensorless task compiles."""
+    task = api.load(TASKS / "wipe_circle_sensorless.yaml", plant="mujoco")
+    assert task.sensing.needs_torques and task.task.spec.plant.mujoco.drive == "ideal"
 
 
 @needs_mujoco

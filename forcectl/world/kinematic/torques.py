@@ -79,5 +79,9 @@ class JointTorqueSensor:
         self, q: Vector, qd: Vector, qdd: Vector, load: ContactLoad | None = None
     ) -> Vector:
         """What the sensors read: the true torque plus bias and noise."""
-        tau = self.true_torque(q, qd, qdd, load)
+        return self.read(self.true_torque(q, qd, qdd, load))
+
+    def read(self, tau: Vector) -> Vector:
+        """What the sensors read of a true torque ``tau`` [N·m] (a physics engine's motor
+        torques, say): plus bias and noise."""
         return tau + self.bias + self.noise_std * self.rng.standard_normal(tau.shape)

@@ -28,6 +28,16 @@ are the current state's.
 
 The reference at a step's start, τ = k dt into the cycle, is the exact integration's:
 q_r = q_r0 + q̇_r0 τ + ½ q̈ τ², q̇_r = q̇_r0 + q̈ τ (2.2–2.3 over part of a cycle).
+
+The joints' true friction fr(q̇) (6.11, ``robots/<robot>_friction.yaml``), where a task's
+sensing simulates torque sensors, acts on the engine as the joint force −fr(q̇) at each
+step, and the motors' torques are what the drive applies against it: ``ideal`` overcomes
+it exactly (its motors give inverse dynamics + fr, so the motion is unchanged, as on the
+kinematic plant, 6.1); the feedback drives do not know it (their motors give their law,
+and friction slows the arm). ``motor`` keeps the motors' torques averaged over the
+cycle's steps, which the world's torque sensors read (a 250 Hz sample, anti-aliased: the
+ideal drive's step accelerations vary about the command to land the Euler steps, and
+their mean is the command's).
 """
 
 from __future__ import annotations
@@ -78,6 +88,18 @@ class EngineSteps:
         self._applied = data.qfrc_applied
         self._engine_order = np.empty((n, model.nv))
         """The cycle's per-step values, a row a step, in the engine's dof order."""
+        self.friction: Friction | None = None
+        """The joints' true friction fr(q̇) (robot-file order), or None: frictionless."""
+        self.motor = np.zeros(model.nv)
+        """The motors' torques averaged over the cycle's steps [N·m], engine dof order
+        (with ``friction`` set)."""
+        self._friction = np.zeros(model.nv)
+
+    def friction_now(self) -> Vector:
+        """fr(q̇) at the engine's velocity [N·m], engine dof order."""
+        assert self.friction is not None
+        self._friction[self.dof] = self.friction.torque(self._v[self.dof])
+        return self._friction
 
     def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
         """The cycle's ``n`` engine steps toward the reference: from ``start`` (its state
@@ -121,14 +143,28 @@ class IdealDrive(EngineSteps):
         x[3] = qdd
         self._engine_order[:, self.dof] = self._gains @ x
         step1, inverse, step2 = mujoco.mj_step1, mujoco.mj_inverseSkip, mujoco.mj_step2
+        motor, sensed = self.motor, self.friction is not None
+        if sensed:
+            motor.fill(0.0)
         for k in range(self.n):
             if k:
                 step1(m, d)
             np.copyto(self._qacc, self._engine_order[k])
             inverse(m, d, VELOCITY_STAGE, 1)
-            np.copyto(self._applied, self._inverse)
+            np.copyto(self._applied, self._inverse)  # motors − friction: inverse dynamics
+            if sensed:
+                motor += self._inverse
+                motor += self.friction_now()
             step2(m, d)
+        if sensed:
+            motor /= self.n
         mujoco.mj_forward(m, d)
+
+
+class Friction(Protocol):
+    """The joints' friction: fr(q̇) [N·m] of their velocities (``FrictionModel``)."""
+
+    def torque(self, qd: Vector) -> Vector: ...
 
 
 class Reference(Protocol):
@@ -184,6 +220,7 @@ class FeedbackDrive(EngineSteps):
         self._qd_ref = np.empty((n, model.nv))
         self._e = np.empty(model.nv)
         self._ed = np.empty(model.nv)
+        self._passive = data.qfrc_passive
         self._engine_qpos = np.empty(model.nv, dtype=int)
         self._engine_qpos[dof] = qpos  # the engine's qpos of each dof (hinges and slides)
 
@@ -200,13 +237,24 @@ class FeedbackDrive(EngineSteps):
         self._engine_order[:, self.dof] = qdd
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         e, ed = self._e, self._ed
+        motor, sensed = self.motor, self.friction is not None
+        if sensed:
+            motor.fill(0.0)
         for k in range(self.n):
             if k:
                 step1(m, d)
             np.subtract(self._q_ref[k], self._q[self._engine_qpos], out=e)
             np.subtract(self._qd_ref[k], self._v, out=ed)
             self.torques(k, e, ed)
+            if sensed:  # the motors' law, against the joints' friction
+                # the engine's passive forces are the servo's: its damping and gravity
+                # compensation (the model has no springs, no fluid); 0 for computed torque
+                motor += self._applied
+                motor += self._passive
+                self._applied -= self.friction_now()
             step2(m, d)
+        if sensed:
+            motor /= self.n
         mujoco.mj_forward(m, d)
 
     def torques(self, k: int, e: Vector, ed: Vector) -> None:

@@ -8,8 +8,8 @@ engine: the tool's contact force along the surface normal, the contact's own
 with the tool's penetration and the engine's joints' error to the reference; the joint
 state it reports is the reference's (the seam: the controller acts from what it
 commanded; with ``ideal`` the engine's state is the reference's to rounding). The
-engine's joint torques are not reported yet (``torques`` is None: ``sensing: observer``
-needs the kinematic plant).
+joint torque sensors a task's ``sensing: observer`` simulates read the motors' torques,
+the joints' true friction acting on the engine (``drive``), with their noise and bias.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from forcectl.model.robot import RobotModel
 from forcectl.spec.task import MujocoOptions, SurfaceSpec
 from forcectl.types import Vector
 from forcectl.world.kinematic.plant import Plant
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.mujoco.contact import ContactSpring
 from forcectl.world.mujoco.drive import (
     ComputedTorqueDrive,
@@ -73,6 +74,16 @@ def plant_model(
     return build_model(robot, surface, task_arm, spring, model_options)
 
 
+class Frictionless:
+    """No friction on any joint (a sensing without a true friction file)."""
+
+    def __init__(self, n: int) -> None:
+        self._zero = np.zeros(n)
+
+    def torque(self, qd: Vector) -> Vector:
+        return self._zero
+
+
 def make_drive(
     options: MujocoOptions, plant: PlantModel, data: mujoco.MjData, n: int
 ) -> IdealDrive | ComputedTorqueDrive | ServoDrive:
@@ -95,6 +106,7 @@ class MujocoWorld:
         Ts: float,
         joint_names: tuple[str, ...],
         options: MujocoOptions | None = None,
+        torque_sensor: JointTorqueSensor | None = None,
     ) -> None:
         self.Ts = Ts
         self.joint_names = joint_names
@@ -110,6 +122,13 @@ class MujocoWorld:
         """The reference's state at the cycle's start (the feedback drives' reference)."""
         n = steps_per_cycle(Ts, float(model.opt.timestep))
         self.drive: EngineSteps = make_drive(options or MujocoOptions(), plant, self.data, n)
+        self.torque_sensor = torque_sensor
+        """The joint torque sensors a task's sensing simulates (None: none): they read the
+        motors' torques, with the true friction acting on the engine (``drive``)."""
+        if torque_sensor is not None:
+            self.drive.friction = torque_sensor.friction or Frictionless(len(joint_names))
+        self._torques: Vector | None = None
+        self._torques_at = -1
         self.readout = ContactReadout(plant, self.data)
         self.steps = 0
         self._q, self._v = self.data.qpos, self.data.qvel  # views of the engine's memory
@@ -125,7 +144,26 @@ class MujocoWorld:
         depth = self._penetration() if self.data.ncon else 0.0
         error = self._q[self.plant.qpos] - state.q
         truth = Truth(contact, contact.on_tool, depth, error)
-        return Observation(self.steps, state.q, state.qd, contact, None, truth)
+        return Observation(self.steps, state.q, state.qd, contact, self._torque_reading(), truth)
+
+    def _torque_reading(self) -> Vector | None:
+        """The sensors' reading of the motors' torques of the cycle just ended, read once a
+        cycle (the same sample until the next ``apply``); at rest before the first, the
+        torques that hold the start posture (inverse dynamics at q̈ = 0)."""
+        sensor = self.torque_sensor
+        if sensor is None:
+            return None
+        if self._torques_at != self.steps:
+            if self.steps == 0:
+                self.data.qacc[:] = 0.0
+                mujoco.mj_inverse(self.plant.model, self.data)
+                motor = self.data.qfrc_inverse.copy()
+                mujoco.mj_forward(self.plant.model, self.data)
+            else:
+                motor = self.drive.motor
+            self._torques = sensor.read(motor[self.plant.dof])
+            self._torques_at = self.steps
+        return self._torques
 
     def _penetration(self) -> float:
         """The tool point's depth behind the plate's face, on the plate [m] (0 elsewhere)."""

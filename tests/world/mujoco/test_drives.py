@@ -16,8 +16,10 @@ import pinocchio as pin
 import pytest
 
 from forcectl.api import load
+from forcectl.model.dynamics import RobotDynamics
 from forcectl.spec.task import MujocoOptions
 from forcectl.world.kinematic.plant import Plant
+from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS
@@ -34,8 +36,9 @@ def pinocchio_mass_matrix(task, q: np.ndarray) -> np.ndarray:
     return M + ARMATURE * np.eye(model.n)
 
 
-def pressed_world(robot: str, drive: str, bandwidth: float = 25.0):
-    """The task's home posture held 3 mm into a 1000 N/m surface by the drive, for 1 s."""
+def pressed_world(robot: str, drive: str, bandwidth: float = 25.0, sensor: bool = False):
+    """The task's home posture held 3 mm into a 1000 N/m surface by the drive, for 1 s;
+    ``sensor``: with noiseless, frictionless joint torque sensors."""
     name = CASES[robot]
     task = load(TASKS / f"{name}.yaml")
     spec = task.task.spec
@@ -48,11 +51,46 @@ def pressed_world(robot: str, drive: str, bandwidth: float = 25.0):
         task.Ts,
         tuple(task.model.names),
         options,
+        JointTorqueSensor(RobotDynamics(task.model)) if sensor else None,
     )
     still = Command(np.arange(task.model.n), np.zeros(task.model.n))
     for _ in range(250):
         world.apply(still)
     return world, task, q0
+
+
+def contact_torque(task, q: np.ndarray, on_tool: np.ndarray) -> np.ndarray:
+    """Jᵀf of the contact's force on the tool at the tool point, and of its reaction on the
+    arm that holds the surface (if one does) at the same point, by Pinocchio's Jacobians."""
+    model, spec = task.model, task.task.spec
+    model.update(q, np.zeros(model.n))
+    torque = model.tool_jacobian(spec.task_arm)[:3].T @ on_tool
+    holder = spec.scene.surface.held_by
+    if holder is not None:
+        p, p_h = model.tool_pose(spec.task_arm)[0], model.tool_pose(holder)[0]
+        J_h = model.tool_jacobian(holder)
+        J_point = J_h[:3] - pin.skew(p - p_h) @ J_h[3:]  # v_h + ω_h × (p − p_h)
+        torque -= J_point.T @ on_tool
+    return torque
+
+
+@pytest.mark.parametrize("robot", sorted(CASES))
+@pytest.mark.parametrize("drive", ["ideal", "computed_torque", "servo"])
+def test_the_torque_sensors_read_the_motors_holding_the_press(robot: str, drive: str):
+    """At rest, whatever the drive, the motors hold gravity and the contact: τ = g(q) −
+    Jᵀf (6.1 at q̇ = q̈ = 0), g from Pinocchio's ``rnea``, at the engine's true joints."""
+    world, task, _ = pressed_world(robot, drive, sensor=True)
+    seen = world.observe()
+    q = world.engine_state().q
+    model = task.model
+    zero = np.zeros(model.n)
+    gravity = model.from_pin(
+        pin.rnea(model.model, model.model.createData(), model.to_pin(q), zero, zero)
+    )
+    expected = gravity - contact_torque(task, q, seen.truth.on_tool)
+    assert seen.torques is not None
+    np.testing.assert_allclose(seen.torques, expected, atol=1e-3 * np.abs(expected).max())
+    assert world.observe().torques is seen.torques  # one reading a cycle
 
 
 @pytest.mark.parametrize("robot", sorted(CASES))
@@ -64,18 +102,7 @@ def test_a_pressed_arm_yields_as_its_control_law_says(robot: str, drive: str):
     np.testing.assert_allclose(seen.q, q0, atol=1e-15)  # the reference: held still
     q = world.engine_state().q
     np.testing.assert_allclose(seen.truth.tracking_error, q - q0, atol=1e-15)
-    # the contact's force on the tool at the tool point, and its reaction on the arm that
-    # holds the surface (if one does) at the same point, through Pinocchio's Jacobians
-    model, spec = task.model, task.task.spec
-    model.update(q, np.zeros(model.n))
-    J = model.tool_jacobian(spec.task_arm)[:3]
-    load_torque = J.T @ seen.truth.on_tool
-    holder = spec.scene.surface.held_by
-    if holder is not None:
-        p, p_h = model.tool_pose(spec.task_arm)[0], model.tool_pose(holder)[0]
-        J_h = model.tool_jacobian(holder)
-        J_point = J_h[:3] - pin.skew(p - p_h) @ J_h[3:]  # v_h + ω_h × (p − p_h)
-        load_torque -= J_point.T @ seen.truth.on_tool
+    load_torque = contact_torque(task, q, seen.truth.on_tool)
     omega = 2 * np.pi * 25.0
     M = pinocchio_mass_matrix(task, q)
     if drive == "computed_torque":
