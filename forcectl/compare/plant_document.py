@@ -30,12 +30,14 @@ HEADER = [
     "path err [mm]",
     "tracking err [rad]",
     "penetration [mm]",
+    "yield [mm]",
     "limits held",
     "wall [s]",
 ]
-PEAKS = ("tracking_error_peak", "penetration_peak")
-"""What only a physical plant measures, read where the summary has it (its top level or
-its phases); absent (the kinematic plant, a forcectl that does not measure it): None."""
+PEAKS = ("tracking_error_peak", "penetration_peak", "normal_yield_peak")
+"""What the plant's truth says, read where the summary has it (its top level or its
+phases): the joints' tracking error [rad], the tool's penetration and its yield along the
+normal [m]; None where absent (the kinematic plant's tracking error, an older forcectl)."""
 
 
 @dataclass
@@ -131,10 +133,11 @@ def plant_rows(plants: dict[str, dict[str, Any]]) -> list[list[str]]:
             outcome_cell(p),
             fmt(p["force_error_rms"]),
             fmt(p["force_steady_mean_abs_error"]),
-            fmt(p["contact_peak"], digits=4),
+            fmt(p["contact_peak"], digits=6),
             fmt(p["path_error_max_mm"]),
             fmt(p["tracking_error_peak"]),
-            fmt(p["penetration_peak"], scale=1000),
+            fmt(p["penetration_peak"], scale=1000, digits=6),
+            fmt(p["normal_yield_peak"], scale=1000),
             limits_cell(p["checks"]),
             f"{p['wall_time']:.1f}",
         ]
@@ -183,7 +186,10 @@ GLOSSARY = (
     "first second; *contact peak*: the largest force in the phases with a force target; "
     "*path err*: the largest path error; *tracking err*: the largest |q − q_ref| of a joint "
     "against the command integrated exactly (the drives that yield: `computed_torque`, "
-    "`servo`); *penetration*: the tool's deepest point in the surface; *limits held*: the "
+    "`servo`); *penetration*: the tool's deepest point in the surface; *yield*: the largest "
+    "gap along the normal between the tool's true depth and the one the controller "
+    "commanded, in contact (a drive that gives under the contact's force; K_amb times it is "
+    "the force the gap is worth, 5.6); *limits held*: the "
     "run's declared limits (summary.json's `checks`), with those broken; *wall*: the run "
     "and its report on this machine. – : not measured (the kinematic plant follows the "
     "command exactly; a run that never reached the phase)."

@@ -110,11 +110,10 @@ def compile_plants(
         except SpecError as exc:
             refused[str(choice.drive)] = exc
     if refused:
-        which = (
-            "the MuJoCo plant"
-            if len(refused) == len(on_mujoco)
-            else f"the MuJoCo plant with drive {', '.join(refused)}"
-        )
+        which = "the MuJoCo plant"
+        if len(refused) < len(on_mujoco):
+            drives = "drive" if len(refused) == 1 else "drives"
+            which += f" with {drives} {', '.join(refused)}"
         first = next(iter(refused.values()))
         raise ForcectlError(f"{which} refuses the task (the kinematic plant runs it): {first}")
     return {c: tasks[c] for c in choices}

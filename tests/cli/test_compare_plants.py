@@ -136,10 +136,6 @@ def test_a_fault_on_mujoco_is_a_row(tmp_path):
         (["no_such_task.yaml"], "no_such_task.yaml: no such task file"),
         ([str(WIPE), "--drives", "ideal,turbo"], "--drives turbo: a drive is one of"),
         (
-            [str(TASKS / "wipe_circle_sensorless.yaml")],
-            "the MuJoCo plant refuses the task (the kinematic plant runs it): ",
-        ),
-        (
             [str(WIPE), "--set", "scene.waviness={amplitude: 0.005, k: 2}"],
             "the MuJoCo plant refuses the task (the kinematic plant runs it): "
             f"{WIPE}:{line_of(WIPE, 'waviness:')}: scene.waviness: waviness is not built",

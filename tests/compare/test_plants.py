@@ -14,7 +14,7 @@ from forcectl.errors import ForcectlError
 from forcectl.spec.load import load_task
 from forcectl.spec.task import DRIVES, MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
-from tests.locations import TASKS
+from tests.locations import TASKS, line_of
 
 needs_mujoco = pytest.mark.skipif(
     not mujoco_plant.available(), reason="the MuJoCo plant needs pip install 'forcectl[mujoco]'"
@@ -80,13 +80,32 @@ def test_the_task_s_own_mujoco_options_are_kept_on_every_drive():
 
 @needs_mujoco
 def test_a_task_only_mujoco_refuses_says_so_and_why():
-    path = TASKS / "wipe_circle_sensorless.yaml"
+    path = TASKS / "wipe_circle.yaml"
+    wavy = "scene.waviness={amplitude: 0.005, k: 2}"
     with pytest.raises(ForcectlError) as error:
-        plants.compile_plants(path, [], plants.choose_plants(None))
+        plants.compile_plants(path, [wavy], plants.choose_plants(None))
     message = str(error.value)
     assert message.startswith("the MuJoCo plant refuses the task (the kinematic plant runs it): ")
-    assert f"{path}:" in message and "sensing: observer" in message
+    assert f"{path}:{line_of(path, 'waviness:')}: scene.waviness: " in message
     assert "\n" not in message
+
+
+@needs_mujoco
+def test_the_drives_that_refuse_a_task_are_named():
+    """A bandwidth of 50 Hz at a 2 ms step is beyond ω·dt ≤ 0.5 (39.8 Hz) for the drives
+    with an inner loop; the drive ideal has none."""
+    fast = "plant={mujoco: {timestep: 0.002, bandwidth: 50}}"
+    with pytest.raises(ForcectlError) as error:
+        plants.compile_plants(TASKS / "wipe_circle.yaml", [fast], plants.choose_plants(None))
+    assert str(error.value).startswith(
+        "the MuJoCo plant with drives computed_torque, servo refuses the task (the kinematic "
+        "plant runs it): "
+    )
+    assert "plant.mujoco.bandwidth" in str(error.value)
+    tasks = plants.compile_plants(
+        TASKS / "wipe_circle.yaml", [fast], plants.choose_plants(["ideal"])
+    )
+    assert [c.label for c in tasks] == ["kinematic", "mujoco/ideal"]
 
 
 def test_without_mujoco_the_comparison_names_the_install_command(monkeypatch):
