@@ -68,6 +68,8 @@ def _phase(phase: dict[str, Any]) -> dict[str, Any]:
     return {
         "force_error_rms": force.get("error_rms"),
         "force_steady_mean_abs_error": force.get("steady_mean_abs_error"),
+        "force_true_steady_mean_abs_error": force.get("true_steady_mean_abs_error"),
+        "force_estimate_error_rms": force.get("estimate_error_rms"),
         "force_peak": force.get("peak", phase.get("force_peak")),
         "path_error_max_mm": phase.get("path_error_max_mm"),
         **{key: phase.get(key) for key in PEAKS},
@@ -93,10 +95,16 @@ def summarise(run: PlantRun, root: Path) -> dict[str, Any]:
         "warnings": list(outcome.warnings),
         "wall_time": run.wall_time,
         "simulated_time": float(t[-1]) if t.size else 0.0,
+        "sensing": m.get("sensing", "ideal"),
         "force_error_rms": _worst([p["force_error_rms"] for p in phases.values()]),
-        "force_steady_mean_abs_error": _worst(
-            [p["force_steady_mean_abs_error"] for p in phases.values()]
-        ),
+        **{
+            key: _worst([p[key] for p in phases.values()])
+            for key in (
+                "force_steady_mean_abs_error",
+                "force_true_steady_mean_abs_error",
+                "force_estimate_error_rms",
+            )
+        },
         "contact_peak": m.get("contact_peak"),
         "path_error_max_mm": _worst([p["path_error_max_mm"] for p in phases.values()]),
         **{key: _peak(m, key) for key in PEAKS},
@@ -126,8 +134,10 @@ def limits_cell(checks: dict[str, dict[str, Any]]) -> str:
     return held + (f" (✗ {', '.join(failed)})" if failed else "")
 
 
-def plant_rows(plants: dict[str, dict[str, Any]]) -> list[list[str]]:
-    return [
+def plant_table(plants: dict[str, dict[str, Any]]) -> tuple[list[str], list[list[str]]]:
+    """``HEADER`` and a row per plant; where the force was estimated (``sensing:
+    observer``), its columns say so and the true force's steady error follows."""
+    rows = [
         [
             label,
             outcome_cell(p),
@@ -143,6 +153,12 @@ def plant_rows(plants: dict[str, dict[str, Any]]) -> list[list[str]]:
         ]
         for label, p in plants.items()
     ]
+    if not any(p["sensing"] == "observer" for p in plants.values()):
+        return HEADER, rows
+    header = [*HEADER[:2], "est. f e RMS [N]", "est. steady |e| [N]", "true steady |e| [N]"]
+    for row, p in zip(rows, plants.values(), strict=True):
+        row.insert(4, fmt(p["force_true_steady_mean_abs_error"]))
+    return [*header, "est. contact peak [N]", *HEADER[5:]], rows
 
 
 def margin_rows(plants: dict[str, dict[str, Any]]) -> tuple[list[str], list[list[str]]]:
@@ -171,6 +187,7 @@ def _options_line(label: str, plant: dict[str, Any]) -> str:
 
 
 def _made_by(made: dict[str, str]) -> list[str]:
+    """forcectl's version and commit and MuJoCo's, then the other packages' (two lines)."""
     head = f"forcectl {made['forcectl']}" + (
         f" (commit `{made['commit']}`)" if made.get("commit") else ""
     )
@@ -183,16 +200,17 @@ def _made_by(made: dict[str, str]) -> list[str]:
 GLOSSARY = (
     "*f e RMS*: the force error's RMS over the phase with a force target (the largest, if "
     "several), transient included; *steady |e|*: its mean |f − f_ref| after the phase's "
-    "first second; *contact peak*: the largest force in the phases with a force target; "
-    "*path err*: the largest path error; *tracking err*: the largest |q − q_ref| of a joint "
-    "against the command integrated exactly (the drives that yield: `computed_torque`, "
-    "`servo`); *penetration*: the tool's deepest point in the surface; *yield*: the largest "
-    "gap along the normal between the tool's true depth and the one the controller "
-    "commanded, in contact (a drive that gives under the contact's force; K_amb times it is "
-    "the force the gap is worth, 5.6); *limits held*: the "
-    "run's declared limits (summary.json's `checks`), with those broken; *wall*: the run "
-    "and its report on this machine. – : not measured (the kinematic plant follows the "
-    "command exactly; a run that never reached the phase)."
+    "first second; both of the measured force (*est.*: the estimate of `sensing: observer`, "
+    "and *true steady |e|* the true force's); *contact peak*: the largest force in the "
+    "phases with a force target; *path err*: the largest path error; *tracking err*: the "
+    "largest |q − q_ref| of a joint against the command integrated exactly (the drives "
+    "that yield: `computed_torque`, `servo`); *penetration*: the tool's deepest point in "
+    "the surface; *yield*: the largest gap along the normal between the tool's true depth "
+    "and the one the controller commanded, in contact (a drive that gives under the "
+    "contact's force; K_amb times it is the force the gap is worth, 5.6); *limits held*: "
+    "the run's declared limits (summary.json's `checks`), with those broken; *wall*: the "
+    "run and its report on this machine. – : not measured (the kinematic plant follows "
+    "the command exactly; a run that never reached the phase)."
 )
 
 
@@ -212,7 +230,7 @@ def write_comparison(
     }
     plant_figures.force_against_time(runs, out_dir / "force_t.png")
     along_s = plant_figures.force_against_s(runs, out_dir / "force_s.png")
-    rows = plant_rows(plants)
+    header, rows = plant_table(plants)
     margins = margin_rows(plants)
     doc = Document("forcectl compare plants")
     doc.bullets(
@@ -225,7 +243,7 @@ def write_comparison(
             "(the runs under `runs/`)",
         ]
     )
-    doc.table(HEADER, rows)
+    doc.table(header, rows)
     doc.paragraph(GLOSSARY)
     doc.section("Declared limits: the margin on each plant")
     doc.table(*margins)
@@ -250,7 +268,7 @@ def write_comparison(
         doc.paragraph("No phase controls the force along a path: no figure against s.")
     doc.write(out_dir, "compare.json", summary)
     tables = [
-        (f"{task_path.name} on each plant", HEADER, rows),
+        (f"{task_path.name} on each plant", header, rows),
         ("declared limits: margin on each plant", *margins),
     ]
     return PlantComparison(out_dir, summary, tables)

@@ -9,7 +9,13 @@ import json
 import pytest
 
 from forcectl.compare import plants
-from forcectl.compare.plant_document import limits_cell, margin_rows, outcome_cell
+from forcectl.compare.plant_document import (
+    HEADER,
+    limits_cell,
+    margin_rows,
+    outcome_cell,
+    plant_table,
+)
 from forcectl.errors import ForcectlError
 from forcectl.spec.load import load_task
 from forcectl.spec.task import DRIVES, MujocoPlant
@@ -167,3 +173,33 @@ def test_a_fault_is_its_message_in_the_row():
     fault = {"outcome": "failed", "exit_code": 3, "message": "the MuJoCo simulation diverged"}
     assert outcome_cell(fault) == "fault: the MuJoCo simulation diverged"
     assert outcome_cell({"outcome": "completed", "exit_code": 0, "message": ""}) == "completed"
+
+
+def _plant(sensing: str, **values: float | None) -> dict:
+    keys = (
+        "force_error_rms", "force_steady_mean_abs_error", "force_true_steady_mean_abs_error",
+        "contact_peak", "path_error_max_mm", "tracking_error_peak", "penetration_peak",
+        "normal_yield_peak",
+    )  # fmt: skip
+    return {
+        "sensing": sensing, "outcome": "completed", "exit_code": 0, "message": "",
+        "checks": CHECKS, "wall_time": 1.5, **dict.fromkeys(keys), **values,
+    }  # fmt: skip
+
+
+def test_an_absent_peak_is_a_dash_and_the_yield_in_millimetres():
+    header, rows = plant_table({"kinematic": _plant("ideal", normal_yield_peak=0.0003)})
+    assert header == HEADER
+    cells = dict(zip(header, rows[0], strict=True))
+    assert cells["tracking err [rad]"] == "–" and cells["yield [mm]"] == "0.3"
+    assert cells["wall [s]"] == "1.5"
+
+
+def test_an_estimated_force_says_so_and_the_true_error_follows():
+    plants_ = {"mujoco/ideal": _plant("observer", force_steady_mean_abs_error=0.001,
+                                      force_true_steady_mean_abs_error=0.002)}  # fmt: skip
+    header, rows = plant_table(plants_)
+    cells = dict(zip(header, rows[0], strict=True))
+    assert cells["est. steady |e| [N]"] == "0.001" and cells["true steady |e| [N]"] == "0.002"
+    assert "est. contact peak [N]" in header and "contact peak [N]" not in header
+    assert len(header) == len(HEADER) + 1
