@@ -256,7 +256,9 @@ def write_comparison(
     doc.bullets(_options_line(label, p) for label, p in plants.items())
     doc.section("Figures")
     doc.figure(
-        "force_t.png", "True normal force of every plant against time; below, the first contact."
+        "force_t.png",
+        "True normal force of every plant against time; below, the first contact (the "
+        "kinematic plant the wide grey line, which the drive `ideal` lands on).",
     )
     if along_s:
         doc.figure(
