@@ -64,10 +64,11 @@ def test_a_bad_plant_key_names_its_line(tmp_path: Path) -> None:
 
 
 def test_a_task_the_plant_refuses_is_said_at_the_plant_line(tmp_path: Path) -> None:
-    """The observer's task loads and compiles on the kinematic plant; MuJoCo refuses it."""
+    """Waviness compiles on the kinematic plant; MuJoCo refuses it."""
     path = write(
         tmp_path,
-        f"task: {TASKS}/wipe_circle_sensorless.yaml\noverrides: [{QUARTER}]\n"
+        f"task: {TASKS}/wipe_circle.yaml\noverrides: [{QUARTER}, "
+        "'scene.waviness={amplitude: 0.005, k: 2}']\n"
         "plant: mujoco\nmetrics:\n  contact_peak: {max: 3.03}\n",
     )
     line = line_of(path, "plant: mujoco")

@@ -1,6 +1,6 @@
 """``forcectl reproduce --plant``: the findings judged on the plant named. A finding whose
-studies need what the MuJoCo plant does not do yet (waviness, an orientation error,
-``sensing: observer``) is not run and not judged, saying why, and does not make the
+studies need what the MuJoCo plant does not do yet (waviness, an orientation error) is
+not run and not judged, saying why, and does not make the
 reproduction exit 3; the report names the plant and has a verdict for every finding."""
 
 from __future__ import annotations
@@ -32,7 +32,6 @@ def refusal(finding: str, plant: str) -> Refusal | None:
         ("stiffness", "scene.waviness", "waviness"),
         ("speed", "scene.waviness", "waviness"),
         ("tilt", "scene.orientation_error", "orientation_error"),
-        ("sensorless", "sensing", "observer sensing"),
     ],
 )
 def test_what_the_mujoco_plant_does_not_do_yet(finding: str, field: str, needs: str) -> None:
@@ -45,8 +44,10 @@ def test_what_the_mujoco_plant_does_not_do_yet(finding: str, field: str, needs: 
     assert refusal(finding, "kinematic") is None
 
 
-def test_the_estimate_runs_on_mujoco() -> None:
-    assert refusal("estimate", "mujoco") is None
+@pytest.mark.parametrize("finding", ["estimate", "sensorless"])
+def test_what_runs_on_mujoco(finding: str) -> None:
+    """The estimate's flat surface, and the observer (the engine's motor torques)."""
+    assert refusal(finding, "mujoco") is None
 
 
 def reproduce(tmp_path: Path, *args: str) -> tuple[int, str, dict, str]:
@@ -60,10 +61,10 @@ def reproduce(tmp_path: Path, *args: str) -> tuple[int, str, dict, str]:
 
 
 def test_not_judged_on_the_plant_is_not_exit_3(tmp_path: Path) -> None:
-    """soth1 and sensorless are beyond MuJoCo (nothing runs), stability is analytical:
-    exit 0 with --check, a verdict and its reason for each, the plant named."""
+    """soth1 and tilt are beyond MuJoCo (nothing runs), stability is analytical: exit 0
+    with --check, a verdict and its reason for each, the plant named."""
     code, out, data, report = reproduce(
-        tmp_path, "--plant", "mujoco", "--only", "soth1,stability,sensorless"
+        tmp_path, "--plant", "mujoco", "--only", "soth1,stability,tilt"
     )
     assert code == 0, out
     assert data["plant"] == "mujoco"
@@ -71,7 +72,7 @@ def test_not_judged_on_the_plant_is_not_exit_3(tmp_path: Path) -> None:
     assert "plant: **none run** (`--plant mujoco`)" in report
     verdicts = {f["name"]: f for f in data["findings"]}
     assert verdicts["stability"]["verdict"] == "holds"
-    for name, needs in (("soth1", "waviness"), ("sensorless", "observer sensing")):
+    for name, needs in (("soth1", "waviness"), ("tilt", "orientation_error")):
         assert (
             verdicts[name]["verdict"] == f"not judged: {needs} is not built on the MuJoCo plant yet"
         )
@@ -79,7 +80,8 @@ def test_not_judged_on_the_plant_is_not_exit_3(tmp_path: Path) -> None:
         assert needs in verdicts[name]["problem"]
         assert f"{name}: " in out and needs in out  # the terminal's note under the table
         assert f"Not judged: {verdicts[name]['problem']}" in report
-    assert not any((tmp_path / d).is_dir() for d in ("soth1", "sensorless"))
+    (out_dir,) = tmp_path.glob("reproduction-*")
+    assert not any((out_dir / d).exists() for d in ("soth1", "tilt_circle", "tilt_segment"))
 
 
 def test_an_unknown_plant_is_one_line_exit_2(tmp_path: Path) -> None:
