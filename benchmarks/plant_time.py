@@ -12,6 +12,7 @@ Prints figures (it asserts nothing). For each repeat, one run on each plant, int
   ``mj_step2`` per step, the closing ``mj_forward``), timed alone at the run's last state.
 
     python benchmarks/plant_time.py [TASK.yaml] [--turns 1] [--repeats 3] [--timestep 0.001]
+        [--drives ideal,computed_torque,servo]
 """
 
 from __future__ import annotations
@@ -104,12 +105,13 @@ def main() -> None:
     parser.add_argument("--turns", type=float, default=1.0, help="circle turns per run")
     parser.add_argument("--repeats", type=int, default=3, help="runs per plant")
     parser.add_argument("--timestep", type=float, default=0.001, help="MuJoCo's step [s]")
+    parser.add_argument("--drives", default="ideal", help="MuJoCo's drives, comma-separated")
     args = parser.parse_args()
     overrides = [f"phases.wipe.path.circle.turns={args.turns}"]
-    plants = {
-        "kinematic": ["plant=kinematic"],
-        "mujoco": [f"plant={{mujoco: {{timestep: {args.timestep}}}}}"],
-    }
+    plants = {"kinematic": ["plant=kinematic"]}
+    for drive in args.drives.split(","):
+        name = "mujoco" if drive == "ideal" else f"mj/{drive}"
+        plants[name] = [f"plant={{mujoco: {{timestep: {args.timestep}, drive: {drive}}}}}"]
     per_cycle: dict[str, list[float]] = {p: [] for p in plants}
     apply_p99: dict[str, list[float]] = {p: [] for p in plants}
     loop_rtf: dict[str, list[float]] = {p: [] for p in plants}
@@ -119,13 +121,14 @@ def main() -> None:
         for k in range(args.repeats):
             for plant, extra in plants.items():
                 task = load(args.task, [*overrides, *extra])
-                world, wall, simulated = physics(task, Path(tmp) / f"{plant}-{k}.mcap")
+                log = Path(tmp) / f"{plant.replace('/', '-')}-{k}.mcap"
+                world, wall, simulated = physics(task, log)
                 cost = np.array(world.applied) + np.array(world.observed[: len(world.applied)])
                 per_cycle[plant].append(float(np.median(cost)) * 1e6)
                 apply_p99[plant].append(float(np.percentile(cost, 99)) * 1e6)
                 loop_rtf[plant].append(simulated / wall)
-                if isinstance(world.inner, MujocoWorld):
-                    last = world.inner
+                if isinstance(world.inner, MujocoWorld) and plant == "mujoco":
+                    last = world.inner  # the ideal drive's calls
                 t = time.perf_counter()
                 result = run(load(args.task, [*overrides, *extra]), results=tmp, log_process=True)
                 wall = time.perf_counter() - t
