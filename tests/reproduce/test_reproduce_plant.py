@@ -1,7 +1,9 @@
 """``forcectl reproduce --plant``: the findings judged on the plant named. A finding whose
 studies need what the MuJoCo plant does not do yet (waviness, an orientation error) is
-not run and not judged, saying why, and does not make the
-reproduction exit 3; the report names the plant and has a verdict for every finding."""
+not run and not judged, saying why, and does not make the reproduction exit 3; the
+report names the plant and has a verdict for every finding. The shipped findings' own
+verdicts on MuJoCo are CI's (``.ci/run``: ``reproduce --plant mujoco --quick --check``);
+here a short study of one run stands for a judged finding."""
 
 from __future__ import annotations
 
@@ -10,9 +12,12 @@ from pathlib import Path
 
 import pytest
 
+from forcectl.reproduce.evidence import Evidence, Finding, Outcome, Study
 from forcectl.reproduce.findings import FINDINGS
 from forcectl.reproduce.workflow import Refusal, beyond, select, study_plan, study_points
+from forcectl.reproduce.workflow import reproduce as run_findings
 from forcectl.run.session import open_run
+from forcectl.series.executors import ExecutorChoice
 from tests.clirun import forcectl
 
 BY_NAME = {f.name: f for f in FINDINGS}
@@ -94,20 +99,37 @@ def test_an_unknown_plant_is_one_line_exit_2(tmp_path: Path) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.slow
-def test_the_estimate_holds_on_mujoco(tmp_path: Path) -> None:
-    """The δ1 and K orderings (Fig. 5.13–5.16) on physics: six quarter circles."""
-    code, out, data, report = reproduce(tmp_path, "--plant", "mujoco", "--only", "estimate")
-    assert code == 0, out
-    assert data["plants"] == ["mujoco"]
-    assert "plant: **mujoco** (`--plant mujoco`)" in report
-    (estimate,) = data["findings"]
-    assert estimate["verdict"] == "holds", estimate["checks"]
-    (out_dir,) = tmp_path.glob("reproduction-*")
-    sweep = json.loads((out_dir / "estimate" / "sweep.json").read_text())
-    assert sweep["plant"] == "mujoco"
-    for point in sweep["points"]:
-        assert open_run(out_dir / "estimate" / point["run_dir"]).overrides[-1] == "plant=mujoco"
+def steady_force(ev: Evidence, quick: bool) -> Outcome:
+    """A judge of one run: the steady force within 1 % of 3 N."""
+    f = ev.metric("short", "run", "phases.wipe.force.steady_mean")
+    return Outcome(abs(f - 3.0) < 0.03, [f"steady force {f:.6g} N"], checks={"3 N": True})
+
+
+SHORT = Finding(
+    "short",
+    "A short wipe",
+    "–",
+    "The force settles on its reference.",
+    (Study("short", "wipe_circle.yaml", ("phases.wipe.path.circle.turns=0.02",), quick=()),),
+    steady_force,
+)
+
+
+def test_a_judged_finding_runs_on_the_plant(tmp_path: Path) -> None:
+    """One short study on MuJoCo: its run's log and sweep are on the plant, the report
+    names it, and the finding is judged on what ran there."""
+    result = run_findings([SHORT], True, ExecutorChoice("local", 1, None), tmp_path, None, "mujoco")
+    assert result.exit_code == 0
+    (judged,) = result.results
+    assert judged.outcome is not None and judged.outcome.holds is True
+    (report,) = result.reports
+    assert open_run(report.out_dir).log.metadata["plant"]["kind"] == "mujoco"
+    assert open_run(report.out_dir).overrides[-1] == "plant=mujoco"
+    data = json.loads((result.out_dir / "reproduction.json").read_text())
+    assert (data["plant"], data["plants"]) == ("mujoco", ["mujoco"])
+    text = (result.out_dir / "report.md").read_text()
+    assert "plant: **mujoco** (`--plant mujoco`)" in text
+    assert "A short wipe (–): holds" in text
 
 
 def test_select_is_unchanged_by_the_plant() -> None:
