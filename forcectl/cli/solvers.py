@@ -67,6 +67,7 @@ def compare_solvers(
     force and path error; writes results/compare-<UTC time>/."""
     from forcectl import api
     from forcectl.compare import solvers as compare
+    from forcectl.compare.document import closed_loop_comparison
     from forcectl.errors import ForcectlError
 
     started = time.monotonic()
@@ -93,7 +94,7 @@ def compare_solvers(
                 chosen = compare.resolve_backends(names(backends))
                 notes = compare.unavailable_notes(names(backends))
                 task = api.load(target, set_ or [], plant)
-                result = compare.compare_on_task(target, task, chosen, notes, results, progress)
+                result = closed_loop_comparison(target, task, chosen, notes, results, progress)
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -9,11 +10,15 @@ from typing import Any
 import numpy as np
 
 from forcectl.compare import figures
-from forcectl.compare.closed_loop import BackendRun, summarise_run
+from forcectl.compare.closed_loop import BackendRun, run_each, summarise_run
 from forcectl.compare.replay import AGREE_TOL, REFERENCE, StackReplay
 from forcectl.compare.solvers import Comparison
+from forcectl.errors import ForcectlError
 from forcectl.report.document import Document, fmt, fmt_us
+from forcectl.run.session import new_run_dir
 from forcectl.solvers import backend_info, unavailable_solvers
+from forcectl.stack import CompiledTask
+from forcectl.types import StageProgress
 
 OPEN_HEADER = [
     "backend",
@@ -280,3 +285,26 @@ def closed_loop_document(
     doc.figure("cycle_time.png", "Control-cycle compute time (model, constraints, planner, solve).")
     doc.write(out_dir, "compare.json", summary)
     return Comparison(out_dir, "closed_loop", summary, CLOSED_HEADER, rows, notes, interrupted)
+
+
+def closed_loop_comparison(
+    target: Path,
+    task: CompiledTask,
+    names: Sequence[str],
+    notes: list[str],
+    results: Path,
+    progress: StageProgress | None = None,
+) -> Comparison:
+    """The closed loop on ``task`` (``target`` loaded, on its plant: ``--plant``), one run
+    per backend, and its document, in a new ``results/compare-<UTC time>/``, removed again
+    when filling it fails or is interrupted, as ``api.compare_solvers`` does."""
+    out_dir = new_run_dir(results, "compare")
+    try:
+        return closed_loop_document(
+            target, run_each(task, names, out_dir, progress), out_dir, notes
+        )
+    except (Exception, KeyboardInterrupt) as exc:
+        shutil.rmtree(out_dir, ignore_errors=True)
+        if isinstance(exc, OSError):
+            raise ForcectlError(f"cannot write the results: {exc}") from exc
+        raise

@@ -8,7 +8,6 @@ before it makes ``results/compare-<UTC time>/``; ``forcectl.compare.document`` f
 
 from __future__ import annotations
 
-import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,9 +16,7 @@ from typing import Any
 from forcectl.compare.replay import StackReplay, replay, summarise
 from forcectl.errors import ForcectlError
 from forcectl.recording.reader import read_log
-from forcectl.run.session import new_run_dir
 from forcectl.solvers import available_solvers, get_solver, unavailable_solvers
-from forcectl.stack import CompiledTask
 from forcectl.types import StageProgress
 
 
@@ -92,28 +89,3 @@ def replay_recorded(
     summary["stride"] = stride
     summary["unavailable"] = unavailable_solvers()
     return summary, stacks
-
-
-def compare_on_task(
-    target: Path,
-    task: CompiledTask,
-    names: Sequence[str],
-    notes: list[str],
-    results: Path,
-    progress: StageProgress | None = None,
-) -> Comparison:
-    """The closed loop on ``task`` (``target`` loaded, on its plant: ``--plant``), one run
-    per backend, into a new ``results/compare-<UTC time>/``, removed again when filling it
-    fails or is interrupted, as ``api.compare_solvers`` does."""
-    from forcectl.compare.closed_loop import run_each
-    from forcectl.compare.document import closed_loop_document
-
-    out_dir = new_run_dir(results, "compare")
-    try:
-        runs = run_each(task, names, out_dir, progress)
-        return closed_loop_document(target, runs, out_dir, notes)
-    except (Exception, KeyboardInterrupt) as exc:
-        shutil.rmtree(out_dir, ignore_errors=True)
-        if isinstance(exc, OSError):
-            raise ForcectlError(f"cannot write the results: {exc}") from exc
-        raise
