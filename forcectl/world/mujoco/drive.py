@@ -34,10 +34,11 @@ sensing simulates torque sensors, acts on the engine as the joint force −fr(q�
 step, and the motors' torques are what the drive applies against it: ``ideal`` overcomes
 it exactly (its motors give inverse dynamics + fr, so the motion is unchanged, as on the
 kinematic plant, 6.1); the feedback drives do not know it (their motors give their law,
-and friction slows the arm). ``motor`` keeps the motors' torques averaged over the
-cycle's steps, which the world's torque sensors read (a 250 Hz sample, anti-aliased: the
-ideal drive's step accelerations vary about the command to land the Euler steps, and
-their mean is the command's).
+and friction slows the arm). ``sample`` gives the motors' torques at the cycle's end, which
+the world's torque sensors read: the drive's law at the state the controller then sees
+(for ``ideal``, inverse dynamics of the commanded q̈ there, plus fr(q̇): the kinematic
+plant's 6.1 on the engine's state and contact). Averaged over the cycle's steps instead,
+the reading mixed the step states' friction and the identification on it was biased.
 """
 
 from __future__ import annotations
@@ -91,8 +92,7 @@ class EngineSteps:
         self.friction: Friction | None = None
         """The joints' true friction fr(q̇) (robot-file order), or None: frictionless."""
         self.motor = np.zeros(model.nv)
-        """The motors' torques averaged over the cycle's steps [N·m], engine dof order
-        (with ``friction`` set)."""
+        """The motors' torques ``sample`` gave [N·m], engine dof order."""
         self._friction = np.zeros(model.nv)
 
     def friction_now(self) -> Vector:
@@ -104,6 +104,12 @@ class EngineSteps:
     def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
         """The cycle's ``n`` engine steps toward the reference: from ``start`` (its state
         at the cycle's start, robot-file order) under ``qdd`` to ``end``."""
+        raise NotImplementedError
+
+    def sample(self, end: Reference, qdd: Vector) -> Vector:
+        """The motors' torques [N·m, engine dof order] at the engine's current state, the
+        reference there being ``end`` under ``qdd`` (robot-file order); the data must hold
+        the state's forward dynamics, and still does on return."""
         raise NotImplementedError
 
 
@@ -143,22 +149,27 @@ class IdealDrive(EngineSteps):
         x[3] = qdd
         self._engine_order[:, self.dof] = self._gains @ x
         step1, inverse, step2 = mujoco.mj_step1, mujoco.mj_inverseSkip, mujoco.mj_step2
-        motor, sensed = self.motor, self.friction is not None
-        if sensed:
-            motor.fill(0.0)
         for k in range(self.n):
             if k:
                 step1(m, d)
             np.copyto(self._qacc, self._engine_order[k])
             inverse(m, d, VELOCITY_STAGE, 1)
             np.copyto(self._applied, self._inverse)  # motors − friction: inverse dynamics
-            if sensed:
-                motor += self._inverse
-                motor += self.friction_now()
             step2(m, d)
-        if sensed:
-            motor /= self.n
         mujoco.mj_forward(m, d)
+
+    def sample(self, end: Reference, qdd: Vector) -> Vector:
+        """Inverse dynamics of the commanded ``qdd`` at the current state, contact
+        included, plus the friction the motors overcome (6.1); the forward dynamics are
+        computed again after it (the inverse changed the contact's forces in the data)."""
+        m, d = self.model, self.data
+        self._qacc[self.dof] = qdd
+        mujoco.mj_inverseSkip(m, d, VELOCITY_STAGE, 1)
+        np.copyto(self.motor, self._inverse)
+        if self.friction is not None:
+            self.motor += self.friction_now()
+        mujoco.mj_forward(m, d)
+        return self.motor
 
 
 class Friction(Protocol):
@@ -221,6 +232,8 @@ class FeedbackDrive(EngineSteps):
         self._e = np.empty(model.nv)
         self._ed = np.empty(model.nv)
         self._passive = data.qfrc_passive
+        self._at_end = np.zeros((3, model.nv))
+        """The reference's q, q̇, q̈ at the cycle's end in the engine's order (``sample``)."""
         self._engine_qpos = np.empty(model.nv, dtype=int)
         self._engine_qpos[dof] = qpos  # the engine's qpos of each dof (hinges and slides)
 
@@ -237,29 +250,34 @@ class FeedbackDrive(EngineSteps):
         self._engine_order[:, self.dof] = qdd
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         e, ed = self._e, self._ed
-        motor, sensed = self.motor, self.friction is not None
-        if sensed:
-            motor.fill(0.0)
+        friction = self.friction
         for k in range(self.n):
             if k:
                 step1(m, d)
             np.subtract(self._q_ref[k], self._q[self._engine_qpos], out=e)
             np.subtract(self._qd_ref[k], self._v, out=ed)
-            self.torques(k, e, ed)
-            if sensed:  # the motors' law, against the joints' friction
-                # the engine's passive forces are the servo's: its damping and gravity
-                # compensation (the model has no springs, no fluid); 0 for computed torque
-                motor += self._applied
-                motor += self._passive
+            self.torques(self._engine_order[k], e, ed, self._qd_ref[k], self._applied)
+            if friction is not None:  # the motors' law, against the joints' friction
                 self._applied -= self.friction_now()
             step2(m, d)
-        if sensed:
-            motor /= self.n
         mujoco.mj_forward(m, d)
 
-    def torques(self, k: int, e: Vector, ed: Vector) -> None:
-        """Step ``k``'s joint torques into the engine's ``qfrc_applied`` from the error
-        ``e`` [rad] and its rate ``ed`` [rad/s] (the engine's dof order)."""
+    def sample(self, end: Reference, qdd: Vector) -> Vector:
+        """The drive's law at the current state for the error to ``end``; with the
+        engine's passive forces, which are the servo's (its damping and gravity
+        compensation: the model has no springs, no fluid; none for computed torque)."""
+        e, ed, at_end = self._e, self._ed, self._at_end
+        at_end[0, self.dof], at_end[1, self.dof], at_end[2, self.dof] = end.q, end.qd, qdd
+        np.subtract(at_end[0], self._q[self._engine_qpos], out=e)
+        np.subtract(at_end[1], self._v, out=ed)
+        self.torques(at_end[2], e, ed, at_end[1], self.motor)
+        self.motor += self._passive
+        return self.motor
+
+    def torques(self, qdd: Vector, e: Vector, ed: Vector, qd_ref: Vector, out: Vector) -> None:
+        """The law's joint torques into ``out`` (the engine's ``qfrc_applied`` in a step)
+        from the reference's acceleration ``qdd`` and velocity ``qd_ref``, the error ``e``
+        [rad] and its rate ``ed`` [rad/s], all in the engine's dof order."""
         raise NotImplementedError
 
 
@@ -279,13 +297,13 @@ class ComputedTorqueDrive(FeedbackDrive):
         self._a = np.empty(model.nv)
         self._bias = data.qfrc_bias
 
-    def torques(self, k: int, e: Vector, ed: Vector) -> None:
+    def torques(self, qdd: Vector, e: Vector, ed: Vector, qd_ref: Vector, out: Vector) -> None:
         a, loop = self._a, self.loop
         np.multiply(e, loop.kp, out=a)
         a += loop.kd * ed
-        a += self._engine_order[k]
-        mujoco.mj_mulM(self.model, self.data, self._applied, a)
-        self._applied += self._bias
+        a += qdd
+        mujoco.mj_mulM(self.model, self.data, out, a)
+        out += self._bias
 
 
 class ServoDrive(FeedbackDrive):
@@ -317,9 +335,9 @@ class ServoDrive(FeedbackDrive):
         """Each dof's D_i = K_i 2ζ/ω [N·m·s/rad], engine order."""
         model.dof_damping[:] = self.damping  # −D q̇, implicit (the class)
 
-    def torques(self, k: int, e: Vector, ed: Vector) -> None:
-        np.multiply(self.stiffness, e, out=self._applied)
-        self._applied += self.damping * self._qd_ref[k]
+    def torques(self, qdd: Vector, e: Vector, ed: Vector, qd_ref: Vector, out: Vector) -> None:
+        np.multiply(self.stiffness, e, out=out)
+        out += self.damping * qd_ref
 
 
 VELOCITY_STAGE = int(mujoco.mjtStage.mjSTAGE_VEL)

@@ -147,20 +147,16 @@ class MujocoWorld:
         return Observation(self.steps, state.q, state.qd, contact, self._torque_reading(), truth)
 
     def _torque_reading(self) -> Vector | None:
-        """The sensors' reading of the motors' torques of the cycle just ended, read once a
-        cycle (the same sample until the next ``apply``); at rest before the first, the
-        torques that hold the start posture (inverse dynamics at q̈ = 0)."""
+        """The sensors' reading of the motors' torques at the cycle's end (the drive's
+        ``sample``: its law there, under the command just applied; at rest before the
+        first, the torques that hold the start posture), read once a cycle: the same
+        sample until the next ``apply``."""
         sensor = self.torque_sensor
         if sensor is None:
             return None
         if self._torques_at != self.steps:
-            if self.steps == 0:
-                self.data.qacc[:] = 0.0
-                mujoco.mj_inverse(self.plant.model, self.data)
-                motor = self.data.qfrc_inverse.copy()
-                mujoco.mj_forward(self.plant.model, self.data)
-            else:
-                motor = self.drive.motor
+            reference = self.reference
+            motor = self.drive.sample(reference, reference.qdd)
             self._torques = sensor.read(motor[self.plant.dof])
             self._torques_at = self.steps
         return self._torques
