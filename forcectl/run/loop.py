@@ -80,11 +80,17 @@ def kinematic_world(task: CompiledTask) -> KinematicWorld:
 def mujoco_world(task: CompiledTask) -> World:
     """The MuJoCo plant of a compiled task (``plant: mujoco``): the engine's model of its
     robot and surface, from its start posture at rest."""
-    from forcectl.world.mujoco.world import MujocoWorld, plant_model  # imports MuJoCo
+    from forcectl.world.mujoco.world import (  # imports MuJoCo
+        MujocoWorld,
+        plant_model,
+        true_surface_rotation,
+    )
 
     spec = task.task.spec
     assert isinstance(spec.plant, MujocoPlant)
-    plant = plant_model(task.model, spec.scene.surface, spec.task_arm, spec.plant.mujoco)
+    rotation = true_surface_rotation(Scene.of(spec))
+    surface, options = spec.scene.surface, spec.plant.mujoco
+    plant = plant_model(task.model, surface, spec.task_arm, options, rotation)
     sensor = None
     if task.sensing.needs_torques:
         sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))

@@ -11,10 +11,13 @@ from forcectl.spec.task import MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
 from forcectl.world.disturbances import DISTURBANCES
 
+ON_MUJOCO = ("orientation_error",)
+"""The scene disturbances the MuJoCo plant builds: a fixed rotation of its surface."""
+
 
 def check_plant(task: LoadedTask, model: RobotModel) -> None:
-    """A MuJoCo plant's task: MuJoCo installed, no scene disturbance (the engine's surface
-    is the nominal one), and a robot the engine can build."""
+    """A MuJoCo plant's task: MuJoCo installed, no scene disturbance but those it builds
+    (``ON_MUJOCO``: waviness is not), and a robot the engine can build."""
     plant = task.spec.plant
     if not isinstance(plant, MujocoPlant):
         return
@@ -23,7 +26,7 @@ def check_plant(task: LoadedTask, model: RobotModel) -> None:
             ("plant",), f"the MuJoCo plant needs MuJoCo, not installed: {mujoco_plant.INSTALL}"
         )
     for key in DISTURBANCES:
-        if getattr(task.spec.scene, key, None) is not None:
+        if key not in ON_MUJOCO and getattr(task.spec.scene, key, None) is not None:
             raise task.error(
                 ("scene", key),
                 f"{key} is not built on the MuJoCo plant yet (its surface is the nominal "

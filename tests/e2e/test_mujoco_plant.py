@@ -131,5 +131,5 @@ def test_sensorless_on_mujoco_the_observer_reads_the_engines_motors(tmp_path: Pa
     assert result.exit_code == 0, result.output
     (path,) = tmp_path.glob("wipe_circle_sensorless-*/summary.json")
     wipe = json.loads(path.read_text())["phases"]["wipe"]["force"]
-    assert wipe["estimate_error_rms"] < 0.3  # N; 0.057 N on the whole wipe (README)
+    assert wipe["estimate_error_rms"] < 0.3  # N; 0.090 N on the whole wipe (README)
     assert abs(wipe["true_steady_mean"] - 3.0) < 0.1

@@ -41,6 +41,9 @@ class ModelOptions:
     gravity_compensation: bool = False
     """Every robot body's weight compensated by the engine (``gravcomp``), as a position
     servo's controller does (the ``servo`` drive)."""
+    surface_rotation: tuple[tuple[float, ...], ...] | None = None
+    """The true surface's rotation in its own frame (3 × 3 rows; None: the nominal one):
+    the scene's ``orientation_error``, which the controller does not know (ch. 8)."""
 
 
 @dataclass(frozen=True)
@@ -222,6 +225,8 @@ def build_model(
     spec, bodies = robot_spec(robot, options)
     _add_tools(spec, bodies, robot, options.tool_radius)
     body, p, R = _surface_frame(robot, bodies, surface)
+    if options.surface_rotation is not None:  # the true surface, about its own origin
+        R = R @ np.array(options.surface_rotation, dtype=float)
     _add_surface(spec, body, p, R, surface)
     add_contact(spec, f"{task_arm}_tool_tip", "surface", spring)
     try:

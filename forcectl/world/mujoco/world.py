@@ -19,10 +19,12 @@ import math
 import mujoco
 import numpy as np
 
+from forcectl.model.frames import FramePose
 from forcectl.model.robot import RobotModel
 from forcectl.spec.task import MujocoOptions, SurfaceSpec
-from forcectl.types import Vector
+from forcectl.types import Matrix, Vector
 from forcectl.world.kinematic.plant import Plant
+from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.mujoco.contact import ContactSpring
 from forcectl.world.mujoco.drive import (
@@ -59,17 +61,37 @@ def steps_per_cycle(Ts: float, timestep: float) -> int:
     return n
 
 
+def true_surface_rotation(scene: Scene) -> Matrix | None:
+    """The rotation the scene's disturbances give the surface in its own frame (None:
+    none). The engine's surface is fixed in its body: a disturbance on it must be a fixed
+    rotation about the surface's origin (``orientation_error``); the compiler refuses the
+    others (``forcectl.stack.plant``)."""
+    if not scene.disturbances:
+        return None
+    pose = FramePose(np.zeros(3), np.eye(3))
+    for disturbance in scene.disturbances:
+        pose = disturbance.surface_pose(pose, 0.0)
+    return pose.rotation
+
+
 def plant_model(
-    robot: RobotModel, surface: SurfaceSpec, task_arm: str, options: MujocoOptions
+    robot: RobotModel,
+    surface: SurfaceSpec,
+    task_arm: str,
+    options: MujocoOptions,
+    surface_rotation: Matrix | None = None,
 ) -> PlantModel:
     """The engine's model of a task's robot and surface, from its ``plant.mujoco`` options
-    and the scene's contact stiffness K_amb (5.6)."""
+    and the scene's contact stiffness K_amb (5.6); ``surface_rotation``: the true surface
+    turned in its own frame (``true_surface_rotation``)."""
     spring = ContactSpring(surface.stiffness, options.impedance, options.contact_damping)
+    rotation = None if surface_rotation is None else tuple(map(tuple, surface_rotation))
     model_options = ModelOptions(
         options.armature,
         options.timestep,
         options.tool_radius,
         gravity_compensation=options.drive == "servo",
+        surface_rotation=rotation,
     )
     return build_model(robot, surface, task_arm, spring, model_options)
 
