@@ -16,13 +16,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from forcectl.errors import ForcectlError, SpecError
+from forcectl.compare.plants import compare_plants
+from forcectl.errors import ForcectlError
 from forcectl.report.document import write_report
 from forcectl.run.session import RunResult, new_run_dir, open_run
 from forcectl.run.session import run_task as run
+from forcectl.series.plant import load_on_plant
 from forcectl.solvers import Backend, get_solver
-from forcectl.spec.load import load_task
-from forcectl.spec.task import PLANTS, plant_kind
 from forcectl.stack import CompiledTask, compile_task
 from forcectl.types import StageProgress
 
@@ -44,7 +44,9 @@ __all__ = [
     "analyze_stability",
     "backend",
     "bench",
+    "check",
     "check_robot",
+    "compare_plants",
     "compare_solvers",
     "force_loops",
     "identify_friction",
@@ -56,21 +58,17 @@ __all__ = [
     "reproduce",
     "run",
     "shipped_task",
+    "sweep",
+    "sweep_schema",
     "task_schema",
 ]
 
 
 def load(path: str | Path, overrides: Sequence[str] = (), plant: str | None = None) -> CompiledTask:
     """Load, override, validate and compile a task file (raises ``SpecError``). ``plant``
-    (``kinematic``, ``mujoco``: ``--plant``) sets the task's plant after the overrides, as
-    ``plant=NAME`` among them, unless the task's plant is of that kind already (whose
-    options are then kept)."""
-    loaded = load_task(path, overrides)
-    if plant is not None and plant_kind(loaded.spec.plant) != plant:
-        if plant not in PLANTS:
-            raise SpecError(f"--plant {plant}: a plant is one of {', '.join(PLANTS)}")
-        loaded = load_task(path, [*overrides, f"plant={plant}"])
-    return compile_task(loaded)
+    (``kinematic``, ``mujoco``: ``--plant``) is set as ``plant=NAME`` after the overrides,
+    unless the task's plant is of that kind already (its options kept: ``series.plant``)."""
+    return compile_task(load_on_plant(Path(path), overrides, plant))
 
 
 def reach(task: CompiledTask) -> str | None:
@@ -138,8 +136,7 @@ def shipped_task(name: str) -> Path:
 @contextmanager
 def _output_dir(results: str | Path, name: str) -> Iterator[Path]:
     """A new ``results/<name>-<UTC time>/``, removed again when filling it fails or is
-    interrupted (Ctrl-C): no half-written results. An ``OSError`` becomes a
-    ``ForcectlError`` that says the results could not be written."""
+    interrupted (no half-written results); an ``OSError`` becomes a ``ForcectlError``."""
     out_dir = new_run_dir(Path(results), name)
     try:
         yield out_dir
@@ -157,20 +154,20 @@ def compare_solvers(
     stride: int | None = None,
     overrides: Sequence[str] = (),
     progress: StageProgress | None = None,
+    plant: str | None = None,
 ) -> Comparison:
     """Compare backends on a run folder (or its ``log.mcap``) recorded with
     ``record_problems`` (open loop: every ``stride``-th problem, default 1, through every
-    backend), or on a task file (closed loop, with ``overrides``: one run per backend).
-
-    ``backends``: default every installed one. Every input is checked before
-    ``results/compare-<UTC time>/`` is made. A run interrupted by Ctrl-C ends the closed
-    loop early and is reported (``Comparison.interrupted``).
-    """
+    backend), or on a task file (closed loop, with ``overrides``, on ``plant`` as ``load``
+    takes it: one run per backend). ``backends``: default every installed one. Every input
+    is checked before ``results/compare-<UTC time>/`` is made. A run interrupted by Ctrl-C
+    ends the closed loop early and is reported (``Comparison.interrupted``)."""
     from forcectl.compare import document
     from forcectl.compare import solvers as compare
-    from forcectl.compare.closed_loop import run_each
 
     target = Path(target)
+    if plant is not None and compare.is_recorded_run(target):
+        raise ForcectlError("--plant applies to a task file, not to a recorded run")
     if not target.exists():
         raise ForcectlError(f"{target}: no such run folder or task file")
     names = compare.resolve_backends(backends)
@@ -185,10 +182,8 @@ def compare_solvers(
             return document.open_loop_document(summary, stacks, out_dir, notes)
     if stride is not None:
         raise ForcectlError("--stride applies to a recorded run, not to a task file")
-    task = load(target, overrides)
-    with _output_dir(results, "compare") as out_dir:
-        runs = run_each(task, names, out_dir, progress)
-        return document.closed_loop_document(target, runs, out_dir, notes)
+    task = load(target, overrides, plant)
+    return document.closed_loop_comparison(target, task, names, notes, Path(results), progress)
 
 
 def sweep(
@@ -204,33 +199,27 @@ def sweep(
     results: str | Path = "results",
     progress: SweepProgress | None = None,
     run_unreachable: bool = False,
+    plant: str | None = None,
 ) -> SweepResult:
     """Run a task over a grid of parameters into ``results/sweep-<name>-<UTC time>/``.
 
     ``target``: a task file with ``grid`` axes (``"KEY=v1,v2"``, ``KEY`` any ``--set``
     key, values read as YAML; the product of the axes, or with ``zip_axes`` their i-th
     values together) and fixed ``overrides``; or a sweep file (``sweep_schema()``).
-    ``resume``: continue the sweep in that folder instead (its plan is stored there).
-    Every point is loaded and compiled and the executor (``local`` processes, ``workers``
-    of them, default the number of cores; or ``ray`` at ``address``, default a local
-    instance) is ready before anything is written: bad input raises ``ForcectlError``.
-    Ctrl-C or SIGTERM stops the series and the tables of what ran are written
-    (``SweepResult.status``). A point whose path leaves the arm's reach (``reach``) is
-    listed as ``unreachable`` and not run, unless ``run_unreachable``. Local workers are
-    spawned processes: a script that calls this needs ``if __name__ == "__main__":``, as
-    with ``multiprocessing``.
-    """
+    ``plant``: every point on it, as ``load`` takes it. ``resume``: continue the sweep in
+    that folder instead (its plan and plant are stored there). Every point is loaded and
+    compiled and the executor (``local`` processes, ``workers`` of them, default the
+    number of cores; or ``ray`` at ``address``, default a local instance) is ready before
+    anything is written: bad input raises ``ForcectlError``. Ctrl-C or SIGTERM stops the
+    series and the tables of what ran are written (``SweepResult.status``). A point whose
+    path leaves the arm's reach (``reach``) is listed as ``unreachable`` and not run,
+    unless ``run_unreachable``. Local workers are spawned processes: a script that calls
+    this needs ``if __name__ == "__main__":``, as with ``multiprocessing``."""
     from forcectl.series.executors import ExecutorChoice
     from forcectl.series.sweep import choose_plan, run_sweep
 
-    plan, state = choose_plan(
-        None if target is None else Path(target),
-        grid,
-        zip_axes,
-        overrides,
-        name,
-        None if resume is None else Path(resume),
-    )
+    paths = [None if p is None else Path(p) for p in (target, resume)]
+    plan, state = choose_plan(paths[0], grid, zip_axes, overrides, name, paths[1], plant)
     where = ExecutorChoice(executor, workers, address)
     return run_sweep(plan, where, Path(results), state, progress, run_unreachable)
 
@@ -262,9 +251,8 @@ def bench(
 ) -> BenchResult:
     """Time every backend side by side on the problems recorded by ``tasks`` (default: the
     shipped tasks; none with ``scaling_only``), ``max_problems`` of each, and on the
-    generated stacks of the scaling studies, ``repeats`` per point. Every task file is
-    checked before ``results/bench-<UTC time>/`` is made; nothing is left of it when the
-    bench fails or is interrupted."""
+    scaling studies' generated stacks, ``repeats`` per point. Every task file is checked
+    before ``results/bench-<UTC time>/`` is made; a failed or interrupted bench leaves none."""
     from forcectl.bench import document, study
     from forcectl.compare.solvers import resolve_backends, unavailable_notes
 
@@ -363,15 +351,17 @@ def reproduce(
     address: str | None = None,
     results: str | Path = "results",
     progress: SweepProgress | None = None,
+    plant: str | None = None,
 ) -> Reproduction:
     """Run the thesis' findings (``only`` some, by name) as sweeps and judge each into
-    ``results/reproduction-<UTC time>/``; ``quick`` is the CI-sized version."""
+    ``results/reproduction-<UTC time>/``; ``quick`` is the CI-sized version. ``plant``:
+    every study on it; a finding it cannot run yet is not run and not judged, saying why."""
     from forcectl.reproduce.workflow import reproduce as run_findings
     from forcectl.reproduce.workflow import select
     from forcectl.series.executors import ExecutorChoice
 
     where = ExecutorChoice(executor, workers, address)
-    return run_findings(select(only), quick, where, Path(results), progress)
+    return run_findings(select(only), quick, where, Path(results), progress, plant)
 
 
 def check(
@@ -383,18 +373,18 @@ def check(
     results: str | Path = "results",
     progress: CheckProgress | None = None,
     strict: bool = False,
+    plant: str | None = None,
 ) -> CheckResult:
     """Rerun the baselines (files, or folders of them; default: the default set of
-    ``results/baselines/``) and test their metrics; ``CheckResult.exit_code`` is 0 when
-    everything holds, 1 on a regression, 4 with ``strict`` when no metric regressed but
-    a run broke a declared limit (its summary's ``checks``, one row each). Writes
-    ``results/check-<UTC time>/`` (the runs, ``check.json``, ``report.md``), JUnit XML
-    to ``junit`` and the Markdown summary to ``markdown``. ``update`` stores this run's
-    values in the baseline files, keeping their tolerances and comments. Bad input (a
-    file, a task, a metric) raises ``ForcectlError`` before anything runs, or, for a
-    metric the summary lacks, after.
-    The runs are local worker processes (``workers``, default the number of cores): a
-    script that calls this needs ``if __name__ == "__main__":``."""
+    ``results/baselines/``; ``plant``: only those on it, a file named on another is an
+    error) and test their metrics; ``CheckResult.exit_code`` is 0 when everything holds,
+    1 on a regression, 4 with ``strict`` when no metric regressed but a run broke a
+    declared limit (one row each). Writes ``results/check-<UTC time>/`` (the runs,
+    ``check.json``, ``report.md``), JUnit XML to ``junit`` and the Markdown summary to
+    ``markdown``. ``update`` stores this run's values in the baseline files, keeping their
+    tolerances and comments. Bad input raises ``ForcectlError`` before anything runs (a
+    metric the summary lacks: after). The runs are local worker processes (``workers``,
+    default the number of cores): a script needs ``if __name__ == "__main__":``."""
     from forcectl.check.document import check_outputs, write_check
     from forcectl.check.workflow import run_check, select_baselines
 
@@ -402,7 +392,7 @@ def check(
         raise ForcectlError(f"--workers must be >= 1, got {workers}")
     junit_path, markdown_path = (None if p is None else Path(p) for p in (junit, markdown))
     check_outputs(junit_path, markdown_path)
-    chosen, skipped = select_baselines([Path(p) for p in baselines])
-    result = run_check(chosen, skipped, Path(results), workers, update, progress, strict)
+    chosen, skipped = select_baselines([Path(p) for p in baselines], plant)
+    result = run_check(chosen, skipped, Path(results), workers, update, progress, strict, plant)
     write_check(result, markdown_path, junit_path)
     return result

@@ -1,7 +1,8 @@
 """How ``--help`` reads: ``-h`` too; placeholders in capitals, as click and man pages write
 them (``forcectl validate [OPTIONS] TASK``, ``[TASK]``, ``--results DIR``), in place of
 typer's ``{task}``, ``[task]`` and ``<path>``; no type after a flag; the choices of
-``--solver`` and ``--executor`` from their registries; help text shown as written.
+``--solver``, ``--executor`` and ``--drives`` from their registries; help text shown as
+written.
 
 Typer (0.29) has no setting for the placeholders or the flags: ``display_type_rich`` of
 its ``TyperOption`` and ``TyperArgument`` and the latter's ``get_usage_pieces`` are
@@ -36,9 +37,16 @@ def _executors() -> Sequence[str]:
     return EXECUTORS
 
 
+def _drives() -> Sequence[str]:
+    from forcectl.spec.task import DRIVES
+
+    return DRIVES
+
+
 CHOICES: dict[str, Callable[[], Sequence[str]]] = {
     "{solvers}": _solvers,
     "{executors}": _executors,
+    "{drives}": _drives,
 }
 """A placeholder in an option's help, and the names it stands for: read from their
 registry only when the help is shown (the solvers' imports numpy, and ``--help`` stays

@@ -40,7 +40,7 @@ def compare_plants(
     drives: Annotated[
         str | None,
         typer.Option(
-            help="Comma-separated MuJoCo drives (default: every one; an unknown name lists them).",
+            help="Comma-separated MuJoCo drives, of {drives} (default: every one).",
             show_default=False,
             metavar="NAMES",
         ),
@@ -60,8 +60,8 @@ def compare_plants(
     """Run the task on the kinematic plant and on MuJoCo with each drive: force error,
     contact peak, path and joint tracking error, declared limits, wall time, overlays of
     the force; writes results/compare-plants-<UTC time>/ whole or not at all."""
+    from forcectl import api
     from forcectl.compare.plants import WRITING
-    from forcectl.compare.plants import compare_plants as compare
     from forcectl.errors import ForcectlError
 
     try:
@@ -74,7 +74,9 @@ def compare_plants(
                 if not quiet:
                     typer.echo(run_line(run), err=True)
 
-            result = compare(task, names(drives), set_ or [], results, out, progress, finished)
+            result = api.compare_plants(
+                task, names(drives), set_ or [], results, out, progress, finished
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt as stop:

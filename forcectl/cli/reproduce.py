@@ -49,18 +49,16 @@ def reproduce(
     judged', saying why. Exit 0: every finding judged or beyond the plant (with --check:
     and every judged one holds, else 1); 3: one could not be judged for another reason (a
     run did not complete); 130/143: interrupted/terminated."""
+    from forcectl import api
     from forcectl.errors import ForcectlError
-    from forcectl.reproduce.workflow import reproduce as run_findings
-    from forcectl.reproduce.workflow import select
-    from forcectl.series.executors import ExecutorChoice
     from forcectl.series.progress import rich_progress
 
     names = [n.strip() for n in only.split(",") if n.strip()] if only else []
-    try:  # api.reproduce's steps, with the plant (api.reproduce takes no plant yet)
-        findings = select(names)
-        where = ExecutorChoice(executor, workers, address)
+    try:
         with rich_progress(quiet) as progress:
-            result = run_findings(findings, quick, where, results, progress, plant)
+            result = api.reproduce(
+                quick, names, workers, executor, address, results, progress, plant
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

@@ -82,17 +82,28 @@ def sweep(
     results/sweep-<name>-<UTC time>/ with runs/<point>/, sweep.json, sweep.csv, report.md.
     Exit 0: every run completed; 3: a run did not; 4 (--strict): a run broke a declared
     limit (the table's limits column names them); 130/143: interrupted/terminated."""
+    from forcectl import api
     from forcectl.errors import ForcectlError
     from forcectl.run.outcome import strict_exit_code
-    from forcectl.series.executors import ExecutorChoice
     from forcectl.series.progress import rich_progress
-    from forcectl.series.sweep import choose_plan, run_sweep
 
-    try:  # api.sweep's steps, with the plant (api.sweep takes no plant yet)
-        plan, state = choose_plan(target, grid or [], zip_, set_ or [], name, resume, plant)
-        where = ExecutorChoice(executor, workers, address)
+    try:
         with rich_progress(quiet) as progress:
-            result = run_sweep(plan, where, results, state, progress, run_unreachable)
+            result = api.sweep(
+                target,
+                grid or [],
+                zip_,
+                set_ or [],
+                workers=workers,
+                executor=executor,
+                address=address,
+                name=name,
+                resume=resume,
+                results=results,
+                progress=progress,
+                run_unreachable=run_unreachable,
+                plant=plant,
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:  # before the first run: nothing written
@@ -161,8 +172,8 @@ def check(
     a regression, 2 on bad input, 4 (--strict: a row per declared limit of each run) when
     a run broke a declared limit; writes results/check-<UTC time>/ (runs, check.json,
     report.md)."""
-    from forcectl.check.document import check_outputs, write_check
-    from forcectl.check.workflow import HEADER, run_check, select_baselines
+    from forcectl import api
+    from forcectl.check.workflow import HEADER
     from forcectl.errors import ForcectlError
 
     try:  # no bar in a CI log (stderr not a terminal): it would only add blank lines
@@ -173,13 +184,9 @@ def check(
                     "check", f"{done}/{total} runs done; running: {', '.join(running) or '–'}", None
                 )
 
-            # api.check's steps, with the plant (api.check takes no plant yet)
-            if workers is not None and workers < 1:
-                raise ForcectlError(f"--workers must be >= 1, got {workers}")
-            check_outputs(junit, markdown)
-            chosen, skipped = select_baselines(baselines or [], plant)
-            result = run_check(chosen, skipped, results, workers, update, progress, strict, plant)
-            write_check(result, markdown, junit)
+            result = api.check(
+                baselines or [], update, junit, markdown, workers, results, progress, strict, plant
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

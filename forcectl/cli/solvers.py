@@ -33,7 +33,10 @@ def time_left(elapsed: float, fraction: float) -> str:
 
 
 compare_app = typer.Typer(
-    no_args_is_help=True, context_settings=HELP_OPTIONS, help="Compare solver backends on a task."
+    no_args_is_help=True,
+    context_settings=HELP_OPTIONS,
+    help="Compare solver backends on a recorded run or a task (solvers), or one task on the "
+    "kinematic plant and on MuJoCo with each drive (plants).",
 )
 app.add_typer(compare_app, name="compare")
 
@@ -66,8 +69,6 @@ def compare_solvers(
     """Compare backends: solve time, failures, agreement with the reference, or closed-loop
     force and path error; writes results/compare-<UTC time>/."""
     from forcectl import api
-    from forcectl.compare import solvers as compare
-    from forcectl.compare.document import closed_loop_comparison
     from forcectl.errors import ForcectlError
 
     started = time.monotonic()
@@ -80,21 +81,9 @@ def compare_solvers(
                 else:
                     show(what, f"t = {value:6.2f} s", None)
 
-            if plant is None:
-                result = api.compare_solvers(
-                    target, names(backends), results, stride, set_ or [], progress
-                )
-            elif compare.is_recorded_run(target):
-                raise ForcectlError("--plant applies to a task file, not to a recorded run")
-            else:  # api.compare_solvers' closed loop, with the plant (it takes none yet)
-                if stride is not None:
-                    raise ForcectlError("--stride applies to a recorded run, not to a task file")
-                if not target.exists():
-                    raise ForcectlError(f"{target}: no such run folder or task file")
-                chosen = compare.resolve_backends(names(backends))
-                notes = compare.unavailable_notes(names(backends))
-                task = api.load(target, set_ or [], plant)
-                result = closed_loop_comparison(target, task, chosen, notes, results, progress)
+            result = api.compare_solvers(
+                target, names(backends), results, stride, set_ or [], progress, plant
+            )
     except ForcectlError as exc:
         fail(str(exc))
     except KeyboardInterrupt:
