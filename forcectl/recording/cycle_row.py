@@ -28,7 +28,7 @@ SCALARS = (
     "t", "flags", "status",
     "s", "sd", "sdd", "s_ref", "sd_ref", "sd_max", "s_end",
     "path_error",
-    "measured", "true", "reference", "lower", "upper", "depth", "penetration",
+    "measured", "true", "reference", "lower", "upper", "depth", "penetration", "height",
     "model_time", "constraints_time", "solve_time", "cycle_time", "qp_solves",
 )  # fmt: skip
 """The row's first doubles, in this order; the spans below are where the run writes them."""
@@ -42,7 +42,7 @@ HEAD = _span("t", "status")
 PATH_VALUES = _span("s", "s_end")
 AT_PATH_ERROR = SCALARS.index("path_error")
 FORCE_VALUES = _span("measured", "depth")
-AT_PENETRATION = SCALARS.index("penetration")
+AT_TRUTH = _span("penetration", "height")
 SOLVER_VALUES = _span("model_time", "qp_solves")
 STATUS_INDEX = {status: k for k, status in enumerate(SolveStatus)}
 
@@ -118,7 +118,7 @@ class CycleRow:
         carries ``t`` and the phase."""
         (
             t, flags_f, status, s, sd, sdd, s_ref, sd_ref, sd_max, s_end, error,
-            measured, true, reference, lower, upper, depth, penetration,
+            measured, true, reference, lower, upper, depth, penetration, height,
             t_model, t_constraints, t_solve, t_total, qp_solves,
         ) = self.data[: len(SCALARS)].tolist()  # fmt: skip
         flags, phase = int(flags_f), self.layout.phase
@@ -161,6 +161,7 @@ class CycleRow:
                 "upper": upper if flags & UPPER else None,
                 "depth": depth,
                 "penetration": penetration if flags & TRUTH else None,
+                "surface_height": height if flags & TRUTH else None,
                 "tangential": self.tangential if flags & TANGENTIAL else None,
             },
         )

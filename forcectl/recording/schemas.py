@@ -85,6 +85,11 @@ TOPICS: dict[str, dict[str, Any]] = {
                 "description": "the tool's true depth in the true surface where it touches "
                 "it [m] (the simulator's truth); null from a robot",
             },
+            "surface_height": {
+                **_NUM_OR_NULL,
+                "description": "the true surface's height over its plane under the tool "
+                "[m] (5.25, waviness; the simulator's truth); null from a robot",
+            },
             "tangential": {
                 "type": ["array", "null"],
                 "items": _NUM,

@@ -205,10 +205,13 @@ def normal_yield(log: RunLog) -> np.ndarray:
     of contact, or without a truth). A robot that yields under the contact's force (the
     MuJoCo plant's ``computed_torque`` and ``servo`` drives) has it negative; K_amb times
     it is the force that is (5.6), which a force-controlled phase makes up for by pressing
-    its reference deeper. On the kinematic plant it is the surface's height."""
+    its reference deeper. The true surface's own height (waviness, 5.25) is not a yield:
+    it is taken out. On the kinematic plant it is 0 but for a tilted surface, whose
+    normal is not the declared one along which the depth is measured."""
     penetration = _optional_column(log, "/force", "penetration")
+    height = np.nan_to_num(_optional_column(log, "/force", "surface_height"))  # older: 0
     depth = _optional_column(log, "/force", "depth")
-    return np.where(penetration > 0, penetration - depth, np.nan)
+    return np.where(penetration > 0, penetration - height - depth, np.nan)
 
 
 def world_truth(log: RunLog) -> dict[str, Any]:

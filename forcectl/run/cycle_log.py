@@ -104,7 +104,7 @@ class CycleLog:
             np.copyto(row.contact_force, truth.on_tool)
             f_true = truth.contact.force
             flags |= rows.TRUTH
-            d[rows.AT_PENETRATION] = truth.penetration
+            d[rows.AT_TRUTH] = (truth.penetration, truth.surface_height)
             if truth.tracking_error is not None:
                 flags |= rows.TRACKING
                 np.copyto(row.tracking_error, truth.tracking_error)

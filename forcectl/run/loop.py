@@ -88,14 +88,16 @@ def mujoco_world(task: CompiledTask) -> World:
 
     spec = task.task.spec
     assert isinstance(spec.plant, MujocoPlant)
-    rotation = true_surface_rotation(Scene.of(spec))
+    scene = Scene.of(spec)
+    rotation = true_surface_rotation(scene)
     surface, options = spec.scene.surface, spec.plant.mujoco
     plant = plant_model(task.model, surface, spec.task_arm, options, rotation)
     sensor = None
     if task.sensing.needs_torques:
         sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
     names = tuple(task.model.names)
-    return MujocoWorld(plant, task.q0, task.Ts, names, spec.plant.mujoco, sensor)
+    heights = tuple(d for d in scene.disturbances if d.has_height)
+    return MujocoWorld(plant, task.q0, task.Ts, names, options, sensor, heights)
 
 
 WORLDS: dict[str, Callable[[CompiledTask], World]] = {

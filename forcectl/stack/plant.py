@@ -11,8 +11,9 @@ from forcectl.spec.task import MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
 from forcectl.world.disturbances import DISTURBANCES
 
-ON_MUJOCO = ("orientation_error",)
-"""The scene disturbances the MuJoCo plant builds: a fixed rotation of its surface."""
+ON_MUJOCO = ("orientation_error", "waviness")
+"""The scene disturbances the MuJoCo plant builds: a fixed rotation of its surface, and
+a height over it (``forcectl.world.mujoco.surface``); a new one is refused until it is."""
 
 
 def check_plant(task: LoadedTask, model: RobotModel) -> None:

@@ -97,6 +97,8 @@ class Truth:
     """``contact.on_tool``, computed once [N, world]."""
     penetration: float = 0.0
     """The tool's depth in the true surface where it touches it [m] (0 out of contact)."""
+    surface_height: float = 0.0
+    """The true surface's height Δ over its plane under the tool [m] (5.25, waviness)."""
     tracking_error: Vector | None = None
     """q − q_ref [rad], robot-file order: the joints against the command integrated
     exactly (2.2–2.3); None for a world that follows it exactly (the kinematic plant)."""

@@ -104,7 +104,8 @@ def test_a_full_rows_messages_carry_every_value_at_its_place(tmp_path: Path) -> 
     assert messages["/force"] == {
         "t": 0.0, "phase": "wipe",
         **{k: scalar[k] for k in ("measured", "true", "reference", "lower", "upper", "depth")},
-        "penetration": scalar["penetration"], "tangential": tangential,
+        "penetration": scalar["penetration"], "surface_height": scalar["height"],
+        "tangential": tangential,
     }  # fmt: skip
     assert messages["/tracking"] == {
         "t": 0.0, "phase": "wipe", "error": tracking, "peak": max(tracking),
@@ -138,7 +139,8 @@ def test_what_a_cycle_lacks_is_null_and_a_joint_move_has_no_path_message(
     assert messages["/tool"]["position_ref"] is None and messages["/tool"]["path_error"] is None
     force = messages["/force"]
     assert (force["reference"], force["lower"], force["upper"], force["tangential"]) == (None,) * 4
-    assert force["penetration"] is None and "/tracking" not in messages  # a robot: no truth
+    assert force["penetration"] is None and force["surface_height"] is None  # a robot
+    assert "/tracking" not in messages
     assert messages["/solver"]["residuals"] == [-1.0, -1.0]  # a level not solved
     assert len(_joint_states(tmp_path, row).effort) == 0
 

@@ -100,22 +100,19 @@ needs_mujoco = pytest.mark.skipif(
 
 
 @needs_mujoco
-@pytest.mark.parametrize(
-    ("task", "overrides", "key", "message"),
-    [
-        (
-            "wipe_circle",
-            ["scene.waviness={amplitude: 0.005, k: 2}"],
-            "scene.waviness",
-            "waviness is not built on the MuJoCo",
-        ),
-    ],
-)
-def test_what_the_mujoco_plant_cannot_do_yet_is_refused(task, overrides, key, message):
-    path = TASKS / f"{task}.yaml"
-    line = line_of(path, f"{key.split('.')[-1]}:")
-    with pytest.raises(SpecError, match=rf"{task}.yaml:{line}: {key}: {message}"):
-        api.load(path, [*overrides, "plant=mujoco"])
+def test_a_disturbance_the_mujoco_plant_does_not_build_is_refused(monkeypatch):
+    """Every shipped disturbance is built on MuJoCo; one that is not (waviness, taken out of
+    the built ones here) is one line at its key in the file."""
+    from forcectl.stack import plant as plant_checks
+
+    path = TASKS / "wipe_circle.yaml"
+    wavy = "scene.waviness={amplitude: 0.005, k: 2}"
+    tilted = "scene.orientation_error={z_deg: -10}"
+    api.load(path, [wavy, tilted, "plant=mujoco"])  # both built
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", ("orientation_error",))
+    line = line_of(path, "waviness:")
+    with pytest.raises(SpecError, match=rf"wipe_circle.yaml:{line}: scene.waviness: waviness "):
+        api.load(path, [wavy, "plant=mujoco"])
 
 
 @needs_mujoco

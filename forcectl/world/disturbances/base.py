@@ -35,6 +35,8 @@ class Disturbance:
 
     key: ClassVar[str]
     Spec: ClassVar[type[DisturbanceSpec]]
+    has_height: ClassVar[bool] = False
+    """Whether ``height`` is not zero everywhere (a physics plant then moves its face)."""
 
     def __init__(self, spec: Any, geometry: SceneGeometry) -> None:
         self.spec = spec

@@ -40,6 +40,7 @@ class Waviness(Disturbance):
 
     key = "waviness"
     Spec = WavinessSpec
+    has_height = True
 
     def __init__(self, spec: WavinessSpec, geometry: SceneGeometry) -> None:
         super().__init__(spec, geometry)

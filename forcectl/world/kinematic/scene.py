@@ -49,6 +49,12 @@ class Scene:
     def true_contact(self, tool: Vector, nominal: FramePose, t: float) -> Contact:
         """The contact at world point ``tool`` [m], given the nominal surface frame, at time
         ``t`` [s]: the disturbed surface's pose, its height there (5.25), its spring (5.6)."""
+        return self.contact_and_height(tool, nominal, t)[0]
+
+    def contact_and_height(
+        self, tool: Vector, nominal: FramePose, t: float
+    ) -> tuple[Contact, float]:
+        """``true_contact`` and the surface's height Δ [m] under the tool (5.25)."""
         pose = nominal
         for disturbance in self.disturbances:
             pose = disturbance.surface_pose(pose, t)
@@ -56,4 +62,4 @@ class Scene:
         height = 0.0
         for disturbance in self.disturbances:
             height += disturbance.height(local)
-        return Contact(self.contact.force(local, height), pose.rotation[:, 0])
+        return Contact(self.contact.force(local, height), pose.rotation[:, 0]), height

@@ -57,7 +57,7 @@ class KinematicWorld:
         tool = kin.arm(self.tool_arm) if self.torque_sensor is not None else None
         position = tool.position if tool is not None else kin.pose(self.tool_arm)[0]
         nominal = self.surface.pose(kin)
-        contact = self.scene.true_contact(position, nominal, self.t)
+        contact, height = self.scene.contact_and_height(position, nominal, self.t)
         on_tool = contact.on_tool
         # the torques read now reflect the acceleration of the cycle just ended: read once
         # per step, with the contact of the cycle that reads them
@@ -69,7 +69,7 @@ class KinematicWorld:
             self._torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, load)
             self._torques_at = self.steps
         # the spring's depth (5.6): f = K_amb (x_rel + Δ), Δ the surface's height there
-        truth = Truth(contact, on_tool, contact.force / self.scene.contact.stiffness)
+        truth = Truth(contact, on_tool, contact.force / self.scene.contact.stiffness, height)
         return Observation(self.steps, plant.q, plant.qd, contact, self._torques, truth)
 
     def joint_state(self) -> JointState:

@@ -44,6 +44,7 @@ the reading mixed the step states' friction and the identification on it was bia
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -89,6 +90,9 @@ class EngineSteps:
         self._applied = data.qfrc_applied
         self._engine_order = np.empty((n, model.nv))
         """The cycle's per-step values, a row a step, in the engine's dof order."""
+        self.before_step: Callable[[], None] | None = None
+        """Called before each of the engine's position stages (``mj_step1`` and the
+        closing ``mj_forward``): the true surface's height (``surface``), or None."""
         self.friction: Friction | None = None
         """The joints' true friction fr(q̇) (robot-file order), or None: frictionless."""
         self.motor = np.zeros(model.nv)
@@ -149,13 +153,18 @@ class IdealDrive(EngineSteps):
         x[3] = qdd
         self._engine_order[:, self.dof] = self._gains @ x
         step1, inverse, step2 = mujoco.mj_step1, mujoco.mj_inverseSkip, mujoco.mj_step2
+        before = self.before_step
         for k in range(self.n):
             if k:
+                if before is not None:
+                    before()
                 step1(m, d)
             np.copyto(self._qacc, self._engine_order[k])
             inverse(m, d, VELOCITY_STAGE, 1)
             np.copyto(self._applied, self._inverse)  # motors − friction: inverse dynamics
             step2(m, d)
+        if before is not None:
+            before()
         mujoco.mj_forward(m, d)
 
     def sample(self, end: Reference, qdd: Vector) -> Vector:
@@ -250,9 +259,11 @@ class FeedbackDrive(EngineSteps):
         self._engine_order[:, self.dof] = qdd
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         e, ed = self._e, self._ed
-        friction = self.friction
+        friction, before = self.friction, self.before_step
         for k in range(self.n):
             if k:
+                if before is not None:
+                    before()
                 step1(m, d)
             np.subtract(self._q_ref[k], self._q[self._engine_qpos], out=e)
             np.subtract(self._qd_ref[k], self._v, out=ed)
@@ -260,6 +271,8 @@ class FeedbackDrive(EngineSteps):
             if friction is not None:  # the motors' law, against the joints' friction
                 self._applied -= self.friction_now()
             step2(m, d)
+        if before is not None:
+            before()
         mujoco.mj_forward(m, d)
 
     def sample(self, end: Reference, qdd: Vector) -> Vector:

@@ -23,6 +23,7 @@ from forcectl.model.frames import FramePose
 from forcectl.model.robot import RobotModel
 from forcectl.spec.task import MujocoOptions, SurfaceSpec
 from forcectl.types import Matrix, Vector
+from forcectl.world.disturbances import Disturbance
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import JointTorqueSensor
@@ -36,6 +37,7 @@ from forcectl.world.mujoco.drive import (
 )
 from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from forcectl.world.mujoco.readout import ContactReadout
+from forcectl.world.mujoco.surface import SurfaceHeight
 from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
 
 
@@ -129,6 +131,7 @@ class MujocoWorld:
         joint_names: tuple[str, ...],
         options: MujocoOptions | None = None,
         torque_sensor: JointTorqueSensor | None = None,
+        heights: tuple[Disturbance, ...] = (),
     ) -> None:
         self.Ts = Ts
         self.joint_names = joint_names
@@ -144,6 +147,14 @@ class MujocoWorld:
         """The reference's state at the cycle's start (the feedback drives' reference)."""
         n = steps_per_cycle(Ts, float(model.opt.timestep))
         self.drive: EngineSteps = make_drive(options or MujocoOptions(), plant, self.data, n)
+        self.readout = ContactReadout(plant, self.data)
+        self.surface: SurfaceHeight | None = None
+        """The true surface's height under the tool (``heights``: the scene's waviness)."""
+        if heights:
+            self.surface = SurfaceHeight(plant, self.readout, heights)
+            self.surface.update()
+            mujoco.mj_forward(model, self.data)
+            self.drive.before_step = self.surface.update
         self.torque_sensor = torque_sensor
         """The joint torque sensors a task's sensing simulates (None: none): they read the
         motors' torques, with the true friction acting on the engine (``drive``)."""
@@ -151,7 +162,6 @@ class MujocoWorld:
             self.drive.friction = torque_sensor.friction or Frictionless(len(joint_names))
         self._torques: Vector | None = None
         self._torques_at = -1
-        self.readout = ContactReadout(plant, self.data)
         self.steps = 0
         self._q, self._v = self.data.qpos, self.data.qvel  # views of the engine's memory
 
@@ -165,7 +175,8 @@ class MujocoWorld:
         contact = self.readout.contact()
         depth = self._penetration() if self.data.ncon else 0.0
         error = self._q[self.plant.qpos] - state.q
-        truth = Truth(contact, contact.on_tool, depth, error)
+        height = self.surface.height if self.surface is not None else 0.0
+        truth = Truth(contact, contact.on_tool, depth, height, error)
         return Observation(self.steps, state.q, state.qd, contact, self._torque_reading(), truth)
 
     def _torque_reading(self) -> Vector | None:
