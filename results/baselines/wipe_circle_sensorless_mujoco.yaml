@@ -16,10 +16,10 @@ overrides:
 metrics:
   # The true force, steady: 2.9993 N (the observer's bias while moving, 0.7 mN; hqp-daqp
   # 9e-6 N apart, 0.5 ms 7e-5 N): ± 2e-4 N. Bound: within 3 % of 3 N.
-  phases.wipe.force.true_steady_mean: {value: 2.999318, abs: 2.0e-4, min: 2.91, max: 3.09}
-  phases.wipe.force.true_steady_mean_abs_error: {value: 0.0007043, abs: 2.0e-4, max: 0.09}
+  phases.wipe.force.true_steady_mean: {value: 2.999974, abs: 2.0e-4, min: 2.91, max: 3.09}
+  phases.wipe.force.true_steady_mean_abs_error: {value: 0.000585, abs: 2.0e-4, max: 0.09}
   # The estimate's steady mean 3.00002 N (hqp-daqp 8e-7 N apart, 0.5 ms 2.6e-6 N): ± 1e-5 N.
-  phases.wipe.force.steady_mean: {value: 3.0000245, abs: 1.0e-5, min: 2.97, max: 3.03}
+  phases.wipe.force.steady_mean: {value: 3.0000594, abs: 1.0e-5, min: 2.97, max: 3.03}
   phases.wipe.force.steady_within_bounds: {min: 1}
   # The transient, bounds only: the true force below the upper force bound (5 N) that the
   # estimate is held to (4.05 N seen); estimate − truth RMS below the 0.3 N that the
@@ -28,7 +28,7 @@ metrics:
   phases.wipe.force.estimate_error_rms: {max: 0.3}
   # A quarter circle at the path's speed limit, give or take the transient's slowdown
   # (16.012 s; hqp-daqp 15.912, 0.5 ms 16.048): within 0.2 s.
-  phases.wipe.duration: {value: 16.01, abs: 0.2}
+  phases.wipe.duration: {value: 15.916, abs: 0.2}
   # CLIK: 0.66 µm (hqp-daqp 0.13 µm); bound 0.4 mm.
   phases.wipe.path_error_max_mm: {max: 0.4}
   limits.position_min_margin: {value: 0.05, abs: 1.0e-6, min: 0}

@@ -23,7 +23,7 @@ from forcectl.recording.reader import read_log
 from forcectl.spec.task import DRIVES
 from forcectl.world import mujoco as mujoco_plant
 from tests.clirun import FORCECTL
-from tests.locations import TASKS, line_of
+from tests.locations import TASKS
 
 pytestmark = pytest.mark.skipif(
     not mujoco_plant.available(), reason="the MuJoCo plant needs pip install 'forcectl[mujoco]'"
@@ -135,10 +135,9 @@ def test_a_fault_on_mujoco_is_a_row(tmp_path):
     [
         (["no_such_task.yaml"], "no_such_task.yaml: no such task file"),
         ([str(WIPE), "--drives", "ideal,turbo"], "--drives turbo: a drive is one of"),
-        (
-            [str(WIPE), "--set", "scene.waviness={amplitude: 0.005, k: 2}"],
-            "the MuJoCo plant refuses the task (the kinematic plant runs it): "
-            f"{WIPE}:{line_of(WIPE, 'waviness:')}: scene.waviness: waviness is not built",
+        (  # a plant option out of its range, at the override's line of the file
+            [str(WIPE), "--set", "plant={mujoco: {timestep: 0.0015}}"],
+            "plant.mujoco.timestep: the engine's timestep 0.0015 s must divide the cycle",
         ),
         ([str(WIPE), "--set", "phases.wipe.force.delta1=-1"], "wipe_circle.yaml:"),
     ],

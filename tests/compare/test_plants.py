@@ -85,7 +85,12 @@ def test_the_task_s_own_mujoco_options_are_kept_on_every_drive():
 
 
 @needs_mujoco
-def test_a_task_only_mujoco_refuses_says_so_and_why():
+def test_a_task_only_mujoco_refuses_says_so_and_why(monkeypatch):
+    """A disturbance the MuJoCo plant would not build (waviness, taken out of those it
+    builds here) is its refusal, located in the file."""
+    from forcectl.stack import plant as plant_checks
+
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", ("orientation_error",))
     path = TASKS / "wipe_circle.yaml"
     wavy = "scene.waviness={amplitude: 0.005, k: 2}"
     with pytest.raises(ForcectlError) as error:

@@ -1,7 +1,8 @@
 """``forcectl reproduce --plant``: the findings judged on the plant named. A finding whose
-studies need what the MuJoCo plant does not do yet (waviness, an orientation error) is
-not run and not judged, saying why, and does not make the reproduction exit 3; the
-report names the plant and has a verdict for every finding. The shipped findings' own
+studies need what the MuJoCo plant does not do (none of the shipped ones: here waviness
+and the orientation error are taken out of what it builds, ``ON_MUJOCO``) is not run and
+not judged, saying why, and does not make the reproduction exit 3; the report names the
+plant and has a verdict for every finding. The shipped findings' own
 verdicts on MuJoCo are CI's (``.ci/run``: ``reproduce --plant mujoco --quick --check``);
 here a short study of one run stands for a judged finding."""
 
@@ -18,7 +19,11 @@ from forcectl.reproduce.workflow import Refusal, beyond, select, study_plan, stu
 from forcectl.reproduce.workflow import reproduce as run_findings
 from forcectl.run.session import open_run
 from forcectl.series.executors import ExecutorChoice
+from forcectl.stack import plant as plant_checks
 from tests.clirun import forcectl
+
+BUILDS_NO_DISTURBANCE = ()
+"""``ON_MUJOCO`` of a MuJoCo plant that built neither waviness nor an orientation error."""
 
 BY_NAME = {f.name: f for f in FINDINGS}
 
@@ -39,7 +44,10 @@ def refusal(finding: str, plant: str) -> Refusal | None:
         ("tilt", "scene.orientation_error", "orientation_error"),
     ],
 )
-def test_what_the_mujoco_plant_does_not_do_yet(finding: str, field: str, needs: str) -> None:
+def test_what_the_mujoco_plant_does_not_do_yet(
+    finding: str, field: str, needs: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", BUILDS_NO_DISTURBANCE)
     why = refusal(finding, "mujoco")
     assert why is not None
     assert why.why == f"{needs} is not built on the MuJoCo plant yet"
@@ -49,9 +57,10 @@ def test_what_the_mujoco_plant_does_not_do_yet(finding: str, field: str, needs: 
     assert refusal(finding, "kinematic") is None
 
 
-@pytest.mark.parametrize("finding", ["estimate", "sensorless"])
+@pytest.mark.parametrize("finding", sorted(BY_NAME))
 def test_what_runs_on_mujoco(finding: str) -> None:
-    """The estimate's flat surface, and the observer (the engine's motor torques)."""
+    """Every shipped finding: the waviness and the orientation error are built on MuJoCo,
+    and the observer reads the engine's motor torques."""
     assert refusal(finding, "mujoco") is None
 
 
@@ -65,12 +74,26 @@ def reproduce(tmp_path: Path, *args: str) -> tuple[int, str, dict, str]:
     return proc.returncode, proc.stdout + proc.stderr, data, (out_dir / "report.md").read_text()
 
 
-def test_not_judged_on_the_plant_is_not_exit_3(tmp_path: Path) -> None:
-    """soth1 and tilt are beyond MuJoCo (nothing runs), stability is analytical: exit 0
-    with --check, a verdict and its reason for each, the plant named."""
-    code, out, data, report = reproduce(
-        tmp_path, "--plant", "mujoco", "--only", "soth1,stability,tilt"
-    )
+def test_not_judged_on_the_plant_is_not_exit_3(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """soth1 and tilt beyond a MuJoCo plant that builds no disturbance (nothing runs),
+    stability analytical: exit 0 with --check, a verdict and its reason for each, the plant
+    named. In this process, so that the plant builds what the test says."""
+    from typer.testing import CliRunner
+
+    from forcectl.cli import app
+
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", BUILDS_NO_DISTURBANCE)
+    result = CliRunner().invoke(
+        app,
+        ["reproduce", "--quick", "--check", "--quiet", "--results", str(tmp_path),
+         "--plant", "mujoco", "--only", "soth1,stability,tilt"],
+    )  # fmt: skip
+    code, out = result.exit_code, result.output
+    (out_dir,) = tmp_path.glob("reproduction-*")
+    data = json.loads((out_dir / "reproduction.json").read_text())
+    report = (out_dir / "report.md").read_text()
     assert code == 0, out
     assert data["plant"] == "mujoco"
     assert data["plants"] == []  # no study ran
