@@ -45,8 +45,8 @@ def reproduce(
     """Regenerate the thesis' figure set with sweeps and say whether each finding holds;
     writes results/reproduction-<UTC time>/ with report.md, reproduction.json and a sweep
     folder per study. With --plant mujoco, a finding whose studies need what the MuJoCo
-    plant does not do yet (the scene's waviness, orientation error) is not run and is 'not
-    judged', saying why. Exit 0: every finding judged or beyond the plant (with --check:
+    plant does not do (none of the shipped ones) is not run and is 'not judged', saying
+    why. Exit 0: every finding judged or beyond the plant (with --check:
     and every judged one holds, else 1); 3: one could not be judged for another reason (a
     run did not complete); 130/143: interrupted/terminated."""
     from forcectl import api

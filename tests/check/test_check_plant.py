@@ -63,8 +63,14 @@ def test_a_bad_plant_key_names_its_line(tmp_path: Path) -> None:
         load_baseline(path)
 
 
-def test_a_task_the_plant_refuses_is_said_at_the_plant_line(tmp_path: Path) -> None:
-    """Waviness compiles on the kinematic plant; MuJoCo refuses it."""
+def test_a_task_the_plant_refuses_is_said_at_the_plant_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Waviness compiles on the kinematic plant; a MuJoCo plant that did not build it
+    (taken out of what it builds, ``ON_MUJOCO``) refuses it."""
+    from forcectl.stack import plant as plant_checks
+
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", ("orientation_error",))
     path = write(
         tmp_path,
         f"task: {TASKS}/wipe_circle.yaml\noverrides: [{QUARTER}, "

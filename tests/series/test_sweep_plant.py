@@ -67,14 +67,24 @@ def test_resume_takes_the_plant_from_the_sweep(tmp_path: Path) -> None:
     assert "drop TASK, --grid, --zip, --set, --name and --plant" in proc.stderr
 
 
-def test_a_point_the_plant_refuses_names_the_point(tmp_path: Path) -> None:
-    """Waviness is not built on the MuJoCo plant: the wavy point fails up front."""
-    proc = forcectl(
-        "sweep", str(WIPE), "--grid", "scene.waviness=null,{amplitude: 0.005, k: 2}",
-        "--plant", "mujoco", "--set", SHORT, "--results", str(tmp_path), "-q",
+def test_a_point_the_plant_refuses_names_the_point(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """On a MuJoCo plant that did not build waviness (taken out of what it builds,
+    ``ON_MUJOCO``; in this process), the wavy point fails up front."""
+    from typer.testing import CliRunner
+
+    from forcectl.cli import app
+    from forcectl.stack import plant as plant_checks
+
+    monkeypatch.setattr(plant_checks, "ON_MUJOCO", ("orientation_error",))
+    result = CliRunner().invoke(
+        app,
+        ["sweep", str(WIPE), "--grid", "scene.waviness=null,{amplitude: 0.005, k: 2}",
+         "--plant", "mujoco", "--set", SHORT, "--results", str(tmp_path), "-q"],
     )  # fmt: skip
-    assert proc.returncode == 2, proc.stderr
-    (line,) = proc.stderr.strip().splitlines()
+    assert result.exit_code == 2, result.output
+    (line,) = result.output.strip().splitlines()
     assert "point 'waviness=amplitude-0.005-k-2'" in line
     assert "waviness is not built on the MuJoCo plant yet" in line
     assert list(tmp_path.iterdir()) == []
