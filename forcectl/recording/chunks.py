@@ -2,9 +2,9 @@
 
 The ``mcap`` package reads the summary (channels, chunk index), finds each chunk and
 decompresses it (checking its CRC); the message records inside a decompressed chunk are
-then split here with ``struct``, without one Python object per record. On a 70 s run
-(about 105,000 messages) that takes the log's reading from 1.7 s to a fraction of it,
-most of the old time being the per-record objects of the package's own iterator.
+then split here with ``struct``, without one Python object per record: the per-record
+objects of the package's own iterator were most of a log's reading time
+(``benchmarks/NOTES.md``).
 
 The record layout is MCAP's (https://mcap.dev/spec): each record is an opcode (1 byte)
 and a length (8 bytes, little-endian); a Message record (opcode 0x05) is the channel id

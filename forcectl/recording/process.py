@@ -263,8 +263,8 @@ def serve(
     ``crashed`` and is closed; nothing is answered. Without any frame (a spare that no run
     took), nothing is written.
 
-    Returns the log it answered from: a program that exits next can leave it unfreed (the
-    run's messages took 0.1 s to free, which the run waited for)."""
+    Returns the log it answered from: a program that exits next can leave it unfreed
+    (freeing a run's messages is time the run would wait for)."""
     head = source.read(HEADER.size)
     if len(head) < HEADER.size:
         return None

@@ -75,8 +75,8 @@ def encode(message: dict[str, Any]) -> bytes:
 class LogWriter:
     """Writes messages as they come; ``close()`` (idempotent) finalises the file's index.
     With ``kept``, it also keeps them there for ``run_log`` (the run's report), so that
-    nothing need be read back from the file (0.7-1.0 s for a 70 s run, against 0.4 s to
-    parse what was kept).
+    nothing need be read back from the file (parsing what was kept costs about half as much:
+    ``benchmarks/NOTES.md``).
 
     Each writer has its own SDK context, so that several logs can be open in one process
     (a series runs many) without sharing channels."""
@@ -170,8 +170,8 @@ class LogWriter:
 
 class _Keeping:
     """A cycle's messages into ``writer``, each kept as the dictionary it was made (its
-    vectors views of a row that nothing writes again): 87 500 messages of a 70 s run are
-    not parsed back from their JSON (0.5 s, on a log process' core that the run needs)."""
+    vectors views of a row that nothing writes again): a run's messages are not parsed
+    back from their JSON, work on a log process' core that the run needs."""
 
     def __init__(self, writer: LogWriter, kept: KeptMessages) -> None:
         self._log, self._kept = writer._log, kept
