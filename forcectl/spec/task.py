@@ -486,6 +486,12 @@ class MujocoOptions(Strict):
     """Rotor inertia added to each joint [kg·m²] (0: Pinocchio's mass matrix exactly)."""
     tool_radius: Annotated[float, Field(gt=0, le=0.05, allow_inf_nan=False, strict=True)] = 0.005
     """The tool-tip sphere's radius [m], its tip at the tool point."""
+    tool_mass: Annotated[float, Field(ge=0, le=20, allow_inf_nan=False, strict=True)] = 0.0
+    """The task arm's tool [kg], 0 to 20, its mass at the sphere's centre (0: massless,
+    the contact's own force is the measured one). With mass, the measured force is a
+    wrist force sensor's between the arm and the tool, compensated for the tool's weight
+    and inertia (m g, m a) as F/T sensors' software does; the robot's dynamics carry the
+    tool, which the controller's model (and the observer's) has not."""
 
 
 class MujocoPlant(Strict):

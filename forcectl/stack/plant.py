@@ -30,8 +30,7 @@ def check_plant(task: LoadedTask, model: RobotModel) -> None:
         if key not in ON_MUJOCO and getattr(task.spec.scene, key, None) is not None:
             raise task.error(
                 ("scene", key),
-                f"{key} is not built on the MuJoCo plant yet: remove it, or use plant: "
-                "kinematic",
+                f"{key} is not built on the MuJoCo plant yet: remove it, or use plant: kinematic",
             )
     from forcectl.world.mujoco.world import plant_model  # imports MuJoCo: only here
 

@@ -38,6 +38,9 @@ class ModelOptions:
     """The engine's step [s]."""
     tool_radius: float = 0.005
     """The tool-tip sphere's radius [m]."""
+    tool_mass: float = 0.0
+    """The task arm's tool [kg] at the sphere's centre, behind a wrist force sensor (0:
+    a massless sphere on the arm's last body, no sensor)."""
     gravity_compensation: bool = False
     """Every robot body's weight compensated by the engine (``gravcomp``), as a position
     servo's controller does (the ``servo`` drive)."""
@@ -68,6 +71,12 @@ class PlantModel:
     """The plate's thickness [m]: the box is twice as deep (``_add_surface``)."""
     extent: float
     """The plate's half-size in its y–z plane [m]."""
+    force_sensor: int | None = None
+    """``sensordata`` address of the wrist force sensor of a tool with mass (None: none)."""
+    tool_body: int | None = None
+    """The tool's body (a tool with mass; None: the sphere is on the arm's last body)."""
+    tool_mass: float = 0.0
+    """The tool's mass [kg]."""
 
 
 def _quat(R: Matrix) -> Vector:
@@ -159,13 +168,28 @@ def _frame_in_body(robot: RobotModel, frame: int) -> tuple[int, Vector, Matrix]:
     return f.parentJoint, np.asarray(f.placement.translation), np.asarray(f.placement.rotation)
 
 
-def _add_tools(spec: mujoco.MjSpec, bodies: list, robot: RobotModel, radius: float) -> None:
+def _add_tools(
+    spec: mujoco.MjSpec, bodies: list, robot: RobotModel, task_arm: str, options: ModelOptions
+) -> None:
     """A site at each tool frame and a massless sphere whose tip, along the tool's z axis
     (the tool's axis, which the task points along the normal), is the tool point: held
-    perpendicular to the surface, the sphere's penetration is the tool's x_rel (5.6)."""
+    perpendicular to the surface, the sphere's penetration is the tool's x_rel (5.6). The
+    task arm's tool with mass is a body of its own, fixed at the tool frame, its mass at
+    the sphere's centre (a solid sphere's inertia), with a force sensor at the frame: the
+    wrist's, between the arm and the tool."""
+    radius = options.tool_radius
     for name, arm in robot.arms.items():
         joint, p, R = _frame_in_body(robot, arm.tool_frame)
         body = bodies[joint]
+        if name == task_arm and options.tool_mass > 0:
+            m = options.tool_mass
+            body = body.add_body(name=f"{name}_tool_body", pos=p, quat=_quat(R))
+            body.explicitinertial = True
+            body.mass = m
+            body.ipos = [0.0, 0.0, -radius]
+            body.inertia = [0.4 * m * radius**2] * 3
+            body.gravcomp = 1.0 if options.gravity_compensation else 0.0
+            p, R = np.zeros(3), np.eye(3)
         body.add_site(name=f"{name}_tool", pos=p, quat=_quat(R))
         body.add_geom(
             name=f"{name}_tool_tip",
@@ -175,6 +199,13 @@ def _add_tools(spec: mujoco.MjSpec, bodies: list, robot: RobotModel, radius: flo
             contype=0,
             conaffinity=0,  # no contact but the one pair of ``contact.add_contact``
         )
+        if name == task_arm and options.tool_mass > 0:
+            spec.add_sensor(
+                name="wrist_force",
+                type=mujoco.mjtSensor.mjSENS_FORCE,
+                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                objname=f"{name}_tool",
+            )
 
 
 def _surface_frame(
@@ -223,7 +254,7 @@ def build_model(
     ``SpecError`` naming its joints, or what the engine said."""
     options = options or ModelOptions()
     spec, bodies = robot_spec(robot, options)
-    _add_tools(spec, bodies, robot, options.tool_radius)
+    _add_tools(spec, bodies, robot, task_arm, options)
     body, p, R = _surface_frame(robot, bodies, surface)
     if options.surface_rotation is not None:  # the true surface, about its own origin
         R = R @ np.array(options.surface_rotation, dtype=float)
@@ -252,4 +283,9 @@ def build_model(
         mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "surface"),
         surface.thickness,
         surface.extent,
+        int(model.sensor_adr[0]) if model.nsensor else None,
+        mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{task_arm}_tool_body")
+        if options.tool_mass > 0
+        else None,
+        options.tool_mass,
     )

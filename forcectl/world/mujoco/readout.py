@@ -17,11 +17,13 @@ class ContactReadout:
         self.plant = plant
         self.data = data
         self._wrench = np.zeros(6)
+        self._acc = np.zeros(6)
         # views of the engine's memory, read once (each read of ``data.x`` is a call)
         g, site = plant.surface_geom, plant.tool_sites[plant.task_arm]
         self._box_rotation = data.geom_xmat[g].reshape(3, 3)
         self._box_centre = data.geom_xpos[g]
         self._tool = data.site_xpos[site]
+        self._tool_rotation = data.site_xmat[site].reshape(3, 3)
 
     def normal(self) -> np.ndarray:
         """The surface normal (world, into the surface): the box's x axis."""
@@ -34,6 +36,24 @@ class ContactReadout:
         local = (self._tool - self._box_centre) @ R
         local[0] += self.plant.thickness  # the face is T before the centre: the box is 2 T deep
         return np.asarray(local)
+
+    def wrist_force(self) -> Contact:
+        """The wrist force sensor's reading along the surface normal [N], pressing when
+        positive, compensated for the tool's load as an F/T sensor's software does: the
+        sensor gives the arm's force on the tool F_arm (tool frame), and the contact's is
+        F_c = m (a − g) − F_arm (Newton on the tool, a its centre's acceleration; MuJoCo's
+        object acceleration is a − g already, an accelerometer's: the world's is −g)."""
+        p, d = self.plant, self.data
+        assert p.force_sensor is not None and p.tool_body is not None
+        by_arm = self._tool_rotation @ d.sensordata[p.force_sensor : p.force_sensor + 3]
+        mujoco.mj_objectAcceleration(
+            p.model, d, mujoco.mjtObj.mjOBJ_BODY, p.tool_body, self._acc, 0
+        )
+        m = p.tool_mass
+        on_tool = m * self._acc[3:] - by_arm  # F_c [N, world]
+        normal = self.normal()
+        reading = round(float(-on_tool @ normal) / RESOLUTION) * RESOLUTION
+        return Contact(reading, normal)
 
     def contact(self) -> Contact:
         """The contact's own force along the surface normal [N], pressing when positive
@@ -50,3 +70,8 @@ class ContactReadout:
             into = d.contact.frame[i][:3] * (1.0 if g1 == p.tool_geom else -1.0)
             force += float(self._wrench[0] * (into @ normal))
         return Contact(force, normal)
+
+
+RESOLUTION = 1e-6
+"""The wrist sensor's resolution [N], finer than any F/T sensor's: the rounding its load
+compensation leaves (1e-14 N) reads as 0, not as a contact (``until: contact``)."""

@@ -92,6 +92,7 @@ def plant_model(
         options.armature,
         options.timestep,
         options.tool_radius,
+        tool_mass=options.tool_mass,
         gravity_compensation=options.drive == "servo",
         surface_rotation=rotation,
     )
@@ -173,11 +174,13 @@ class MujocoWorld:
     def observe(self) -> Observation:
         state = self.joint_state()
         contact = self.readout.contact()
+        measured = self.readout.wrist_force() if self.plant.force_sensor is not None else contact
         depth = self._penetration() if self.data.ncon else 0.0
         error = self._q[self.plant.qpos] - state.q
         height = self.surface.height if self.surface is not None else 0.0
         truth = Truth(contact, contact.on_tool, depth, height, error)
-        return Observation(self.steps, state.q, state.qd, contact, self._torque_reading(), truth)
+        torques = self._torque_reading()
+        return Observation(self.steps, state.q, state.qd, measured, torques, truth)
 
     def _torque_reading(self) -> Vector | None:
         """The sensors' reading of the motors' torques at the cycle's end (the drive's
