@@ -7,13 +7,16 @@ those a controller builds every cycle; its rows are random (seeded), a band, an 
 or one-sided, and always feasible at a random point. ``--against REV`` times the same calls
 on ``forcectl/solvers/problem.py`` of commit REV too, interleaved with today's.
 
-    python benchmarks/problem_build.py [--repeat 9] [--number 20000] [--against REV]
+    python benchmarks/problem_build.py [--repeat 9] [--number 20000] [--against REV] [--json]
+
+``--json`` prints the figures as one JSON object instead (``benchmarks/page.py`` reads it).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import subprocess
 import sys
 import tempfile
@@ -94,23 +97,34 @@ def _cases(m: ModuleType) -> dict[str, Callable[[], object]]:
     }
 
 
+def measure(repeat: int, number: int, against: str | None = None) -> dict[str, dict[str, float]]:
+    """``{call: {module label: best µs a call}}`` (labels ``now`` and ``against``)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        modules = {"now": problem}
+        if against:
+            modules[against] = _module_at(against, Path(tmp))
+        cases = {label: _cases(m) for label, m in modules.items()}
+        best = {case: dict.fromkeys(modules, float("inf")) for case in cases["now"]}
+        for _ in range(repeat):  # interleaved: every module sees the same load
+            for case in best:
+                for label in modules:
+                    t = timeit.timeit(cases[label][case], number=number) / number
+                    best[case][label] = min(best[case][label], t * 1e6)
+    return best
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=9, help="timeit repeats (best kept)")
     parser.add_argument("--number", type=int, default=20000, help="calls per repeat")
     parser.add_argument("--against", help="a commit whose problem module is timed too")
+    parser.add_argument("--json", action="store_true", help="the figures as JSON")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        modules = {"now": problem}
-        if args.against:
-            modules[args.against] = _module_at(args.against, Path(tmp))
-        cases = {label: _cases(m) for label, m in modules.items()}
-        best = {case: dict.fromkeys(modules, float("inf")) for case in cases["now"]}
-        for _ in range(args.repeat):  # interleaved: every module sees the same load
-            for case in best:
-                for label in modules:
-                    t = timeit.timeit(cases[label][case], number=args.number) / args.number
-                    best[case][label] = min(best[case][label], t * 1e6)
+    best = measure(args.repeat, args.number, args.against)
+    if args.json:
+        print(json.dumps(best))
+        return
+    modules = ["now", *([args.against] if args.against else [])]
     print(f"{sum(SIZES)} rows x 8 variables, {len(SIZES)} levels; best of {args.repeat} [µs]")
     print(f"{'call':40s}" + "".join(f"{label:>12s}" for label in modules))
     for case, by_module in best.items():
