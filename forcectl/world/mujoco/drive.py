@@ -245,6 +245,11 @@ class FeedbackDrive(EngineSteps):
         """The reference's q, q̇, q̈ at the cycle's end in the engine's order (``sample``)."""
         self._engine_qpos = np.empty(model.nv, dtype=int)
         self._engine_qpos[dof] = qpos  # the engine's qpos of each dof (hinges and slides)
+        self.prepare()
+
+    def prepare(self) -> None:
+        """What the drive's law needs beside the common state (called at the end of
+        construction, the data holding the start posture's forward dynamics)."""
 
     def cycle(self, start: Reference, end: Reference, qdd: Vector) -> None:
         """The cycle's ``n`` engine steps, each with the drive's torques for the error to
@@ -297,18 +302,9 @@ class FeedbackDrive(EngineSteps):
 class ComputedTorqueDrive(FeedbackDrive):
     """τ = M(q) (q̈ + K_p e + K_d ė) + c(q, q̇), blind to the contact (the module)."""
 
-    def __init__(
-        self,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
-        qpos: Vector,
-        dof: Vector,
-        n: int,
-        loop: InnerLoop,
-    ) -> None:
-        super().__init__(model, data, qpos, dof, n, loop)
-        self._a = np.empty(model.nv)
-        self._bias = data.qfrc_bias
+    def prepare(self) -> None:
+        self._a = np.empty(self.model.nv)
+        self._bias = self.data.qfrc_bias
 
     def torques(self, qdd: Vector, e: Vector, ed: Vector, qd_ref: Vector, out: Vector) -> None:
         a, loop = self._a, self.loop
@@ -330,16 +326,8 @@ class ServoDrive(FeedbackDrive):
     implicitly, stable at any gain; the applied torque is K_i e_i + D_i q̇_r,i, so that the
     sum is D_i (q̇_r − q̇)_i as the law says."""
 
-    def __init__(
-        self,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
-        qpos: Vector,
-        dof: Vector,
-        n: int,
-        loop: InnerLoop,
-    ) -> None:
-        super().__init__(model, data, qpos, dof, n, loop)
+    def prepare(self) -> None:
+        model, data, loop = self.model, self.data, self.loop
         M = np.zeros((model.nv, model.nv))
         mujoco.mj_fullM(model, data, M)
         self.stiffness = np.diag(M) * loop.kp
