@@ -140,15 +140,16 @@ def _fields_table(
 
 def constraint_defs(schema: dict[str, Any]) -> dict[str, str]:
     """The ``$defs`` that are stack items, by definition name -> constraint type: each is
-    ``"name"`` or ``{name: {parameters}}`` (an ``anyOf`` of a ``const`` and an object)."""
+    ``"name"`` (where no parameter is required) or ``{name: {parameters}}``, an ``anyOf``
+    whose alternatives are that ``const`` or an object with the one key ``name``."""
     found = {}
     for def_name, body in schema.get("$defs", {}).items():
+        name = body.get("title")
         alternatives = body.get("anyOf", [])
-        consts = [a["const"] for a in alternatives if "const" in a]
-        if len(consts) == 1 and any(
-            consts[0] in a.get("properties", {}) for a in alternatives if "properties" in a
+        if alternatives and all(
+            a.get("const") == name or list(a.get("properties", {})) == [name] for a in alternatives
         ):
-            found[def_name] = consts[0]
+            found[def_name] = name
     return found
 
 
