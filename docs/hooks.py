@@ -82,7 +82,7 @@ def _bounds(prop: dict[str, Any]) -> str:
         if key in prop:
             words.append(f"{sign} {prop[key]}")
     if "minItems" in prop:
-        words.append(f"at least {prop['minItems']} item(s)")
+        words.append(f"at least {prop['minItems']} long")
     if "pattern" in prop:
         words.append(f"matches `{prop['pattern']}`")
     for alt in prop.get("anyOf", []):
@@ -165,6 +165,34 @@ def constraint_parameters(body: dict[str, Any], type_name: str) -> tuple[dict[st
     return {}, []
 
 
+def _refs(node: Any) -> set[str]:
+    """The definitions a schema node refers to, at any depth."""
+    if isinstance(node, dict):
+        found = {_ref_name(node["$ref"])} if "$ref" in node else set()
+        for value in node.values():
+            found |= _refs(value)
+        return found
+    if isinstance(node, list):
+        return set().union(*(_refs(value) for value in node)) if node else set()
+    return set()
+
+
+def where_used(schema: dict[str, Any]) -> dict[str, list[str]]:
+    """Definition name -> the fields that hold it, as "`field` of Parent" (for a reader
+    who knows the YAML key, not the model's name)."""
+    constraints = constraint_defs(schema)
+    holders: dict[str, list[str]] = {}
+    owners = [("the task file", schema)] + [
+        (constraints.get(name, name), body) for name, body in schema.get("$defs", {}).items()
+    ]
+    for owner, body in owners:
+        for field, prop in body.get("properties", {}).items():
+            for name in sorted(_refs(prop)):
+                if name not in constraints:
+                    holders.setdefault(name, []).append(f"`{field}` of {owner}")
+    return holders
+
+
 def reference_markdown(schema: dict[str, Any]) -> str:
     """The reference page's Markdown for a task schema (``forcectl schema``)."""
     defs = schema.get("$defs", {})
@@ -207,9 +235,12 @@ def reference_markdown(schema: dict[str, Any]) -> str:
         out += [heading, "", _text(body.get("description")), ""]
         out += _fields_table(properties, required, constraints)
     out += ["## Objects", "", "The mappings the fields above refer to.", ""]
+    holders = where_used(schema)
     for def_name in sorted(d for d in defs if d not in constraints):
         body = defs[def_name]
         out += [f"### {def_name} {{#{_anchor(def_name)}}}", ""]
+        if def_name in holders:
+            out += ["Under " + ", ".join(holders[def_name]) + ".", ""]
         if body.get("description"):
             out += [_text(body["description"]), ""]
         out += _fields_table(body.get("properties", {}), body.get("required", []), constraints)
