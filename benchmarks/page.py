@@ -236,8 +236,9 @@ def cycle_section(args: argparse.Namespace) -> Section:
     header = ["task", "cycles", "cycle median", "p99", "max", "model", "constraints", "solve"]
     s.tables.append(("µs a cycle; model, constraints and solve are medians", header, rows))
     s.notes.append(
-        "The max is one cycle of thousands (a scheduler's preemption, a page fault); the "
-        "median and p99 are the figures to compare."
+        "The max is one cycle of thousands (a scheduler's preemption, a page fault); a p99 "
+        "of several ms means the machine was busy during that run (other processes on its "
+        "cores), not that the controller took that long: compare medians first."
     )
     return s
 
@@ -418,7 +419,7 @@ def page(
     load: tuple[float, float],
     wall: float,
 ) -> str:
-    versions = "\n".join(f"| {name} | {v} |" for name, v in machine.versions.items())
+    versions = ", ".join(f"{name} {v}" for name, v in machine.versions.items())
     out = [
         "# Benchmarks",
         "",
@@ -429,14 +430,14 @@ def page(
         "settings; each table says how it was made and the command that reproduces it "
         "alone. `benchmarks/NOTES.md` keeps dated A/B comparisons of past changes.",
         "",
-        "| | |",
+        "| what | this page's |",
         "|---|---|",
         f"| date | {machine.date} |",
         f"| CPU | {machine.cpu} |",
         f"| cores | {machine.cores} |",
         f"| OS | {machine.os} |",
         f"| Python | {machine.python} |",
-        versions,
+        f"| packages | {versions} |",
         f"| forcectl commit | `{machine.commit}` |",
         f"| command | `{invoked}` |",
         f"| load average (1 min) | {load[0]:.2f} at the start, {load[1]:.2f} at the end |",
