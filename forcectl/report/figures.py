@@ -404,7 +404,8 @@ def all_figures(
             "plant_tracking.png",
             "What the plant did that was not commanded: the joints' largest error to the "
             "reference they were sent (the command integrated exactly, 2.2–2.3), and the "
-            "tool's true penetration less its commanded depth, in contact, with the force "
+            "tool's true penetration less the surface's own height and its commanded depth, "
+            "in contact, with the force "
             "that is at K_amb (5.6): a force-controlled phase makes up for it by pressing "
             "the reference deeper; what it leaves shows in the force error.",
             tracking_figure,

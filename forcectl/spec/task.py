@@ -470,8 +470,9 @@ class MujocoOptions(Strict):
     bandwidth: Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)] = 25.0
     """The inner loop's natural frequency f [Hz] (``computed_torque``, ``servo``): gains
     ω² and 2ζω, ω = 2π f, each joint's scaled by its inertia for ``servo``. The engine
-    applies them explicitly, a step at a time: ω · timestep ≤ 0.5 and 2ζω · timestep ≤ 1
-    (80 Hz at 1 ms, critically damped), well inside the step's stability."""
+    applies the stiffness explicitly, a step at a time (computed torque its damping too;
+    the servo's damping is implicit): ω · timestep ≤ 0.5 and 2ζω · timestep ≤ 1 (at most
+    79.5 Hz at 1 ms, critically damped), well inside the step's stability."""
     damping_ratio: Annotated[float, Field(ge=0.1, le=4.0, allow_inf_nan=False, strict=True)] = 1.0
     """ζ of the inner loop, 0.1 to 4 (1: critically damped)."""
     impedance: Annotated[float, Field(ge=1e-4, le=0.9999, allow_inf_nan=False, strict=True)] = 0.001
@@ -572,7 +573,8 @@ class TaskSpec(Strict):
     @model_validator(mode="after")
     def _timestep_divides_the_cycle(self) -> TaskSpec:
         """The engine takes a whole number of steps a cycle, two at least (one step cannot
-        land on both q and q̇ of the exact integration: ``world.mujoco.drive``)."""
+        land on both q and q̇ of the exact integration: ``world.mujoco.drive``), and a
+        feedback drive's gains are stable at that step (``MujocoOptions.bandwidth``)."""
         if isinstance(self.plant, MujocoPlant):
             dt, Ts = self.plant.mujoco.timestep, self.cycle_time
             n = round(Ts / dt)
@@ -590,12 +592,15 @@ class TaskSpec(Strict):
             if options.drive != "ideal" and (
                 omega * dt > 0.5 or 2.0 * options.damping_ratio * omega * dt > 1.0
             ):
-                top = min(0.5, 0.5 / options.damping_ratio) / (2.0 * math.pi * dt)
+                # rounded down: the figure said is one the check takes
+                top = (
+                    math.floor(10 * min(0.5, 0.5 / options.damping_ratio) / (2 * math.pi * dt)) / 10
+                )
                 raise _located(
                     ("plant", "mujoco", "bandwidth"),
                     f"the {options.drive} drive's bandwidth {options.bandwidth:g} Hz is too "
                     f"high for the engine's timestep {dt:g} s at damping ratio "
-                    f"{options.damping_ratio:g}: at most {top:.3g} Hz (ω·dt ≤ 0.5, "
+                    f"{options.damping_ratio:g}: at most {top:g} Hz (ω·dt ≤ 0.5, "
                     "2ζω·dt ≤ 1), or a smaller timestep",
                     options.bandwidth,
                 )

@@ -18,7 +18,7 @@ a height over it (``forcectl.world.mujoco.surface``); a new one is refused until
 
 def check_plant(task: LoadedTask, model: RobotModel) -> None:
     """A MuJoCo plant's task: MuJoCo installed, no scene disturbance but those it builds
-    (``ON_MUJOCO``: waviness is not), and a robot the engine can build."""
+    (``ON_MUJOCO``: every shipped one), and a robot the engine can build."""
     plant = task.spec.plant
     if not isinstance(plant, MujocoPlant):
         return

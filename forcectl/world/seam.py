@@ -96,7 +96,9 @@ class Truth:
     on_tool: Vector
     """``contact.on_tool``, computed once [N, world]."""
     penetration: float = 0.0
-    """The tool's depth in the true surface where it touches it [m] (0 out of contact)."""
+    """The tool point's depth in the true surface where it touches it [m] (0 out of
+    contact; a physics engine's tool sphere tilted by θ to the normal is r (1 − cos θ)
+    deeper than its tip)."""
     surface_height: float = 0.0
     """The true surface's height Δ over its plane under the tool [m] (5.25, waviness)."""
     tracking_error: Vector | None = None

@@ -52,11 +52,11 @@ def test_the_forms_of_a_plant():
         (  # ω dt = 2π 100 Hz × 1 ms = 0.63 > 0.5: the explicit gains' stability margin
             "{mujoco: {drive: servo, bandwidth: 100}}",
             "plant.mujoco.bandwidth: the servo drive's bandwidth 100 Hz is too high for the "
-            "engine's timestep 0.001 s at damping ratio 1: at most 79.6 Hz",
+            "engine's timestep 0.001 s at damping ratio 1: at most 79.5 Hz",
         ),
         (  # 2ζω dt = 2 × 2 × 2π 50 Hz × 1 ms = 1.26 > 1
             "{mujoco: {drive: computed_torque, bandwidth: 50, damping_ratio: 2}}",
-            "at most 39.8 Hz",
+            "at most 39.7 Hz",
         ),
         ("{mujoco: {stiffness: 3}}", "plant.mujoco.stiffness: unknown key"),
         ("physics", "plant: a plant is 'kinematic' or 'mujoco'"),

@@ -31,7 +31,8 @@ class ContactReadout:
 
     def tool_in_surface(self) -> np.ndarray:
         """The tool point in the surface frame [m]: x its depth behind the face (x_rel of
-        5.6; negative before it), y and z where it is on the plate."""
+        5.6, plus the surface's height Δ where the face is moved to it, 5.25; negative
+        before it), y and z where it is on the plate."""
         R = self._box_rotation
         local = (self._tool - self._box_centre) @ R
         local[0] += self.plant.thickness  # the face is T before the centre: the box is 2 T deep

@@ -4,7 +4,9 @@ The engine's plate is a box whose face is the surface plane. Waviness makes the 
 surface Δ(y, z) higher than that plane (``forcectl.world.disturbances.waviness``), and the
 thesis' contact presses on it as f = K_amb (x_rel + Δ) along the plate's normal (5.25).
 The engine does the same: before each of its steps the box's face is set Δ above the plane
-at the point of the plate under the tool, moving along its own normal within the body that
+at the point of the plate under the tool (where the last position stage left it, one
+engine step behind: 1.5e-6 m of height in the thesis' wipe, 1.5 mN at 1000 N/m; Δ the
+truth reports is that one), moving along its own normal within the body that
 carries it (the world, or the holding arm's flange, which then feels the reaction). The
 contact is then the calibrated spring on the true surface's height (5.6, 5.25), its
 normal the plate's, as the kinematic plant has it; the slope of the waves, which would

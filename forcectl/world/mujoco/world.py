@@ -4,8 +4,9 @@ Each cycle ``apply`` integrates the command exactly into a reference (2.2–2.3,
 kinematic plant's ``Plant``) and the drive takes the engine's steps toward it (``drive``:
 ``ideal``, inverse dynamics; ``computed_torque``; ``servo``); ``observe`` reads the
 engine: the tool's contact force along the surface normal, the contact's own
-(``readout``), which is the measured force (an ideal force sensor) and the truth alike,
-with the tool's penetration and the engine's joints' error to the reference; the joint
+(``readout``), which is the truth and, for a massless tool, the measured force (an ideal
+force sensor; a tool with mass has a wrist sensor, compensated for its load), with the
+tool's penetration and the engine's joints' error to the reference; the joint
 state it reports is the reference's (the seam: the controller acts from what it
 commanded; with ``ideal`` the engine's state is the reference's to rounding). The
 joint torque sensors a task's ``sensing: observer`` simulates read the motors' torques,
@@ -14,6 +15,8 @@ the joints' true friction acting on the engine (``drive``), with their noise and
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import math
 
 import mujoco
@@ -136,6 +139,9 @@ class MujocoWorld:
     ) -> None:
         self.Ts = Ts
         self.joint_names = joint_names
+        # the world's own copy: its drive and surface write into the model (the servo's
+        # joint damping, the moving face), which must not reach another world on it
+        plant = dataclasses.replace(plant, model=copy.deepcopy(plant.model))
         self.plant = plant
         model = plant.model
         quiet_engine_log()
