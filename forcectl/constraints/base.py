@@ -177,6 +177,8 @@ class CycleContext:
     surface: SurfaceMotion | None = None
     posture: Vector | None = None
     """The active joints' positions when the phase started [rad]."""
+    phase_time: float = 0.0
+    """Time since the phase started [s] (what a force profile of ``time`` follows)."""
 
     @property
     def n_joints(self) -> int:
@@ -274,6 +276,9 @@ class Constraint(abc.ABC):
     that provide them."""
     follows_planner: ClassVar[bool] = False
     """It makes the path abscissa follow the planner's reference; a path phase needs one."""
+    profiled: bool = False
+    """Its parameters follow a profile inside the phase (a force profile): the stack calls
+    ``follow`` every cycle before its rows, and the log reads its ``force_target`` then."""
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> Constraint:
@@ -303,8 +308,12 @@ class Constraint(abc.ABC):
         """Forget per-run state (called when a phase starts)."""
 
     def force_target(self) -> ForceTarget | None:
-        """The force reference or bounds this constraint imposes, for the log."""
+        """The force reference or bounds this constraint imposes, for the log (now: a
+        profiled one's changes every cycle)."""
         return None
+
+    def follow(self, ctx: CycleContext) -> None:  # noqa: B027  (a hook: most follow nothing)
+        """Set this cycle's values of its profiled parameters (``profiled``)."""
 
     def path_speed_limits(self) -> tuple[float, float] | None:
         """(ṡ_max, s̈_max) the path planner must respect, if this constraint sets them."""

@@ -19,7 +19,13 @@ from forcectl.constraints.base import (
     register,
 )
 from forcectl.constraints.compiled import CompiledRows, Param
-from forcectl.spec.base import Finite, Positive
+from forcectl.constraints.profile import (
+    ForceValue,
+    Profile,
+    constant_or_profile,
+    ordered_everywhere,
+)
+from forcectl.spec.base import Positive
 from forcectl.stability.poles import force_loop_poles, loop_poles
 
 
@@ -36,23 +42,26 @@ class ForceSpec(_ForceSpecBase):
     """Force reference ``f = f_ref`` along the surface normal (4.16–4.19)."""
 
     type: Literal["force"] = "force"
-    reference: Finite
-    """f_ref [N]."""
+    reference: ForceValue
+    """f_ref [N]: a number, or a profile over the phase's time or the path's s
+    (``{ramp: …}``, ``{smooth_step: …}``, ``{table: …}``: ``constraints.profile``)."""
 
 
 class ForceBoundsSpec(_ForceSpecBase):
     """Force bounds ``f_lb <= f <= f_ub`` along the surface normal (4.16–4.19)."""
 
     type: Literal["force_bounds"] = "force_bounds"
-    lower: Finite
-    """f_lb [N]."""
-    upper: Finite
-    """f_ub [N]."""
+    lower: ForceValue
+    """f_lb [N]: a number, or a profile (as ``force``'s reference)."""
+    upper: ForceValue
+    """f_ub [N]: a number, or a profile."""
 
     @model_validator(mode="after")
     def _ordered(self) -> ForceBoundsSpec:
-        if self.lower > self.upper:
-            raise ValueError(f"lower = {self.lower} N is greater than upper = {self.upper} N")
+        lower, upper = constant_or_profile(self.lower), constant_or_profile(self.upper)
+        why = ordered_everywhere(lower[1] or lower[0], upper[1] or upper[0])
+        if why is not None:
+            raise ValueError(why)
         return self
 
 
@@ -140,9 +149,24 @@ class ForceReference(ForceRow):
     name = "force"
     Spec = ForceSpec
 
-    def __init__(self, reference: float, delta1: float, delta2: float, stiffness: float) -> None:
+    def __init__(
+        self,
+        reference: float,
+        delta1: float,
+        delta2: float,
+        stiffness: float,
+        profile: Profile | None = None,
+    ) -> None:
         super().__init__(delta1, delta2, stiffness)
         self.reference = reference
+        self.profile = profile
+        """f_ref's profile (None: the constant ``reference``)."""
+        self.profiled = profile is not None
+
+    def follow(self, ctx: CycleContext) -> None:
+        if self.profile is not None:
+            s = ctx.path.s if ctx.path is not None else 0.0
+            self.reference = self.profile.value(ctx.phase_time, s)
 
     @property
     def reference(self) -> float:
@@ -157,9 +181,12 @@ class ForceReference(ForceRow):
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
-        return cls(spec.reference, *cls.loop_parameters(spec, env))
+        reference, profile = constant_or_profile(spec.reference)
+        return cls(reference, *cls.loop_parameters(spec, env), profile=profile)
 
     def describe(self) -> str:
+        if self.profile is not None:
+            return f"force({self.profile.describe()} N)"
         return f"force({self.reference:g} N)"
 
     def force_target(self) -> ForceTarget:
@@ -178,7 +205,13 @@ class ForceBounds(ForceRow):
     """f_ub [N]."""
 
     def __init__(
-        self, lower: float, upper: float, delta1: float, delta2: float, stiffness: float
+        self,
+        lower: float,
+        upper: float,
+        delta1: float,
+        delta2: float,
+        stiffness: float,
+        profiles: tuple[Profile | None, Profile | None] = (None, None),
     ) -> None:
         super().__init__(delta1, delta2, stiffness)
         if not (np.isfinite(lower) and np.isfinite(upper)):
@@ -186,13 +219,34 @@ class ForceBounds(ForceRow):
         _ordered(lower, upper)
         self.lower = lower
         self.upper = upper
+        self.profiles = profiles
+        """f_lb's and f_ub's profiles (None: constant); ordered everywhere (the spec)."""
+        self.profiled = any(p is not None for p in profiles)
+
+    def follow(self, ctx: CycleContext) -> None:
+        s = ctx.path.s if ctx.path is not None else 0.0
+        lower, upper = self.profiles
+        # the row's params directly: both move at once, in order at every x (the spec)
+        if lower is not None:
+            self.params.lower = lower.value(ctx.phase_time, s)
+        if upper is not None:
+            self.params.upper = upper.value(ctx.phase_time, s)
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceBounds:
-        return cls(spec.lower, spec.upper, *cls.loop_parameters(spec, env))
+        (lower, lower_p), (upper, upper_p) = (
+            constant_or_profile(spec.lower),
+            constant_or_profile(spec.upper),
+        )
+        loop = cls.loop_parameters(spec, env)
+        return cls(lower, upper, *loop, profiles=(lower_p, upper_p))
 
     def describe(self) -> str:
-        return f"force_bounds({self.lower:g}..{self.upper:g} N)"
+        lower, upper = (
+            p.describe() if p is not None else f"{v:g}"
+            for p, v in zip(self.profiles, (self.lower, self.upper), strict=True)
+        )
+        return f"force_bounds({lower}..{upper} N)"
 
     def force_target(self) -> ForceTarget:
         return ForceTarget(lower=self.lower, upper=self.upper)

@@ -234,18 +234,34 @@ def force_bounds(log: RunLog) -> Check:
     )
 
 
+def largest_value(value: Any) -> float:
+    """A declared force's largest value [N]: the number, or a profile's (``{ramp: {start,
+    end, …}}``, ``{smooth_step: …}``, ``{table: {points: [[x, f], …]}}``)."""
+    if not isinstance(value, dict):
+        return float(value)
+    ((kind, spec),) = ((k, v) for k, v in value.items() if v is not None)
+    if kind == "table":
+        return max(float(f) for _, f in spec["points"])
+    return max(float(spec["start"]), float(spec["end"]))
+
+
 def declared_force_limit(log: RunLog) -> tuple[float, str] | None:
     """The largest force the task declares anywhere, and what it is: the largest upper
-    force bound, else the largest |reference| (None: the task declares no force)."""
+    force bound, else the largest |reference| (None: the task declares no force); a
+    profile's largest value."""
     phases = log.task.get("phases", [])
     uppers = [
-        (float(i["upper"]), p["name"]) for p in phases for i in stack_items(p, "force_bounds")
+        (largest_value(i["upper"]), p["name"])
+        for p in phases
+        for i in stack_items(p, "force_bounds")
     ]
     if uppers:
         value, phase = max(uppers)
         return value, f"the largest force bound the task declares ({value:g} N, {phase})"
     refs = [
-        (abs(float(i["reference"])), p["name"]) for p in phases for i in stack_items(p, "force")
+        (abs(largest_value(i["reference"])), p["name"])
+        for p in phases
+        for i in stack_items(p, "force")
     ]
     if refs:
         value, phase = max(refs)

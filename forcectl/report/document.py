@@ -102,9 +102,15 @@ class Document:
 
 
 def _target(force: dict[str, Any]) -> str:
-    bounds = f"{fmt(force['lower'])}–{fmt(force['upper'])}" if "lower" in force else ""
+    """``3 (1–5)``; a profile's start and end: ``2→4 (1–5)``."""
+
+    def moved(key: str) -> str:
+        end = force.get(f"{key}_end")
+        return fmt(force[key]) + (f"→{fmt(end)}" if end is not None else "")
+
+    bounds = f"{moved('lower')}–{moved('upper')}" if "lower" in force else ""
     if "reference" in force:
-        return fmt(force["reference"]) + (f" ({bounds})" if bounds else "")
+        return moved("reference") + (f" ({bounds})" if bounds else "")
     return bounds or "–"
 
 

@@ -58,6 +58,8 @@ def force_metrics(
             if not outside.size
             else (float(t[outside[-1] + 1] - t0) if outside[-1] + 1 < t.size else float("nan"))
         )
+        if ref[-1] != ref[0]:  # a profile: where it ended too
+            out["reference_end"] = float(ref[-1])
         out.update(
             reference=float(ref[0]),
             error_rms=float(np.sqrt(np.mean(e**2))),
@@ -69,6 +71,8 @@ def force_metrics(
         )
     if np.all(np.isfinite(lo)) and lo.size:
         inside = (f >= lo - 1e-6) & (f <= hi + 1e-6)
+        if lo[-1] != lo[0] or hi[-1] != hi[0]:  # a profile: where the bounds ended too
+            out.update(lower_end=float(lo[-1]), upper_end=float(hi[-1]))
         out.update(
             lower=float(lo[0]),
             upper=float(hi[0]),

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from forcectl import _kernels
+from forcectl.constraints import ForceTarget
 from forcectl.model.frames import ToolState
 from forcectl.recording import cycle_row as rows
 from forcectl.recording.cycle_row import CycleRow, RowLayout
@@ -36,6 +37,17 @@ def path_error(run: PhaseRun, tool: ToolState, reference: Vector) -> float | Non
     return math.sqrt(float(err @ err))  # numpy's norm takes three times as long
 
 
+def _target_row(target: ForceTarget) -> tuple[int, tuple[float, ...]]:
+    """A force target as the row has it: its flag bits, and (reference, lower, upper) [N],
+    NaN where it has none."""
+    bounds = (target.reference, target.lower, target.upper)
+    bits = (rows.REFERENCE, rows.LOWER, rows.UPPER)
+    return (
+        sum(bit for value, bit in zip(bounds, bits, strict=True) if value is not None),
+        tuple(math.nan if v is None else v for v in bounds),
+    )
+
+
 class CycleLog:
     """Fills a cycle's row (``CycleRow``) and hands it to the log; its τ from the applied
     acceleration (6.1) with ``torques``, or by the log (None: a log process fills them). A
@@ -54,6 +66,8 @@ class CycleLog:
         self._target: tuple[int, tuple[float, ...]] = (0, (math.nan,) * 3)
         """The phase's force target: its flag bits, and (reference, lower, upper), NaN
         where it has none."""
+        self._profiled = False
+        """The phase's target follows a profile: read every cycle."""
 
     def _row_for(self, run: PhaseRun) -> CycleRow:
         if run is not self._run or self._row is None:
@@ -62,13 +76,8 @@ class CycleLog:
             )
             self._layouts += 1
             self._run, self._row = run, CycleRow(layout)
-            target = run.phase.force_target
-            bounds = (target.reference, target.lower, target.upper)
-            bits = (rows.REFERENCE, rows.LOWER, rows.UPPER)
-            self._target = (
-                sum(bit for value, bit in zip(bounds, bits, strict=True) if value is not None),
-                tuple(math.nan if v is None else v for v in bounds),
-            )
+            self._target = _target_row(run.phase.force_target)
+            self._profiled = run.phase.force_profiled
         return self._row
 
     def event(self, t: float, phase: str, kind: str, message: str) -> None:
@@ -141,6 +150,8 @@ class CycleLog:
             surface.position, surface.rotation, tool.position, tool.rotation,
             row.tool_position, row.orientation_xzx,
         )  # fmt: skip
+        if self._profiled:  # a force profile: this cycle's reference and bounds
+            self._target = _target_row(phase.current_force_target())
         target_flags, bounds = self._target
         flags |= target_flags
         d[rows.FORCE_VALUES] = (reading.normal, f_true, *bounds, sensed.normal.depth)

@@ -356,6 +356,7 @@ class Runner:
             force=sensed.reading.normal,
             dynamics=dynamics,
             posture=run.posture,
+            phase_time=self.t - run.start_t,
         )
         if not phase.is_path:
             target = JointTarget(step.position, step.velocity)

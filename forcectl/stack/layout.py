@@ -39,6 +39,8 @@ class Stack:
         layout = self._layout
         if layout is None or layout.n_u != ctx.n_u:
             layout = self._layout = _Layout.of(self.levels, ctx)
+        for constraint in layout.profiled:  # a force profile's value this cycle
+            constraint.follow(ctx)
         if len(layout.program):  # the compiled constraints, in one call
             load_inputs(layout.program, ctx)
             layout.program.run(layout.A, layout.lower, layout.upper)
@@ -66,6 +68,8 @@ class _Layout:
     program: RowProgram
     blocks: tuple[tuple[Constraint, RowBlock], ...]
     ends: tuple[int, ...]
+    profiled: tuple[Constraint, ...]
+    """The constraints whose parameters follow a profile (``Constraint.follow``)."""
 
     @classmethod
     def of(cls, levels: list[CompiledLevel], ctx: CycleContext) -> _Layout:
@@ -83,4 +87,5 @@ class _Layout:
                     blocks.append((constraint, RowBlock(A[view], lower[view], upper[view])))
                 end += rows
             ends.append(end)
-        return cls(ctx.n_u, A, lower, upper, program, tuple(blocks), tuple(ends))
+        profiled = tuple(c for level in levels for c in level.constraints if c.profiled)
+        return cls(ctx.n_u, A, lower, upper, program, tuple(blocks), tuple(ends), profiled)

@@ -45,6 +45,19 @@ class Phase:
     def constraints(self) -> list[Constraint]:
         return [c for level in self.stack.levels for c in level.constraints]
 
+    @property
+    def force_profiled(self) -> bool:
+        """A constraint's force target follows a profile: it changes inside the phase."""
+        return any(c.profiled for c in self.constraints)
+
+    def current_force_target(self) -> ForceTarget:
+        """The force reference and bounds the constraints impose now (``force_target`` is
+        the phase's at its start; a profile's moves), merged in the stack's order."""
+        target = ForceTarget()
+        for constraint in self.constraints:
+            target = target.merged(constraint.force_target() or ForceTarget())
+        return target
+
     def finish(self) -> None:
         """Once the stack is built: what the loop asks of it every cycle, computed once."""
         self.needs_dynamics = any(Needs.DYNAMICS in c.needs for c in self.constraints)
