@@ -7,6 +7,7 @@ updated in place by each run).
 
 from __future__ import annotations
 
+import contextlib
 import datetime as dt
 import json
 from collections.abc import Callable
@@ -26,7 +27,7 @@ from forcectl.report.document import write_run_report
 from forcectl.run import log_process as log_process_program
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import EXIT_CRASH, Outcome, Progress, RunProgress
-from forcectl.run.signals import sigterm_as_interrupt
+from forcectl.run.signals import sigterm_as_interrupt, sigterm_held
 from forcectl.solvers import Backend, get_solver
 from forcectl.spec.task import plant_kind
 from forcectl.stack import CompiledTask
@@ -149,9 +150,11 @@ def run_task(
         except OSError as exc:
             raise ForcectlError(f"cannot make the run folder {out_dir}: {exc.strerror}") from None
     try:
-        return _run_into(
-            task, out_dir, backend, progress, should_stop, record_problems, time_limit, log_process
-        )
+        with contextlib.ExitStack() as hold:  # a SIGTERM held while the results are written
+            return _run_into(
+                task, out_dir, backend, progress, should_stop, record_problems, time_limit,
+                log_process, hold,
+            )  # fmt: skip
     except (RuntimeError, OSError, ForcectlError) as exc:  # the SDK's, the log process'
         if isinstance(exc, DiskFull) or not (is_no_space(exc) or disk_filled(out_dir)):
             raise
@@ -167,8 +170,10 @@ def _run_into(
     record_problems: bool,
     time_limit: float | None,
     log_process: bool,
+    hold: contextlib.ExitStack,
 ) -> RunResult:
-    """``run_task`` once its folder is made and its backend chosen."""
+    """``run_task`` once its folder is made and its backend chosen; ``hold`` ends after
+    the run's results are written (``sigterm_held`` is entered into it after the loop)."""
     spec = task.task.spec
     name = task.task.path.stem
     log: LogWriter | LogProcess
@@ -229,6 +234,7 @@ def _run_into(
             outcome = runner.run()
         ended = True
     finally:
+        hold.enter_context(sigterm_held())  # the loop is over: the results first, whole
         status = outcome or Outcome("crashed", 1, "the run stopped before it finished")
         try:
             log.metadata(

@@ -30,3 +30,19 @@ def sigterm_as_interrupt() -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+@contextlib.contextmanager
+def sigterm_held() -> Iterator[None]:
+    """Inside, a SIGTERM waits (the signal is blocked: it stays pending) and is delivered
+    when the block ends: around a run's finalisation, so that a signal that comes while its
+    log, summary and report are written (the loop already over) finds them whole. In the
+    main thread only (elsewhere it changes nothing)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})

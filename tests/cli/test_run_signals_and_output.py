@@ -20,7 +20,16 @@ from tests.locations import TASKS
 def test_sigterm_finalises_the_run_and_exits_143(tmp_path: Path) -> None:
     env = {**os.environ, "NO_COLOR": "1"}
     proc = subprocess.Popen(
-        [str(FORCECTL), "run", str(TASKS / "wipe_circle.yaml"), "--results", str(tmp_path), "-q"],
+        [
+            str(FORCECTL),
+            "run",
+            str(TASKS / "wipe_circle.yaml"),
+            "--results",
+            str(tmp_path),
+            "-q",
+            "--set",
+            "phases.wipe.path.circle.turns=3",
+        ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -29,7 +38,7 @@ def test_sigterm_finalises_the_run_and_exits_143(tmp_path: Path) -> None:
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob("*/log.mcap")) and time.monotonic() < deadline:
         time.sleep(0.1)
-    time.sleep(1.5)  # well inside the run (it lasts ~20 s)
+    time.sleep(1.5)  # well inside the run (three turns: 10 s and more of wall time)
     proc.send_signal(signal.SIGTERM)
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 143
