@@ -1,4 +1,4 @@
-"""The import graph of ``forcectl/`` keeps the layering the README's Layout states.
+"""The import graph of ``forcectl/`` keeps the layering docs/architecture.md's Layout states.
 
 Every module is parsed with ``ast`` and every import of it counts: at module level,
 inside functions (still a dependency, only a later one) and under ``if TYPE_CHECKING:``
@@ -57,7 +57,7 @@ LAYERS: tuple[Row, ...] = (
     (("neutral", ("types", "errors", "provenance", "_kernels", "")),),  # "": forcectl/__init__
 )
 """The layers, highest first. A module belongs to the component whose prefix names it
-most closely (``world.disturbances`` is not ``world``); the README's Layout states the
+most closely (``world.disturbances`` is not ``world``); docs/architecture.md's Layout states the
 same order."""
 
 NEUTRAL = ("types", "errors", "_kernels")
@@ -203,7 +203,7 @@ def _package(module: str) -> str:
 
 
 def test_every_module_is_in_a_layer_and_every_component_is_used() -> None:
-    """A new top-level package must be placed in ``LAYERS`` (and the README) on purpose,
+    """A new top-level package must be placed in ``LAYERS`` (and docs/architecture.md) on purpose,
     not fall through to the neutral catch-all; and a component names something."""
     top = {m.split(".")[0] for m in MODULES if m}
     named = {p.split(".")[0] for row in LAYERS for _, prefixes in row for p in prefixes}

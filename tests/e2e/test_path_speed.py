@@ -1,4 +1,4 @@
-"""Where ṡ can leave its limits (README, *Where ṡ can leave its limits*).
+"""Where ṡ can leave its limits (docs/tasks.md, *Where ṡ can leave its limits*).
 
 A Panda wipe written as a new user wrote it: `path_limits` below `[force_bounds, clik]`.
 s̈ is a variable of the CLIK rows (4.55–4.56); at the wipe's first contact the force bound
