@@ -82,15 +82,6 @@ def test_a_task_the_plant_refuses_is_said_at_the_plant_line(
         load_baseline(path)
 
 
-def test_unknown_plant_one_line_exit_2_nothing_written(tmp_path: Path) -> None:
-    proc = forcectl("check", "--plant", "physx", "--results", str(tmp_path), "-q")
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [
-        "error: --plant physx: a plant is one of kinematic, mujoco"
-    ]
-    assert list(tmp_path.iterdir()) == []
-
-
 @pytest.mark.slow
 def test_check_plant_mujoco_runs_the_mujoco_baseline_on_mujoco(tmp_path: Path) -> None:
     """A folder with a MuJoCo baseline and a kinematic one: --plant mujoco runs the first

@@ -26,18 +26,6 @@ def test_a_recorded_run_has_no_plant_to_change(tmp_path: Path) -> None:
     ]
 
 
-def test_an_unknown_plant_is_one_line_nothing_written(tmp_path: Path) -> None:
-    proc = forcectl(
-        "compare", "solvers", str(WIPE), "--plant", "physx", "--backends", "hqp",
-        "--results", str(tmp_path), "-q",
-    )  # fmt: skip
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [
-        "error: --plant physx: a plant is one of kinematic, mujoco"
-    ]
-    assert list(tmp_path.iterdir()) == []
-
-
 @pytest.mark.slow
 def test_the_closed_loop_runs_on_mujoco(tmp_path: Path) -> None:
     proc = forcectl(

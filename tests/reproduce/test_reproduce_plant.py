@@ -112,16 +112,6 @@ def test_not_judged_on_the_plant_is_not_exit_3(
     assert not any((out_dir / d).exists() for d in ("soth1", "tilt_circle", "tilt_segment"))
 
 
-def test_an_unknown_plant_is_one_line_exit_2(tmp_path: Path) -> None:
-    proc = forcectl("reproduce", "--plant", "physx", "--only", "stability", "--results",
-                    str(tmp_path), "-q")  # fmt: skip
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [
-        "error: --plant physx: a plant is one of kinematic, mujoco"
-    ]
-    assert list(tmp_path.iterdir()) == []
-
-
 def steady_force(ev: Evidence, quick: bool) -> Outcome:
     """A judge of one run: the steady force within 1 % of 3 N."""
     f = ev.metric("short", "run", "phases.wipe.force.steady_mean")

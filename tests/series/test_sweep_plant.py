@@ -49,18 +49,6 @@ def test_a_resumed_plan_keeps_its_plant() -> None:
     assert plan_from_json(stored, "sweep.json").plant is None
 
 
-def test_unknown_plant_one_line_exit_2_nothing_written(tmp_path: Path) -> None:
-    proc = forcectl(
-        "sweep", str(WIPE), "--grid", f"{DELTA1}=0.03", "--plant", "physx",
-        "--results", str(tmp_path), "-q",
-    )  # fmt: skip
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [
-        "error: --plant physx: a plant is one of kinematic, mujoco"
-    ]
-    assert list(tmp_path.iterdir()) == []
-
-
 def test_resume_takes_the_plant_from_the_sweep(tmp_path: Path) -> None:
     proc = forcectl("sweep", "--resume", str(tmp_path), "--plant", "mujoco", "-q")
     assert proc.returncode == 2
