@@ -25,7 +25,7 @@ from forcectl.estimation.friction import load_friction
 from forcectl.series.plant import check_plant_name, load_on_plant, plant_of
 from forcectl.spec.base import Strict
 from forcectl.spec.load import LoadedTask, load_task, located_error, validate
-from forcectl.spec.task import PLANTS
+from forcectl.spec.plant import PLANTS
 from forcectl.spec.yamlload import LocatedDocument, load_yaml
 from forcectl.stack import CompiledTask, compile_task
 

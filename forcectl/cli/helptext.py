@@ -38,7 +38,7 @@ def _executors() -> Sequence[str]:
 
 
 def _drives() -> Sequence[str]:
-    from forcectl.spec.task import DRIVES
+    from forcectl.spec.plant import DRIVES
 
     return DRIVES
 

@@ -15,7 +15,7 @@ from forcectl.recording.reader import RunLog
 from forcectl.report.metrics import TRANSIENT
 from forcectl.report.plotting import pyplot, save_figure
 from forcectl.run.session import RunResult
-from forcectl.spec.task import DRIVES
+from forcectl.spec.plant import DRIVES
 
 
 class PlantRun(Protocol):
@@ -29,12 +29,12 @@ class PlantRun(Protocol):
 
     @property
     def kind(self) -> str:
-        """The plant, of ``spec.task.PLANTS``."""
+        """The plant, of ``spec.plant.PLANTS``."""
         ...
 
     @property
     def drive(self) -> str | None:
-        """MuJoCo's drive, of ``spec.task.DRIVES``; None on the kinematic plant."""
+        """MuJoCo's drive, of ``spec.plant.DRIVES``; None on the kinematic plant."""
         ...
 
     @property

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 from forcectl.errors import ForcectlError, SpecError
 from forcectl.run.outcome import EXIT_INTERRUPTED, EXIT_TERMINATED, RunProgress
 from forcectl.run.session import RunResult, new_run_dir, run_task
-from forcectl.spec.task import DRIVES, MujocoPlant, Plant, plant_kind
+from forcectl.spec.plant import DRIVES, MujocoPlant, Plant, plant_kind
 from forcectl.stack import CompiledTask
 from forcectl.types import StageProgress
 
@@ -40,7 +40,7 @@ WRITING = "the figures and the report"
 @dataclass(frozen=True)
 class PlantChoice:
     """One plant a comparison runs the task on: the kinematic plant (``drive`` None), or
-    MuJoCo with one of its drives (``spec.task.DRIVES``)."""
+    MuJoCo with one of its drives (``spec.plant.DRIVES``)."""
 
     kind: str
     drive: str | None = None

@@ -41,7 +41,7 @@ from forcectl.model.frames import FramePose
 from forcectl.model.kinematics import Kinematics
 from forcectl.model.robot import RobotModel
 from forcectl.model.vectors import cross
-from forcectl.spec.task import CorrectionSpec, SensingSpec
+from forcectl.spec.sensing import CorrectionSpec, SensingSpec
 from forcectl.types import Vector
 
 if TYPE_CHECKING:

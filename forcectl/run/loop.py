@@ -45,7 +45,7 @@ from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
-from forcectl.spec.task import MujocoPlant, plant_kind
+from forcectl.spec.plant import MujocoPlant, plant_kind
 from forcectl.stack import CompiledTask, Phase
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.kinematic.torques import JointTorqueSensor

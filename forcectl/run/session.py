@@ -29,7 +29,7 @@ from forcectl.run.loop import Runner
 from forcectl.run.outcome import EXIT_CRASH, Outcome, Progress, RunProgress
 from forcectl.run.signals import sigterm_as_interrupt, sigterm_held
 from forcectl.solvers import Backend, get_solver
-from forcectl.spec.task import plant_kind
+from forcectl.spec.plant import plant_kind
 from forcectl.stack import CompiledTask
 
 

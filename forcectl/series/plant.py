@@ -11,7 +11,7 @@ from pathlib import Path
 
 from forcectl.errors import SpecError
 from forcectl.spec.load import LoadedTask, load_task
-from forcectl.spec.task import PLANTS, plant_kind
+from forcectl.spec.plant import PLANTS, plant_kind
 
 
 def check_plant_name(plant: str | None) -> None:

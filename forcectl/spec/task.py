@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union
 
 from pydantic import (
     Discriminator,
@@ -20,7 +20,6 @@ from pydantic import (
     SerializerFunctionWrapHandler,
     Tag,
     ValidationError,
-    create_model,
     field_validator,
     model_serializer,
     model_validator,
@@ -30,7 +29,9 @@ from pydantic_core import CoreSchema, InitErrorDetails, PydanticCustomError
 
 from forcectl.constraints import CONSTRAINTS, ConstraintSpec, constraint_specs
 from forcectl.spec.base import Fraction, NonNegative, Positive, Strict, Vec3
-from forcectl.world.disturbances import DISTURBANCES
+from forcectl.spec.plant import MujocoPlant, Plant
+from forcectl.spec.scene import SceneSpec
+from forcectl.spec.sensing import SensingSpec
 
 if TYPE_CHECKING:
     StackItem = ConstraintSpec
@@ -340,204 +341,7 @@ def _located(loc: tuple[str | int, ...], message: str, value: Any) -> Validation
     return ValidationError.from_exception_data("PhaseSpec", [details])
 
 
-# --- scene and task --------------------------------------------------------------------
-
-
-class Pose(Strict):
-    """A fixed pose in the world."""
-
-    position: Vec3
-    """[m] in the world frame."""
-    rpy_deg: Vec3 = (0.0, 0.0, 0.0)
-    """Roll, pitch, yaw [deg] (fixed axes x, y, z)."""
-
-
-class SurfaceSpec(Strict):
-    """The contact surface: its frame's x axis is the normal, pointing into the surface."""
-
-    held_by: str | None = None
-    """Arm whose tool frame carries the surface (Fig. 5.1); or give ``pose`` in world."""
-    offset: Vec3 = (0.0, 0.0, 0.0)
-    """[m] in the holding arm's tool frame."""
-    rpy_deg: Vec3 = (0.0, 0.0, 0.0)
-    """Rotation of the surface frame in the holding arm's tool frame: roll, pitch, yaw
-    [deg] (fixed axes x, y, z)."""
-    pose: Pose | None = None
-    """Or a surface fixed in the world (no arm holds it)."""
-    stiffness: Positive = 1000.0
-    """True contact stiffness K_amb [N/m] (5.6)."""
-    extent: Positive = 0.2
-    """Half-size of the square plate in its y–z plane [m]: no contact outside it."""
-    thickness: Positive = 0.05
-    """Penetrations deeper than this are behind the plate [m]: no contact."""
-
-    @model_validator(mode="after")
-    def _one_anchor(self) -> SurfaceSpec:
-        if (self.held_by is None) == (self.pose is None):
-            raise ValueError("a surface is either 'held_by' an arm or has a world 'pose'")
-        return self
-
-
-class _SceneBase(Strict):
-    """The surface and, each under its own key, the disturbances only the simulator knows
-    (``forcectl.world.disturbances``: one optional key per registered disturbance)."""
-
-    surface: SurfaceSpec
-
-
-if TYPE_CHECKING:
-    SceneSpec = _SceneBase
-else:
-    SceneSpec = create_model(
-        "SceneSpec",
-        __base__=_SceneBase,
-        **{
-            key: (cls.Spec | None, Field(None, description=cls.Spec.__doc__))
-            for key, cls in DISTURBANCES.items()
-        },
-    )
-
-
-class CorrectionSpec(Strict):
-    """Rotation of the estimate onto the surface normal (7.16–7.20)."""
-
-    alpha_y: float
-    """Tangential offset along y per newton of normal force (7.16); FRIDA's was 0.3774.
-    No default: the simulated estimate has no such offset unless the robot has one."""
-    alpha_z: float
-    """Tangential offset along z per newton of normal force (7.17); FRIDA's was 0.3120."""
-
-
-class SensingSpec(Strict):
-    mode: Literal["ideal", "observer"] = "ideal"
-    """``ideal``: the measured force is the true contact force. ``observer``: it is
-    estimated from simulated joint torques by the momentum observer (6.6–6.10)."""
-    contact_threshold: NonNegative = 0.0
-    """Contact is detected when the measured force first exceeds this [N]."""
-    true_friction: str | None = None
-    """The simulator's joint friction (a friction file, relative to this task file);
-    default ``<robot file's folder>/<robot name>_friction.yaml``."""
-    friction: str | None = None
-    """The friction the observer assumes (e.g. an identified file); default: the true one."""
-    torque_noise: NonNegative = 0.0
-    """Std of the measured joint torques' noise, as a fraction of each joint's τ_max."""
-    torque_bias: float = 0.0
-    """Constant bias of the measured joint torques, as a fraction of each joint's τ_max."""
-    seed: Annotated[int, Field(ge=0)] = 0
-    """Seed of the torque noise."""
-    observer_gain: Positive = 50.0
-    """K_o [1/s] (7.1)."""
-    deadzone: Literal["weighted", "component", "none"] = "weighted"
-    """Residual conditioning: one deadzone on the weighted norm, keeping the direction
-    (6.15–6.16), one per component (6.14), or none."""
-    two_sigma: NonNegative | list[NonNegative] | None = None
-    """The 2σ of (6.13), as fractions: one for all joints, or one per joint of the whole
-    robot in the robot file's order; default: the observer's friction file's
-    ``two_sigma``, else no deadzone. Only the task arm's joints are used."""
-    correction: CorrectionSpec | None = None
-    """Rotate the estimate onto the surface normal (7.16–7.20)."""
-    filter: Fraction | None = None
-    """λ of a first-order filter on the estimated force (the filter of 8.8),
-    ``f ← (1 − λ) f + λ f_new``: what the force constraints see, lagging by ~Ts/λ."""
-
-    @model_validator(mode="after")
-    def _observer_only(self) -> SensingSpec:
-        if self.mode == "ideal":
-            extra = [
-                name
-                for name in ("true_friction", "friction", "two_sigma", "correction", "filter")
-                if getattr(self, name) is not None
-            ] + [name for name in ("torque_noise", "torque_bias") if getattr(self, name) != 0]
-            if extra:
-                raise ValueError(f"{', '.join(extra)} apply to mode: observer only")
-        return self
-
-
-class MujocoOptions(Strict):
-    """The MuJoCo plant (``forcectl.world.mujoco``): the robot built from the robot file,
-    the contact calibrated to the scene's K_amb (5.6)."""
-
-    timestep: Annotated[float, Field(ge=1e-5, allow_inf_nan=False, strict=True)] = 0.001
-    """The engine's step [s], from 1e-5 s; it divides the cycle time into 2 steps or more."""
-    drive: Literal["ideal", "computed_torque", "servo"] = "ideal"
-    """How the engine's robot follows the command (``forcectl.world.mujoco.drive``):
-    ``ideal``, inverse dynamics of the commanded acceleration, contact included (the
-    thesis' ideal robot; only the contact is physical); ``computed_torque``, a
-    torque-controlled arm: its model's inverse dynamics of the reference's acceleration
-    plus PD feedback of ``bandwidth``, blind to the contact; ``servo``, joint position
-    servos of ``bandwidth`` with gravity compensation (an industrial position-controlled
-    arm). The last two yield under the contact's force."""
-    bandwidth: Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)] = 25.0
-    """The inner loop's natural frequency f [Hz] (``computed_torque``, ``servo``): gains
-    ω² and 2ζω, ω = 2π f, each joint's scaled by its inertia for ``servo``. The engine
-    applies the stiffness explicitly, a step at a time (computed torque its damping too;
-    the servo's damping is implicit): ω · timestep ≤ 0.5 and 2ζω · timestep ≤ 1 (at most
-    79.5 Hz at 1 ms, critically damped), well inside the step's stability."""
-    damping_ratio: Annotated[float, Field(ge=0.1, le=4.0, allow_inf_nan=False, strict=True)] = 1.0
-    """ζ of the inner loop, 0.1 to 4 (1: critically damped)."""
-    impedance: Annotated[float, Field(ge=1e-4, le=0.9999, allow_inf_nan=False, strict=True)] = 0.001
-    """The contact's impedance d of MuJoCo's ``solimp`` (flat), 1e-4 to 0.9999: the
-    contact behaves as if a mass d / ((1 − d) w) sat on the surface, which the force
-    reading sees as the tool's acceleration; keep it small. At 0.01 the Panda's wipe on
-    the ``computed_torque`` drive chattered ±0.32 N, a cycle up and one down, the force
-    loop closing on that term; at 0.001 it holds 3 N as on the other drives."""
-    contact_damping: NonNegative = 0.0
-    """A damper along the normal beside the spring [N·s/m] (5.6 has none)."""
-    armature: NonNegative = 0.1
-    """Rotor inertia added to each joint [kg·m²] (0: Pinocchio's mass matrix exactly)."""
-    tool_radius: Annotated[float, Field(gt=0, le=0.05, allow_inf_nan=False, strict=True)] = 0.005
-    """The tool-tip sphere's radius [m], its tip at the tool point."""
-    tool_mass: Annotated[float, Field(ge=0, le=20, allow_inf_nan=False, strict=True)] = 0.0
-    """The task arm's tool [kg], 0 to 20, its mass at the sphere's centre (0: massless,
-    the contact's own force is the measured one). With mass, the measured force is a
-    wrist force sensor's between the arm and the tool, compensated for the tool's weight
-    and inertia (m g, m a) as F/T sensors' software does; the robot's dynamics carry the
-    tool, which the controller's model (and the observer's) has not."""
-
-
-class MujocoPlant(Strict):
-    """``plant: {mujoco: {…}}`` (or ``plant: mujoco``, every option its default)."""
-
-    mujoco: MujocoOptions = MujocoOptions()
-    """The engine's options (``{}``: every one its default)."""
-
-
-def _plant_form(plant: Any) -> str | None:
-    """``kinematic`` (the name), or a mapping: the MuJoCo plant's (``mujoco`` itself is
-    made one before); any other name is no plant."""
-    if isinstance(plant, str):
-        return "kinematic" if plant == "kinematic" else None
-    return "mujoco"
-
-
-if TYPE_CHECKING:
-    Plant = Literal["kinematic"] | MujocoPlant
-else:
-    Plant = Annotated[
-        Union[  # noqa: UP007
-            Annotated[Literal["kinematic"], Tag("kinematic")],
-            Annotated[MujocoPlant, Tag("mujoco")],
-        ],
-        Discriminator(
-            _plant_form,
-            custom_error_type="plant",
-            custom_error_message="a plant is 'kinematic' or 'mujoco' (or {mujoco: {…}}, "
-            "its options)",
-        ),
-    ]
-"""``kinematic``: the thesis' simulator (2.2–2.3, the spring of 5.6); or the MuJoCo plant."""
-
-
-DRIVES: tuple[str, ...] = get_args(MujocoOptions.model_fields["drive"].annotation)
-"""The MuJoCo plant's drives: ``ideal``, ``computed_torque``, ``servo``."""
-
-PLANTS = ("kinematic", "mujoco")
-"""The plants' names (``plant_kind``)."""
-
-
-def plant_kind(plant: Plant) -> str:
-    """The plant's name, of ``PLANTS``."""
-    return plant if isinstance(plant, str) else "mujoco"
+# --- the task --------------------------------------------------------------------------
 
 
 class TaskSpec(Strict):

@@ -7,7 +7,7 @@ from __future__ import annotations
 from forcectl.errors import SpecError
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import LoadedTask
-from forcectl.spec.task import MujocoPlant
+from forcectl.spec.plant import MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
 from forcectl.world.disturbances import DISTURBANCES
 

@@ -1,12 +1,12 @@
 """``forcectl compare --help`` names both comparisons, and ``compare plants --drives``
-lists the drives from ``spec.task.DRIVES`` (helptext's ``{drives}``)."""
+lists the drives from ``spec.plant.DRIVES`` (helptext's ``{drives}``)."""
 
 from __future__ import annotations
 
 from typer.testing import CliRunner
 
 from forcectl.cli import app
-from forcectl.spec.task import DRIVES
+from forcectl.spec.plant import DRIVES
 
 
 def help_of(*words: str) -> str:

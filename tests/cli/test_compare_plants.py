@@ -20,7 +20,7 @@ from typer.testing import CliRunner, Result
 
 from forcectl.cli import app
 from forcectl.recording.reader import read_log
-from forcectl.spec.task import DRIVES
+from forcectl.spec.plant import DRIVES
 from forcectl.world import mujoco as mujoco_plant
 from tests.clirun import FORCECTL
 from tests.locations import TASKS

@@ -18,7 +18,7 @@ from forcectl.compare.plant_document import (
 )
 from forcectl.errors import ForcectlError
 from forcectl.spec.load import load_task
-from forcectl.spec.task import DRIVES, MujocoPlant
+from forcectl.spec.plant import DRIVES, MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
 from tests.locations import TASKS, line_of
 

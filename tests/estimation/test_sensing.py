@@ -11,7 +11,7 @@ from pydantic import ValidationError
 from forcectl.api import load, run
 from forcectl.errors import SpecError
 from forcectl.estimation.sensing import correct_onto_normal
-from forcectl.spec.task import CorrectionSpec, SensingSpec
+from forcectl.spec.sensing import CorrectionSpec, SensingSpec
 from tests.locations import TASKS
 
 

@@ -15,7 +15,7 @@ from forcectl.run.session import open_run
 from forcectl.series.plan import plan_from_json, plan_to_json
 from forcectl.series.plant import load_on_plant, plant_of
 from forcectl.series.sweep import plan_sweep
-from forcectl.spec.task import MujocoPlant
+from forcectl.spec.plant import MujocoPlant
 from tests.clirun import forcectl
 from tests.locations import TASKS
 

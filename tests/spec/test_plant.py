@@ -10,7 +10,7 @@ import pytest
 from forcectl import api
 from forcectl.errors import SpecError
 from forcectl.spec.load import load_task
-from forcectl.spec.task import MujocoOptions, MujocoPlant, plant_kind
+from forcectl.spec.plant import MujocoOptions, MujocoPlant, plant_kind
 from forcectl.world import mujoco as mujoco_plant
 from tests.locations import ROBOTS, TASKS, line_of
 

@@ -9,7 +9,8 @@ is); the contact force comes from the surface as the disturbances make it
 from __future__ import annotations
 
 from forcectl.model.frames import FramePose
-from forcectl.spec.task import SceneSpec, TaskSpec
+from forcectl.spec.scene import SceneSpec
+from forcectl.spec.task import TaskSpec
 from forcectl.types import Vector
 from forcectl.world.disturbances import DISTURBANCES, Disturbance, SceneGeometry
 from forcectl.world.kinematic.contact import ElasticContact

@@ -22,7 +22,7 @@ import pinocchio as pin
 from forcectl.errors import SpecError
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.robot import RobotModel
-from forcectl.spec.task import SurfaceSpec
+from forcectl.spec.scene import SurfaceSpec
 from forcectl.types import Matrix, Vector
 from forcectl.world.mujoco.contact import ContactSpring, add_contact, calibrate
 

@@ -24,7 +24,8 @@ import numpy as np
 
 from forcectl.model.frames import FramePose
 from forcectl.model.robot import RobotModel
-from forcectl.spec.task import MujocoOptions, SurfaceSpec
+from forcectl.spec.plant import MujocoOptions
+from forcectl.spec.scene import SurfaceSpec
 from forcectl.types import Matrix, Vector
 from forcectl.world.disturbances import Disturbance
 from forcectl.world.kinematic.plant import Plant

@@ -10,7 +10,7 @@ from forcectl.api import load, shipped_task
 from forcectl.model.euler import rpy_matrix
 from forcectl.model.frames import FramePose
 from forcectl.model.surface import Surface
-from forcectl.spec.task import SceneSpec
+from forcectl.spec.scene import SceneSpec
 from forcectl.world.disturbances import DISTURBANCES
 from forcectl.world.kinematic.contact import ElasticContact
 from forcectl.world.kinematic.scene import Scene

@@ -17,7 +17,7 @@ import pytest
 
 from forcectl.api import load
 from forcectl.model.dynamics import RobotDynamics
-from forcectl.spec.task import MujocoOptions
+from forcectl.spec.plant import MujocoOptions
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.mujoco.world import MujocoWorld, plant_model

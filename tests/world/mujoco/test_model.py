@@ -18,7 +18,7 @@ import pytest
 from forcectl.errors import SpecError
 from forcectl.model.robot import RobotModel
 from forcectl.spec.load import load_robot
-from forcectl.spec.task import SurfaceSpec
+from forcectl.spec.scene import SurfaceSpec
 from forcectl.world.mujoco.contact import ContactSpring, inverse_weight
 from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from tests.locations import ROBOTS

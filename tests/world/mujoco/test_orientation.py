@@ -10,7 +10,7 @@ import pytest
 
 from forcectl.api import load
 from forcectl.model.euler import rot_z
-from forcectl.spec.task import MujocoOptions
+from forcectl.spec.plant import MujocoOptions
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.mujoco.world import MujocoWorld, plant_model, true_surface_rotation
 from tests.locations import TASKS

@@ -14,7 +14,8 @@ import pinocchio as pin
 import pytest
 
 from forcectl.api import load
-from forcectl.spec.task import MujocoOptions, SurfaceSpec
+from forcectl.spec.plant import MujocoOptions
+from forcectl.spec.scene import SurfaceSpec
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from forcectl.api import load
-from forcectl.spec.task import MujocoOptions
+from forcectl.spec.plant import MujocoOptions
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS

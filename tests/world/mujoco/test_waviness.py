@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from forcectl.api import load
-from forcectl.spec.task import MujocoOptions
+from forcectl.spec.plant import MujocoOptions
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command

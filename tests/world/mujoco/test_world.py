@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from forcectl.api import load
-from forcectl.spec.task import MujocoOptions
+from forcectl.spec.plant import MujocoOptions
 from forcectl.world.kinematic.plant import Plant
 from forcectl.world.mujoco.drive import cycle_profile
 from forcectl.world.mujoco.world import MujocoWorld, plant_model, steps_per_cycle
