@@ -31,7 +31,8 @@ import numpy as np
 
 from forcectl.api import load, run, shipped_task
 from forcectl.recording.writer import LogWriter
-from forcectl.run.loop import Runner, world_of
+from forcectl.run.loop import Runner
+from forcectl.run.worlds import world_of
 from forcectl.solvers import get_solver
 from forcectl.stack import CompiledTask
 from forcectl.world.mujoco.world import MujocoWorld

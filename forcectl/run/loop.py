@@ -26,6 +26,7 @@ from forcectl.model.dynamics import RobotDynamics
 from forcectl.model.frames import tool_state
 from forcectl.recording.room import DiskRoom
 from forcectl.recording.writer import MessageLog
+from forcectl.run import worlds
 from forcectl.run.contact import joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.cycle import Cycle, CycleTimes, Decision, Sensed, Tracked
 from forcectl.run.cycle_log import CycleLog, path_error
@@ -45,11 +46,7 @@ from forcectl.run.phase import PhaseRun, enter_phase, until_text
 from forcectl.run.planner import PlannedStep
 from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
-from forcectl.spec.plant import MujocoPlant, plant_kind
 from forcectl.stack import CompiledTask, Phase
-from forcectl.world.kinematic.scene import Scene
-from forcectl.world.kinematic.torques import JointTorqueSensor
-from forcectl.world.kinematic.world import KinematicWorld
 from forcectl.world.seam import Command, JointState, Observation, World, WorldFault
 
 REST = 1e-9
@@ -63,53 +60,6 @@ class _Abort(Exception):
     def __init__(self, kind: str, message: str) -> None:
         super().__init__(message)
         self.kind = kind
-
-
-def kinematic_world(task: CompiledTask) -> KinematicWorld:
-    """The thesis' simulator of a compiled task: its robot, surface, start posture, the
-    scene its task file declares (the contact, the disturbances the controller does not
-    know) and the torque sensors its sensing simulates (``sensing: observer``)."""
-    sensor = None
-    if task.sensing.needs_torques:
-        sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
-    arm = task.task.spec.task_arm
-    scene = Scene.of(task.task.spec)
-    return KinematicWorld(task.model, task.surface, scene, task.q0, task.Ts, arm, sensor)
-
-
-def mujoco_world(task: CompiledTask) -> World:
-    """The MuJoCo plant of a compiled task (``plant: mujoco``): the engine's model of its
-    robot and surface, from its start posture at rest."""
-    from forcectl.world.mujoco.world import (  # imports MuJoCo
-        MujocoWorld,
-        plant_model,
-        true_surface_rotation,
-    )
-
-    spec = task.task.spec
-    assert isinstance(spec.plant, MujocoPlant)
-    scene = Scene.of(spec)
-    rotation = true_surface_rotation(scene)
-    surface, options = spec.scene.surface, spec.plant.mujoco
-    plant = plant_model(task.model, surface, spec.task_arm, options, rotation)
-    sensor = None
-    if task.sensing.needs_torques:
-        sensor = JointTorqueSensor.simulating(task.sensing, RobotDynamics(task.model))
-    names = tuple(task.model.names)
-    heights = tuple(d for d in scene.disturbances if d.has_height)
-    return MujocoWorld(plant, task.q0, task.Ts, names, options, sensor, heights)
-
-
-WORLDS: dict[str, Callable[[CompiledTask], World]] = {
-    "kinematic": kinematic_world,
-    "mujoco": mujoco_world,
-}
-"""The world of each ``plant:`` kind."""
-
-
-def world_of(task: CompiledTask) -> World:
-    """The world a task's ``plant:`` names."""
-    return WORLDS[plant_kind(task.task.spec.plant)](task)
 
 
 def _as_failed(solution: Solution, n_u: int) -> Solution:
@@ -151,7 +101,7 @@ class Runner:
         self.should_stop = should_stop
         self.room = room
         """Where the log goes, watched for space (None: not watched)."""
-        self.world: World = world_of(task) if world is None else world
+        self.world: World = worlds.world_of(task) if world is None else world
         if self.world.Ts != task.Ts or tuple(self.world.joint_names) != tuple(task.model.names):
             raise ForcectlError(
                 f"the world steps at {self.world.Ts:g} s with joints "

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from forcectl.api import load, run
-from forcectl.run import loop
+from forcectl.run import loop, worlds
 from forcectl.run.outcome import EXIT_FAULT
 from forcectl.stack import CompiledTask
 from tests.locations import TASKS
@@ -25,7 +25,7 @@ SHORT = ["phases.wipe.path.circle.turns=0.02", "plant=mujoco"]
 
 def test_a_diverged_engine_is_a_fault_finalised_and_not_braked(tmp_path, monkeypatch):
     def diverging(task: CompiledTask):
-        world = loop.mujoco_world(task)
+        world = worlds.mujoco_world(task)
         engine_cycle = world.drive.cycle
 
         def cycle_then_diverge(*args) -> None:  # the engine's steps leave it non-finite
@@ -36,7 +36,7 @@ def test_a_diverged_engine_is_a_fault_finalised_and_not_braked(tmp_path, monkeyp
         world.drive.cycle = cycle_then_diverge  # type: ignore[method-assign]
         return world
 
-    monkeypatch.setitem(loop.WORLDS, "mujoco", diverging)
+    monkeypatch.setitem(worlds.WORLDS, "mujoco", diverging)
     result = run(load(TASKS / "wipe_circle.yaml", SHORT), results=tmp_path)
     assert result.outcome.exit_code == EXIT_FAULT and result.outcome.status == "failed"
     assert "the MuJoCo simulation diverged at t = 1.204 s" in result.outcome.message

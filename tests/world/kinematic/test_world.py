@@ -20,7 +20,8 @@ import pytest
 from forcectl.api import load
 from forcectl.model.robot import RobotModel
 from forcectl.recording.writer import LogWriter
-from forcectl.run.loop import Runner, kinematic_world
+from forcectl.run.loop import Runner
+from forcectl.run.worlds import kinematic_world
 from forcectl.solvers import get_solver
 from forcectl.stack import CompiledTask
 from forcectl.world.kinematic.world import KinematicWorld
