@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from forcectl.compare.plants import compare_plants
 from forcectl.errors import ForcectlError
-from forcectl.report.document import write_report
+from forcectl.report.run_report import write_report
 from forcectl.run.session import RunResult, new_run_dir, open_run
 from forcectl.run.session import run_task as run
 from forcectl.series.plant import load_on_plant

@@ -24,7 +24,8 @@ from forcectl.check.friction import identification_metrics
 from forcectl.errors import ForcectlError
 from forcectl.report.checks import FAIL as CHECK_FAILED
 from forcectl.report.checks import NOT_APPLICABLE, failed_checks
-from forcectl.report.document import check_line, fmt
+from forcectl.report.document import fmt
+from forcectl.report.run_report import check_line
 from forcectl.run.outcome import EXIT_LIMIT_NOT_HELD
 from forcectl.run.session import new_run_dir
 from forcectl.series.executors import execute

@@ -208,7 +208,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     from rich.text import Text
 
     from forcectl.report.checks import failed_checks
-    from forcectl.report.document import check_line, checks_verdict, phase_table, plant_line
+    from forcectl.report.run_report import check_line, checks_verdict, phase_table, plant_line
 
     out = console()
     print_table(out, f"{out_dir.name}: {status}", *phase_table(metrics))

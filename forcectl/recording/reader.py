@@ -45,8 +45,10 @@ class RunLog:
     why), else None; also a warning among the log's events, so the summary says it."""
 
     def column(self, topic: str, key: str) -> np.ndarray:
-        """One field over time; None becomes NaN."""
-        return np.array([m[key] for m in self.messages.get(topic, [])], dtype=float)
+        """One field over time; None, or a field a message lacks (a log older than the
+        field), becomes NaN."""
+        values = [m.get(key) for m in self.messages.get(topic, [])]
+        return np.array([math.nan if v is None else v for v in values], dtype=float)
 
     def matrix(self, topic: str, key: str, full_rows_only: bool = False) -> np.ndarray:
         """An array field over time (rows: messages, as wide as the widest); a missing or

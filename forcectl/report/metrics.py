@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
 import numpy as np
@@ -191,12 +190,6 @@ def _position_margins(log: RunLog) -> tuple[np.ndarray, list[str]] | None:
     return np.minimum(q - lower, upper - q), list(robot["names"])
 
 
-def _optional_column(log: RunLog, topic: str, key: str) -> np.ndarray:
-    """A field over time that older logs do not have (NaN where a message lacks it)."""
-    values = [m.get(key) for m in log.messages.get(topic, [])]
-    return np.array([math.nan if v is None else v for v in values], dtype=float)
-
-
 def _peak(x: np.ndarray) -> float | None:
     """The largest finite value (None when there is none: a robot, an older log)."""
     x = _finite(x)
@@ -212,9 +205,9 @@ def normal_yield(log: RunLog) -> np.ndarray:
     its reference deeper. The true surface's own height (waviness, 5.25) is not a yield:
     it is taken out. On the kinematic plant it is 0 but for a tilted surface, whose
     normal is not the declared one along which the depth is measured."""
-    penetration = _optional_column(log, "/force", "penetration")
-    height = np.nan_to_num(_optional_column(log, "/force", "surface_height"))  # older: 0
-    depth = _optional_column(log, "/force", "depth")
+    penetration = log.column("/force", "penetration")
+    height = np.nan_to_num(log.column("/force", "surface_height"))  # older: 0
+    depth = log.column("/force", "depth")
     return np.where(penetration > 0, penetration - height - depth, np.nan)
 
 
@@ -235,7 +228,7 @@ def world_truth(log: RunLog) -> dict[str, Any]:
             "config": json.loads(plant.get("config", "null") or "null"),
         },
         "tracking_error_peak": _peak(tracking),
-        "penetration_peak": _peak(_optional_column(log, "/force", "penetration")),
+        "penetration_peak": _peak(log.column("/force", "penetration")),
         "normal_yield_peak": yielded,
         "normal_yield_force_peak": (
             float(stiffness) * yielded if yielded is not None and stiffness else None

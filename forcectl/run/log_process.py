@@ -36,7 +36,7 @@ def _warm_up() -> None:
         importlib.import_module("forcectl.run.motor_torques")  # first: the rows wait for it
         import numpy.ma  # noqa: F401  (numpy's median imports it on first use)
 
-        import forcectl.report.document  # noqa: F401  (its metrics and figures)
+        import forcectl.report.run_report  # noqa: F401  (its metrics and figures)
         from forcectl.report.plotting import pyplot
 
         pyplot()
@@ -58,7 +58,7 @@ def main() -> None:
         if run_dir is None:
             return None
         warm.join()
-        from forcectl.report.document import write_run_report
+        from forcectl.report.run_report import write_run_report
 
         return write_run_report(run_dir, log, fork=True)
 

@@ -23,7 +23,7 @@ from forcectl.recording.process import LogProcess
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.recording.room import DiskFull, DiskRoom, disk_filled, is_no_space, no_space
 from forcectl.recording.writer import LogWriter
-from forcectl.report.document import write_run_report
+from forcectl.report.run_report import write_run_report
 from forcectl.run import log_process as log_process_program
 from forcectl.run.loop import Runner
 from forcectl.run.outcome import EXIT_CRASH, Outcome, Progress, RunProgress

@@ -18,7 +18,8 @@ from typing import Any
 
 from forcectl.recording.reader import LogError, read_log
 from forcectl.report.checks import failed_checks
-from forcectl.report.document import Document, check_line, fmt
+from forcectl.report.document import Document, fmt
+from forcectl.report.run_report import check_line
 from forcectl.series.figures import OVERLAYS, Curve, Series, metric_figure
 from forcectl.series.plan import Point, SweepPlan, safe_name, short_keys, yaml_text
 from forcectl.series.runs import RunReport

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from rich.console import Console
 
 from forcectl.cli import common
-from forcectl.report.document import phase_table
+from forcectl.report.run_report import phase_table
 
 BORDERS = "│┃"
 

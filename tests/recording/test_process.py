@@ -44,7 +44,7 @@ from forcectl.recording.process import (
 from forcectl.recording.reader import LogError, RunLog, read_log
 from forcectl.recording.schemas import TOPICS
 from forcectl.recording.writer import CHUNK_SIZE
-from forcectl.report.document import write_report
+from forcectl.report.run_report import write_report
 from tests.recording.test_cycle_row import JOINTS, LEVELS, _filled
 
 PROGRAM = "forcectl.run.log_process"

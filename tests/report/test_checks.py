@@ -28,7 +28,7 @@ from forcectl.report.check_rules import (
     run_checks,
 )
 from forcectl.report.checks import FAIL, NOT_APPLICABLE, PASS, checks_json, failed_checks
-from forcectl.report.document import LINE_WIDTH, check_line, check_rows, checks_verdict
+from forcectl.report.run_report import LINE_WIDTH, check_line, check_rows, checks_verdict
 
 TS = 0.004
 """Cycle time [s]."""

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 from forcectl.recording.reader import RunLog
-from forcectl.report.document import OBSERVER_HEADER, PHASE_HEADER, phase_table
 from forcectl.report.metrics import run_metrics, status_counts, true_force_metrics
+from forcectl.report.run_report import OBSERVER_HEADER, PHASE_HEADER, phase_table
 
 DT = 2.0**-8
 """Sample period [s], exact in binary."""
