@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -12,73 +11,11 @@ from forcectl.recording.reader import RunLog
 from forcectl.report.metrics import normal_yield
 from forcectl.report.parallel import Draw, draw_all
 from forcectl.report.plotting import envelope, pyplot, quiet_place, save_with_margins
-
-MIN_LABELLED_SPAN = 0.04
-"""With many phases, only those wider than this fraction of the time axis are named."""
+from forcectl.report.time_axes import Series, time_axes
 
 DISTURBED = ("waviness", "orientation_error")
 """Scene keys that put the true surface off the declared plane: the penetration from the
 declared plane is then not the force over K_amb."""
-
-
-def _phase_spans(ax: Any, t: np.ndarray, phases: list[str]) -> None:
-    """Shade alternate phases; name each at the top, staggered so short phases stay legible
-    (with more than 8, the narrow ones go unnamed rather than overlap)."""
-    if not t.size:
-        return
-    start = 0
-    colors = ["#f2f2f2", "#ffffff"]
-    k = 0
-    total = max(float(t[-1] - t[0]), 1e-9)
-    crowded = len(set(phases)) > 8
-    for i in range(1, len(phases) + 1):
-        if i == len(phases) or phases[i] != phases[start]:
-            ax.axvspan(t[start], t[i - 1], color=colors[k % 2], zorder=0, lw=0)
-            narrow = (t[i - 1] - t[start]) / total < MIN_LABELLED_SPAN
-            if not (crowded and narrow):
-                ax.text(
-                    t[start],
-                    0.99 - 0.07 * (k % 3),
-                    f" {phases[start]}",
-                    transform=ax.get_xaxis_transform(),
-                    va="top",
-                    fontsize=7,
-                    color="0.35",
-                    clip_on=True,
-                )
-            k += 1
-            start = i
-
-
-Series = tuple[np.ndarray, dict[str, Any]]
-
-
-def _time_axes(
-    ax: Any,
-    log: RunLog,
-    topic: str,
-    series: list[Series],
-    ylabel: str,
-    window: tuple[float, float] | None = None,
-) -> None:
-    """The series against the topic's time, phases shaded; ``window``: only that span of
-    time (a zoom, drawn at full resolution)."""
-    t = log.column(topic, "t")
-    _phase_spans(ax, t, log.strings(topic, "phase"))
-    inside = slice(None)
-    if window is not None:
-        inside = slice(*np.searchsorted(t, window))
-        ax.set_xlim(*window)
-    for values, style in series:
-        if values.size:
-            tw, vw = t[inside], values[inside]
-            keep = envelope(tw.size, vw)
-            ax.plot(tw[keep], vw[keep], **style)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel(ylabel)
-    if ax.get_legend_handles_labels()[0]:  # a run stopped before any path has nothing to list
-        ax.legend(loc=quiet_place(ax, len(ax.get_legend_handles_labels()[0])), fontsize=8)
-    ax.grid(alpha=0.3)
 
 
 def _force_series(log: RunLog) -> list[Series]:
@@ -114,13 +51,13 @@ def force_figure(log: RunLog, path: Path) -> None:
     window = _contact_window(log)
     if window is None:
         fig, ax = plt.subplots(figsize=(8, 3.6))
-        _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
+        time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
     else:
         fig, (ax, zoom) = plt.subplots(
             1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]}
         )
-        _time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
-        _time_axes(zoom, log, "/force", _force_series(log), "normal force [N]", window)
+        time_axes(ax, log, "/force", _force_series(log), "normal force [N]")
+        time_axes(zoom, log, "/force", _force_series(log), "normal force [N]", window)
         zoom.set_title("contact transient", fontsize=9)
     save_with_margins(fig, path)
 
@@ -153,11 +90,11 @@ def normal_position_figure(log: RunLog, path: Path) -> None:
         series.append((x_ref, {"color": "tab:red", "lw": 1.0, "label": "position reference"}))
     if not forced.any():
         fig, ax = plt.subplots(figsize=(8, 3.6))
-        _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
+        time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
         save_with_margins(fig, path)
         return
     fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11, 3.6), gridspec_kw={"width_ratios": [2, 1]})
-    _time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
+    time_axes(ax, log, "/tool", series, "position along the normal [mm]\n(> 0: inside)")
     t = log.column("/tool", "t")
     depth = np.where(forced, pos[:, 0], np.nan) * 1000
     keep = envelope(t.size, depth)
@@ -212,10 +149,10 @@ def path_speed_figure(log: RunLog, path: Path) -> None:
     fig, (ax, err) = plt.subplots(
         2, 1, figsize=(8, 4.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
     )
-    _time_axes(ax, log, "/path", series, "speed along the path [mm/s]")
+    time_axes(ax, log, "/path", series, "speed along the path [mm/s]")
     ax.set_xlabel("")
     gap = [(sd - sd_ref, {"color": "tab:blue", "lw": 1.0})]
-    _time_axes(err, log, "/path", gap, "gap to plan\n[mm/s]")
+    time_axes(err, log, "/path", gap, "gap to plan\n[mm/s]")
     save_with_margins(fig, path, left=1.0)
 
 
@@ -239,7 +176,7 @@ def path_plane_figure(log: RunLog, path: Path) -> None:
     plane.set_ylabel("z [mm]")
     plane.grid(alpha=0.3)
     positive = np.where(error > 0, error, np.nan)
-    _time_axes(ax, log, "/tool", [(positive, {"color": "tab:blue", "lw": 1.0})], "path error [mm]")
+    time_axes(ax, log, "/tool", [(positive, {"color": "tab:blue", "lw": 1.0})], "path error [mm]")
     if np.isfinite(positive).any():  # six decades below the worst: a nanometre is noise
         ax.set_yscale("log")
         top = float(np.nanmax(positive))
@@ -307,7 +244,7 @@ def tangential_force_figure(log: RunLog, path: Path) -> bool:
         (tangential[:, 0], {"color": "tab:olive", "lw": 1.0, "label": "f_y (estimate)"}),
         (tangential[:, 1], {"color": "tab:green", "lw": 1.0, "label": "f_z (estimate)"}),
     ]
-    _time_axes(ax, log, "/force", series, "tangential force [N]")
+    time_axes(ax, log, "/force", series, "tangential force [N]")
     save_with_margins(fig, path)
     return True
 
@@ -322,10 +259,10 @@ def tracking_figure(log: RunLog, path: Path) -> bool:
     plt = pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 5.2), sharex=True)
     error = [(1000 * peak, {"color": "tab:purple", "lw": 1.0, "label": "max |q − q_ref|"})]
-    _time_axes(top, log, "/tracking", error, "joint tracking error [mrad]")
+    time_axes(top, log, "/tracking", error, "joint tracking error [mrad]")
     top.set_xlabel("")
     yielded = [(1000 * normal_yield(log), {"color": "tab:brown", "lw": 1.0})]
-    _time_axes(bottom, log, "/force", yielded, "yield along the normal [mm]\n(< 0: shallower)")
+    time_axes(bottom, log, "/force", yielded, "yield along the normal [mm]\n(< 0: shallower)")
     stiffness = log.task.get("scene", {}).get("surface", {}).get("stiffness")
     if stiffness:
         k = float(stiffness) / 1000.0  # N per mm
