@@ -89,7 +89,8 @@ class EngineSteps:
         self._q, self._v, self._qacc = data.qpos, data.qvel, data.qacc
         self._applied = data.qfrc_applied
         self._engine_order = np.empty((n, model.nv))
-        """The cycle's per-step values, a row a step, in the engine's dof order."""
+        """The cycle's per-step values, a row a step, in the engine's dof order (the ideal
+        drive's accelerations; the feedback drives' constant q̈ in its first row)."""
         self.before_step: Callable[[], None] | None = None
         """Called before each of the engine's position stages (``mj_step1`` and the
         closing ``mj_forward``): the true surface's height (``surface``), or None."""
@@ -261,7 +262,8 @@ class FeedbackDrive(EngineSteps):
         x[0], x[1], x[2] = start.q, start.qd, qdd
         self._q_ref[:, self.dof] = self._at @ x
         self._qd_ref[:, self.dof] = self._rate @ x
-        self._engine_order[:, self.dof] = qdd
+        qdd_engine = self._engine_order[0]
+        qdd_engine[self.dof] = qdd  # the reference's q̈, the same at every step
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
         e, ed = self._e, self._ed
         friction, before = self.friction, self.before_step
@@ -272,7 +274,7 @@ class FeedbackDrive(EngineSteps):
                 step1(m, d)
             np.subtract(self._q_ref[k], self._q[self._engine_qpos], out=e)
             np.subtract(self._qd_ref[k], self._v, out=ed)
-            self.torques(self._engine_order[k], e, ed, self._qd_ref[k], self._applied)
+            self.torques(qdd_engine, e, ed, self._qd_ref[k], self._applied)
             if friction is not None:  # the motors' law, against the joints' friction
                 self._applied -= self.friction_now()
             step2(m, d)

@@ -103,16 +103,6 @@ def plant_model(
     return build_model(robot, surface, task_arm, spring, model_options)
 
 
-class Frictionless:
-    """No friction on any joint (a sensing without a true friction file)."""
-
-    def __init__(self, n: int) -> None:
-        self._zero = np.zeros(n)
-
-    def torque(self, qd: Vector) -> Vector:
-        return self._zero
-
-
 def make_drive(
     options: MujocoOptions, plant: PlantModel, data: mujoco.MjData, n: int
 ) -> IdealDrive | ComputedTorqueDrive | ServoDrive:
@@ -167,7 +157,7 @@ class MujocoWorld:
         """The joint torque sensors a task's sensing simulates (None: none): they read the
         motors' torques, with the true friction acting on the engine (``drive``)."""
         if torque_sensor is not None:
-            self.drive.friction = torque_sensor.friction or Frictionless(len(joint_names))
+            self.drive.friction = torque_sensor.friction  # None: frictionless joints
         self._torques: Vector | None = None
         self._torques_at = -1
         self.steps = 0
