@@ -6,6 +6,7 @@ its name in the import line below (which is what registers it).
 
 from forcectl.world.disturbances import (  # noqa: F401  (importing a module registers it)
     orientation_error,
+    soft_patch,
     waviness,
 )
 from forcectl.world.disturbances.base import (

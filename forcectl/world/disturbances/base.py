@@ -30,13 +30,17 @@ class Disturbance:
     """A change of the simulated world the controller is not told about.
 
     A subclass sets ``key`` (its name under ``scene:``) and ``Spec``, and overrides what it
-    disturbs: the true surface pose, or the surface's height over its own plane.
+    disturbs: the true surface pose, the surface's height over its own plane, or its
+    contact stiffness.
     """
 
     key: ClassVar[str]
     Spec: ClassVar[type[DisturbanceSpec]]
     has_height: ClassVar[bool] = False
     """Whether ``height`` is not zero everywhere (a physics plant then moves its face)."""
+    has_stiffness: ClassVar[bool] = False
+    """Whether ``stiffness`` changes K anywhere (a physics plant then sets its contact's
+    stiffness under the tool before each of its steps)."""
 
     def __init__(self, spec: Any, geometry: SceneGeometry) -> None:
         self.spec = spec
@@ -49,6 +53,12 @@ class Disturbance:
         """Surface height Δ [m] added to the penetration (5.25) at ``local``, a point in
         the true surface frame [m] (x the normal, the surface plane y–z)."""
         return 0.0
+
+    def stiffness(self, local: Vector, K: float) -> float:
+        """The true contact stiffness [N/m] at ``local``, a point in the true surface frame
+        [m], given ``K`` [N/m], the stiffness there so far (the surface's K_amb of 5.6, as
+        the disturbances before this one left it)."""
+        return K
 
 
 D = TypeVar("D", bound=type[Disturbance])

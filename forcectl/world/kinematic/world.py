@@ -57,7 +57,8 @@ class KinematicWorld:
         tool = kin.arm(self.tool_arm) if self.torque_sensor is not None else None
         position = tool.position if tool is not None else kin.pose(self.tool_arm)[0]
         nominal = self.surface.pose(kin)
-        contact, height = self.scene.contact_and_height(position, nominal, self.t)
+        touched = self.scene.touch(position, nominal, self.t)
+        contact = touched.contact
         on_tool = contact.on_tool
         # the torques read now reflect the acceleration of the cycle just ended: read once
         # per step, with the contact of the cycle that reads them
@@ -68,8 +69,9 @@ class KinematicWorld:
             load = ContactLoad(J_c, on_tool)
             self._torques = self.torque_sensor.measure(plant.q, plant.qd, plant.qdd, load)
             self._torques_at = self.steps
-        # the spring's depth (5.6): f = K_amb (x_rel + Δ), Δ the surface's height there
-        truth = Truth(contact, on_tool, contact.force / self.scene.contact.stiffness, height)
+        # the spring's depth (5.6): f = K (x_rel + Δ), Δ the surface's height there, K its
+        # stiffness (K_amb, or a soft patch's)
+        truth = Truth(contact, on_tool, touched.depth, touched.height)
         return Observation(self.steps, plant.q, plant.qd, contact, self._torques, truth)
 
     def joint_state(self) -> JointState:

@@ -71,6 +71,8 @@ class PlantModel:
     """The plate's thickness [m]: the box is twice as deep (``_add_surface``)."""
     extent: float
     """The plate's half-size in its y–z plane [m]."""
+    stiffness: float
+    """The surface's K_amb [N/m] the contact's ``solref`` is calibrated to (5.6)."""
     force_sensor: int | None = None
     """``sensordata`` address of the wrist force sensor of a tool with mass (None: none)."""
     tool_body: int | None = None
@@ -283,6 +285,7 @@ def build_model(
         mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "surface"),
         surface.thickness,
         surface.extent,
+        spring.stiffness,
         int(model.sensor_adr[0]) if model.nsensor else None,
         mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{task_arm}_tool_body")
         if options.tool_mass > 0

@@ -18,6 +18,7 @@ class ContactReadout:
         self.data = data
         self._wrench = np.zeros(6)
         self._acc = np.zeros(6)
+        self._offset = np.empty(3)
         # views of the engine's memory, read once (each read of ``data.x`` is a call)
         g, site = plant.surface_geom, plant.tool_sites[plant.task_arm]
         self._box_rotation = data.geom_xmat[g].reshape(3, 3)
@@ -29,14 +30,16 @@ class ContactReadout:
         """The surface normal (world, into the surface): the box's x axis."""
         return self._box_rotation[:, 0].copy()
 
-    def tool_in_surface(self) -> np.ndarray:
+    def tool_in_surface(self, out: np.ndarray | None = None) -> np.ndarray:
         """The tool point in the surface frame [m]: x its depth behind the face (x_rel of
         5.6, plus the surface's height Δ where the face is moved to it, 5.25; negative
-        before it), y and z where it is on the plate."""
-        R = self._box_rotation
-        local = (self._tool - self._box_centre) @ R
+        before it), y and z where it is on the plate. Into ``out`` (3,) if given (no new
+        array: the engine's every step reads it), else a new array."""
+        local = np.empty(3) if out is None else out
+        np.subtract(self._tool, self._box_centre, out=self._offset)
+        np.matmul(self._offset, self._box_rotation, out=local)
         local[0] += self.plant.thickness  # the face is T before the centre: the box is 2 T deep
-        return np.asarray(local)
+        return local
 
     def wrist_force(self) -> Contact:
         """The wrist force sensor's reading along the surface normal [N], pressing when

@@ -41,7 +41,7 @@ from forcectl.world.mujoco.drive import (
 )
 from forcectl.world.mujoco.model import ModelOptions, PlantModel, build_model
 from forcectl.world.mujoco.readout import ContactReadout
-from forcectl.world.mujoco.surface import SurfaceHeight
+from forcectl.world.mujoco.surface import TrueSurface
 from forcectl.world.seam import Command, JointState, Observation, Truth, WorldFault
 
 
@@ -126,7 +126,7 @@ class MujocoWorld:
         joint_names: tuple[str, ...],
         options: MujocoOptions | None = None,
         torque_sensor: JointTorqueSensor | None = None,
-        heights: tuple[Disturbance, ...] = (),
+        disturbances: tuple[Disturbance, ...] = (),
     ) -> None:
         self.Ts = Ts
         self.joint_names = joint_names
@@ -146,10 +146,11 @@ class MujocoWorld:
         n = steps_per_cycle(Ts, float(model.opt.timestep))
         self.drive: EngineSteps = make_drive(options or MujocoOptions(), plant, self.data, n)
         self.readout = ContactReadout(plant, self.data)
-        self.surface: SurfaceHeight | None = None
-        """The true surface's height under the tool (``heights``: the scene's waviness)."""
-        if heights:
-            self.surface = SurfaceHeight(plant, self.readout, heights)
+        self.surface: TrueSurface | None = None
+        """The true surface under the tool: the height and the stiffness the scene's
+        ``disturbances`` give it (waviness, a soft patch; None: neither)."""
+        if any(d.has_height or d.has_stiffness for d in disturbances):
+            self.surface = TrueSurface(plant, self.readout, disturbances)
             self.surface.update()
             mujoco.mj_forward(model, self.data)
             self.drive.before_step = self.surface.update

@@ -23,7 +23,7 @@ from forcectl.world.kinematic.torques import JointTorqueSensor
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS
-from tests.world.mujoco.test_press import CASES, pressing
+from tests.world.pressing import CASES, pressing
 
 ARMATURE = 0.1
 

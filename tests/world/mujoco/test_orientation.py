@@ -14,7 +14,7 @@ from forcectl.spec.plant import MujocoOptions
 from forcectl.world.kinematic.scene import Scene
 from forcectl.world.mujoco.world import MujocoWorld, plant_model, true_surface_rotation
 from tests.locations import TASKS
-from tests.world.mujoco.test_press import CASES
+from tests.world.pressing import CASES
 
 
 @pytest.mark.parametrize("robot", sorted(CASES))

@@ -14,7 +14,7 @@ from forcectl.spec.plant import MujocoOptions
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS
-from tests.world.mujoco.test_press import CASES, pressing
+from tests.world.pressing import CASES, pressing
 
 MASS = 0.5
 

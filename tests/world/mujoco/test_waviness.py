@@ -16,7 +16,7 @@ from forcectl.world.kinematic.scene import Scene
 from forcectl.world.mujoco.world import MujocoWorld, plant_model
 from forcectl.world.seam import Command
 from tests.locations import TASKS
-from tests.world.mujoco.test_press import CASES, pressing
+from tests.world.pressing import CASES, pressing
 
 DEPTH, K_AMB, A = 0.003, 1000.0, 0.001
 
@@ -34,7 +34,7 @@ def test_a_held_press_on_a_wavy_surface_gives_the_spring_on_its_height(robot, k,
     options = MujocoOptions()
     plant = plant_model(task.model, surface, spec.task_arm, options)
     names = tuple(task.model.names)
-    world = MujocoWorld(plant, q0, task.Ts, names, options, heights=heights)
+    world = MujocoWorld(plant, q0, task.Ts, names, options, disturbances=heights)
     still = Command(np.arange(task.model.n), np.zeros(task.model.n))
     for _ in range(25):
         world.apply(still)

@@ -14,7 +14,7 @@ from forcectl.world.mujoco.drive import cycle_profile
 from forcectl.world.mujoco.world import MujocoWorld, plant_model, steps_per_cycle
 from forcectl.world.seam import Command, WorldFault
 from tests.locations import TASKS
-from tests.world.mujoco.test_press import pressing
+from tests.world.pressing import pressing
 
 
 def world_of(task_name: str, options: MujocoOptions, surface=None) -> tuple[MujocoWorld, object]:
