@@ -208,6 +208,7 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     from rich.text import Text
 
     from forcectl.report.checks import failed_checks
+    from forcectl.report.contact_estimate import estimate_lines
     from forcectl.report.run_report import check_line, checks_verdict, phase_table, plant_line
 
     out = console()
@@ -219,6 +220,8 @@ def print_summary(metrics: dict[str, Any], out_dir: Path, message: str, status: 
     )
     if metrics.get("tracking_error_peak") is not None:  # a plant that does not follow exactly
         out.print(plant_line(metrics), markup=False, highlight=False)
+    for line in estimate_lines(metrics["phases"]):
+        out.print(line, markup=False, highlight=False)
     checks = metrics.get("checks", {})
     failed = failed_checks(metrics)
     if checks and not failed:

@@ -12,7 +12,7 @@ import abc
 import enum
 import functools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
@@ -247,6 +247,9 @@ class CompileEnv:
     """The force reference and bounds declared by the constraints above, in this phase."""
     speed_limits: tuple[float, float] | None = None
     """(ṡ_max, s̈_max) declared by a constraint above, in this phase (``path_limits``)."""
+    estimates: dict[Any, Any] = field(default_factory=dict)
+    """The task's online stiffness estimates by their settings, shared by every phase's
+    compile (``constraints.stiffness``: rows that ask alike share one)."""
 
 
 class SpecProblem(ValueError):

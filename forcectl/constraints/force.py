@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Literal
 
 import numpy as np
@@ -25,17 +26,44 @@ from forcectl.constraints.profile import (
     constant_or_profile,
     ordered_everywhere,
 )
+from forcectl.constraints.stiffness import (
+    Delta1Value,
+    Resolved,
+    StiffnessEstimate,
+    StiffnessValue,
+    auto_settings,
+    estimate_settings,
+)
 from forcectl.spec.base import Positive
+from forcectl.stability.force_loop import bandwidth
 from forcectl.stability.poles import force_loop_poles, loop_poles
+from forcectl.stability.schedule import Delta1Schedule, pole_radius
+
+THESIS_DELTA1 = 0.03
+"""δ1 of the thesis' tuning [s] (5.26): its bandwidth is ``delta1: auto``'s default goal."""
 
 
 class _ForceSpecBase(ConstraintSpec):
-    delta1: Positive = 0.03
-    """Dominant time constant δ1 [s] of (4.14); must exceed the cycle time (4.28)."""
+    delta1: Delta1Value = THESIS_DELTA1
+    """Dominant time constant δ1 [s] of (4.14); must exceed the cycle time (4.28). Or
+    ``auto`` / ``{auto: {bandwidth: Hz}}``: scheduled every cycle inside the force loop's
+    well-behaved region for the stiffness estimate's interval (``stability.schedule``;
+    needs ``stiffness: estimate``)."""
     delta2: Positive | None = None
     """Second time constant δ2 [s]; defaults to the cycle time, as in (4.26)."""
-    stiffness: Positive | None = None
-    """Estimated contact stiffness K [N/m]; defaults to the scene's K_amb (R = 1)."""
+    stiffness: StiffnessValue | None = None
+    """Estimated contact stiffness K [N/m]; defaults to the scene's K_amb (R = 1). Or
+    ``estimate`` / ``{estimate: {guess, range, …}}``: learnt online while in contact
+    (``constraints.stiffness``)."""
+
+    @model_validator(mode="after")
+    def _auto_needs_estimate(self) -> _ForceSpecBase:
+        if auto_settings(self.delta1) is not None and estimate_settings(self.stiffness) is None:
+            raise ValueError(
+                "delta1: auto schedules δ1 for the stiffness estimate's interval; it needs "
+                "stiffness: estimate"
+            )
+        return self
 
 
 class ForceSpec(_ForceSpecBase):
@@ -110,22 +138,82 @@ class ForceRow(CompiledRows):
     delta2 = Param(positive=True)
     stiffness = Param(positive=True)
 
-    def __init__(self, delta1: float, delta2: float, stiffness: float) -> None:
+    def __init__(
+        self,
+        delta1: float,
+        delta2: float,
+        stiffness: float,
+        estimate: StiffnessEstimate | None = None,
+        schedule: Delta1Schedule | None = None,
+    ) -> None:
         for arg, value in (("delta1", delta1), ("delta2", delta2), ("stiffness", stiffness)):
             if not value > 0:
                 raise ValueError(f"{type(self).__name__}: {arg} must be positive, got {value}")
+        if schedule is not None and estimate is None:
+            raise ValueError(f"{type(self).__name__}: a δ1 schedule needs a stiffness estimate")
         self.params = ForceParams()
         self.delta1 = delta1
         self.delta2 = delta2
         self.stiffness = stiffness
+        self.estimate = estimate
+        """The online estimate K̂ the row uses (None: the constant ``stiffness``)."""
+        self.schedule = schedule
+        """δ1 scheduled for the estimate's interval (None: the constant ``delta1``)."""
+        self.pole_radius = math.nan
+        """The worst pole radius of (4.27) over the estimate's interval at this δ1 (the
+        estimate's rows; NaN until it has been computed)."""
+        self._version = -1
 
     @staticmethod
-    def loop_parameters(spec: Any, env: CompileEnv) -> tuple[float, float, float]:
-        """(δ1, δ2, K) with the defaults of the spec filled in, checked for stability."""
+    def loop_parameters(
+        spec: Any, env: CompileEnv
+    ) -> tuple[float, float, float, StiffnessEstimate | None, Delta1Schedule | None]:
+        """(δ1, δ2, K, the estimate, the schedule) with the defaults of the spec filled in,
+        checked for stability. An estimate is the task's one of its settings
+        (``CompileEnv.estimates``: rows and phases that ask alike share it); δ1 and K
+        start at the schedule's value for the whole range and at the guess."""
         delta2 = spec.delta2 if spec.delta2 is not None else env.Ts
-        K = spec.stiffness if spec.stiffness is not None else env.contact_stiffness
-        check_force_loop(spec.delta1, delta2, K, env.contact_stiffness, env.Ts)
-        return spec.delta1, delta2, K
+        estimate, schedule = _estimate(spec, env), _schedule(spec, env, delta2)
+        if estimate is None:
+            K = spec.stiffness if spec.stiffness is not None else env.contact_stiffness
+        else:
+            K = estimate.K
+        if schedule is None:
+            delta1 = spec.delta1
+            check_force_loop(delta1, delta2, K, env.contact_stiffness, env.Ts)
+        else:  # safe for the whole range by construction
+            assert estimate is not None
+            delta1 = schedule.at(K, estimate.low, estimate.high).delta1
+        return delta1, delta2, K, estimate, schedule
+
+    def reset(self) -> None:
+        """A phase starts: the estimate's next sample is of two of its cycles, and the
+        rows take up the estimate anew."""
+        if self.estimate is not None:
+            self.estimate.restart()
+            self._version = -1
+
+    def follow(self, ctx: CycleContext) -> None:
+        """The estimate learns from this cycle (once, whichever row asks first); when K̂
+        or its interval changed, the row takes K̂ and the schedule's δ1 (4.27)."""
+        estimate = self.estimate
+        if estimate is None:
+            return
+        if ctx.normal is None:
+            raise ContextError(f"{self.name} needs the surface normal kinematics")
+        estimate.update(ctx, ctx.force, ctx.normal.depth)
+        if estimate.version == self._version:
+            return
+        self._version = estimate.version
+        self.stiffness = estimate.K
+        if self.schedule is not None:
+            scheduled = self.schedule.at(estimate.K, estimate.low, estimate.high)
+            self.delta1 = scheduled.delta1
+            self.pole_radius = scheduled.pole_radius
+        else:
+            self.pole_radius = _worst_radius(
+                ctx.Ts, self.delta1, self.delta2, estimate.K, estimate.low
+            )
 
     def held_path_rows(self) -> tuple[int, ...]:
         """The force holds the tool on the surface: the normal, x of a surface-frame path."""
@@ -155,15 +243,18 @@ class ForceReference(ForceRow):
         delta1: float,
         delta2: float,
         stiffness: float,
+        estimate: StiffnessEstimate | None = None,
+        schedule: Delta1Schedule | None = None,
         profile: Profile | None = None,
     ) -> None:
-        super().__init__(delta1, delta2, stiffness)
+        super().__init__(delta1, delta2, stiffness, estimate, schedule)
         self.reference = reference
         self.profile = profile
         """f_ref's profile (None: the constant ``reference``)."""
-        self.profiled = profile is not None
+        self.profiled = profile is not None or estimate is not None
 
     def follow(self, ctx: CycleContext) -> None:
+        super().follow(ctx)
         if self.profile is not None:
             s = ctx.path.s if ctx.path is not None else 0.0
             self.reference = self.profile.value(ctx.phase_time, s)
@@ -211,9 +302,11 @@ class ForceBounds(ForceRow):
         delta1: float,
         delta2: float,
         stiffness: float,
+        estimate: StiffnessEstimate | None = None,
+        schedule: Delta1Schedule | None = None,
         profiles: tuple[Profile | None, Profile | None] = (None, None),
     ) -> None:
-        super().__init__(delta1, delta2, stiffness)
+        super().__init__(delta1, delta2, stiffness, estimate, schedule)
         if not (np.isfinite(lower) and np.isfinite(upper)):
             raise ValueError(f"ForceBounds: bounds must be finite, got {lower}, {upper}")
         _ordered(lower, upper)
@@ -221,9 +314,10 @@ class ForceBounds(ForceRow):
         self.upper = upper
         self.profiles = profiles
         """f_lb's and f_ub's profiles (None: constant); ordered everywhere (the spec)."""
-        self.profiled = any(p is not None for p in profiles)
+        self.profiled = any(p is not None for p in profiles) or estimate is not None
 
     def follow(self, ctx: CycleContext) -> None:
+        super().follow(ctx)
         s = ctx.path.s if ctx.path is not None else 0.0
         lower, upper = self.profiles
         # the row's params directly: both move at once, in order at every x (the spec)
@@ -250,6 +344,49 @@ class ForceBounds(ForceRow):
 
     def force_target(self) -> ForceTarget:
         return ForceTarget(lower=self.lower, upper=self.upper)
+
+
+def _estimate(spec: Any, env: CompileEnv) -> StiffnessEstimate | None:
+    """The task's estimate of the spec's settings (None: a constant stiffness)."""
+    settings = estimate_settings(spec.stiffness)
+    if settings is None:
+        return None
+    try:
+        resolved = Resolved.of(settings, env.contact_stiffness, env.Ts)
+    except ValueError as exc:
+        raise SpecProblem("stiffness", str(exc)) from None
+    if resolved not in env.estimates:
+        env.estimates[resolved] = StiffnessEstimate(resolved)
+    return env.estimates[resolved]
+
+
+def _schedule(spec: Any, env: CompileEnv, delta2: float) -> Delta1Schedule | None:
+    """The spec's δ1 schedule (None: a constant δ1); its goal checked against the cycle."""
+    settings = auto_settings(spec.delta1)
+    if settings is None:
+        return None
+    if delta2 != env.Ts:
+        raise SpecProblem(
+            "delta2",
+            f"delta1: auto schedules δ1 on the loop (4.27) with δ2 = Ts = {env.Ts:g} s; "
+            f"delta2 = {delta2:g} s is not",
+        )
+    goal = settings.bandwidth
+    if goal is None:
+        default = bandwidth(max(THESIS_DELTA1 / env.Ts, 2.0), 1.0, env.Ts)
+        assert default is not None
+        goal = default
+    try:
+        return Delta1Schedule(env.Ts, goal)
+    except ValueError as exc:
+        raise SpecProblem("delta1", str(exc)) from None
+
+
+def _worst_radius(Ts: float, delta1: float, delta2: float, K: float, K_low: float) -> float:
+    """The pole radius of the loop at the interval's softest contact (the slowest)."""
+    if delta2 == Ts:
+        return pole_radius(delta1 / Ts, K / K_low)
+    return float(np.max(np.abs(loop_poles(Ts, delta1, delta2, K, K_low))))
 
 
 def _ordered(lower: float, upper: float) -> None:

@@ -29,6 +29,7 @@ SCALARS = (
     "s", "sd", "sdd", "s_ref", "sd_ref", "sd_max", "s_end",
     "path_error",
     "measured", "true", "reference", "lower", "upper", "depth", "penetration", "height",
+    "stiffness", "stiffness_low", "stiffness_high", "delta1", "pole_radius", "sample",
     "model_time", "constraints_time", "solve_time", "cycle_time", "qp_solves",
 )  # fmt: skip
 """The row's first doubles, in this order; the spans below are where the run writes them."""
@@ -43,13 +44,17 @@ PATH_VALUES = _span("s", "s_end")
 AT_PATH_ERROR = SCALARS.index("path_error")
 FORCE_VALUES = _span("measured", "depth")
 AT_TRUTH = _span("penetration", "height")
+ESTIMATE_VALUES = _span("stiffness", "sample")
 SOLVER_VALUES = _span("model_time", "qp_solves")
 STATUS_INDEX = {status: k for k, status in enumerate(SolveStatus)}
 
 # flag bits: the parts of a cycle's messages that are there
-PATH, EFFORT, TANGENTIAL, POSITION_REF, PATH_ERROR, REFERENCE, LOWER, UPPER, TRUTH, TRACKING = (
-    1 << k for k in range(10)
-)
+(
+    PATH, EFFORT, TANGENTIAL, POSITION_REF, PATH_ERROR, REFERENCE, LOWER, UPPER, TRUTH, TRACKING,
+    ESTIMATE,
+) = (1 << k for k in range(11))  # fmt: skip
+SAMPLES = ("learnt", "no_contact", "no_motion", "inconsistent")
+"""What a cycle's sample did to the stiffness estimate (``constraints.stiffness.Sample``)."""
 
 
 @dataclass(frozen=True)
@@ -114,11 +119,13 @@ class CycleRow:
     def write_messages(self, log: MessageSink) -> None:
         """The cycle's messages into ``log``, in the order of the channels' schemas:
         ``/joint_state`` and ``/joint_states``, ``/path`` (path phases only), ``/tool``,
-        ``/force``, ``/tracking`` (worlds that track a reference), ``/solver``; every one
-        carries ``t`` and the phase."""
+        ``/force``, ``/tracking`` (worlds that track a reference), ``/contact_estimate``
+        (phases whose force rows estimate the stiffness), ``/solver``; every one carries
+        ``t`` and the phase."""
         (
             t, flags_f, status, s, sd, sdd, s_ref, sd_ref, sd_max, s_end, error,
             measured, true, reference, lower, upper, depth, penetration, height,
+            stiffness, stiffness_low, stiffness_high, delta1, pole_radius, sample,
             t_model, t_constraints, t_solve, t_total, qp_solves,
         ) = self.data[: len(SCALARS)].tolist()  # fmt: skip
         flags, phase = int(flags_f), self.layout.phase
@@ -177,6 +184,16 @@ class CycleRow:
                     "peak": float(np.max(np.abs(tracking))) if tracking.size else 0.0,
                 },
             )
+        if flags & ESTIMATE:
+            log.write(
+                "/contact_estimate",
+                t,
+                {
+                    "t": t, "phase": phase, "stiffness": stiffness, "low": stiffness_low,
+                    "high": stiffness_high, "delta1": delta1, "pole_radius": pole_radius,
+                    "sample": SAMPLES[int(sample)],
+                },
+            )  # fmt: skip
         residuals = self.residuals
         log.write(
             "/solver",

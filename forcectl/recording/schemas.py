@@ -109,6 +109,25 @@ TOPICS: dict[str, dict[str, Any]] = {
             "peak": {**_NUM, "description": "max |q − q_ref| over the joints [rad]"},
         },
     ),
+    "/contact_estimate": _obj(
+        "forcectl.ContactEstimate",
+        {
+            "stiffness": {**_NUM, "description": "K̂, the force rows' stiffness [N/m]"},
+            "low": {**_NUM, "description": "the confidence interval's low end [N/m]"},
+            "high": {**_NUM, "description": "the confidence interval's high end [N/m]"},
+            "delta1": {**_NUM, "description": "δ1 of the force row [s] (scheduled or fixed)"},
+            "pole_radius": {
+                **_NUM_OR_NULL,
+                "description": "the largest pole radius of the force loop (4.27) over the "
+                "interval at this δ1 (null before the first sample of a fixed δ1)",
+            },
+            "sample": {
+                **_STR,
+                "description": "what the cycle's sample did: learnt, no_contact, no_motion "
+                "or inconsistent (constraints.stiffness)",
+            },
+        },
+    ),
     "/solver": _obj(
         "forcectl.SolverStats",
         {

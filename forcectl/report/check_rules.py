@@ -176,14 +176,25 @@ def path_speed(log: RunLog) -> list[Check]:
 
 def _settling_window(log: RunLog, phase: str) -> float:
     """``SETTLING_TIME_CONSTANTS`` (δ1 + δ2) of the phase's slowest ``force_bounds`` [s]
-    (δ2 defaults to Ts, as the compiler has it); 0 when the task does not say."""
+    (δ2 defaults to Ts, as the compiler has it; a scheduled δ1, ``auto``, is the largest
+    the phase logged); 0 when the task does not say."""
     Ts = float(log.task.get("cycle_time", 0.0))
     phases: list[dict[str, Any]] = log.task.get("phases", [])
     spec = next((p for p in phases if p.get("name") == phase), {})
     sums = [
-        float(i["delta1"]) + float(i.get("delta2") or Ts) for i in stack_items(spec, "force_bounds")
+        _delta1(log, phase, i.get("delta1", 0.03)) + float(i.get("delta2") or Ts)
+        for i in stack_items(spec, "force_bounds")
     ]
     return SETTLING_TIME_CONSTANTS * max(sums, default=0.0)
+
+
+def _delta1(log: RunLog, phase: str, value: Any) -> float:
+    """A ``force_bounds``' δ1 [s]: its number, or the largest a schedule logged in the phase."""
+    if isinstance(value, int | float):
+        return float(value)
+    delta1 = log.column("/contact_estimate", "delta1")
+    mine = delta1[np.array(log.strings("/contact_estimate", "phase")) == phase]
+    return float(np.nanmax(mine)) if mine.size else 0.0
 
 
 def force_bounds(log: RunLog) -> Check:

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from forcectl.recording.reader import RunLog
+from forcectl.report.contact_estimate import estimate_figure
 from forcectl.report.metrics import normal_yield
 from forcectl.report.parallel import Draw, draw_all
 from forcectl.report.plotting import envelope, pyplot, quiet_place, save_with_margins
@@ -346,6 +347,14 @@ def all_figures(
             "that is at K_amb (5.6): a force-controlled phase makes up for it by pressing "
             "the reference deeper; what it leaves shows in the force error.",
             tracking_figure,
+        ),
+        (
+            "stiffness_estimate.png",
+            "The contact's stiffness estimated online (constraints.stiffness): K̂ with its "
+            "±3σ interval against the true stiffness (the true force over the true "
+            "penetration, 5.6), and the force row's δ1 with the worst pole radius of the "
+            "force loop (4.27) over the interval.",
+            estimate_figure,
         ),
         (
             "compute_time.png",

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from forcectl.recording.reader import RunLog
+from forcectl.report.contact_estimate import estimate_metrics
 from forcectl.solvers import SolveStatus
 
 TRANSIENT = 1.0
@@ -37,6 +38,27 @@ def summary_stats(x: np.ndarray) -> dict[str, float]:
     }
 
 
+def reversals(f: np.ndarray, band: float) -> int:
+    """How often the force turns back by more than ``band`` [N] (chatter, an oscillating
+    loop): a turn counts once the force has gone ``band`` back from its last extreme
+    (hysteresis: a rise that settles counts none, an overshoot one, noise within the band
+    none)."""
+    if f.size < 2:
+        return 0
+    start = extreme = float(f[0])
+    direction, count = 0, 0  # 0: no way yet, +1 rising, -1 falling
+    for value in f[1:].tolist():
+        if direction == 0:
+            if abs(value - start) > band:
+                direction, extreme = (1 if value > start else -1), value
+        elif (value - extreme) * direction > 0:
+            extreme = value  # further the same way
+        elif abs(value - extreme) > band:
+            count += 1
+            direction, extreme = -direction, value
+    return count
+
+
 def force_metrics(
     t: np.ndarray, f: np.ndarray, ref: np.ndarray, lo: np.ndarray, hi: np.ndarray
 ) -> dict[str, Any]:
@@ -59,6 +81,10 @@ def force_metrics(
         )
         if ref[-1] != ref[0]:  # a profile: where it ended too
             out["reference_end"] = float(ref[-1])
+        out.update(
+            overshoot=max(0.0, float(np.max(e))),
+            reversals=reversals(f, band),
+        )
         out.update(
             reference=float(ref[0]),
             error_rms=float(np.sqrt(np.mean(e**2))),
@@ -256,6 +282,7 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
     margins = _position_margins(log)
     joint_masks = _phase_masks(log.strings("/joint_state", "phase"))
     out_phases: dict[str, Any] = {}
+    estimates = estimate_metrics(log)
     tool_masks = _phase_masks(tool_phases)
     for name, m in _phase_masks(phases).items():
         entry: dict[str, Any] = {
@@ -264,6 +291,8 @@ def run_metrics(log: RunLog) -> dict[str, Any]:
             "cycles": int(np.count_nonzero(m)),
             "force_end": float(f_true[m][-1]),
         }
+        if name in estimates:
+            entry["stiffness_estimate"] = estimates[name]
         if np.any(np.isfinite(ref[m])) or np.any(np.isfinite(lo[m])):
             entry["force"] = force_metrics(t[m], f[m], ref[m], lo[m], hi[m])
             if observer:

@@ -12,6 +12,7 @@ from forcectl.recording import foxglove
 from forcectl.recording.reader import RunLog, read_log
 from forcectl.report.check_rules import run_checks
 from forcectl.report.checks import FAIL, NOT_APPLICABLE, checks_json
+from forcectl.report.contact_estimate import estimate_lines
 from forcectl.report.document import Document, fmt
 from forcectl.report.figures import all_figures
 from forcectl.report.metrics import run_metrics
@@ -298,6 +299,7 @@ def write_report(run_dir: Path, log: RunLog | None = None, fork: bool = False) -
             f"solver: `{config.get('solver', '?')}`, cycle time {budget * 1000:g} ms",
             _contact_line(metrics),
             plant_line(metrics),
+            *estimate_lines(metrics["phases"]),
             "overrides: " + (", ".join(f"`--set {o}`" for o in overrides) or "none"),
             _made_by(made_by),
         ]

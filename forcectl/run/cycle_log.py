@@ -155,6 +155,15 @@ class CycleLog:
         target_flags, bounds = self._target
         flags |= target_flags
         d[rows.FORCE_VALUES] = (reading.normal, f_true, *bounds, sensed.normal.depth)
+        estimating = phase.estimating
+        if estimating is not None:
+            estimate = estimating.estimate
+            assert estimate is not None
+            flags |= rows.ESTIMATE
+            d[rows.ESTIMATE_VALUES] = (
+                estimate.K, estimate.low, estimate.high, estimating.delta1,
+                estimating.pole_radius, int(estimate.last),
+            )  # fmt: skip
         if reading.tangential is not None:
             flags |= rows.TANGENTIAL
             np.copyto(row.tangential, reading.tangential)

@@ -128,6 +128,8 @@ class Runner:
         )
         self.reading = ForceReading(0.0)
         self._read_stamp: int | None = None
+        for estimate in task.estimates:  # what a previous run of the task learnt
+            estimate.reset()
 
     # --- events ------------------------------------------------------------------------
 

@@ -50,8 +50,9 @@ def mujoco_world(task: CompiledTask) -> World:
     surface, options = spec.scene.surface, spec.plant.mujoco
     plant = plant_model(task.model, surface, spec.task_arm, options, true_surface_rotation(scene))
     names = tuple(task.model.names)
-    heights = tuple(d for d in scene.disturbances if d.has_height)
-    return MujocoWorld(plant, task.q0, task.Ts, names, options, torque_sensors(task), heights)
+    return MujocoWorld(
+        plant, task.q0, task.Ts, names, options, torque_sensors(task), scene.disturbances
+    )
 
 
 WORLDS: dict[str, Callable[[CompiledTask], World]] = {

@@ -39,6 +39,9 @@ class Axis:
     """Where the axis was declared, for errors (``--grid KEY``, ``file:line: axes[0]``)."""
     value_where: tuple[str, ...] = ()
     """The same, per value."""
+    sets: tuple[dict[str, Any], ...] | None = None
+    """A variant axis: per value (its label), the ``{dotted.key: value}`` overrides it
+    sets together (``key`` then names the axis only); None: ``key=value``."""
 
 
 @dataclass(frozen=True)
@@ -101,7 +104,10 @@ class SweepPlan:
                 text = yaml_text(value)
                 parts.append(axis.labels[j] if axis.labels else f"{name}={safe_name(text)}")
                 params[axis.key] = value
-                overrides.append(f"{axis.key}={text}")
+                if axis.sets is None:
+                    overrides.append(f"{axis.key}={text}")
+                else:
+                    overrides += [f"{k}={yaml_text(v)}" for k, v in axis.sets[j].items()]
                 where.append(axis.value_where[j] if axis.value_where else axis.where)
             points.append(Point(",".join(parts), params, tuple(overrides), tuple(where)))
         seen: dict[str, int] = {}
@@ -251,7 +257,8 @@ def load_base(plan: SweepPlan) -> LoadedTask:
     for assignment, where in itertools.zip_longest(plan.fixed, plan.fixed_where):
         _check(bare, assignment.partition("=")[0], where or f"--set {assignment}")
     for axis in plan.axes:
-        _check(bare, axis.key, axis.where)
+        for key in [axis.key] if axis.sets is None else [k for v in axis.sets for k in v]:
+            _check(bare, key, axis.where)
     phases = [p.name for p in bare.spec.phases]
     for pattern in plan.metrics:  # the phase a metric names, where it names one
         parts = pattern.split(".")
@@ -311,7 +318,12 @@ def plan_to_json(plan: SweepPlan) -> dict[str, Any]:
         "fixed": list(plan.fixed),
         "mode": plan.mode,
         "axes": [
-            {"key": a.key, "values": list(a.values), "labels": list(a.labels or []) or None}
+            {
+                "key": a.key,
+                "values": list(a.values),
+                "labels": list(a.labels or []) or None,
+                "sets": list(a.sets) if a.sets is not None else None,
+            }
             for a in plan.axes
         ],
         "metrics": list(plan.metrics),
@@ -329,6 +341,7 @@ def plan_from_json(data: Any, where: str) -> SweepPlan:
                 tuple(a["values"]),
                 tuple(a["labels"]) if a["labels"] else None,
                 f"{where}: plan.axes[{i}]",
+                sets=tuple(a["sets"]) if a.get("sets") is not None else None,
             )
             for i, a in enumerate(data["axes"])
         )

@@ -44,18 +44,31 @@ DEFAULT_FIGURES = ("force_time", "force_s")
 
 class AxisSpec(Strict):
     key: str = Field(min_length=1)
-    """A ``--set`` key (``phases.wipe.force.delta1``)."""
-    values: list[Any] = Field(min_length=1)
+    """A ``--set`` key (``phases.wipe.force.delta1``); with ``sets``, the axis' name."""
+    values: list[Any] | None = Field(None, min_length=1)
+    """The key's values."""
+    sets: list[dict[str, Any]] | None = Field(None, min_length=1)
+    """Instead of ``values``, a variant axis: each value a set of overrides,
+    ``{dotted.key: value}``, made together (fixed against estimated gains); needs
+    ``labels``."""
     labels: list[str] | None = None
     """One per value: the points' names in the tables, and of their run folders (default:
     ``key=value``; the axes' parts apart by ``,``, in a folder's name by ``_``)."""
 
     @model_validator(mode="after")
     def _labels(self) -> AxisSpec:
+        if (self.values is None) == (self.sets is None):
+            raise ValueError("an axis has either values or sets")
+        if self.sets is not None:
+            if self.labels is None:
+                raise ValueError("an axis of sets needs labels, one per set")
+            if any(not s for s in self.sets):
+                raise ValueError("a set needs at least one override")
         if self.labels is None:
             return self
-        if len(self.labels) != len(self.values):
-            raise ValueError(f"{len(self.labels)} labels for {len(self.values)} values")
+        count = len(self.values if self.values is not None else self.sets or [])
+        if len(self.labels) != count:
+            raise ValueError(f"{len(self.labels)} labels for {count} values")
         for label in self.labels:
             if safe_name(label) != label:
                 raise ValueError(f"label {label!r}: use letters, digits and . _ = + - only")
@@ -107,10 +120,14 @@ def plan_from_file(
     axes = tuple(
         Axis(
             a.key,
-            tuple(a.values),
+            tuple(a.values) if a.values is not None else tuple(a.labels or ()),  # a set: its label
             tuple(a.labels) if a.labels else None,
             where("axes", i, "key"),
-            tuple(where("axes", i, "values", j) for j in range(len(a.values))),
+            tuple(
+                where("axes", i, "values" if a.sets is None else "sets", j)
+                for j in range(len(a.values or a.sets or ()))
+            ),
+            sets=tuple(a.sets) if a.sets is not None else None,
         )
         for i, a in enumerate(spec.axes)
     )

@@ -67,6 +67,7 @@ def compile_task(task: LoadedTask) -> CompiledTask:
         compiler.q0,
         compiler.warnings,
         compiler.notes,
+        tuple(compiler.env.estimates.values()),
     )
 
 

@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from forcectl.constraints import Constraint, ForceTarget, Needs
+from forcectl.constraints.force import ForceRow
+from forcectl.constraints.stiffness import StiffnessEstimate
 from forcectl.estimation.sensing import SensingSetup
 from forcectl.model.robot import RobotModel
 from forcectl.model.surface import Surface
@@ -40,6 +42,9 @@ class Phase:
     """A constraint of the stack reads ``ctx.dynamics`` (the loop computes it then)."""
     limit_levels: tuple[tuple[int, tuple[Constraint, ...]], ...] = ()
     """The levels holding a hardware limit (``Constraint.fault``), with their constraints."""
+    estimating: ForceRow | None = None
+    """The highest force row that uses an online stiffness estimate: what the log records
+    of K̂, its interval, δ1 and the pole radius (None: no row estimates)."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -65,6 +70,10 @@ class Phase:
             (i, level.constraints)
             for i, level in enumerate(self.stack.levels)
             if any(type(c).fault is not Constraint.fault for c in level.constraints)
+        )
+        self.estimating = next(
+            (c for c in self.constraints if isinstance(c, ForceRow) and c.estimate is not None),
+            None,
         )
 
     @property
@@ -96,6 +105,8 @@ class CompiledTask:
     """What compiles but will not do what it seems to (``file:line: what``)."""
     notes: list[str] = field(default_factory=list)
     """What the compiler worked out (the posture of a ``tool_pose`` phase)."""
+    estimates: tuple[StiffnessEstimate, ...] = ()
+    """The online stiffness estimates the phases' force rows share (each run resets them)."""
 
     @property
     def Ts(self) -> float:

@@ -11,9 +11,10 @@ from forcectl.spec.plant import MujocoPlant
 from forcectl.world import mujoco as mujoco_plant
 from forcectl.world.disturbances import DISTURBANCES
 
-ON_MUJOCO = ("orientation_error", "waviness")
-"""The scene disturbances the MuJoCo plant builds: a fixed rotation of its surface, and
-a height over it (``forcectl.world.mujoco.surface``); a new one is refused until it is."""
+ON_MUJOCO = ("orientation_error", "waviness", "soft_patch")
+"""The scene disturbances the MuJoCo plant builds: a fixed rotation of its surface, a
+height over it and a stiffness along it (``forcectl.world.mujoco.surface``); a new one is
+refused until it is."""
 
 
 def check_plant(task: LoadedTask, model: RobotModel) -> None:
