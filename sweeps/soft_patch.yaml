@@ -6,6 +6,8 @@
 # are sluggish (R = 3.3 of 4.27), on the stiffer one they chatter (R = 0.33 at 3000 N/m);
 # the estimate follows the patch within a fraction of a second either way.
 task: ../tasks/wipe_circle.yaml
+set:
+  phases.wipe.path.circle.turns: 0.6   # in and out of the patch (s from 0.84 π to 1.16 π)
 axes:
   - key: scene.soft_patch
     values: [{stiffness: 300}, {stiffness: 3000}]
