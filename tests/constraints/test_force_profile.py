@@ -100,6 +100,32 @@ def test_a_ramp_reference_is_tracked_with_the_force_loops_lag(tmp_path):
     assert np.max(np.abs(f[settled] - 4.0)) < 1e-3
 
 
+def test_a_table_reference_is_tracked_as_the_loops_transfer_function_says(tmp_path):
+    """A table over time, up and down again (slopes 0, +0.2, −0.2 N/s), against (4.29)
+    driven by the same reference: F(z) = (z + 1) / Φ'(z) with G = δ1/Ts = 7.5, R = 1, the
+    closed loop's own response computed here from its polynomials; after the contact's
+    transient (1 s) the run's force is F's output to 1 mN, and it lags the rising part
+    and leads the falling one by r (δ1 + δ2) = 6.8 mN."""
+    table = "{table: {points: [[0, 2], [2, 2], [7, 3], [12, 2]]}}"
+    log, wipe, t = wipe_log(tmp_path, f"phases.wipe.force.reference={table}")
+    f = log.column("/force", "measured")[wipe]
+    ref = log.column("/force", "reference")[wipe]
+    np.testing.assert_allclose(ref, np.interp(t, [0, 2, 7, 12], [2, 2, 3, 2]), atol=1e-9)
+    G, R = 0.03 / 0.004, 1.0
+    den = np.array([2 * G * R, 2 * R - 2 * G * R + 1, 1 - 2 * R])  # Φ' of (4.29)
+    num = np.array([0.0, 1.0, 1.0])  # z + 1
+    expected = np.zeros_like(ref)
+    for k in range(ref.size):  # den[0] y[k] = Σ num[i] u[k−i] − Σ_{i≥1} den[i] y[k−i]
+        acc = sum(num[i] * ref[k - i] for i in range(3) if k - i >= 0)
+        acc -= sum(den[i] * expected[k - i] for i in range(1, 3) if k - i >= 0)
+        expected[k] = acc / den[0]
+    after = t > 1.0
+    assert np.max(np.abs(f[after] - expected[after])) < 1e-3
+    rising, falling = (t > 3) & (t < 6.8), (t > 8) & (t < 11.8)
+    assert np.mean(ref[rising] - f[rising]) == pytest.approx(0.2 * 0.034, rel=0.05)
+    assert np.mean(f[falling] - ref[falling]) == pytest.approx(0.2 * 0.034, rel=0.05)
+
+
 def test_bounds_that_follow_s_are_logged_at_every_cycle(tmp_path):
     table = "{table: {of: s, points: [[0, 4], [1, 6]]}}"
     log, wipe, _ = wipe_log(tmp_path, f"phases.wipe.force_bounds.upper={table}")
