@@ -207,7 +207,11 @@ class ForceRow(CompiledRows):
         self._version = estimate.version
         self.stiffness = estimate.K
         if self.schedule is not None:
-            scheduled = self.schedule.at(estimate.K, estimate.low, estimate.high)
+            # the arm's normal acceleration at most, every active joint at its limit
+            reach = float(np.abs(ctx.normal.J) @ ctx.qdd_max)
+            scheduled = self.schedule.at(
+                estimate.K, estimate.low, estimate.high, self.step_size(), reach
+            )
             self.delta1 = scheduled.delta1
             self.pole_radius = scheduled.pole_radius
         else:
@@ -218,6 +222,10 @@ class ForceRow(CompiledRows):
     def held_path_rows(self) -> tuple[int, ...]:
         """The force holds the tool on the surface: the normal, x of a surface-frame path."""
         return (0,)
+
+    def step_size(self) -> float:
+        """The force change [N] the row may ask from no contact (the δ1 schedule's reach)."""
+        return 0.0
 
     def row_count(self, ctx: CycleContext) -> int:
         return 1
@@ -274,6 +282,12 @@ class ForceReference(ForceRow):
     def from_spec(cls, spec: Any, env: CompileEnv) -> ForceReference:
         reference, profile = constant_or_profile(spec.reference)
         return cls(reference, *cls.loop_parameters(spec, env), profile=profile)
+
+    def step_size(self) -> float:
+        """|f_ref|, the largest of its profile's."""
+        if self.profile is not None:
+            return max(abs(v) for v in self.profile.span)
+        return abs(self.reference)
 
     def describe(self) -> str:
         if self.profile is not None:
@@ -334,6 +348,11 @@ class ForceBounds(ForceRow):
         )
         loop = cls.loop_parameters(spec, env)
         return cls(lower, upper, *loop, profiles=(lower_p, upper_p))
+
+    def step_size(self) -> float:
+        """|f_lb| (its profile's largest): what the bounds ask of a contact that starts."""
+        profile = self.profiles[0]
+        return max(abs(v) for v in profile.span) if profile is not None else abs(self.lower)
 
     def describe(self) -> str:
         lower, upper = (

@@ -15,6 +15,18 @@ to lie in [K_low, K_high] (the estimate's confidence interval): every stiffness 
 then well behaved (an over-estimate, R > 1, only slows the loop). Of the δ1 that do, the
 schedule takes the one of the bandwidth goal at R = 1, or the smallest safe one when the
 goal's is not (a wide interval asks a slower loop).
+
+One bound (4.27) does not have, the arm's: a force step e on a contact of stiffness K
+asks the tool to move e/K along the normal, f following (4.14) as f* − e exp(−t/δ1) (δ2
+≪ δ1), so braking at e/(K δ1²) at the start of that approach. Where the arm cannot (its
+normal acceleration a_n at most Σ |J_n,i| q̈_max,i), the joints saturate, the tool arrives
+too fast and the force overshoots: the thesis' δ1 = 0.03 s at 100 N/m asks 30 mm of
+press-in and overshot by 0.66 N on Baxter (a_n = 3.8 m/s²). So the schedule also keeps
+
+    δ1 ≥ √(e / (K_low a_n)),
+
+at the softest stiffness of the interval (the most motion): 0.089 s at 100 N/m, 0.028 s
+at 1000 N/m (below the thesis' 0.03 s: the nominal task is unchanged).
 """
 
 from __future__ import annotations
@@ -102,8 +114,13 @@ class Delta1Schedule:
         """The bandwidth goal [Hz] at R = 1."""
         self.G_goal = goal_gain(goal, Ts)
 
-    def at(self, K: float, K_low: float, K_high: float) -> Scheduled:
-        G = max(self.G_goal, safe_gain(K / K_high))
+    def at(
+        self, K: float, K_low: float, K_high: float, step: float = 0.0, reach: float = math.inf
+    ) -> Scheduled:
+        """δ1 for the rows' K [N/m] and the interval [K_low, K_high] [N/m]; ``step`` [N]
+        the force change the row may be asked, ``reach`` [m/s²] the arm's normal
+        acceleration (the module: δ1 ≥ √(step / (K_low reach)))."""
+        G = max(self.G_goal, safe_gain(K / K_high), math.sqrt(step / (K_low * reach)) / self.Ts)
         return Scheduled(G * self.Ts, pole_radius(G, K / K_low))
 
 

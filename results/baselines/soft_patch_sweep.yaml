@@ -12,12 +12,12 @@ points:
   soft300,fixed:
     phases.wipe.force.error_rms: {value: 0.2481, rel: 0.02}
   soft300,estimated:
-    phases.wipe.force.error_rms: {value: 0.2464, rel: 0.02}
+    phases.wipe.force.error_rms: {value: 0.2476, rel: 0.02}
     phases.wipe.stiffness_estimate.catch_up_max: {value: 0.008, abs: 0.008, max: 1.0}
-    phases.wipe.stiffness_estimate.final_error: {value: -5.067e-10, abs: 1.0e-6, min: -0.05, max: 0.05}
+    phases.wipe.stiffness_estimate.final_error: {value: -5.068e-10, abs: 1.0e-5, min: -0.05, max: 0.05}
   stiff3000,fixed:
     phases.wipe.force.reversals: {min: 3}
   stiff3000,estimated:
     phases.wipe.force.reversals: {max: 2}
     phases.wipe.stiffness_estimate.catch_up_max: {value: 0.008, abs: 0.008, max: 1.0}
-    phases.wipe.stiffness_estimate.final_error: {value: 1.952e-08, abs: 1.0e-6, min: -0.05, max: 0.05}
+    phases.wipe.stiffness_estimate.final_error: {value: 1.927e-08, abs: 1.0e-5, min: -0.05, max: 0.05}

@@ -95,3 +95,14 @@ def test_a_wide_interval_slows_the_loop_and_a_narrow_one_meets_the_goal():
         LoopAnalysis.of(wide.delta1 / Ts, 10.0).spectral_radius, rel=1e-9
     )
     assert math.isfinite(narrow.pole_radius) and narrow.pole_radius < wide.pole_radius < 1
+
+
+def test_the_arm_s_reach_slows_the_loop_on_a_soft_contact():
+    """δ1 ≥ √(e / (K_low a_n)): the deceleration e/(K δ1²) that (4.14)'s approach to a
+    force step e asks of the tool at stiffness K stays within the arm's a_n."""
+    schedule = Delta1Schedule(Ts, 5.25)
+    soft = schedule.at(100.0, 99.0, 101.0, step=3.0, reach=3.8)
+    assert soft.delta1 == pytest.approx(math.sqrt(3.0 / (99.0 * 3.8)), rel=1e-9)
+    assert 3.0 / (99.0 * soft.delta1**2) == pytest.approx(3.8)  # braking at the arm's limit
+    nominal = schedule.at(1000.0, 990.0, 1010.0, step=3.0, reach=3.8)
+    assert nominal.delta1 == pytest.approx(0.03, rel=1e-3)  # the goal's: the arm can
