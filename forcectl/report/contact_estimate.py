@@ -8,6 +8,7 @@ contact (5.6); a log from a robot has neither, and the figure shows the estimate
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -107,8 +108,11 @@ def estimate_lines(phases: dict[str, Any]) -> list[str]:
         )
         if "true_final" in e:
             line += f", true {e['true_final']:.0f} N/m ({100 * e['final_error']:+.1f} %)"
-        if e.get("catch_up_max") is not None:
-            line += f", never more than {fmt(e['catch_up_max'])} s off it by > {100 * WITHIN:g} %"
+        lag = e.get("catch_up_max")
+        if lag is not None and math.isfinite(lag):
+            line += f", never more than {fmt(lag)} s off it by > {100 * WITHIN:g} %"
+        elif "true_final" in e and lag is not None:
+            line += f", more than {100 * WITHIN:g} % off it at the end"
         d1 = (
             f"{fmt(e['delta1_min'])} s"
             if e["delta1_min"] == e["delta1_max"]

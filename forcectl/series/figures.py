@@ -187,7 +187,8 @@ UNITS = (
     ("_mm", "mm"), ("_us", "µs"), ("_time", "s"), ("duration", "s"), ("start", "s"),
     ("_ratio", "–"), ("position_min_margin", "rad"), ("velocity_min_margin", "rad/s"),
     ("acceleration_min_margin", "rad/s²"), ("cycles", "cycles"), ("within_bounds", "–"),
-    ("solver_status", "cycles"), ("sd_", "unit of s per s"),
+    ("solver_status", "cycles"), ("sd_", "unit of s per s"), ("reversals", "count"),
+    ("stiffness_estimate.final_error", "K̂/K − 1"), ("catch_up", "s"), ("stiffness_estimate", "N/m"),
 )  # fmt: skip
 """A summary key's unit by a part of its name, first match; forces otherwise [N]."""
 
