@@ -216,7 +216,7 @@ class ForceRow(CompiledRows):
             self.pole_radius = scheduled.pole_radius
         else:
             self.pole_radius = _worst_radius(
-                ctx.Ts, self.delta1, self.delta2, estimate.K, estimate.low
+                ctx.Ts, self.delta1, self.delta2, estimate.K, estimate.low, estimate.high
             )
 
     def held_path_rows(self) -> tuple[int, ...]:
@@ -401,11 +401,19 @@ def _schedule(spec: Any, env: CompileEnv, delta2: float) -> Delta1Schedule | Non
         raise SpecProblem("delta1", str(exc)) from None
 
 
-def _worst_radius(Ts: float, delta1: float, delta2: float, K: float, K_low: float) -> float:
-    """The pole radius of the loop at the interval's softest contact (the slowest)."""
+def _worst_radius(
+    Ts: float, delta1: float, delta2: float, K: float, K_low: float, K_high: float
+) -> float:
+    """The largest pole radius of the loop over the interval [K_low, K_high] of the true
+    stiffness: at one of its ends (|p| falls with R while the poles are complex, |p|² =
+    a0 of 4.27, and rises once they are real: no maximum inside, checked on a grid of
+    G from 1.001 to 5000 and R from 1e-4 to 1e4)."""
     if delta2 == Ts:
-        return pole_radius(delta1 / Ts, K / K_low)
-    return float(np.max(np.abs(loop_poles(Ts, delta1, delta2, K, K_low))))
+        G = delta1 / Ts
+        return max(pole_radius(G, K / K_high), pole_radius(G, K / K_low))
+    return max(
+        float(np.max(np.abs(loop_poles(Ts, delta1, delta2, K, end)))) for end in (K_low, K_high)
+    )
 
 
 def _ordered(lower: float, upper: float) -> None:

@@ -12,9 +12,9 @@ one cycle, Δf = K Δx, which removes the unknown offset Δ and the force sensor
     e = Δf − K̂ Δx,   g = P Δx / (λ + P Δx²),   K̂ ← K̂ + g e,   P ← (1 − g Δx) P / λ.
 
 f and x are first low-passed alike (first order, time constant ``smoothing``): a linear
-filter keeps Δf = K Δx of a spring, and the increments of a noisy reading are ~7× quieter
-at 5 cycles (a raw increment carries √2 times the reading's noise, a filtered one
-a √(2/(2 − a)) times, a = Ts / (τ + Ts)).
+filter keeps Δf = K Δx of a spring, and the increments of a noisy reading are quieter (a
+raw increment carries √2 times the reading's noise, a filtered one a √(2/(2 − a)) times,
+a = Ts / (τ + Ts): 8× less at the default τ = 5 Ts).
 
 Each sample must be one the spring explains, else it is skipped and nothing is forgotten
 (no covariance wind-up while nothing is learnt):

@@ -115,11 +115,15 @@ TOPICS: dict[str, dict[str, Any]] = {
             "stiffness": {**_NUM, "description": "K̂, the force rows' stiffness [N/m]"},
             "low": {**_NUM, "description": "the confidence interval's low end [N/m]"},
             "high": {**_NUM, "description": "the confidence interval's high end [N/m]"},
-            "delta1": {**_NUM, "description": "δ1 of the force row [s] (scheduled or fixed)"},
+            "delta1": {
+                **_NUM,
+                "description": "δ1 [s] (scheduled or fixed) of the phase's force reference "
+                "row, else of its force bounds",
+            },
             "pole_radius": {
                 **_NUM_OR_NULL,
                 "description": "the largest pole radius of the force loop (4.27) over the "
-                "interval at this δ1 (null before the first sample of a fixed δ1)",
+                "interval at this δ1",
             },
             "sample": {
                 **_STR,

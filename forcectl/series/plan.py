@@ -104,11 +104,13 @@ class SweepPlan:
                 text = yaml_text(value)
                 parts.append(axis.labels[j] if axis.labels else f"{name}={safe_name(text)}")
                 params[axis.key] = value
+                declared = axis.value_where[j] if axis.value_where else axis.where
                 if axis.sets is None:
                     overrides.append(f"{axis.key}={text}")
-                else:
+                    where.append(declared)
+                else:  # one place per override: a set's are declared together
                     overrides += [f"{k}={yaml_text(v)}" for k, v in axis.sets[j].items()]
-                where.append(axis.value_where[j] if axis.value_where else axis.where)
+                    where += [declared] * len(axis.sets[j])
             points.append(Point(",".join(parts), params, tuple(overrides), tuple(where)))
         seen: dict[str, int] = {}
         folders: dict[str, int] = {}
@@ -257,8 +259,12 @@ def load_base(plan: SweepPlan) -> LoadedTask:
     for assignment, where in itertools.zip_longest(plan.fixed, plan.fixed_where):
         _check(bare, assignment.partition("=")[0], where or f"--set {assignment}")
     for axis in plan.axes:
-        for key in [axis.key] if axis.sets is None else [k for v in axis.sets for k in v]:
-            _check(bare, key, axis.where)
+        if axis.sets is None:
+            _check(bare, axis.key, axis.where)
+            continue
+        for j, overrides in enumerate(axis.sets):
+            for key in overrides:
+                _check(bare, key, axis.value_where[j] if axis.value_where else axis.where)
     phases = [p.name for p in bare.spec.phases]
     for pattern in plan.metrics:  # the phase a metric names, where it names one
         parts = pattern.split(".")
@@ -296,7 +302,7 @@ def check_points(plan: SweepPlan, points: Sequence[Point]) -> list[CompiledTask]
 
 def _culprit(plan: SweepPlan, point: Point) -> str:
     """Where the value that breaks ``point`` was declared: the first that fails alone."""
-    if len(point.where) == 1:
+    if len(set(point.where)) == 1:
         return point.where[0]
     fixed = len(plan.fixed)
     for override, where in zip(point.overrides[fixed:], point.where, strict=True):
@@ -304,7 +310,7 @@ def _culprit(plan: SweepPlan, point: Point) -> str:
             compile_task(load_on_plant(plan.task, (*plan.fixed, override), plan.plant))
         except ForcectlError:
             return where
-    return " and ".join(point.where) + " together"
+    return " and ".join(dict.fromkeys(point.where)) + " together"
 
 
 # --- the plan in sweep.json (for --resume) ---------------------------------------------

@@ -100,8 +100,8 @@ class Scheduled:
 
     delta1: float
     pole_radius: float
-    """max |p| of (4.27) over R in [K/K_high, K/K_low]: at K/K_low, the slowest loop the
-    interval allows (in the real-pole region the radius grows with R)."""
+    """max |p| of (4.27) over R in [K/K_high, K/K_low], at one of its ends (in the
+    real-pole region the radius grows with R: at K/K_low, the slowest loop)."""
 
 
 class Delta1Schedule:
@@ -121,7 +121,7 @@ class Delta1Schedule:
         the force change the row may be asked, ``reach`` [m/s²] the arm's normal
         acceleration (the module: δ1 ≥ √(step / (K_low reach)))."""
         G = max(self.G_goal, safe_gain(K / K_high), math.sqrt(step / (K_low * reach)) / self.Ts)
-        return Scheduled(G * self.Ts, pole_radius(G, K / K_low))
+        return Scheduled(G * self.Ts, max(pole_radius(G, K / K_high), pole_radius(G, K / K_low)))
 
 
 def pole_radius(G: float, R: float) -> float:

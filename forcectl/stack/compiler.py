@@ -164,6 +164,7 @@ class _PhaseCompiler:
             built = self._level(phase, level, (*loc, "stack", j), provided, name)
             phase.stack.levels.append(built)
         phase.finish()
+        _one_estimate(phase, loc, self.task)
         rows = {r for c in phase.constraints for r in c.tracked_position_rows()}
         phase.tracked_rows = tuple(sorted(rows))
         if kind == "path":
@@ -280,6 +281,19 @@ def _check_torque_limits(
             loc,
             f"torque limits need τ_max > 0 on every active joint; {missing} have none in the "
             "URDF: set torque_limits for their arm in the robot file",
+        )
+
+
+def _one_estimate(phase: Phase, loc: tuple[Any, ...], task: LoadedTask) -> None:
+    """A phase's force rows that estimate the stiffness learn one estimate: the same
+    settings (the log and the report follow one K̂ a phase)."""
+    estimates = {id(e): e for c in phase.constraints if (e := getattr(c, "estimate", None))}
+    if len(estimates) > 1:
+        raise task.error(
+            (*loc, "stack"),
+            f"phase {phase.name!r}: its force rows estimate the stiffness with different "
+            "settings; give them the same (a YAML anchor: stiffness: &k {estimate: …} and "
+            "stiffness: *k)",
         )
 
 

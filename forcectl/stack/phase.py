@@ -43,8 +43,9 @@ class Phase:
     limit_levels: tuple[tuple[int, tuple[Constraint, ...]], ...] = ()
     """The levels holding a hardware limit (``Constraint.fault``), with their constraints."""
     estimating: ForceRow | None = None
-    """The highest force row that uses an online stiffness estimate: what the log records
-    of K̂, its interval, δ1 and the pole radius (None: no row estimates)."""
+    """The force row whose K̂, interval, δ1 and pole radius the log records: the phase's
+    ``force`` reference if it estimates, else its highest estimating row (None: no row
+    estimates; a phase's estimating rows share one estimate, the compiler checks)."""
 
     @property
     def constraints(self) -> list[Constraint]:
@@ -71,10 +72,8 @@ class Phase:
             for i, level in enumerate(self.stack.levels)
             if any(type(c).fault is not Constraint.fault for c in level.constraints)
         )
-        self.estimating = next(
-            (c for c in self.constraints if isinstance(c, ForceRow) and c.estimate is not None),
-            None,
-        )
+        rows = [c for c in self.constraints if isinstance(c, ForceRow) and c.estimate is not None]
+        self.estimating = next((c for c in rows if c.name == "force"), rows[0] if rows else None)
 
     @property
     def name(self) -> str:

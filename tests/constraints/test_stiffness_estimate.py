@@ -162,3 +162,30 @@ def test_a_bandwidth_goal_the_loop_cannot_have_is_a_located_error(bandwidth, mes
     with pytest.raises(SpecError, match=r"wipe_circle\.yaml:\d+") as error:
         load(WIPE, overrides)
     assert message in str(error.value) and "delta1" in str(error.value)
+
+
+def test_a_phase_whose_rows_estimate_differently_is_a_located_error():
+    """One K̂ a phase (the log and the report follow one): two settings are refused."""
+    overrides = [
+        "phases.wipe.force.stiffness={estimate: {range: [100, 5000]}}",
+        "phases.wipe.force_bounds.stiffness={estimate: {guess: 500}}",
+    ]
+    with pytest.raises(SpecError, match=r"wipe_circle\.yaml:\d+: phases\[2\]\.stack") as error:
+        load(WIPE, overrides)
+    assert "estimate the stiffness with different settings" in str(error.value)
+
+
+def test_the_log_follows_the_force_reference_row():
+    """Both rows estimate and schedule: the phase's logged row is ``force`` (f_ref 3 N:
+    its reach bound, √(3 / (K a_n)), is the slower), not the higher ``force_bounds``."""
+    task = load(
+        WIPE,
+        [
+            "phases.wipe.force.stiffness=estimate",
+            "phases.wipe.force_bounds.stiffness=estimate",
+            "phases.wipe.force.delta1=auto",
+            "phases.wipe.force_bounds.delta1=auto",
+        ],
+    )
+    wipe = next(p for p in task.phases if p.name == "wipe")
+    assert wipe.estimating is not None and wipe.estimating.name == "force"

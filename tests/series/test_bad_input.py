@@ -239,3 +239,31 @@ def test_the_sweep_schema() -> None:
     assert schema["additionalProperties"] is False
     task_schema = json.loads(runner.invoke(app, ["schema"]).stdout)
     assert "phases" in task_schema["properties"]
+
+
+SETS = """axes:
+  - key: scene.surface.stiffness
+    values: [300, 3000]
+  - key: gains
+    sets:
+      - {phases.wipe.force.stiffness: 1000}
+      - {phases.wipe.force.stiffness: estimate, phases.wipe.force.delta1: {auto: {bandwidth: 500}}}
+    labels: [fixed, estimated]
+"""
+
+
+def test_a_bad_value_in_a_set_names_the_set_s_line_and_the_point(tmp_path: Path) -> None:
+    """The set's second override fails (a bandwidth goal above Nyquist; line 8 of the
+    file, its line 1 the task): the point and the set's own line, not a traceback."""
+    path = sweep_file(tmp_path, SETS)
+    message = one_error(tmp_path, str(path))
+    assert message.startswith(
+        f"error: {path}:8: axes[1].sets[1]: point 'stiffness=300,estimated': "
+    ), message
+    assert "force.delta1: bandwidth goal 500 Hz is at or above Nyquist" in message
+
+
+def test_an_unknown_key_in_a_set_is_located_at_the_set(tmp_path: Path) -> None:
+    path = sweep_file(tmp_path, SETS.replace("force.stiffness: 1000", "force.stifness: 1000"))
+    message = one_error(tmp_path, str(path))
+    assert f"{path}:7: axes[1].sets[0]" in message and "did you mean 'stiffness'" in message

@@ -97,12 +97,43 @@ def test_a_wide_interval_slows_the_loop_and_a_narrow_one_meets_the_goal():
     assert math.isfinite(narrow.pole_radius) and narrow.pole_radius < wide.pole_radius < 1
 
 
-def test_the_arm_s_reach_slows_the_loop_on_a_soft_contact():
-    """δ1 ≥ √(e / (K_low a_n)): the deceleration e/(K δ1²) that (4.14)'s approach to a
-    force step e asks of the tool at stiffness K stays within the arm's a_n."""
+def test_the_arm_s_reach_keeps_the_braking_of_a_force_step_within_it():
+    """A 3 N step on 100 N/m through the closed loop itself (F of 4.29 at R = 1, from
+    rest): the tool's depth x = f/K, its acceleration by second differences. After the
+    δ2 = Ts part's one-cycle pulse (the first two differences: a push no δ1 tames, which
+    the joints' limits clip at every stiffness), the braking of the approach stays within
+    the arm's a_n = 3.8 m/s² at the scheduled δ1; at the thesis' 0.03 s it would not (the
+    joints saturate: the overshoot the schedule's reach avoids)."""
+    a_n, e, K = 3.8, 3.0, 100.0
     schedule = Delta1Schedule(Ts, 5.25)
-    soft = schedule.at(100.0, 99.0, 101.0, step=3.0, reach=3.8)
-    assert soft.delta1 == pytest.approx(math.sqrt(3.0 / (99.0 * 3.8)), rel=1e-9)
-    assert 3.0 / (99.0 * soft.delta1**2) == pytest.approx(3.8)  # braking at the arm's limit
-    nominal = schedule.at(1000.0, 990.0, 1010.0, step=3.0, reach=3.8)
+    soft = schedule.at(K, 99.0, 101.0, step=e, reach=a_n)
+    assert soft.delta1 > 0.03
+
+    def braking(delta1: float) -> float:
+        x = e * LoopAnalysis.of(delta1 / Ts, 1.0, Ts).step_response(3000) / K
+        return -float(np.min(np.diff(x, 2)[2:] / Ts**2))
+
+    assert braking(soft.delta1) <= a_n * 1.05
+    assert braking(0.03) > 2 * a_n
+    nominal = schedule.at(1000.0, 990.0, 1010.0, step=e, reach=a_n)
     assert nominal.delta1 == pytest.approx(0.03, rel=1e-3)  # the goal's: the arm can
+
+
+def test_the_worst_radius_over_an_interval_is_at_one_of_its_ends():
+    """With a fixed δ1 (no schedule) the interval may reach complex, even unstable poles
+    at its under-estimating end: the rows' radius is the largest over the whole interval,
+    against np.roots on a dense grid of R."""
+    from forcectl.constraints.force import _worst_radius
+
+    rng = np.random.default_rng(8)
+    for _ in range(300):
+        delta1 = float(rng.uniform(1.05, 50)) * Ts
+        K = float(10 ** rng.uniform(2, 4))
+        low, high = sorted(10 ** rng.uniform(1.5, 4.5, 2))
+        dense = max(
+            float(np.max(np.abs(force_loop_poles(delta1 / Ts, K / k))))
+            for k in np.geomspace(low, high, 400)
+        )
+        assert _worst_radius(Ts, delta1, Ts, K, low, high) == pytest.approx(dense, rel=1e-6)
+    # the thesis' δ1 with K = 1000 and a range up to 20,000 N/m: unstable at its top
+    assert _worst_radius(Ts, 0.03, Ts, 1000.0, 50.0, 20000.0) > 1.0
