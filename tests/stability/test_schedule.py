@@ -123,7 +123,7 @@ def test_the_worst_radius_over_an_interval_is_at_one_of_its_ends():
     """With a fixed δ1 (no schedule) the interval may reach complex, even unstable poles
     at its under-estimating end: the rows' radius is the largest over the whole interval,
     against np.roots on a dense grid of R."""
-    from forcectl.constraints.force import _worst_radius
+    from forcectl.constraints.force_gains import worst_radius
 
     rng = np.random.default_rng(8)
     for _ in range(300):
@@ -134,6 +134,6 @@ def test_the_worst_radius_over_an_interval_is_at_one_of_its_ends():
             float(np.max(np.abs(force_loop_poles(delta1 / Ts, K / k))))
             for k in np.geomspace(low, high, 400)
         )
-        assert _worst_radius(Ts, delta1, Ts, K, low, high) == pytest.approx(dense, rel=1e-6)
+        assert worst_radius(Ts, delta1, Ts, K, low, high) == pytest.approx(dense, rel=1e-6)
     # the thesis' δ1 with K = 1000 and a range up to 20,000 N/m: unstable at its top
-    assert _worst_radius(Ts, 0.03, Ts, 1000.0, 50.0, 20000.0) > 1.0
+    assert worst_radius(Ts, 0.03, Ts, 1000.0, 50.0, 20000.0) > 1.0
