@@ -124,13 +124,24 @@ def loop_lines(task: CompiledTask) -> list[str]:
     return lines
 
 
+def _online(row: ForceRow) -> str:
+    """What of the row is learnt or scheduled during the run: its analysis here is of
+    the values it starts with (``constraints.stiffness``, ``stability.schedule``)."""
+    if row.estimate is None:
+        return ""
+    learnt = f"K estimated online from {row.stiffness:g} N/m"
+    if row.schedule is None:
+        return f" ({learnt}; the analysis is of that start)"
+    return f" ({learnt}, δ1 scheduled from {row.delta1:.3g} s; the analysis is of that start)"
+
+
 def task_loops(task: CompiledTask) -> list[Loop]:
     """Every force constraint of the task (``ForcectlError`` if it has none)."""
     Ts = task.Ts
     K_amb = task.task.spec.scene.surface.stiffness
     loops = [
         Loop(
-            f"phase {phase.name!r}: {c.describe()}",
+            f"phase {phase.name!r}: {c.describe()}{_online(c)}",
             Ts,
             c.delta1,
             c.delta2,
