@@ -28,11 +28,16 @@ def write(where: Path, text: str) -> Path:
 
 
 def test_the_shipped_mujoco_baselines_are_quarter_circles_on_mujoco() -> None:
+    """Every one says its plant; a task's baseline is its quarter circle (a sweep's runs
+    its sweep file's points: the stiffness study, a tenth of a turn each)."""
     chosen, _ = select_baselines([BASELINES], "mujoco")
     assert {b.name for b in chosen} >= {"wipe_circle_mujoco", "force_bounds_circle_mujoco"}
+    assert "stiffness_sweep_mujoco/K100,estimated" in {b.name for b in chosen}
     for b in chosen:
         assert b.spec.plant == "mujoco", b.path  # the file says its plant
         assert b.plant == "mujoco"
+        if b.spec.sweep is not None:
+            continue
         assert QUARTER in b.overrides, b.path
         assert b.task.overrides[-1] == "plant=mujoco"
 
