@@ -34,15 +34,21 @@ def sigterm_as_interrupt() -> Iterator[None]:
 
 @contextlib.contextmanager
 def sigterm_held() -> Iterator[None]:
-    """Inside, a SIGTERM waits (the signal is blocked: it stays pending) and is delivered
-    when the block ends: around a run's finalisation, so that a signal that comes while its
-    log, summary and report are written (the loop already over) finds them whole. In the
-    main thread only (elsewhere it changes nothing)."""
+    """Inside, a SIGTERM waits and is delivered when the block ends (to whatever handles
+    it then): around a run's finalisation, so that a signal that comes while its log,
+    summary and report are written (the loop already over) finds them whole. The signal
+    is caught and raised again, not blocked: a process-directed signal goes to any thread
+    that does not block it, and a process with threads of its own (the log writer's, a
+    test runner's) would take it at once. In the main thread only (elsewhere it changes
+    nothing)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+    pending: list[int] = []
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: pending.append(signum))
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})
+        signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
+        if pending:
+            signal.raise_signal(signal.SIGTERM)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import os
 import signal
+import threading
+import time
 
 from forcectl.run.signals import sigterm_held
 
@@ -19,3 +21,23 @@ def test_a_sigterm_inside_waits_for_the_end_of_the_block():
         assert seen == ["written", "delivered"]
     finally:
         signal.signal(signal.SIGTERM, previous)
+
+
+def test_it_holds_in_a_process_with_threads_of_its_own():
+    """A process-directed SIGTERM goes to any thread that does not block it: with a
+    second thread alive (a log writer's, a test runner's) the signal must still wait."""
+    stop = threading.Event()
+    worker = threading.Thread(target=stop.wait, daemon=True)
+    worker.start()
+    seen: list[str] = []
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: seen.append("delivered"))
+    try:
+        with sigterm_held():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)  # time for another thread to take it, were it not held
+            seen.append("written")
+        assert seen == ["written", "delivered"]
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        stop.set()
+        worker.join()
