@@ -38,9 +38,9 @@ def sigterm_held() -> Iterator[None]:
     it then): around a run's finalisation, so that a signal that comes while its log,
     summary and report are written (the loop already over) finds them whole. The signal
     is caught and raised again, not blocked: a process-directed signal goes to any thread
-    that does not block it, and a process with threads of its own (the log writer's, a
-    test runner's) would take it at once. In the main thread only (elsewhere it changes
-    nothing)."""
+    that does not block it, and a run's process has more than one (two at its start, a
+    library's; pytest-xdist's worker more), which took it at once. In the main thread
+    only (elsewhere it changes nothing)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
