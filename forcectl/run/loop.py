@@ -27,6 +27,7 @@ from forcectl.model.frames import tool_state
 from forcectl.recording.room import DiskRoom
 from forcectl.recording.writer import MessageLog
 from forcectl.run import worlds
+from forcectl.run.braking import brake_to_rest
 from forcectl.run.contact import joint_dynamics, surface_motion, tracked_tool
 from forcectl.run.cycle import Cycle, CycleTimes, Decision, Sensed, Tracked
 from forcectl.run.cycle_log import CycleLog, path_error
@@ -48,12 +49,6 @@ from forcectl.run.signals import Terminated
 from forcectl.solvers import Backend, HierarchicalProblem, InvalidLevel, Solution, SolveStatus
 from forcectl.stack import CompiledTask, Phase
 from forcectl.world.seam import Command, JointState, Observation, World, WorldFault
-
-REST = 1e-9
-"""A stop's braking ends once every joint is this slow [rad/s] for ``REST_CYCLES``: a
-physics engine's velocity is the command's to rounding, never exactly 0 (the kinematic
-plant's reaches 0 within a cycle or two of it, and stops there as before)."""
-REST_CYCLES = 5
 
 
 class _Abort(Exception):
@@ -385,25 +380,14 @@ class Runner:
         self.log.write(run, cycle)
 
     def _brake(self, phase_name: str) -> None:
-        """Bring every joint to rest (0, or within ``REST``) as fast as its acceleration limit
-        allows (the path abscissa is the controller's: it ends with the run). A world that
-        fails meanwhile ends the braking, said in the log."""
-        model, world = self.model, self.world
-        all_joints = np.arange(model.n)
-        joints = world.joint_state()
-        quiet = 0  # cycles within REST so far
-        for _ in range(100000):
-            speed = float(np.max(np.abs(joints.qd)))
-            quiet = quiet + 1 if speed <= REST else 0
-            if speed <= 0.0 or quiet > REST_CYCLES:
-                break
-            qdd = np.clip(-joints.qd / self.Ts, -model.acc_max, model.acc_max)
-            try:
-                world.apply(Command(all_joints, qdd))
-            except WorldFault as fault:
-                self._event("world_fault", str(fault), phase_name)
-                return
-            self.t += self.Ts
-            joints = world.joint_state()
-            self.log.braking(self.t, phase_name, joints.q, joints.qd, qdd)
-        self._event("stopped", "robot braked to rest", phase_name)
+        """Bring the robot to rest (``run.braking``), recorded as it goes."""
+        stopped = brake_to_rest(
+            self.world, self.model.acc_max, self.Ts, self.t, self.log, phase_name
+        )
+        self.t = stopped.t
+        kind, message = (
+            ("world_fault", str(stopped.fault))
+            if stopped.fault is not None
+            else ("stopped", "robot braked to rest")
+        )
+        self._event(kind, message, phase_name)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from forcectl.spec.task import PathSpec
+from forcectl.spec.path import PathSpec
 from forcectl.types import Vector
 
 

@@ -14,7 +14,7 @@ import pytest
 from forcectl.api import load
 from forcectl.run.paths import BackAndForth, path_from_spec, stops
 from forcectl.run.phase import enter_phase
-from forcectl.spec.task import PathSpec
+from forcectl.spec.path import PathSpec
 from tests.locations import TASKS
 
 L = 0.05

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from forcectl.run.paths import BackAndForth, Circle, Segment, path_from_spec
-from forcectl.spec.task import PathSpec
+from forcectl.spec.path import PathSpec
 
 PATHS = [
     Segment.between(np.array([0.1, -0.2, 0.3]), np.array([0.4, 0.1, -0.2])),

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from forcectl.api import load, run
-from forcectl.run import loop, worlds
+from forcectl.run import braking as stop
+from forcectl.run import worlds
 from forcectl.run.outcome import EXIT_FAULT
 from forcectl.stack import CompiledTask
 from tests.locations import TASKS
@@ -52,7 +53,7 @@ def test_a_stop_on_the_engine_brakes_to_rest(tmp_path):
     kinds = [e["kind"] for e in result.log.events]
     assert "time_limit" in kinds and kinds[-1] == "stopped"
     qd = result.log.matrix("/joint_state", "velocity")
-    assert np.abs(qd[-1]).max() <= loop.REST
+    assert np.abs(qd[-1]).max() <= stop.REST
     braking = len(qd) - np.flatnonzero(result.log.column("/joint_state", "t") <= 0.6)[-1]
     # Baxter stops within 0.5 s (its largest q̇_max / q̈_max), then REST_CYCLES at rest
-    assert braking <= 0.5 / 0.004 + loop.REST_CYCLES + 1
+    assert braking <= 0.5 / 0.004 + stop.REST_CYCLES + 1
