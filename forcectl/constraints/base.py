@@ -17,6 +17,7 @@ from typing import Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
+from forcectl.constraints.stiffness import Resolved, StiffnessEstimate
 from forcectl.model.frames import FramePose, NormalKinematics, ToolState
 from forcectl.spec.base import Strict
 from forcectl.types import Matrix, Vector
@@ -247,7 +248,7 @@ class CompileEnv:
     """The force reference and bounds declared by the constraints above, in this phase."""
     speed_limits: tuple[float, float] | None = None
     """(ṡ_max, s̈_max) declared by a constraint above, in this phase (``path_limits``)."""
-    estimates: dict[Any, Any] = field(default_factory=dict)
+    estimates: dict[Resolved, StiffnessEstimate] = field(default_factory=dict)
     """The task's online stiffness estimates by their settings, shared by every phase's
     compile (``constraints.stiffness``: rows that ask alike share one)."""
 
@@ -280,8 +281,11 @@ class Constraint(abc.ABC):
     follows_planner: ClassVar[bool] = False
     """It makes the path abscissa follow the planner's reference; a path phase needs one."""
     profiled: bool = False
-    """Its parameters follow a profile inside the phase (a force profile): the stack calls
-    ``follow`` every cycle before its rows, and the log reads its ``force_target`` then."""
+    """Its parameters change inside the phase (a force profile, a stiffness estimate): the
+    stack calls ``follow`` every cycle before its rows."""
+    moving_target: bool = False
+    """Its ``force_target`` changes inside the phase (a force profile): the log reads it
+    every cycle, not once a phase."""
 
     @classmethod
     def from_spec(cls, spec: Any, env: CompileEnv) -> Constraint:

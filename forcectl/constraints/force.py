@@ -202,7 +202,8 @@ class ForceReference(ForceRow):
         self.reference = reference
         self.profile = profile
         """f_ref's profile (None: the constant ``reference``)."""
-        self.profiled = profile is not None or estimate is not None
+        self.moving_target = profile is not None
+        self.profiled = self.moving_target or estimate is not None
 
     def follow(self, ctx: CycleContext) -> None:
         super().follow(ctx)
@@ -271,7 +272,8 @@ class ForceBounds(ForceRow):
         self.upper = upper
         self.profiles = profiles
         """f_lb's and f_ub's profiles (None: constant); ordered everywhere (the spec)."""
-        self.profiled = any(p is not None for p in profiles) or estimate is not None
+        self.moving_target = any(p is not None for p in profiles)
+        self.profiled = self.moving_target or estimate is not None
 
     def follow(self, ctx: CycleContext) -> None:
         super().follow(ctx)

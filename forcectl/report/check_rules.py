@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from forcectl.constraints.force_gains import THESIS_DELTA1
 from forcectl.recording.reader import RunLog
 from forcectl.report.checks import (
     PATH_UNITS,
@@ -182,7 +183,7 @@ def _settling_window(log: RunLog, phase: str) -> float:
     phases: list[dict[str, Any]] = log.task.get("phases", [])
     spec = next((p for p in phases if p.get("name") == phase), {})
     sums = [
-        _delta1(log, phase, i.get("delta1", 0.03)) + float(i.get("delta2") or Ts)
+        _delta1(log, phase, i.get("delta1", THESIS_DELTA1)) + float(i.get("delta2") or Ts)
         for i in stack_items(spec, "force_bounds")
     ]
     return SETTLING_TIME_CONSTANTS * max(sums, default=0.0)

@@ -39,7 +39,7 @@ class Stack:
         layout = self._layout
         if layout is None or layout.n_u != ctx.n_u:
             layout = self._layout = _Layout.of(self.levels, ctx)
-        for constraint in layout.profiled:  # a force profile's value this cycle
+        for constraint in layout.profiled:  # a profile's value, the estimate's K̂ this cycle
             constraint.follow(ctx)
         if len(layout.program):  # the compiled constraints, in one call
             load_inputs(layout.program, ctx)

@@ -54,7 +54,7 @@ class Phase:
     @property
     def force_profiled(self) -> bool:
         """A constraint's force target follows a profile: it changes inside the phase."""
-        return any(c.profiled for c in self.constraints)
+        return any(c.moving_target for c in self.constraints)
 
     def current_force_target(self) -> ForceTarget:
         """The force reference and bounds the constraints impose now (``force_target`` is
